@@ -1,0 +1,129 @@
+//! The crate's one error type.
+//!
+//! Every variant carries the context a user needs to fix the input: the
+//! parameter or key, the offending value, and the allowed range. Numerical
+//! outcomes (a solver that did not converge, a formula whose domain was left)
+//! are errors too, never NaN in a report.
+
+use std::path::PathBuf;
+
+/// Errors raised by ipmc3d.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter is outside its physical or mathematical range.
+    #[error("parameter `{name}` = {value} is out of range: allowed {allowed}")]
+    InvalidParameter {
+        /// JSON key of the parameter (the paper's symbol).
+        name: String,
+        /// The value that was given, as text.
+        value: String,
+        /// The allowed range or rule.
+        allowed: String,
+    },
+    /// A formula of the paper cannot be evaluated at these inputs
+    /// (arcsin argument outside [−1, 1], square root of a negative, …).
+    #[error("[paper Eq ({equation})] domain left: {detail} (value {value:e})")]
+    Domain {
+        /// The paper's equation number, e.g. "67".
+        equation: String,
+        /// What left its domain, at which point or time.
+        detail: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A non-finite number reached a result.
+    #[error("non-finite {quantity} in stage `{stage}`: {value}")]
+    NonFinite {
+        /// The stage that produced it.
+        stage: String,
+        /// The quantity that is not finite.
+        quantity: String,
+        /// The value (NaN or ±inf).
+        value: f64,
+    },
+    /// An iterative solver stopped before meeting its tolerance.
+    #[error("{solver} did not converge: {iterations} iterations, residual {residual:e} > tolerance {tolerance:e}")]
+    NoConvergence {
+        /// Which solver.
+        solver: String,
+        /// Iterations taken.
+        iterations: usize,
+        /// Final residual (relative).
+        residual: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
+    /// A time step or grid the scheme cannot take.
+    #[error("{what}: {value:e} is not allowed: {allowed}")]
+    Unsupported {
+        /// What was asked for.
+        what: String,
+        /// The value.
+        value: f64,
+        /// The rule it breaks.
+        allowed: String,
+    },
+    /// A scene file is malformed or out of range.
+    #[error("{}: at `{key}`: {message}", file.display())]
+    Scene {
+        /// The scene file.
+        file: PathBuf,
+        /// JSON path of the offending key ("" for the whole file).
+        key: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// An I/O failure with the path it concerns.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A plot could not be drawn.
+    #[error("plot {file}: {message}")]
+    Plot {
+        /// Output file name.
+        file: String,
+        /// The backend's message.
+        message: String,
+    },
+}
+
+/// Crate-wide result alias.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(name: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
+        Error::InvalidParameter {
+            name: name.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+
+    /// Shorthand for [`Error::Domain`].
+    pub fn domain(equation: &str, detail: impl Into<String>, value: f64) -> Self {
+        Error::Domain {
+            equation: equation.to_string(),
+            detail: detail.into(),
+            value,
+        }
+    }
+}
+
+/// Returns `value` if finite, else a [`Error::NonFinite`] naming stage and quantity.
+pub fn finite(stage: &str, quantity: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite {
+            stage: stage.to_string(),
+            quantity: quantity.to_string(),
+            value,
+        })
+    }
+}
