@@ -1,0 +1,24 @@
+//! The paper's closed-form model [paper Eqs (13)–(58)].
+//!
+//! φ = k1·e^{−λt}·[U1 + U2] (Eq 20): U1 ([`u1`], Eq 21) is a product of
+//! hyperbolic modes evaluated in overflow-safe ratio form ([`hyperbolic`]);
+//! U2 (Eq 22) is a triple sine series. Ambiguous formulas are [`reading`]s.
+
+pub mod hyperbolic;
+pub mod reading;
+pub mod u1;
+pub mod wavenumbers;
+
+/// A scalar and the analytic derivatives later equations need:
+/// ∇f, ∇²f and ∇(∇²f) (the third-derivative sums of Eqs 43–45).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FieldValue {
+    /// f.
+    pub value: f64,
+    /// (∂x f, ∂y f, ∂z f).
+    pub grad: [f64; 3],
+    /// ∇²f.
+    pub lap: f64,
+    /// (∂x ∇²f, ∂y ∇²f, ∂z ∇²f).
+    pub grad_lap: [f64; 3],
+}
