@@ -38,6 +38,7 @@ pub mod error;
 pub mod field;
 pub mod model;
 pub mod params;
+pub mod quadrature;
 pub mod signal;
 
 pub use error::{Error, Result};

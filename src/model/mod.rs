@@ -5,6 +5,7 @@
 //! U2 (Eq 22) is a triple sine series. Ambiguous formulas are [`reading`]s.
 
 pub mod hyperbolic;
+pub mod paper_moment;
 pub mod reading;
 pub mod u1;
 pub mod wavenumbers;

@@ -93,13 +93,13 @@ impl U1 {
     }
 
     /// X(x) = s(α̂1x)/s(α̂1h) and X′(x).
-    fn x_factor(&self, x: f64) -> Result<(f64, f64)> {
+    pub(crate) fn x_factor(&self, x: f64) -> Result<(f64, f64)> {
         let (s, c) = self.waves.x.ratios(x, self.h, "21")?;
         Ok((s, self.waves.x.slope().0 * c))
     }
 
     /// Y(y) = [s(α̂2(W − y)) + s(α̂2y)]/s(α̂2W) and Y′(y).
-    fn y_factor(&self, y: f64) -> Result<(f64, f64)> {
+    pub(crate) fn y_factor(&self, y: f64) -> Result<(f64, f64)> {
         let m = self.waves.y;
         let (s1, c1) = m.ratios(self.w - y, self.w, "21")?;
         let (s2, c2) = m.ratios(y, self.w, "21")?;
@@ -107,7 +107,7 @@ impl U1 {
     }
 
     /// Z(z) and Z′(z) per reading.
-    fn z_factor(&self, z: f64) -> Result<(f64, f64)> {
+    pub(crate) fn z_factor(&self, z: f64) -> Result<(f64, f64)> {
         let m = self.waves.z;
         let ks = m.slope().0;
         let (value, slope) = match self.reading {
@@ -226,12 +226,10 @@ mod tests {
                 d1(&|s| f(x, s, z), y),
                 d1(&|s| f(x, y, s), z),
             ];
-            for i in 0..3 {
+            for (i, (fd, an)) in g_fd.iter().zip(v.grad).enumerate() {
                 assert!(
-                    (g_fd[i] - v.grad[i]).abs() < 1e-6 * v.grad[i].abs().max(1.0),
-                    "grad {i}: {} vs {}",
-                    g_fd[i],
-                    v.grad[i]
+                    (fd - an).abs() < 1e-6 * an.abs().max(1.0),
+                    "grad {i}: {fd} vs {an}"
                 );
             }
         }
