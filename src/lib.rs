@@ -36,6 +36,7 @@
 
 pub mod error;
 pub mod field;
+pub mod model;
 pub mod params;
 pub mod signal;
 
