@@ -2,10 +2,17 @@
 //!
 //! φ = k1·e^{−λt}·[U1 + U2] (Eq 20): U1 ([`u1`], Eq 21) is a product of
 //! hyperbolic modes evaluated in overflow-safe ratio form ([`hyperbolic`]);
-//! U2 (Eq 22) is a triple sine series. Ambiguous formulas are [`reading`]s.
+//! U2 (Eq 22) is a triple sine series — the 1D sine bases and their
+//! closed-form integrals ([`basis`]), the polynomial Ψ ([`psi`]), the
+//! coefficients a_mnp ([`coefficients`]) and the point and tensor-grid
+//! evaluators ([`series`]). Ambiguous formulas are [`reading`]s.
 
+pub mod basis;
+pub mod coefficients;
 pub mod hyperbolic;
 pub mod paper_moment;
+pub mod psi;
+pub mod series;
 pub mod reading;
 pub mod u1;
 pub mod wavenumbers;
