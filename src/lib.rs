@@ -39,6 +39,8 @@ pub mod field;
 pub mod model;
 pub mod params;
 pub mod quadrature;
+pub mod scene;
 pub mod signal;
+pub mod units;
 
 pub use error::{Error, Result};

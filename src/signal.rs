@@ -136,6 +136,41 @@ impl VoltageInput {
         }
     }
 
+    /// dV_I/dt [V/s]: analytic for the smooth signals; 0 for the piecewise
+    /// constant ones (their jumps are not differentiable — a scene that needs
+    /// ∂t across a jump must say so).
+    ///
+    /// ```
+    /// use ipmc3d::signal::VoltageInput;
+    /// let v = VoltageInput::default(); // 2.3 sin(2π·0.16 t)
+    /// assert!((v.derivative(0.0) - 2.3 * 2.0 * std::f64::consts::PI * 0.16).abs() < 1e-12);
+    /// ```
+    pub fn derivative(&self, t: f64) -> f64 {
+        use std::f64::consts::PI;
+        match *self {
+            VoltageInput::Constant { .. }
+            | VoltageInput::Step { .. }
+            | VoltageInput::Prbs { .. } => 0.0,
+            VoltageInput::Sine {
+                amplitude,
+                frequency,
+                phase,
+            } => amplitude * 2.0 * PI * frequency * (2.0 * PI * frequency * t + phase).cos(),
+            VoltageInput::Chirp {
+                amplitude,
+                f0,
+                f1,
+                duration,
+            } => {
+                let tc = t.clamp(0.0, duration);
+                let rate = (f1 - f0) / duration;
+                let phase = 2.0 * PI * (f0 * tc + 0.5 * rate * tc * tc + f1 * (t - tc));
+                let freq = if t < duration { f0 + rate * tc } else { f1 };
+                amplitude * 2.0 * PI * freq * phase.cos()
+            }
+        }
+    }
+
     /// Checks the signal's parameters; errors name the key.
     pub fn validate(&self) -> Result<()> {
         match *self {
@@ -229,6 +264,26 @@ mod tests {
         }
         // mean frequency over [9, 10] is 0.1 + 0.09·9.5 = 0.955 Hz → ≈1.9 crossings.
         assert!((1..=3).contains(&crossings), "crossings = {crossings}");
+    }
+
+    #[test]
+    fn signal_derivative_matches_central_difference() {
+        let signals = [
+            VoltageInput::default(),
+            VoltageInput::Chirp {
+                amplitude: 2.3,
+                f0: 0.05,
+                f1: 1.0,
+                duration: 40.0,
+            },
+        ];
+        for s in signals {
+            for t in [0.3, 7.7, 39.0, 55.0] {
+                let dt = 1e-5; // central difference error ≈ dt²·|V‴|/6 < 1e-8 here
+                let fd = (s.at(t + dt) - s.at(t - dt)) / (2.0 * dt);
+                assert!((fd - s.derivative(t)).abs() < 1e-7, "{s:?} t = {t}");
+            }
+        }
     }
 
     #[test]

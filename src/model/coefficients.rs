@@ -34,9 +34,13 @@ use crate::model::psi::{Psi, PsiReading};
 use crate::params::{Derived, Params, MAX_HARMONICS};
 
 /// How c_mnp is obtained from the moments b_mnp = ∫ΨΞ.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum CoefficientReading {
     /// c = (8/(2hWL))·b, as printed in Eq (27) (diagonal normalisation).
+    #[default]
     Eq27,
     /// True L² projection: G·c = b in x per (n, p), diagonal in y and z.
     GramProjection,

@@ -10,10 +10,13 @@
 pub mod basis;
 pub mod coefficients;
 pub mod hyperbolic;
+pub mod moment;
 pub mod paper_moment;
+pub mod potential;
 pub mod psi;
-pub mod series;
 pub mod reading;
+pub mod series;
+pub mod stress;
 pub mod u1;
 pub mod wavenumbers;
 
@@ -26,7 +29,7 @@ pub struct FieldValue {
     /// (∂x f, ∂y f, ∂z f).
     pub grad: [f64; 3],
     /// ∇²f.
-    pub lap: f64,
+    pub laplacian: f64,
     /// (∂x ∇²f, ∂y ∇²f, ∂z ∇²f).
-    pub grad_lap: [f64; 3],
+    pub grad_laplacian: [f64; 3],
 }

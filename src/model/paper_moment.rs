@@ -29,10 +29,11 @@ use crate::error::{finite, Result};
 use crate::params::{Derived, Params};
 
 /// The x-factor of Eq (53).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Eq53Reading {
     /// (1 − α̂1 coth α̂1h), as printed (dimensionally inconsistent).
+    #[default]
     Printed,
     /// (1 − α̂1 h coth α̂1h), what ∫x·σ dx of Eq (51) gives.
     WithH,

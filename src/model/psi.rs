@@ -14,9 +14,13 @@
 use crate::error::{Error, Result};
 
 /// The two readings of the γ3 term of Eq (29).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum PsiReading {
     /// (γ3/2)·x·z², as printed.
+    #[default]
     Printed,
     /// (γ3/2)·z², the pattern of the γ1 and γ2 terms.
     SymmetricGamma3,

@@ -11,10 +11,11 @@ use serde::{Deserialize, Serialize};
 /// Eq (19). A third reading, `c3·sinh α̂3z`, is the one Eq (53) integrates
 /// (its M1zy carries `c3·cosh α̂3z` = d/dz(c3 sinh α̂3z)/α̂3) — check
 /// `eq53_vs_eq51` shows it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ZFactorReading {
     /// c3·(sinh α̂3z + cosh α̂3z) = c3·e^{α̂3 z}, as printed.
+    #[default]
     Printed,
     /// c3·sinh α̂3z + cosh α̂3z = [a_L sinh α̂3z + sinh α̂3(L − z)]/sinh α̂3L.
     CornerConsistent,
@@ -45,10 +46,11 @@ impl ZFactorReading {
 /// Printed reading: Eq (41) writes A1 = K̂(r·∇)U1 and A2..A4 = (r·∇)∇²U2
 /// without the k1·e^{−λt} of Eq (20). Alternative: σ = σ0·∇_A C⁺ from
 /// Eqs (39)–(40) with φ of Eq (20), which carries it — check `eq41_vs_eq39`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StressReading {
     /// Eq (41)–(45) as printed.
+    #[default]
     Printed,
     /// σ0·∇_A C⁺ of Eqs (37), (39), (40) applied to φ of Eq (20).
     FromEq39,

@@ -142,8 +142,8 @@ impl U1 {
         Ok(FieldValue {
             value,
             grad,
-            lap: k * value,
-            grad_lap: [k * grad[0], k * grad[1], k * grad[2]],
+            laplacian: k * value,
+            grad_laplacian: [k * grad[0], k * grad[1], k * grad[2]],
         })
     }
 
@@ -210,12 +210,12 @@ mod tests {
             let lap_fd = d2(&|s| f(s, y, z), x) + d2(&|s| f(x, s, z), y) + d2(&|s| f(x, y, s), z);
             let v = u.eval(x, y, z).unwrap();
             assert!(
-                (lap_fd - v.lap).abs() < 1e-6 * v.lap.abs(),
+                (lap_fd - v.laplacian).abs() < 1e-6 * v.laplacian.abs(),
                 "{}: {lap_fd} vs {}",
                 reading.name(),
-                v.lap
+                v.laplacian
             );
-            assert!((v.lap - d.k_hat * v.value).abs() < 1e-12 * v.lap.abs());
+            assert!((v.laplacian - d.k_hat * v.value).abs() < 1e-12 * v.laplacian.abs());
             // gradient by 4th-order differences
             let d1 = |g: &dyn Fn(f64) -> f64, c: f64| {
                 (-g(c + 2.0 * hs) + 8.0 * g(c + hs) - 8.0 * g(c - hs) + g(c - 2.0 * hs))
@@ -270,7 +270,9 @@ mod tests {
         for &x in &[-p.h, -p.h + 17e-9, 0.0, p.h - 1e-9, p.h] {
             let v = u.eval(x, 0.5 * p.w, 0.5 * p.l).unwrap();
             assert!(
-                v.value.is_finite() && v.lap.is_finite() && v.grad.iter().all(|g| g.is_finite())
+                v.value.is_finite()
+                    && v.laplacian.is_finite()
+                    && v.grad.iter().all(|g| g.is_finite())
             );
         }
         // One Debye length inside the electrode the x-factor is e^{-1} of its wall value.

@@ -39,7 +39,7 @@ impl Wavenumbers {
     /// use ipmc3d::params::Params;
     /// let p = Params::default();
     /// let w = Wavenumbers::new(&p, &p.derived().unwrap(), 0.5);
-    /// assert!((w.alpha2 - (-76.23)).abs() < 0.01); // (2.4/6 mm)·ln(1 − 1/2.4²)
+    /// assert!((w.alpha2 - (-76.276)).abs() < 1e-3); // (2.4/6 mm)·ln(1 − 1/2.4²)
     /// assert!(w.alpha3_sq > 0.0);
     /// ```
     pub fn new(p: &Params, d: &Derived, a_l: f64) -> Self {

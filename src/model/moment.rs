@@ -1,0 +1,139 @@
+//! The bending moment from the stress, [paper Eq (51)], by two independent routes.
+//!
+//! ```text
+//! M_zy(z, t) = ∫_0^W ∫_{−h}^{+h} x·σ_zz(x, y, z, t) dx dy      (51)
+//! ```
+//!
+//! 1. [`Model::moment_quadrature`]: composite Gauss–Legendre over the cross
+//!    section, panels graded toward x = ±h on the Debye scale 1/α̂1, σ from the
+//!    point evaluator.
+//! 2. [`Model::moment_separable`]: σ is a sum of separable products, so Eq (51)
+//!    is a sum of products of exact 1D integrals. Of the r_M, r_ew, r_el terms only
+//!    r_el survives: ∫x·∂xX dx = 0 for odd X, and ∫∂yY dy = Y(W) − Y(0) = 0 for
+//!    the U1 and U2 y-factors alike.
+//!
+//! The two agree to quadrature accuracy (tested); route 2 is what the beam uses.
+
+use super::potential::Model;
+use super::reading::StressReading;
+use crate::error::{finite, Result};
+use crate::field::Point;
+use crate::quadrature::Rule;
+
+impl Model {
+    /// The prefactor of σ: −κeσ0/(F r̂), times k1e^{−λt} for the Eq-39 reading.
+    fn sigma_prefactor(&self, t: f64) -> f64 {
+        let p = self.params();
+        let pre = -p.kappa_e * p.sigma_0 / (p.faraday * self.derived().r_hat);
+        match self.options().stress {
+            StressReading::Printed => pre,
+            StressReading::FromEq39 => pre * self.time_factor(t),
+        }
+    }
+
+    /// Eq (51) by composite Gauss–Legendre quadrature with `per_panel` points
+    /// per panel (16 gives ≲ 1e-12 relative on the Debye layer).
+    pub fn moment_quadrature(&self, z: f64, t: f64, per_panel: usize) -> Result<f64> {
+        let p = self.params();
+        let a1_sq = self.u1(t)?.wavenumbers().alpha1_sq.abs();
+        let scale = (1.0 / a1_sq.sqrt()).min(p.h);
+        let rx = Rule::graded_both_ends(-p.h, p.h, scale, per_panel);
+        let panels_y = (p.harmonics / 4).max(2);
+        let mut ry = Rule {
+            nodes: vec![],
+            weights: vec![],
+        };
+        for k in 0..panels_y {
+            let (lo, hi) = (
+                p.w * k as f64 / panels_y as f64,
+                p.w * (k + 1) as f64 / panels_y as f64,
+            );
+            let r = Rule::gauss_legendre(per_panel, lo, hi);
+            ry.nodes.extend(r.nodes);
+            ry.weights.extend(r.weights);
+        }
+        let mut total = 0.0;
+        for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
+            for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
+                total += wx * wy * x * self.sigma(Point::new(x, y, z, t))?; // Eq (51)
+            }
+        }
+        finite("model.moment", "M_zy (Eq 51, quadrature)", total)
+    }
+
+    /// Eq (51) exactly, from separable 1D integrals.
+    ///
+    /// ```
+    /// use ipmc3d::model::potential::{Model, ModelOptions};
+    /// use ipmc3d::params::Params;
+    /// use ipmc3d::signal::VoltageInput;
+    /// let p = Params::default();
+    /// let m = Model::new(&p, VoltageInput::Constant { value: 2.3 }, ModelOptions::default()).unwrap();
+    /// let exact = m.moment_separable(0.01, 0.0).unwrap();
+    /// let quad = m.moment_quadrature(0.01, 0.0, 16).unwrap();
+    /// assert!((exact - quad).abs() < 1e-10 * exact.abs());
+    /// ```
+    pub fn moment_separable(&self, z: f64, t: f64) -> Result<f64> {
+        let p = self.params();
+        let u1 = self.u1(t)?;
+        let k_u1 = match self.options().stress {
+            StressReading::Printed => self.derived().k_hat,
+            StressReading::FromEq39 => u1.laplacian_eigenvalue(),
+        };
+        let dz = u1.z_factor(z)?.1;
+        let u1_part =
+            k_u1 * 0.5 * self.input().at(t) * u1.x_moment_integral()? * u1.y_integral() * dz;
+        // U2: ∂z∇²U2 = Σ −|k|² a_mnp X_m Y_n Z′_p, integrated against x over the section.
+        let coef = self.series().coefficients();
+        let [bx, by, bz] = coef.bases();
+        let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
+        let mx: Vec<f64> = (0..bx.len())
+            .map(|m| bx.moment(m, 1).unwrap_or(0.0))
+            .collect();
+        let iy: Vec<f64> = (0..by.len())
+            .map(|n| by.moment(n, 0).unwrap_or(0.0))
+            .collect();
+        let zp: Vec<f64> = (0..bz.len()).map(|q| bz.derivative(q, z, 1)).collect();
+        let mut u2_part = 0.0;
+        for ((m, n, q), a) in coef.a().indexed_iter() {
+            let k2 = kx[m] * kx[m] + ky[n] * ky[n] + kz[q] * kz[q];
+            u2_part -= k2 * a * mx[m] * iy[n] * zp[q];
+        }
+        let m = self.sigma_prefactor(t) * p.r_el * (u1_part + u2_part);
+        finite("model.moment", "M_zy (Eq 51, separable)", m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::potential::{Model, ModelOptions};
+    use crate::model::reading::ZFactorReading;
+    use crate::params::Params;
+    use crate::signal::VoltageInput;
+
+    /// The quadrature and the exact separable route agree with a non-zero U2.
+    #[test]
+    fn moment_routes_agree_with_series() {
+        let mut p = Params {
+            harmonics: 6,
+            ..Params::default()
+        };
+        p.upsilon[0] = 50.0; // Ψ = 50 V/m · x
+        p.upsilon[4] = 1e3; // + 1e3 V/m² · xz
+        for z_factor in [ZFactorReading::Printed, ZFactorReading::CornerConsistent] {
+            let opts = ModelOptions {
+                z_factor,
+                ..ModelOptions::default()
+            };
+            let m = Model::new(&p, VoltageInput::Constant { value: 2.3 }, opts).unwrap();
+            for z in [0.002, 0.014, 0.027] {
+                let exact = m.moment_separable(z, 0.0).unwrap();
+                let quad = m.moment_quadrature(z, 0.0, 16).unwrap();
+                assert!(
+                    (exact - quad).abs() < 1e-9 * exact.abs(),
+                    "z = {z}: {exact} vs {quad}"
+                );
+            }
+        }
+    }
+}
