@@ -109,6 +109,13 @@ impl SineBasis {
 
     /// d^order/ds^order of sin(k_idx s) at `s`; `order` ≤ 3 is all the model needs,
     /// any order works: k^r sin(ks + rπ/2).
+    ///
+    /// ```
+    /// use ipmc3d::model::basis::SineBasis;
+    /// let b = SineBasis::x(1.0, 3); // k_2 = 3π/2
+    /// let k = 1.5 * std::f64::consts::PI;
+    /// assert!((b.derivative(2, 0.0, 3) + k.powi(3)).abs() < 1e-12); // −k³cos(0)
+    /// ```
     pub fn derivative(&self, idx: usize, s: f64, order: u8) -> f64 {
         let k = self.k[idx];
         let (sn, cs) = (k * s).sin_cos();
@@ -122,6 +129,12 @@ impl SineBasis {
     }
 
     /// Table T[g, j] = d^order/ds^order sin(k_j s_g), shape (len(s), N).
+    ///
+    /// ```
+    /// use ipmc3d::model::basis::SineBasis;
+    /// let t = SineBasis::y(2.0, 2).table(&[0.5, 1.0], 0); // sin(jπs/2)
+    /// assert!((t[[0, 1]] - 1.0).abs() < 1e-15 && t[[1, 1]].abs() < 1e-15);
+    /// ```
     pub fn table(&self, s: &[f64], order: u8) -> Array2<f64> {
         Array2::from_shape_fn((s.len(), self.len()), |(g, j)| {
             self.derivative(j, s[g], order)
@@ -165,6 +178,11 @@ impl SineBasis {
     }
 
     /// ∫ s^power ds over the interval (the L² pairing of monomials).
+    ///
+    /// ```
+    /// use ipmc3d::model::basis::SineBasis;
+    /// assert_eq!(SineBasis::x(1.0, 1).monomial_integral(2), 2.0 / 3.0);
+    /// ```
     pub fn monomial_integral(&self, power: u32) -> f64 {
         let (lo, hi) = self.interval();
         let p = power as i32 + 1;
@@ -207,6 +225,13 @@ pub fn gram_matrix(b: &SineBasis) -> DMatrix<f64> {
 }
 
 /// max over j ≠ k of |G_jk| / √(G_jj G_kk): 0 for an orthogonal basis.
+///
+/// ```
+/// use ipmc3d::model::basis::{gram_matrix, max_off_diagonal_ratio, SineBasis};
+/// // X_1, X_2 of the x basis: 8/(3π) ≈ 0.849, for any h and N ≥ 2
+/// let r = max_off_diagonal_ratio(&gram_matrix(&SineBasis::x(1e-4, 16)));
+/// assert!((r - 8.0 / (3.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
 pub fn max_off_diagonal_ratio(g: &DMatrix<f64>) -> f64 {
     let mut worst: f64 = 0.0;
     for r in 0..g.nrows() {

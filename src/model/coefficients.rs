@@ -134,12 +134,22 @@ impl Coefficients {
         reading: CoefficientReading,
         psi_reading: PsiReading,
     ) -> Result<Self> {
-        let psi = Psi::from_constants(&p.upsilon, &p.gamma, psi_reading);
+        let psi = Psi::from_params(p, psi_reading);
         Self::from_psi(p.h, p.w, p.l, p.harmonics, d.k_hat, &psi, reading)
     }
 
     /// Coefficients for any Ψ on the box [−h, h]×[0, W]×[0, L] with N
     /// harmonics per axis and separation constant K̂ [1/m²].
+    ///
+    /// ```
+    /// use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
+    /// use ipmc3d::model::psi::{Monomial, Psi};
+    /// let psi = Psi::from_terms(vec![Monomial { coef: 1.0, px: 1, py: 0, pz: 0 }]).unwrap();
+    /// let c = Coefficients::from_psi(1.0, 1.0, 1.0, 4, 1.0, &psi, CoefficientReading::GramProjection)
+    ///     .unwrap();
+    /// assert_eq!(c.gram_solve(), GramSolve::Cholesky);
+    /// assert!((c.gram_condition() / 4.0849e3 - 1.0).abs() < 1e-3); // cond(G), N = 4
+    /// ```
     pub fn from_psi(
         h: f64,
         w: f64,

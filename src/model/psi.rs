@@ -98,6 +98,11 @@ impl Psi {
         }
     }
 
+    /// Ψ of Eq (29) from `Params::upsilon` and `Params::gamma`.
+    pub fn from_params(p: &crate::params::Params, reading: PsiReading) -> Self {
+        Self::from_constants(&p.upsilon, &p.gamma, reading)
+    }
+
     /// Ψ from arbitrary monomials (powers ≤ 2, finite coefficients).
     pub fn from_terms(terms: Vec<Monomial>) -> Result<Self> {
         for (i, t) in terms.iter().enumerate() {

@@ -251,6 +251,22 @@ impl U2Series {
     }
 
     /// ∂^(ox+oy+oz)U2/∂x^ox∂y^oy∂z^oz on a tensor grid, `orders = [ox, oy, oz]`.
+    ///
+    /// ```
+    /// use ipmc3d::model::{coefficients::*, psi::*, series::*};
+    /// let psi = Psi::from_terms(vec![Monomial { coef: 1.0, px: 1, py: 1, pz: 0 }]).unwrap();
+    /// let c = Coefficients::from_psi(1.0, 1.0, 1.0, 4, 1.0, &psi, CoefficientReading::Eq27).unwrap();
+    /// let s = U2Series::new(c);
+    /// let uxy = s.grid_partial(&[0.1], &[0.2], &[0.3], [1, 1, 0]).unwrap();
+    /// // U_xyy + U_xzz + U_xxx = ∂x∇²U2
+    /// let sum: f64 = [[3, 0, 0], [1, 2, 0], [1, 0, 2]]
+    ///     .iter()
+    ///     .map(|o| s.grid_partial(&[0.1], &[0.2], &[0.3], *o).unwrap()[[0, 0, 0]])
+    ///     .sum();
+    /// let p = s.point(0.1, 0.2, 0.3).unwrap();
+    /// assert!((sum - p.grad_laplacian[0]).abs() < 1e-12 * p.grad_laplacian[0].abs());
+    /// assert!(uxy[[0, 0, 0]].is_finite());
+    /// ```
     pub fn grid_partial(
         &self,
         xs: &[f64],
@@ -264,6 +280,17 @@ impl U2Series {
 
     /// The same as [`U2Series::grid`] by the direct O(N³·G³) sum at every
     /// grid point. Reference and benchmark only: never use it for real grids.
+    ///
+    /// ```
+    /// use ipmc3d::model::{coefficients::*, psi::*, series::*};
+    /// let psi = Psi::from_terms(vec![Monomial { coef: 2.0, px: 1, py: 0, pz: 1 }]).unwrap();
+    /// let c = Coefficients::from_psi(1.0, 2.0, 3.0, 3, 5.0, &psi, CoefficientReading::Eq27).unwrap();
+    /// let s = U2Series::new(c);
+    /// let (xs, ys, zs) = ([-0.4, 0.7], [0.5, 1.5], [1.0]);
+    /// let fast = s.grid(&xs, &ys, &zs, SeriesQuantity::Dz).unwrap();
+    /// let slow = s.grid_naive(&xs, &ys, &zs, SeriesQuantity::Dz).unwrap();
+    /// assert!((fast[[1, 0, 0]] - slow[[1, 0, 0]]).abs() < 1e-14);
+    /// ```
     pub fn grid_naive(
         &self,
         xs: &[f64],
