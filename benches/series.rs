@@ -5,6 +5,10 @@
 //! prints a table (one timed run per row, `Instant`), then the criterion
 //! measurements. Geometry h, W, L and K̂ = a² are Table 1's; Υ, γ are the
 //! test problem of `tests/series_common` (Table 2 gives no values).
+//!
+//! Measured 2026-12-13 on the shared 2-core machine (criterion medians):
+//! N = 64 on a 128³ grid 28.2 ms (best-of-3 wall 25.9 ms); N = 16, G = 32:
+//! separable 0.30 ms vs naive 532 ms (≈ 1750×; best-of-3 ratio 1103×).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
