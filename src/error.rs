@@ -53,6 +53,18 @@ pub enum Error {
         /// The tolerance asked for.
         tolerance: f64,
     },
+    /// An adaptive integrator needed a step below what f64 can resolve.
+    #[error("{solver}: step size {step:e} too small at {variable} = {at:e} (tolerance too tight or singular right-hand side)")]
+    StepSizeTooSmall {
+        /// Which integrator or problem.
+        solver: String,
+        /// Name of the independent variable (s, z, t).
+        variable: String,
+        /// Where the step underflowed.
+        at: f64,
+        /// The rejected step size.
+        step: f64,
+    },
     /// A time step or grid the scheme cannot take.
     #[error("{what}: {value:e} is not allowed: {allowed}")]
     Unsupported {

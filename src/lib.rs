@@ -34,6 +34,7 @@
 //! - `[Steele2014]` G. Steele, D. Lea, C. Flood, *Fast splittable pseudorandom
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
+pub mod beam;
 pub mod error;
 pub mod field;
 pub mod params;

@@ -1,0 +1,142 @@
+//! The large-deflection cantilever: the curvature equation [paper Eq (63)],
+//! the paper's tip formula [paper Eqs (64)–(72)], and exact references.
+//!
+//! A strip of length L, clamped at s = 0 along the z axis, bends in x under a
+//! bending moment M [N·m] with bending stiffness YI [N·m²]. Three forms of
+//! the same physics:
+//!
+//! ```text
+//! arc length (ground truth, no singularity):
+//!     θ′(s) = M/(YI),  x′(s) = sin θ,  z′(s) = cos θ,  θ = x = z = 0 at s = 0
+//! the paper's z form [paper Eq (63)], tip by [paper Eqs (71)–(72)]:
+//!     ω″(z) = (M/(YI)) (1 + ω′²)^{3/2},  ω(0) = ω′(0) = 0,
+//!     ∫₀^{z_L} √(1 + ω′²) dz = L,  δ_tip = ω(z_L)    (Eq 70: δ_tip = ω(L))
+//! tip point load P along +x (shooting on the unknown tip abscissa z_L):
+//!     M(s) = M_a(s) + P (z_L − z(s))
+//! ```
+//!
+//! Solvers: [`solve_arc_length`] ([`elastica`]), [`solve_z_form`]
+//! ([`z_form`]), [`shoot_tip_load`] and [`blocking_force`] ([`shooting`]), all
+//! on the Dormand–Prince 5(4) integrator of [`rk`]. The paper's closed form is
+//! [`closed_form::PaperOmega`]; exact references are in [`reference`].
+//! M is a [`MomentProfile`], read at the material arc length or at the
+//! deformed z ([`MomentCoordinate`]).
+//!
+//! # References
+//!
+//! - `[Dormand1980]` J. R. Dormand, P. J. Prince, *A family of embedded
+//!   Runge–Kutta formulae*, J. Comput. Appl. Math. 6 (1980) 19–26.
+//! - `[Hairer1993]` E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
+//!   Differential Equations I*, 2nd ed., Springer 1993 (§II.4–II.6, code DOPRI5).
+//! - `[Carlson1995]` B. C. Carlson, *Numerical computation of real or complex
+//!   elliptic integrals*, Numer. Algorithms 10 (1995) 13–26.
+//! - `[Bisshopp1945]` K. E. Bisshopp, D. C. Drucker, *Large deflection of
+//!   cantilever beams*, Quart. Appl. Math. 3 (1945) 272–275.
+
+pub mod closed_form;
+pub mod elastica;
+pub mod moment;
+pub mod reference;
+pub mod rk;
+pub mod shooting;
+pub mod z_form;
+
+pub use elastica::{solve_arc_length, Shape, ShapeSample};
+pub use moment::{Interpolation, MomentCoordinate, MomentProfile, Polynomial, Tabulated, Uniform};
+pub use rk::Stats;
+pub use shooting::{blocking_force, shoot_tip_load, BlockingForce, TipLoad};
+pub use z_form::{solve_z_form, ZShape};
+
+use crate::error::{Error, Result};
+
+/// Smallest relative tolerance accepted (f64 round-off dominates below).
+pub const MIN_REL_TOL: f64 = 1e-13;
+
+/// Error control of the integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Relative tolerance per step, in [1e-13, 0.1].
+    pub rel: f64,
+    /// Absolute tolerance per step, in units of L for positions and radians for
+    /// angles (states are scaled by L internally); > 0.
+    pub abs: f64,
+    /// Maximum number of steps (accepted + rejected) before giving up.
+    pub max_steps: usize,
+}
+
+impl Tolerance {
+    /// rel = abs = `rel`, at most 1e6 steps.
+    ///
+    /// ```
+    /// let t = ipmc3d::beam::Tolerance::new(1e-10).unwrap();
+    /// assert_eq!(t.abs, 1e-10);
+    /// assert!(ipmc3d::beam::Tolerance::new(1e-16).is_err());
+    /// ```
+    pub fn new(rel: f64) -> Result<Self> {
+        let t = Tolerance {
+            rel,
+            abs: rel,
+            max_steps: 1_000_000,
+        };
+        t.validate()?;
+        Ok(t)
+    }
+
+    /// Checks the ranges.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.rel.is_finite() && (MIN_REL_TOL..=0.1).contains(&self.rel)) {
+            return Err(Error::invalid("tolerance.rel", self.rel, "[1e-13, 0.1]"));
+        }
+        if !(self.abs.is_finite() && self.abs > 0.0) {
+            return Err(Error::invalid("tolerance.abs", self.abs, "finite and > 0"));
+        }
+        if self.max_steps == 0 {
+            return Err(Error::invalid("tolerance.max_steps", 0, ">= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// A cantilever: bending stiffness and length, validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Beam {
+    /// Bending stiffness Y·I [N·m²] (see [`crate::params::InertiaReading`]).
+    pub yi: f64,
+    /// Length L [m] (the arc length of the strip).
+    pub length: f64,
+}
+
+impl Beam {
+    /// A beam with stiffness `yi` [N·m²] and length `length` [m], both finite and > 0.
+    ///
+    /// ```
+    /// let b = ipmc3d::beam::Beam::new(1.6e-6, 0.028).unwrap();
+    /// assert_eq!(b.length, 0.028);
+    /// ```
+    pub fn new(yi: f64, length: f64) -> Result<Self> {
+        if !(yi.is_finite() && yi > 0.0) {
+            return Err(Error::invalid("YI", yi, "finite and > 0 N·m²"));
+        }
+        if !(length.is_finite() && length > 0.0) {
+            return Err(Error::invalid("L", length, "finite and > 0 m"));
+        }
+        Ok(Beam { yi, length })
+    }
+
+    /// The beam of [`crate::params::Params`] with the chosen reading of I [paper Eq (60)]:
+    /// YI = Y·I(h, W, L). Eq60Printed gives m⁵·Pa, which the type cannot refuse —
+    /// it is offered to show the effect of the printed formula.
+    ///
+    /// ```
+    /// use ipmc3d::{beam::Beam, params::{InertiaReading, Params}};
+    /// let b = Beam::from_params(&Params::default(), InertiaReading::Standard).unwrap();
+    /// assert!((b.yi - 1.604_727_8e-6).abs() < 1e-12); // 5.71e8 · 6e-3 · (1.778e-4)³/12
+    /// ```
+    pub fn from_params(
+        p: &crate::params::Params,
+        reading: crate::params::InertiaReading,
+    ) -> Result<Self> {
+        p.validate()?;
+        Beam::new(p.young * reading.inertia(p.h, p.w, p.l), p.l)
+    }
+}
