@@ -199,30 +199,7 @@ where
                 step: h,
             });
         }
-        let k2 = f(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
-        let k3 = f(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
-        let k4 = f(
-            t + C4 * h,
-            &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-        );
-        let k5 = f(
-            t + C5 * h,
-            &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        );
-        let k6 = f(
-            t + h,
-            &axpy(
-                &y,
-                h,
-                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-            ),
-        );
-        let y1 = axpy(
-            &y,
-            h,
-            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-        );
-        let k7 = f(t + h, &y1);
+        let (y1, [_, _, k3, k4, k5, k6, k7]) = stages(&mut f, t, &y, &k1, h);
         stats.evaluations += 6;
         let e: [f64; N] = std::array::from_fn(|i| {
             h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
@@ -276,6 +253,76 @@ where
         y_last: y,
         stats,
     })
+}
+
+/// One Dormand–Prince step of size h from (t, y) with k1 = f(t, y): the
+/// 5th-order value and the stages k1 … k7 (k7 = f(t + h, y1), FSAL).
+fn stages<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+) -> ([f64; N], [[f64; N]; 7])
+where
+    F: FnMut(f64, &[f64; N]) -> [f64; N],
+{
+    let k2 = f(t + C2 * h, &axpy(y, h, &[(A21, k1)]));
+    let k3 = f(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]));
+    let k4 = f(
+        t + C4 * h,
+        &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]),
+    );
+    let k5 = f(
+        t + C5 * h,
+        &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+    );
+    let k6 = f(
+        t + h,
+        &axpy(
+            y,
+            h,
+            &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+        ),
+    );
+    let y1 = axpy(
+        y,
+        h,
+        &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+    );
+    let k7 = f(t + h, &y1);
+    (y1, [*k1, k2, k3, k4, k5, k6, k7])
+}
+
+/// Declared order of the propagated (5th-order) Dormand–Prince solution.
+pub const ORDER: usize = 5;
+
+/// Integrates with `n` equal steps and no error control (for order checks).
+///
+/// ```
+/// use ipmc3d::beam::rk::integrate_fixed;
+/// let y = integrate_fixed(|_, y: &[f64; 1]| [y[0]], 0.0, [1.0], 1.0, 20);
+/// assert!((y[0] - 1f64.exp()).abs() < 1e-9);
+/// ```
+pub fn integrate_fixed<const N: usize, F>(
+    mut f: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    n: usize,
+) -> [f64; N]
+where
+    F: FnMut(f64, &[f64; N]) -> [f64; N],
+{
+    let h = (t_end - t0) / n.max(1) as f64;
+    let mut y = y0;
+    let mut k1 = f(t0, &y);
+    for i in 0..n.max(1) {
+        let (y1, k) = stages(&mut f, t0 + i as f64 * h, &y, &k1, h);
+        y = y1;
+        k1 = k[6];
+    }
+    y
 }
 
 /// Starting step [Hairer1993] §II.4 (DOPRI5 `hinit`), capped at the span.

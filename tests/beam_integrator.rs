@@ -1,0 +1,62 @@
+//! The Dormand–Prince integrator: declared order with fixed steps, and error
+//! falling with the requested tolerance on the beam problems.
+
+use ipmc3d::beam::reference::circular_arc_tip;
+use ipmc3d::beam::rk::{integrate_fixed, ORDER};
+use ipmc3d::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
+
+/// The rotation y″ = −y as (y₁, y₂)′ = (y₂, −y₁) on [0, 10], n = 25 … 400
+/// equal steps; error = |y(10) − (cos 10, −sin 10)|. Linear, so the error is
+/// n·|R(ih) − e^{ih}| with no pre-asymptotic mixing. Rates seen: 5.056, 5.015,
+/// 5.004, 5.001 (errors 3.0e-5 … 2.7e-11). (Nonlinear problems settle slower:
+/// y′ = y cos t gave 5.26, 5.16, 5.09, 5.09 at n = 10 … 160.)
+#[test]
+fn dopri_fixed_step_observed_order_five() {
+    let errs: Vec<f64> = [25, 50, 100, 200, 400]
+        .iter()
+        .map(|&n| {
+            let y = integrate_fixed(|_, y: &[f64; 2]| [y[1], -y[0]], 0.0, [1.0, 0.0], 10.0, n);
+            ((y[0] - 10f64.cos()).powi(2) + (y[1] + 10f64.sin()).powi(2)).sqrt()
+        })
+        .collect();
+    let rates: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    eprintln!("errors {errs:?}, rates {rates:.3?}");
+    assert!(errs.windows(2).all(|w| w[1] < w[0]), "{errs:?}");
+    let last = rates[rates.len() - 1];
+    assert!((last - ORDER as f64).abs() <= 0.1, "observed {last}");
+}
+
+/// Tip error against the exact arc (κL = 3, past vertical) falls monotonically as
+/// the tolerance tightens 1e-4 … 1e-12, for the arc-length form; the z form
+/// (κL = 1.2, below vertical) too. Errors seen (arc length): see the eprintln.
+#[test]
+fn tip_error_falls_with_tolerance_both_forms() {
+    let beam = Beam::new(1.0, 1.0).unwrap();
+    let tols = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12];
+    for (form, kl) in [("arc", 3.0), ("z", 1.2)] {
+        let (x, _, _) = circular_arc_tip(kl, 1.0);
+        let errs: Vec<f64> = tols
+            .iter()
+            .map(|&rel| {
+                let tol = Tolerance::new(rel).unwrap();
+                let u = Uniform::new(kl).unwrap();
+                let tip = if form == "arc" {
+                    solve_arc_length(&beam, &u, MomentCoordinate::DeformedZ, &tol)
+                        .unwrap()
+                        .tip_x
+                } else {
+                    solve_z_form(&beam, &u, MomentCoordinate::DeformedZ, &tol)
+                        .unwrap()
+                        .tip_x
+                };
+                (tip - x).abs()
+            })
+            .collect();
+        eprintln!("{form} form, kL = {kl}: tip errors {errs:?}");
+        assert!(errs.windows(2).all(|w| w[1] < w[0]), "{form}: {errs:?}");
+        // Global error within 100× the requested tolerance at every level.
+        for (e, t) in errs.iter().zip(tols) {
+            assert!(*e < 100.0 * t, "{form}: {e} at {t}");
+        }
+    }
+}
