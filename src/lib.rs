@@ -35,7 +35,9 @@
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
 pub mod error;
+pub mod fd;
 pub mod field;
+pub mod linalg;
 pub mod params;
 pub mod signal;
 

@@ -1,0 +1,300 @@
+//! The public driver: [`integrate`] a boundary family on a grid.
+
+use std::time::Instant;
+
+use ndarray::Array3;
+use serde::{Deserialize, Serialize};
+
+use super::physical::Physical;
+use super::probe::interpolate;
+use super::scheme::{step, Scheme};
+use super::stepper::{Problem, State};
+use super::verification::Verification;
+use super::Grid;
+use crate::error::{Error, Result};
+use crate::field::Field;
+use crate::linalg::Preconditioner;
+use crate::params::Params;
+use crate::signal::VoltageInput;
+
+/// Boundary data and initial state of a run.
+#[derive(Clone, Copy)]
+pub enum BoundaryFamily<'a> {
+    /// φ and ψ on all six faces and at t = 0 from `field` (closed form or manufactured).
+    Verification {
+        /// The field providing boundary values, initial state and forcing.
+        field: &'a dyn Field,
+    },
+    /// Blocking electrodes at x = ±h held at ±V_I(t)/2, insulating elsewhere, φ = ψ = 0 at t = 0.
+    Physical {
+        /// V_I(t).
+        input: VoltageInput,
+        /// Attenuate the electrode voltage linearly in z, from 1 at z = 0 to a_L(V_I) at z = L.
+        attenuate: bool,
+    },
+}
+
+impl BoundaryFamily<'_> {
+    /// Stable name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            BoundaryFamily::Verification { .. } => "verification",
+            BoundaryFamily::Physical { .. } => "physical",
+        }
+    }
+}
+
+/// Which linear solver the verification family uses (the physical family
+/// always uses the monolithic separable block solver).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverChoice {
+    /// Exact separable direct solver.
+    #[default]
+    Separable,
+    /// PCG on the assembled operator.
+    Pcg {
+        /// Preconditioner.
+        preconditioner: Preconditioner,
+        /// Relative residual tolerance.
+        tol: f64,
+        /// Iteration cap.
+        max_iter: usize,
+    },
+}
+
+/// A named probe point [m].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    /// Name used in reports.
+    pub name: String,
+    /// Coordinates [m].
+    pub x: f64,
+    /// [m]
+    pub y: f64,
+    /// [m]
+    pub z: f64,
+}
+
+/// Options of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunOptions {
+    /// Time-stepping scheme.
+    pub scheme: Scheme,
+    /// Time step [s].
+    pub dt: f64,
+    /// Output times [s], each a multiple of dt (0 allowed), increasing.
+    pub output_times: Vec<f64>,
+    /// Probe points; evaluated at every output time.
+    pub probes: Vec<Probe>,
+    /// Linear solver (verification family).
+    pub solver: SolverChoice,
+}
+
+/// Statistics of a run.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RunStats {
+    /// Cells nx·ny·nz.
+    pub cells: usize,
+    /// Nodes (unknown fields have this many values).
+    pub nodes: usize,
+    /// Time steps taken.
+    pub steps: usize,
+    /// Linear solves.
+    pub linear_solves: usize,
+    /// Iterations summed over all solves (0 for direct solvers).
+    pub linear_iterations: usize,
+    /// Linear solver name.
+    pub solver: String,
+    /// Wall seconds: setup.
+    pub seconds_setup: f64,
+    /// Wall seconds: time stepping.
+    pub seconds_steps: f64,
+    /// Wall seconds: outputs (Poisson solves, probes).
+    pub seconds_output: f64,
+}
+
+/// Probe values at the output times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProbeSeries {
+    /// Probe name.
+    pub name: String,
+    /// φ [V] at each output time.
+    pub phi: Vec<f64>,
+    /// ψ [V/m²] at each output time.
+    pub psi: Vec<f64>,
+}
+
+/// The result of [`integrate`].
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// Output times [s].
+    pub times: Vec<f64>,
+    /// φ on every node at each output time [V].
+    pub phi: Vec<Array3<f64>>,
+    /// ψ = ∇²φ on every node at each output time [V/m²].
+    pub psi: Vec<Array3<f64>>,
+    /// Probe series.
+    pub probes: Vec<ProbeSeries>,
+    /// Statistics.
+    pub stats: RunStats,
+}
+
+fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
+    grid.check_box(p)?;
+    if !(o.dt.is_finite() && o.dt > 0.0) {
+        return Err(Error::invalid("dt", o.dt, "finite and > 0 s"));
+    }
+    if o.output_times.is_empty() {
+        return Err(Error::invalid("output_times", "[]", "at least one time"));
+    }
+    let mut idx = Vec::with_capacity(o.output_times.len());
+    for (i, &t) in o.output_times.iter().enumerate() {
+        let n = (t / o.dt).round();
+        let ok = t.is_finite() && t >= 0.0 && (t - n * o.dt).abs() <= 1e-9 * o.dt.max(t);
+        if !ok || n > 1e9 {
+            return Err(Error::invalid(
+                &format!("output_times[{i}]"),
+                t,
+                &format!("a multiple of dt = {:e} s in [0, 1e9·dt]", o.dt),
+            ));
+        }
+        let n = n as usize;
+        if idx.last().is_some_and(|&l| n <= l) {
+            return Err(Error::invalid(
+                &format!("output_times[{i}]"),
+                t,
+                "increasing",
+            ));
+        }
+        idx.push(n);
+    }
+    let (x, y, z) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+    for (i, pr) in o.probes.iter().enumerate() {
+        let inside = |v: f64, a: &[f64]| v >= a[0] && v <= a[a.len() - 1];
+        if !(inside(pr.x, x) && inside(pr.y, y) && inside(pr.z, z)) {
+            return Err(Error::invalid(
+                &format!("probes[{i}] ({})", pr.name),
+                format!("({:e}, {:e}, {:e})", pr.x, pr.y, pr.z),
+                "inside the box [−h, h]×[0, W]×[0, L]",
+            ));
+        }
+    }
+    if let SolverChoice::Pcg { tol, max_iter, .. } = o.solver {
+        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+            return Err(Error::invalid("solver.tol", tol, "(0, 1)"));
+        }
+        if max_iter == 0 {
+            return Err(Error::invalid("solver.max_iter", max_iter, ">= 1"));
+        }
+    }
+    Ok(idx)
+}
+
+/// Integrates ψ_t = d∇²ψ − Kψ + s, ∇²φ = ψ [paper Eq (16)] on `grid` with
+/// the boundary family `family`, reporting fields and probes at the output times.
+///
+/// ```
+/// use ipmc3d::fd::{integrate, manufactured::Mms, BoundaryFamily, Grid, RunOptions, Scheme};
+/// use ipmc3d::params::Params;
+/// let p = Mms::unit_params(1.0, 1.0); // unit box, d = 1, K = 1
+/// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);
+/// let g = Grid::uniform(&p, [16, 16, 16]).unwrap();
+/// let o = RunOptions { scheme: Scheme::TrBdf2, dt: 0.1, output_times: vec![1.0],
+///     probes: vec![], solver: Default::default() };
+/// let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
+/// let err = ipmc3d::fd::manufactured::max_error(&g, &s.phi[0], 1.0, &|q| ipmc3d::field::Field::phi(&f, q));
+/// assert!(err < 2e-3, "{err}");
+/// ```
+pub fn integrate(
+    grid: &Grid,
+    params: &Params,
+    family: BoundaryFamily<'_>,
+    opts: &RunOptions,
+) -> Result<Solution> {
+    let t0 = Instant::now();
+    let dv = params.derived()?;
+    let out_steps = validate(grid, params, opts)?;
+    if let BoundaryFamily::Physical { input, .. } = family {
+        input.validate()?;
+    }
+    let mut problem: Box<dyn Problem + '_> = match family {
+        BoundaryFamily::Verification { field } => {
+            Box::new(Verification::new(grid, field, params.d, dv.k, opts.solver))
+        }
+        BoundaryFamily::Physical { input, attenuate } => Box::new(Physical::new(
+            grid,
+            params.d,
+            dv.k,
+            dv.a,
+            input,
+            attenuate.then_some((params.a_l, params.l)),
+        )),
+    };
+    let (nx, ny, nz) = grid.shape();
+    let mut sol = Solution {
+        times: Vec::new(),
+        phi: Vec::new(),
+        psi: Vec::new(),
+        probes: opts
+            .probes
+            .iter()
+            .map(|p| ProbeSeries {
+                name: p.name.clone(),
+                phi: vec![],
+                psi: vec![],
+            })
+            .collect(),
+        stats: RunStats {
+            cells: grid.cell_count(),
+            nodes: nx * ny * nz,
+            solver: problem.solver_name().to_string(),
+            ..RunStats::default()
+        },
+    };
+    let mut cur = problem.initial()?;
+    let mut prev: Option<State> = None;
+    sol.stats.seconds_setup = t0.elapsed().as_secs_f64();
+    let (mut t_step, mut t_out) = (0.0, 0.0);
+    let last = out_steps.last().copied().unwrap_or(0);
+    let mut next = 0;
+    for n in 0..=last {
+        if n > 0 {
+            let ts = Instant::now();
+            let t = (n - 1) as f64 * opts.dt;
+            let new = step(
+                opts.scheme,
+                problem.as_mut(),
+                t,
+                opts.dt,
+                &cur,
+                prev.as_ref(),
+            )?;
+            prev = Some(std::mem::replace(&mut cur, new));
+            sol.stats.steps += 1;
+            t_step += ts.elapsed().as_secs_f64();
+        }
+        if next < out_steps.len() && out_steps[next] == n {
+            let ts = Instant::now();
+            let t = n as f64 * opts.dt;
+            let phi = problem.phi(t, &cur)?;
+            for (pr, series) in opts.probes.iter().zip(sol.probes.iter_mut()) {
+                series.phi.push(interpolate(grid, &phi, pr.x, pr.y, pr.z)?);
+                series
+                    .psi
+                    .push(interpolate(grid, &cur.psi, pr.x, pr.y, pr.z)?);
+            }
+            sol.times.push(t);
+            sol.phi.push(phi);
+            sol.psi.push(cur.psi.clone());
+            next += 1;
+            t_out += ts.elapsed().as_secs_f64();
+        }
+    }
+    let (solves, iters) = problem.solver_stats();
+    sol.stats.linear_solves = solves;
+    sol.stats.linear_iterations = iters;
+    sol.stats.seconds_steps = t_step;
+    sol.stats.seconds_output = t_out;
+    Ok(sol)
+}

@@ -1,0 +1,58 @@
+//! Finite-difference ground truth for the potential [paper Eq (16)].
+//!
+//! ```text
+//! ∂t ∇²φ = d ∇⁴φ − K ∇²φ            [paper Eq (16)]
+//! ⇔  ψ_t = d ∇²ψ − K ψ + s,   ∇²φ = ψ        (s = 0 except for manufactured fields)
+//! ```
+//!
+//! on x ∈ [−h, h], y ∈ [0, W], z ∈ [0, L].
+//!
+//! ## Discretisation
+//!
+//! *Grid* ([`Grid`], [`Axis`]): a tensor product of 1D node sets x_0 < … < x_n,
+//! boundary nodes included, each uniform or stretched (geometric, tanh)
+//! toward chosen faces. Node i owns the dual cell between the face midpoints,
+//! of length V_i = (x_{i+1} − x_{i−1})/2 (half cells V_0 = (x_1 − x_0)/2 at the ends).
+//!
+//! *Operator* (vertex-centred finite volume, conservative form):
+//!
+//! ```text
+//! (L_x u)_i = [ c_{i+½}(u_{i+1} − u_i) − c_{i−½}(u_i − u_{i−1}) ] / V_i,   c_{i+½} = 1/(x_{i+1} − x_i)
+//! L = L_x + L_y + L_z
+//! ```
+//!
+//! second order on smoothly graded grids; M·L with M = diag(V_x V_y V_z)
+//! is symmetric (negative semi-definite), so CG applies to M(αI − βL).
+//! At a zero-flux face the missing face term is simply absent (L_N);
+//! at a Dirichlet face the boundary node is given and lifted into the right-hand side.
+//! Matrix-free: [`laplacian::apply`]; assembled: [`assemble::assemble`].
+//!
+//! *Time*: the closed set [`Scheme`] (backward Euler, BDF2, TR-BDF2, Crank–Nicolson);
+//! every implicit stage (I − θ(d L − K))ψ = r and the Poisson problem are solved
+//! exactly by the separable direct solver [`crate::linalg::Separable`] or by PCG
+//! ([`crate::linalg::Pcg`]). [`exact::propagate`] advances the semi-discrete
+//! problem exactly in time.
+//!
+//! *Boundary families* ([`BoundaryFamily`]): verification (Dirichlet φ, ψ on all
+//! faces from a [`crate::field::Field`]) and physical (blocking electrodes, see
+//! the `physical` module: ψ and φ are solved together, per in-plane cosine mode
+//! a 2×2-block tridiagonal system across the thickness; total charge Σ V ψ is
+//! conserved exactly by construction).
+
+pub mod assemble;
+pub mod exact;
+mod grid;
+mod integrate;
+pub mod laplacian;
+pub mod manufactured;
+mod physical;
+pub mod probe;
+mod scheme;
+mod stepper;
+mod verification;
+
+pub use grid::{Axis, Grid, Side, Spacing, Stretch};
+pub use integrate::{
+    integrate, BoundaryFamily, Probe, ProbeSeries, RunOptions, RunStats, Solution, SolverChoice,
+};
+pub use scheme::{Scheme, TRBDF2_GAMMA};

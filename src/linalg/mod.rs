@@ -1,0 +1,78 @@
+//! Linear solvers for the implicit stages and the Poisson problem of [`crate::fd`].
+//!
+//! Every scalar system has the form
+//!
+//! ```text
+//! (α I − β L) u = r        α ≥ 0, β ≥ 0, α + β > 0
+//! ```
+//!
+//! on the *unknown* nodes of a grid: all nodes of an axis with
+//! [`AxisBc::Neumann`] closure, the interior nodes of an axis with
+//! [`AxisBc::Dirichlet`] closure (boundary values lifted into r by the caller).
+//! Two implementations of [`LinearSolver`]: the exact separable direct solver
+//! [`Separable`] and preconditioned CG [`Pcg`] on the `sprs`-assembled,
+//! volume-weighted (hence symmetric) operator.
+
+mod eigen1d;
+mod pcg;
+mod separable;
+mod tridiag;
+
+pub use eigen1d::Eigen1d;
+pub use pcg::{Pcg, Preconditioner};
+pub use separable::{prolong_into, restrict, transform_x, transform_yz, Separable};
+pub use tridiag::{solve_block2, thomas};
+
+use ndarray::Array3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+
+/// Which nodes of an axis are unknowns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxisBc {
+    /// Boundary values given: interior nodes only.
+    Dirichlet,
+    /// Zero normal flux: every node, half cells at the ends.
+    Neumann,
+}
+
+impl AxisBc {
+    /// Every closure.
+    pub const ALL: [AxisBc; 2] = [AxisBc::Dirichlet, AxisBc::Neumann];
+
+    /// Stable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AxisBc::Dirichlet => "dirichlet",
+            AxisBc::Neumann => "neumann",
+        }
+    }
+
+    /// Range of unknown node indices for an axis with `nodes` nodes.
+    pub fn unknowns(self, nodes: usize) -> std::ops::Range<usize> {
+        match self {
+            AxisBc::Dirichlet => 1..nodes - 1,
+            AxisBc::Neumann => 0..nodes,
+        }
+    }
+}
+
+/// What a solve cost and reached.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SolveInfo {
+    /// Iterations (0 for a direct solve).
+    pub iterations: usize,
+    /// Final relative residual ‖r − Au‖/‖r‖ (0 when not measured).
+    pub residual: f64,
+}
+
+/// A solver for (α I − β L) u = r on the unknown nodes (arrays of the
+/// restricted shape, see [`restrict`]).
+pub trait LinearSolver: Send + Sync {
+    /// Solves for u.
+    fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)>;
+    /// Stable name for reports.
+    fn name(&self) -> &'static str;
+}

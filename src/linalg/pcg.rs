@@ -1,0 +1,244 @@
+//! Preconditioned conjugate gradients on the assembled, volume-weighted operator.
+//!
+//! The cells of the physical grid are ~10⁴ times longer in-plane than across
+//! the thickness, so the x-couplings dominate: the *line* preconditioner
+//! inverts, for every (y, z) column, the tridiagonal part of A along x
+//! (exactly, by Thomas); [`Preconditioner::Jacobi`] is the diagonal only, kept
+//! for comparison.
+
+use ndarray::Array3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use sprs::CsMat;
+
+use super::{AxisBc, LinearSolver, SolveInfo};
+use crate::error::{Error, Result};
+use crate::fd::{assemble, Grid};
+
+/// PCG preconditioners.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preconditioner {
+    /// diag(A)⁻¹.
+    Jacobi,
+    /// Tridiagonal solves along every x line.
+    Line,
+}
+
+impl Preconditioner {
+    /// Every preconditioner.
+    pub const ALL: [Preconditioner; 2] = [Preconditioner::Jacobi, Preconditioner::Line];
+
+    /// Stable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preconditioner::Jacobi => "jacobi",
+            Preconditioner::Line => "line",
+        }
+    }
+}
+
+/// PCG for (αI − βL)u = r, solved as M(αI − βL)u = M r.
+#[derive(Debug, Clone)]
+pub struct Pcg {
+    a: CsMat<f64>,
+    weight: Vec<f64>,
+    shape: (usize, usize, usize),
+    precond: Preconditioner,
+    /// Line factors: c′ and 1/pivot per unknown (Jacobi: pinv = 1/diag).
+    cp: Vec<f64>,
+    pinv: Vec<f64>,
+    sub: Vec<f64>,
+    tol: f64,
+    max_iter: usize,
+}
+
+fn matvec(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
+    let ip = a.indptr();
+    let ip = ip.raw_storage();
+    let (ix, d) = (a.indices(), a.data());
+    y.par_iter_mut().enumerate().for_each(|(r, yr)| {
+        let mut s = 0.0;
+        for e in ip[r]..ip[r + 1] {
+            s += d[e] * x[ix[e]];
+        }
+        *yr = s;
+    });
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.par_iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl Pcg {
+    /// Assembles and prepares PCG; `tol` is the relative residual to reach.
+    pub fn new(
+        grid: &Grid,
+        bc: [AxisBc; 3],
+        alpha: f64,
+        beta: f64,
+        precond: Preconditioner,
+        tol: f64,
+        max_iter: usize,
+    ) -> Result<Pcg> {
+        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+            return Err(Error::invalid("pcg.tol", tol, "(0, 1)"));
+        }
+        if max_iter == 0 {
+            return Err(Error::invalid("pcg.max_iter", max_iter, ">= 1"));
+        }
+        let a = assemble::assemble(grid, bc, alpha, beta);
+        let weight = assemble::volumes(grid, bc);
+        let axes = grid.axes();
+        let m: Vec<usize> = (0..3)
+            .map(|i| bc[i].unknowns(axes[i].nodes().len()).len())
+            .collect();
+        let shape = (m[0], m[1], m[2]);
+        let stride = m[1] * m[2];
+        let n = weight.len();
+        let (mut diag, mut sub, mut sup) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for (r, row) in a.outer_iterator().enumerate() {
+            for (c, &v) in row.iter() {
+                if c == r {
+                    diag[r] = v;
+                } else if c + stride == r {
+                    sub[r] = v;
+                } else if r + stride == c {
+                    sup[r] = v;
+                }
+            }
+        }
+        let (cp, pinv) = match precond {
+            Preconditioner::Jacobi => (vec![0.0; n], diag.iter().map(|d| 1.0 / d).collect()),
+            Preconditioner::Line => {
+                let (mut cp, mut pinv) = (vec![0.0; n], vec![0.0; n]);
+                for r in 0..n {
+                    let den = diag[r]
+                        - if r >= stride {
+                            sub[r] * cp[r - stride]
+                        } else {
+                            0.0
+                        };
+                    pinv[r] = 1.0 / den;
+                    cp[r] = sup[r] / den;
+                }
+                (cp, pinv)
+            }
+        };
+        Ok(Pcg {
+            a,
+            weight,
+            shape,
+            precond,
+            cp,
+            pinv,
+            sub,
+            tol,
+            max_iter,
+        })
+    }
+
+    fn apply_precond(&self, r: &[f64], z: &mut [f64]) {
+        match self.precond {
+            Preconditioner::Jacobi => z
+                .par_iter_mut()
+                .zip(r.par_iter().zip(&self.pinv))
+                .for_each(|(z, (r, p))| *z = r * p),
+            Preconditioner::Line => {
+                let stride = self.shape.1 * self.shape.2;
+                let rows = self.shape.0;
+                z.copy_from_slice(r);
+                for x in 0..rows {
+                    let (prev, cur) = z.split_at_mut(x * stride);
+                    let cur = &mut cur[..stride];
+                    let base = x * stride;
+                    let prev = if x > 0 {
+                        &prev[base - stride..]
+                    } else {
+                        &[][..]
+                    };
+                    cur.par_iter_mut().enumerate().for_each(|(m, c)| {
+                        let s = if x > 0 {
+                            self.sub[base + m] * prev[m]
+                        } else {
+                            0.0
+                        };
+                        *c = (*c - s) * self.pinv[base + m];
+                    });
+                }
+                for x in (0..rows.saturating_sub(1)).rev() {
+                    let (cur, next) = z.split_at_mut((x + 1) * stride);
+                    let base = x * stride;
+                    let cur = &mut cur[base..];
+                    cur.par_iter_mut().enumerate().for_each(|(m, c)| {
+                        *c -= self.cp[base + m] * next[m];
+                    });
+                }
+            }
+        }
+    }
+}
+
+impl LinearSolver for Pcg {
+    fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
+        let n = self.weight.len();
+        let b: Vec<f64> = rhs.iter().zip(&self.weight).map(|(r, w)| r * w).collect();
+        let bnorm = dot(&b, &b).sqrt();
+        let mut x = vec![0.0; n];
+        if bnorm == 0.0 {
+            let u = Array3::from_shape_vec(self.shape, x).expect("shape");
+            return Ok((u, SolveInfo::default()));
+        }
+        let mut r = b;
+        let mut z = vec![0.0; n];
+        self.apply_precond(&r, &mut z);
+        let mut p = z.clone();
+        let mut rz = dot(&r, &z);
+        let mut ap = vec![0.0; n];
+        let mut res = 1.0;
+        for it in 1..=self.max_iter {
+            matvec(&self.a, &p, &mut ap);
+            let alpha = rz / dot(&p, &ap);
+            x.par_iter_mut().zip(&p).for_each(|(x, p)| *x += alpha * p);
+            r.par_iter_mut().zip(&ap).for_each(|(r, a)| *r -= alpha * a);
+            res = dot(&r, &r).sqrt() / bnorm;
+            if !res.is_finite() {
+                return Err(Error::NonFinite {
+                    stage: "pcg".into(),
+                    quantity: "residual".into(),
+                    value: res,
+                });
+            }
+            if res <= self.tol {
+                let u = Array3::from_shape_vec(self.shape, x).expect("shape");
+                return Ok((
+                    u,
+                    SolveInfo {
+                        iterations: it,
+                        residual: res,
+                    },
+                ));
+            }
+            self.apply_precond(&r, &mut z);
+            let rz_new = dot(&r, &z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            p.par_iter_mut()
+                .zip(&z)
+                .for_each(|(p, z)| *p = z + beta * *p);
+        }
+        Err(Error::NoConvergence {
+            solver: format!("pcg ({})", self.precond.name()),
+            iterations: self.max_iter,
+            residual: res,
+            tolerance: self.tol,
+        })
+    }
+
+    fn name(&self) -> &'static str {
+        match self.precond {
+            Preconditioner::Jacobi => "pcg_jacobi",
+            Preconditioner::Line => "pcg_line",
+        }
+    }
+}

@@ -1,0 +1,200 @@
+//! Exact separable direct solver: fast diagonalization in y and z, Thomas in x.
+//!
+//! With L = Lx ⊗ I ⊗ I + I ⊗ Ly ⊗ I + I ⊗ I ⊗ Lz and Ly = Sy Λy Sy⁻¹,
+//! Lz = Sz Λz Sz⁻¹, the system (αI − βL)u = r becomes, per in-plane mode (j, k),
+//!
+//! ```text
+//! (α + β μ_jk) û − β Lx û = r̂,     μ_jk = −(λ_j + λ_k) ≥ 0
+//! ```
+//!
+//! a diagonally dominant tridiagonal system across the (graded) thickness.
+//! Cost per solve: two in-plane transforms (dense per plane, O(N·(ny + nz)))
+//! and one vectorised Thomas sweep over all modes at once.
+
+use ndarray::{s, Array2, Array3, ArrayView2, Axis as NdAxis, Zip};
+
+use super::{AxisBc, Eigen1d, LinearSolver, SolveInfo};
+use crate::error::{Error, Result};
+use crate::fd::Grid;
+use rayon::prelude::*;
+
+/// The unknown part of a full node array for closures `bc` (a copy).
+pub fn restrict(full: &Array3<f64>, bc: [AxisBc; 3]) -> Array3<f64> {
+    let (nx, ny, nz) = full.dim();
+    let (rx, ry, rz) = (bc[0].unknowns(nx), bc[1].unknowns(ny), bc[2].unknowns(nz));
+    full.slice(s![rx, ry, rz]).to_owned()
+}
+
+/// Writes the unknown array `u` into its place in `full`.
+pub fn prolong_into(u: &Array3<f64>, full: &mut Array3<f64>, bc: [AxisBc; 3]) {
+    let (nx, ny, nz) = full.dim();
+    let (rx, ry, rz) = (bc[0].unknowns(nx), bc[1].unknowns(ny), bc[2].unknowns(nz));
+    full.slice_mut(s![rx, ry, rz]).assign(u);
+}
+
+/// û_i = Ty · u_i · Tzᵀ for every x-plane i (parallel over planes).
+pub fn transform_yz(u: &Array3<f64>, ty: &Array2<f64>, tz: &Array2<f64>) -> Array3<f64> {
+    let (nx, _, _) = u.dim();
+    let mut out = Array3::zeros((nx, ty.nrows(), tz.nrows()));
+    let tzt = tz.t();
+    Zip::from(out.outer_iter_mut())
+        .and(u.outer_iter())
+        .par_for_each(|mut o, p| o.assign(&ty.dot(&p).dot(&tzt)));
+    out
+}
+
+/// û = Tx applied along x.
+pub fn transform_x(u: &Array3<f64>, tx: &Array2<f64>) -> Array3<f64> {
+    let (nx, ny, nz) = u.dim();
+    let flat: ArrayView2<f64> = u
+        .view()
+        .into_shape_with_order((nx, ny * nz))
+        .expect("layout");
+    let mut out = Array2::zeros((tx.nrows(), ny * nz));
+    out.axis_chunks_iter_mut(NdAxis(1), 1024)
+        .into_par_iter()
+        .zip(flat.axis_chunks_iter(NdAxis(1), 1024).into_par_iter())
+        .for_each(|(mut o, f)| o.assign(&tx.dot(&f)));
+    out.into_shape_with_order((tx.nrows(), ny, nz))
+        .expect("layout")
+}
+
+/// The factored separable solver of (αI − βL)u = r.
+#[derive(Debug, Clone)]
+pub struct Separable {
+    bc: [AxisBc; 3],
+    ey: Eigen1d,
+    ez: Eigen1d,
+    /// Thomas coefficients per x row: −β·lo, −β·up.
+    sub: Vec<f64>,
+    /// c′ (mx × modes) and 1/pivot (mx × modes).
+    cp: Array2<f64>,
+    pinv: Array2<f64>,
+}
+
+impl Separable {
+    /// Factors (αI − βL) for `grid` with closures `bc` (x, y, z).
+    ///
+    /// ```
+    /// use ipmc3d::fd::Grid;
+    /// use ipmc3d::linalg::{AxisBc, LinearSolver, Separable};
+    /// use ipmc3d::params::Params;
+    /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
+    /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
+    /// let s = Separable::new(&g, [AxisBc::Dirichlet; 3], 1.0, 0.0).unwrap();
+    /// let r = ndarray::Array3::from_elem((7, 7, 7), 2.0);
+    /// let (u, _) = s.solve(&r).unwrap();
+    /// assert!((u[[3, 3, 3]] - 2.0).abs() < 1e-12);
+    /// ```
+    pub fn new(grid: &Grid, bc: [AxisBc; 3], alpha: f64, beta: f64) -> Result<Separable> {
+        if !(alpha.is_finite() && beta.is_finite() && alpha >= 0.0 && beta >= 0.0)
+            || alpha + beta <= 0.0
+        {
+            return Err(Error::invalid(
+                "separable.(alpha, beta)",
+                format!("({alpha:e}, {beta:e})"),
+                "finite, >= 0, not both 0",
+            ));
+        }
+        if alpha == 0.0 && bc.iter().all(|b| *b == AxisBc::Neumann) {
+            return Err(Error::invalid(
+                "separable.bc",
+                "neumann on every axis with alpha = 0",
+                "at least one Dirichlet axis (pure-Neumann Poisson is singular)",
+            ));
+        }
+        let ey = Eigen1d::new(&grid.y, bc[1]);
+        let ez = Eigen1d::new(&grid.z, bc[2]);
+        let xi: Vec<usize> = bc[0].unknowns(grid.x.nodes().len()).collect();
+        let (lo, up) = (grid.x.lower(), grid.x.upper());
+        let mx = xi.len();
+        let (my, mz) = (ey.values.len(), ez.values.len());
+        let modes = my * mz;
+        let mu: Vec<f64> = (0..modes)
+            .map(|m| -(ey.values[m / mz] + ez.values[m % mz]))
+            .collect();
+        let sub: Vec<f64> = xi.iter().map(|&i| -beta * lo[i]).collect();
+        let sup: Vec<f64> = xi.iter().map(|&i| -beta * up[i]).collect();
+        let d0: Vec<f64> = xi.iter().map(|&i| alpha + beta * (lo[i] + up[i])).collect();
+        let mut cp = Array2::zeros((mx, modes));
+        let mut pinv = Array2::zeros((mx, modes));
+        for r in 0..mx {
+            let (prev, mut cur) = cp.view_mut().split_at(NdAxis(0), r);
+            let mut pr = pinv.row_mut(r);
+            let prev_row = if r > 0 { Some(prev.row(r - 1)) } else { None };
+            for m in 0..modes {
+                let den = d0[r] + beta * mu[m] - prev_row.map_or(0.0, |p| sub[r] * p[m]);
+                pr[m] = 1.0 / den;
+                cur[[0, m]] = if r + 1 < mx { sup[r] / den } else { 0.0 };
+            }
+        }
+        if pinv.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "separable factor".into(),
+                quantity: "pivot".into(),
+                value: f64::NAN,
+            });
+        }
+        Ok(Separable {
+            bc,
+            ey,
+            ez,
+            sub,
+            cp,
+            pinv,
+        })
+    }
+
+    /// Closures this solver was built for.
+    pub fn bc(&self) -> [AxisBc; 3] {
+        self.bc
+    }
+}
+
+impl LinearSolver for Separable {
+    fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
+        let rh = transform_yz(rhs, &self.ey.forward, &self.ez.forward);
+        let (mx, my, mz) = rh.dim();
+        let mut f = rh.into_shape_with_order((mx, my * mz)).expect("layout");
+        // Forward elimination: d′_r = (r_r − sub_r d′_{r−1}) / pivot_r.
+        for r in 0..mx {
+            let (prev, mut cur) = f.view_mut().split_at(NdAxis(0), r);
+            let sub = if r > 0 { self.sub[r] } else { 0.0 };
+            let pi = self.pinv.row(r);
+            if r > 0 {
+                let p = prev.row(r - 1);
+                Zip::from(cur.row_mut(0))
+                    .and(p)
+                    .and(pi)
+                    .par_for_each(|c, &pv, &piv| *c = (*c - sub * pv) * piv);
+            } else {
+                Zip::from(cur.row_mut(0))
+                    .and(pi)
+                    .par_for_each(|c, &piv| *c *= piv);
+            }
+        }
+        // Back substitution: u_r = d′_r − c′_r u_{r+1}.
+        for r in (0..mx.saturating_sub(1)).rev() {
+            let (mut cur, next) = f.view_mut().split_at(NdAxis(0), r + 1);
+            let cp = self.cp.row(r);
+            Zip::from(cur.row_mut(r))
+                .and(next.row(0))
+                .and(cp)
+                .par_for_each(|c, &nv, &cpv| *c -= cpv * nv);
+        }
+        let f = f.into_shape_with_order((mx, my, mz)).expect("layout");
+        let u = transform_yz(&f, &self.ey.inverse, &self.ez.inverse);
+        if let Some(v) = u.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "separable solve".into(),
+                quantity: "solution".into(),
+                value: *v,
+            });
+        }
+        Ok((u, SolveInfo::default()))
+    }
+
+    fn name(&self) -> &'static str {
+        "separable"
+    }
+}
