@@ -1,0 +1,131 @@
+//! Temporal order of every scheme, with the spatial error removed:
+//! (1) from a discrete eigenmode on a uniform grid (exact semi-discrete
+//! solution e^{σt}); (2) from a non-eigenmode initial state on a graded grid,
+//! against the exact-in-time propagator [`ipmc3d::fd::exact::propagate`].
+
+use ipmc3d::fd::manufactured::{max_error, Mms, SineMode};
+use ipmc3d::fd::{
+    exact, integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
+};
+use ipmc3d::field::{Field, Point};
+use ipmc3d::params::Params;
+
+fn opts(scheme: Scheme, dt: f64, t: f64) -> RunOptions {
+    RunOptions {
+        scheme,
+        dt,
+        output_times: vec![t],
+        probes: vec![],
+        solver: Default::default(),
+    }
+}
+
+fn rates(errs: &[f64]) -> Vec<f64> {
+    errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+fn assert_order(name: &str, errs: &[f64], order: u32) {
+    let r = rates(errs);
+    println!("{name}: errors {errs:?} rates {r:?}");
+    assert!(
+        errs.windows(2).all(|w| w[1] < w[0]),
+        "{name}: not monotone {errs:?}"
+    );
+    let last = r[r.len() - 1];
+    assert!(
+        (last - order as f64).abs() <= 0.1,
+        "{name}: last rate {last} vs declared {order}"
+    );
+}
+
+/// Seen (dt = T/8 … T/64): backward_euler 1.01 1.01 1.00; bdf2 2.11 2.05 2.02;
+/// tr_bdf2 2.03 2.01 2.01; crank_nicolson 2.00 2.00 2.00.
+#[test]
+fn scheme_temporal_order_eigenmode() {
+    let p = Mms::unit_params(1.0, 1.0);
+    let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
+    let m = SineMode::new(&g, &p, [1, 1, 1]).unwrap();
+    let t_end = 0.1; // σ ≈ −30: three e-folds
+    for scheme in Scheme::ALL {
+        let errs: Vec<f64> = [8, 16, 32, 64]
+            .iter()
+            .map(|&n| {
+                let s = integrate(
+                    &g,
+                    &p,
+                    BoundaryFamily::Verification { field: &m },
+                    &opts(scheme, t_end / n as f64, t_end),
+                )
+                .unwrap();
+                max_error(&g, &s.psi[0], t_end, &|q| m.psi(q))
+            })
+            .collect();
+        assert_order(scheme.name(), &errs, scheme.order());
+    }
+}
+
+/// ψ₀ = sin·sin·sin vanishing on the boundary, no forcing: not an eigenmode
+/// of the graded operator, so every mode is excited.
+struct Bump {
+    p: Params,
+}
+
+impl Field for Bump {
+    fn phi(&self, _p: Point) -> f64 {
+        0.0
+    }
+    fn psi(&self, q: Point) -> f64 {
+        use std::f64::consts::PI;
+        ((q.x + self.p.h) * PI / (2.0 * self.p.h)).sin()
+            * (q.y * PI / self.p.w).sin()
+            * (2.0 * q.z * PI / self.p.l).sin()
+    }
+}
+
+/// Seen: backward_euler 1.00 1.00 1.00; bdf2 2.10 2.05 2.02;
+/// tr_bdf2 2.03 2.01 2.01; crank_nicolson 2.00 2.00 2.00.
+#[test]
+fn scheme_temporal_order_graded_vs_exact_propagator() {
+    let p = Mms::unit_params(1.0, 1.0);
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(2.5),
+        },
+        Spacing::Geometric {
+            toward: Side::High,
+            stretch: Stretch::Factor(1.1),
+        },
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [12, 10, 9], sp).unwrap();
+    let f = Bump { p: p.clone() };
+    let t_end = 0.05;
+    let sample = ndarray::Array3::from_shape_fn(g.shape(), |(i, j, k)| {
+        f.psi(Point::new(
+            g.x.nodes()[i],
+            g.y.nodes()[j],
+            g.z.nodes()[k],
+            0.0,
+        ))
+    });
+    let reference = exact::propagate(&g, &p, &sample, t_end).unwrap();
+    for scheme in Scheme::ALL {
+        let errs: Vec<f64> = [8, 16, 32, 64]
+            .iter()
+            .map(|&n| {
+                let s = integrate(
+                    &g,
+                    &p,
+                    BoundaryFamily::Verification { field: &f },
+                    &opts(scheme, t_end / n as f64, t_end),
+                )
+                .unwrap();
+                (&s.psi[0] - &reference)
+                    .iter()
+                    .fold(0.0f64, |a, v| a.max(v.abs()))
+            })
+            .collect();
+        assert_order(scheme.name(), &errs, scheme.order());
+    }
+}
