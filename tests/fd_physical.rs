@@ -1,0 +1,147 @@
+//! Physical boundary family at Table 1 values: the 1D Debye steady state
+//! and discrete charge conservation.
+
+use ipmc3d::fd::laplacian::integral;
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::params::Params;
+use ipmc3d::signal::VoltageInput;
+
+/// (V/2)·sinh(a x)/sinh(a h), overflow-safe for a·h ≈ 5e3.
+fn debye(v: f64, a: f64, h: f64, x: f64) -> f64 {
+    0.5 * v * ((a * (x - h)).exp() - (-a * (x + h)).exp()) / (1.0 - (-2.0 * a * h).exp())
+}
+
+fn steady_errors(nx: usize, delta: f64) -> (f64, f64, f64) {
+    let p = Params::default();
+    let dv = p.derived().unwrap();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(delta),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [nx, 3, 3], sp).unwrap();
+    let v = 1.0;
+    // Backward Euler with dt = 10 s ≫ the charging time h/(a d) ≈ 0.15 s: after
+    // 10 steps the slowest mode is down by (1 + 68)^−10; the BE fixed point is
+    // the discrete steady state itself.
+    let o = RunOptions {
+        scheme: Scheme::BackwardEuler,
+        dt: 10.0,
+        output_times: vec![100.0],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: v },
+        attenuate: false,
+    };
+    let s = integrate(&g, &p, fam, &o).unwrap();
+    let (mut ephi, mut epsi) = (0.0f64, 0.0f64);
+    for ((i, _, _), &ph) in s.phi[0].indexed_iter() {
+        let x = g.x.nodes()[i];
+        let ex = debye(v, dv.a, p.h, x);
+        ephi = ephi.max((ph - ex).abs());
+        epsi = epsi.max((s.psi[0][[i, 1, 1]] - dv.a * dv.a * ex).abs());
+    }
+    (
+        ephi / (0.5 * v),
+        epsi / (0.5 * v * dv.a * dv.a),
+        g.x.min_cell(),
+    )
+}
+
+/// Seen (tanh δ = 4, nx = 100, 200, 400, 800; first cell 10.3, 5.0, 2.4, 1.2 nm
+/// vs Debye length 17 nm): max |φ − φ_D|/(V/2) = 1.62e-3, 4.03e-4, 1.01e-4, 2.52e-5,
+/// rates 2.00 2.00 2.00; the ψ errors relative to a²V/2 agree to 4 digits.
+#[test]
+fn physical_debye_steady_state_order() {
+    let levels = [100, 200, 400, 800];
+    let rows: Vec<(f64, f64, f64)> = levels.iter().map(|&n| steady_errors(n, 4.0)).collect();
+    for (n, r) in levels.iter().zip(&rows) {
+        println!(
+            "nx = {n}: first cell {:e} m, phi err {:e}, psi err {:e}",
+            r.2, r.0, r.1
+        );
+    }
+    for q in 0..2 {
+        let e: Vec<f64> = rows
+            .iter()
+            .map(|r| if q == 0 { r.0 } else { r.1 })
+            .collect();
+        assert!(e.windows(2).all(|w| w[1] < w[0]), "not monotone: {e:?}");
+        let rate = (e[e.len() - 2] / e[e.len() - 1]).log2();
+        assert!((rate - 2.0).abs() <= 0.1, "rate {rate}: {e:?}");
+    }
+    // At the resolution of the graded physical grid (a few hundred cells)
+    // the Debye layer is resolved to 1e-4 relative.
+    assert!(rows[2].0 < 2e-4, "nx = 400 error {}", rows[2].0);
+}
+
+/// Seen: |Σ Vψ| / Σ V|ψ| ≤ 4.5e-12 at every output for every scheme (rounding of
+/// the dense in-plane transforms), while the half x < 0 carries ≈ ∓0.5 of Σ V|ψ|.
+#[test]
+fn physical_charge_conserved_every_scheme() {
+    let p = Params::default();
+    // Asymmetric grid (refined toward x = −h only): conservation cannot come from symmetry.
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Low,
+            stretch: Stretch::Factor(4.0),
+        },
+        Spacing::Tanh {
+            toward: Side::High,
+            stretch: Stretch::Factor(1.0),
+        },
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [60, 5, 8], sp).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 2.0,
+        phase: 0.3,
+    };
+    for scheme in Scheme::ALL {
+        let dt = 0.01;
+        let o = RunOptions {
+            scheme,
+            dt,
+            output_times: (1..=5).map(|k| 10.0 * k as f64 * dt).collect(),
+            probes: vec![],
+            solver: Default::default(),
+        };
+        let fam = BoundaryFamily::Physical {
+            input,
+            attenuate: true,
+        };
+        let s = integrate(&g, &p, fam, &o).unwrap();
+        for psi in &s.psi {
+            let total = integral(&g, psi);
+            let abs = integral(&g, &psi.mapv(f64::abs));
+            // Charge of the half x < 0 (the layer at the negative electrode).
+            let mut low = 0.0;
+            for ((i, j, k), v) in psi.indexed_iter() {
+                if g.x.nodes()[i] < 0.0 {
+                    low += g.x.volumes()[i] * g.y.volumes()[j] * g.z.volumes()[k] * v;
+                }
+            }
+            println!(
+                "{}: total/abs = {:e}, low/abs = {:e}",
+                scheme.name(),
+                total / abs,
+                low / abs
+            );
+            assert!(
+                (low / abs).abs() > 0.4,
+                "the layers must carry charge: {low:e} of {abs:e}"
+            );
+            assert!(
+                (total / abs).abs() < 1e-10,
+                "{}: charge {total:e} of {abs:e}",
+                scheme.name()
+            );
+        }
+    }
+}
