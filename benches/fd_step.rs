@@ -1,0 +1,171 @@
+//! FD step throughput: Laplacian apply vs a STREAM-like triad (roofline),
+//! implicit stage solves with the separable direct solver and PCG, one
+//! physical step, threads 1 vs 2.
+//!
+//! `cargo bench --bench fd_step` (prints the roofline fraction and wall times;
+//! criterion keeps its own statistics).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ipmc3d::fd::manufactured::Mms;
+use ipmc3d::fd::{
+    integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
+    Stretch,
+};
+use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
+use ipmc3d::params::Params;
+use ipmc3d::signal::VoltageInput;
+use ndarray::Array3;
+use rayon::prelude::*;
+
+fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
+
+/// Best of `reps` wall times [s].
+fn best(reps: usize, mut f: impl FnMut()) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The graded physical grid: Table 1 box, 256×64×181 cells, 5 nm first cell at both electrodes.
+fn physical_grid() -> (Params, Grid) {
+    let p = Params::default();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(5e-9),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [256, 64, 181], sp).unwrap();
+    (p, g)
+}
+
+fn triad(a: &mut [f64], b: &[f64], c: &[f64]) {
+    a.par_iter_mut()
+        .zip(b.par_iter().zip(c))
+        .for_each(|(a, (b, c))| *a = b + 3.0 * c);
+}
+
+fn roofline(c: &mut Criterion) {
+    let (_, g) = physical_grid();
+    let n = g.shape().0 * g.shape().1 * g.shape().2;
+    let u = Array3::from_elem(g.shape(), 1.0);
+    let mut out = Array3::zeros(g.shape());
+    let b = vec![1.0f64; n];
+    let cc = vec![2.0f64; n];
+    let mut a = vec![0.0f64; n];
+    for threads in [1, 2] {
+        let tp = pool(threads);
+        tp.install(|| {
+            let t_triad = best(10, || {
+                triad(&mut a, &b, &cc);
+                black_box(&a);
+            });
+            let t_lap = best(10, || {
+                laplacian::apply(&g, &u, &mut out);
+                black_box(&out);
+            });
+            // STREAM convention: triad moves 3 arrays; the stencil at least 2 (u in, out).
+            let triad_bw = 24.0 * n as f64 / t_triad;
+            let lap_bw = 16.0 * n as f64 / t_lap;
+            println!(
+                "threads {threads}: triad {:.2} GB/s; laplacian {:.1} Mcell-updates/s, {:.2} GB/s = {:.0} % of triad",
+                triad_bw / 1e9,
+                n as f64 / t_lap / 1e6,
+                lap_bw / 1e9,
+                100.0 * lap_bw / triad_bw
+            );
+        });
+        let mut grp = c.benchmark_group(format!("roofline_t{threads}"));
+        grp.sample_size(10);
+        grp.bench_function("triad", |bch| {
+            bch.iter(|| tp.install(|| triad(&mut a, &b, &cc)))
+        });
+        grp.bench_function("laplacian_256x64x181", |bch| {
+            bch.iter(|| tp.install(|| laplacian::apply(&g, &u, &mut out)))
+        });
+        grp.finish();
+    }
+}
+
+fn stage_solves(c: &mut Criterion) {
+    let (p, g) = physical_grid();
+    let k = p.derived().unwrap().k;
+    let bc = [AxisBc::Dirichlet; 3];
+    let th = 1e-3 * ipmc3d::fd::TRBDF2_GAMMA / 2.0;
+    let (alpha, beta) = (1.0 + th * k, th * p.d);
+    let pu = Mms::unit_params(1.0, 1.0);
+    let gu = Grid::uniform(&pu, [128, 64, 64]).unwrap();
+    let cases = [
+        ("uniform_128x64x64", &gu, 1.01, 0.01),
+        ("graded_256x64x181", &g, alpha, beta),
+    ];
+    for threads in [1, 2] {
+        let tp = pool(threads);
+        for (name, grid, a, b) in cases {
+            let sep = tp.install(|| {
+                let sep = Separable::new(grid, bc, a, b).unwrap();
+                let (nx, ny, nz) = grid.shape();
+                let r = Array3::from_shape_fn((nx - 2, ny - 2, nz - 2), |(i, j, k)| {
+                    ((i * 7 + j * 3 + k) % 11) as f64 - 5.0
+                });
+                let t_sep = best(3, || {
+                    black_box(sep.solve(&r).unwrap());
+                });
+                let pcg = Pcg::new(grid, bc, a, b, Preconditioner::Line, 1e-10, 10_000).unwrap();
+                let mut iters = 0;
+                let t_pcg = best(2, || {
+                    let (u, info) = pcg.solve(&r).unwrap();
+                    iters = info.iterations;
+                    black_box(u);
+                });
+                println!(
+                    "threads {threads} {name} stage solve: separable {t_sep:.3} s, pcg-line {t_pcg:.3} s ({iters} iterations, tol 1e-10)"
+                );
+                (sep, r)
+            });
+            let mut grp = c.benchmark_group(format!("stage_t{threads}"));
+            grp.sample_size(10);
+            grp.bench_function(format!("separable_{name}"), |bch| {
+                bch.iter(|| tp.install(|| sep.0.solve(&sep.1).unwrap()))
+            });
+            grp.finish();
+        }
+        tp.install(|| {
+            // One full physical step (coupled 2×2-block separable solves, setup included).
+            let o = RunOptions {
+                scheme: Scheme::TrBdf2,
+                dt: 1e-3,
+                output_times: vec![1e-3],
+                probes: vec![],
+                solver: SolverChoice::Separable,
+            };
+            let fam = BoundaryFamily::Physical {
+                input: VoltageInput::Constant { value: 1.0 },
+                attenuate: true,
+            };
+            let t_phys = best(2, || {
+                black_box(integrate(&g, &p, fam, &o).unwrap());
+            });
+            println!(
+                "threads {threads} physical TR-BDF2 step 256x64x181 (setup + 2 coupled solves): {t_phys:.3} s"
+            );
+        });
+    }
+}
+
+criterion_group!(benches, roofline, stage_solves);
+criterion_main!(benches);
