@@ -37,7 +37,9 @@
 pub mod beam;
 pub mod claims;
 pub mod error;
+pub mod fd;
 pub mod field;
+pub mod linalg;
 pub mod model;
 pub mod params;
 pub mod quadrature;
