@@ -34,9 +34,12 @@
 //! - `[Steele2014]` G. Steele, D. Lea, C. Flood, *Fast splittable pseudorandom
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
+pub mod atomic;
 pub mod error;
 pub mod field;
 pub mod params;
+pub mod plot;
+pub mod report;
 pub mod signal;
 
 pub use error::{Error, Result};

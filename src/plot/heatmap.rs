@@ -1,0 +1,297 @@
+//! Error map of a 2D slice: one rectangle per grid point at its physical
+//! position (so a graded grid shows its grading), log10 colour scale
+//! (viridis), a colour bar, and the cells the log scale cannot show
+//! (≤ 0, non-finite) in distinct colours with their counts.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::axis::{Axis, Scale};
+use super::canvas::{font, layout, no_data, plot_error, render, text_width, DrawResult, Page};
+use super::canvas::{DESC_PX, LEGEND_PX, TICK_PX};
+use super::colormap::{viridis, NON_FINITE, NON_POSITIVE};
+use super::frame::frame;
+use crate::error::Result;
+
+/// Widest colour scale shown by default [decades below the maximum]; cells
+/// further below are drawn in the bottom colour and counted in a note.
+pub const MAX_DECADES: f64 = 16.0;
+
+/// A 2D error map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HeatmapSpec {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis description with the displayed unit, e.g. "x [µm]".
+    pub x_label: String,
+    /// y-axis description with the displayed unit, e.g. "z [mm]".
+    pub y_label: String,
+    /// Colour-bar description with unit, e.g. "|φ_model − φ_FD| [V]".
+    pub value_label: String,
+    /// Displayed x = `x[i]`·`x_unit` (1e6 to show metres in µm).
+    pub x_unit: f64,
+    /// Displayed y = `y[j]`·`y_unit`.
+    pub y_unit: f64,
+    /// Grid-point x coordinates, strictly increasing (any spacing).
+    pub x: Vec<f64>,
+    /// Grid-point y coordinates, strictly increasing.
+    pub y: Vec<f64>,
+    /// Values, `values[j * x.len() + i]` at (x[i], y[j]).
+    pub values: Vec<f64>,
+    /// Colour range [lo, hi] of the values (both > 0); `None` = the data's
+    /// positive range, at most [`MAX_DECADES`] wide.
+    pub log_range: Option<(f64, f64)>,
+    /// Image size [px]; `None` = 1000×700.
+    pub size: Option<(u32, u32)>,
+}
+
+impl Default for HeatmapSpec {
+    fn default() -> Self {
+        HeatmapSpec {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            value_label: String::new(),
+            x_unit: 1.0,
+            y_unit: 1.0,
+            x: Vec::new(),
+            y: Vec::new(),
+            values: Vec::new(),
+            log_range: None,
+            size: None,
+        }
+    }
+}
+
+/// Cell edges of grid points `c` (displayed units): midpoints between
+/// neighbours; the outer edges are the first and last points themselves,
+/// so the map covers exactly the sampled box (boundary cells are half-width).
+fn edges(c: &[f64]) -> Vec<f64> {
+    match c {
+        [] => Vec::new(),
+        [a] => vec![a - 0.5, a + 0.5],
+        _ => {
+            let mut e = vec![c[0]];
+            e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+            e.push(c[c.len() - 1]);
+            e
+        }
+    }
+}
+
+fn check_axis(path: &Path, name: &str, c: &[f64], unit: f64) -> Result<Vec<f64>> {
+    if !(unit.is_finite() && unit > 0.0) {
+        return Err(plot_error(
+            path,
+            format!("{name}_unit = {unit}: must be finite and > 0"),
+        ));
+    }
+    let d: Vec<f64> = c.iter().map(|v| v * unit).collect();
+    if let Some(i) = d.iter().position(|v| !v.is_finite()) {
+        return Err(plot_error(
+            path,
+            format!("{name}[{i}] = {}: coordinates must be finite", c[i]),
+        ));
+    }
+    if let Some(i) = d.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(plot_error(
+            path,
+            format!(
+                "{name}[{}] = {} ≤ {name}[{i}] = {}: coordinates must increase strictly",
+                i + 1,
+                c[i + 1],
+                c[i]
+            ),
+        ));
+    }
+    Ok(d)
+}
+
+/// Renders `spec` as a PNG at `path` (atomically).
+///
+/// Errors: coordinates not finite or not strictly increasing, a value
+/// count other than `x.len()·y.len()`, a bad unit or `log_range`. Empty
+/// coordinates give a "no data" page.
+pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
+    let xs = check_axis(path, "x", &spec.x, spec.x_unit)?;
+    let ys = check_axis(path, "y", &spec.y, spec.y_unit)?;
+    if spec.values.len() != xs.len() * ys.len() {
+        return Err(plot_error(
+            path,
+            format!(
+                "{} values for a {}×{} grid: need x.len()·y.len()",
+                spec.values.len(),
+                xs.len(),
+                ys.len()
+            ),
+        ));
+    }
+    if let Some((lo, hi)) = spec.log_range {
+        if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+            return Err(plot_error(
+                path,
+                format!("log_range ({lo}, {hi}): need 0 < lo < hi < inf"),
+            ));
+        }
+    }
+    let logs: Vec<Option<f64>> = spec.values.iter().map(|v| Scale::Log.to_plot(*v)).collect();
+    let n_nonfinite = spec.values.iter().filter(|v| !v.is_finite()).count();
+    let n_nonpos = spec
+        .values
+        .iter()
+        .filter(|v| v.is_finite() && **v <= 0.0)
+        .count();
+    let (mut lo, mut hi) = match spec.log_range {
+        Some((a, b)) => (a.log10(), b.log10()),
+        None => {
+            let it = || logs.iter().flatten().copied();
+            let hi = it().fold(f64::NEG_INFINITY, f64::max);
+            (it().fold(f64::INFINITY, f64::min).max(hi - MAX_DECADES), hi)
+        }
+    };
+    let mut notes = Vec::new();
+    if !(lo.is_finite() && hi.is_finite()) {
+        (lo, hi) = (-1.0, 0.0);
+        notes.push("no positive finite value: the colour scale is arbitrary".to_string());
+    }
+    if hi - lo < 0.3 {
+        let c = 0.5 * (lo + hi);
+        (lo, hi) = (c - 0.5, c + 0.5);
+    }
+    let below = logs.iter().flatten().filter(|u| **u < lo).count();
+    let above = logs.iter().flatten().filter(|u| **u > hi).count();
+    if below > 0 {
+        notes.push(format!(
+            "{below} cells below {} drawn in the bottom colour",
+            super::axis::log_label(lo, false)
+        ));
+    }
+    if above > 0 {
+        notes.push(format!(
+            "{above} cells above {} drawn in the top colour",
+            super::axis::log_label(hi, false)
+        ));
+    }
+    render(path, spec.size, |page| {
+        if xs.is_empty() || ys.is_empty() {
+            return no_data(page, &spec.title, "empty grid");
+        }
+        let body = layout(page, &spec.title, &notes)?;
+        let (bw, _) = body.dim_in_pixel();
+        let bar_w = 120 + text_width(page, "10⁻¹⁶", TICK_PX).max(40);
+        let (main, bar) = body.split_horizontally(bw.saturating_sub(bar_w));
+        let (ex, ey) = (edges(&xs), edges(&ys));
+        let ax = Axis::exact(Scale::Linear, ex[0], ex[ex.len() - 1]);
+        let ay = Axis::exact(Scale::Linear, ey[0], ey[ey.len() - 1]);
+        let mut chart = frame(&main, &ax, &ay, &spec.x_label, &spec.y_label)?;
+        let nx = xs.len();
+        chart.draw_series(
+            spec.values
+                .iter()
+                .zip(&logs)
+                .enumerate()
+                .map(|(k, (v, l))| {
+                    let (i, j) = (k % nx, k / nx);
+                    let color = match l {
+                        Some(u) => viridis((u - lo) / (hi - lo)),
+                        None if v.is_finite() => NON_POSITIVE,
+                        None => NON_FINITE,
+                    };
+                    Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled())
+                }),
+        )?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(ax.lo, ay.lo), (ax.hi, ay.hi)],
+            BLACK.stroke_width(1),
+        )))?;
+        // Rug: one short tick per grid point outside the top and right edges
+        // of the frame (away from the axis ticks), so the grading is visible.
+        let grey = RGBColor(60, 60, 60).stroke_width(1);
+        for &x in &xs {
+            let (px, py) = chart.backend_coord(&(x, ay.hi));
+            page.draw(&PathElement::new(vec![(px, py - 7), (px, py - 1)], grey))?;
+        }
+        for &y in &ys {
+            let (px, py) = chart.backend_coord(&(ax.hi, y));
+            page.draw(&PathElement::new(vec![(px + 1, py), (px + 7, py)], grey))?;
+        }
+        colour_bar(page, &bar, lo, hi, &spec.value_label, n_nonpos, n_nonfinite)
+    })
+}
+
+/// The colour bar: a second chart of stacked rectangles on a log axis,
+/// with swatches for the ≤ 0 and non-finite colours and their counts below.
+fn colour_bar(
+    page: &Page,
+    bar: &Page,
+    lo: f64,
+    hi: f64,
+    label: &str,
+    nonpos: usize,
+    nonfin: usize,
+) -> DrawResult {
+    let ay = Axis::exact(Scale::Log, lo, hi);
+    let ax = Axis {
+        bold: Vec::new(),
+        light: Vec::new(),
+        ..Axis::exact(Scale::Linear, 0.0, 1.0)
+    };
+    let widest = ay
+        .bold
+        .iter()
+        .map(|u| text_width(page, &ay.label(*u), TICK_PX))
+        .max()
+        .unwrap_or(30);
+    let mut chart = ChartBuilder::on(bar)
+        .margin_top(12)
+        .margin_bottom(6)
+        .margin_left(14)
+        .margin_right(8)
+        .x_label_area_size(TICK_PX + DESC_PX + 22)
+        .set_label_area_size(LabelAreaPosition::Right, widest + DESC_PX + 24)
+        .build_cartesian_2d(ax.clone(), ay.clone())?;
+    let yf = |u: &f64| ay.label(*u);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .y_desc(label)
+        .y_label_formatter(&yf)
+        .label_style(font(TICK_PX))
+        .axis_desc_style(font(DESC_PX))
+        .set_all_tick_mark_size(5)
+        .draw()?;
+    let n = 256;
+    chart.draw_series((0..n).map(|k| {
+        let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+        Rectangle::new(
+            [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))],
+            viridis(0.5 * (a + b)).filled(),
+        )
+    }))?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(0.0, lo), (1.0, hi)],
+        BLACK.stroke_width(1),
+    )))?;
+    let (x0, y0) = chart.backend_coord(&(0.0, lo));
+    for (row, (color, text)) in [
+        (NON_POSITIVE, format!("≤ 0: {nonpos}")),
+        (NON_FINITE, format!("NaN/inf: {nonfin}")),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let y = y0 + 12 + row as i32 * (LEGEND_PX as i32 + 8);
+        page.draw(&Rectangle::new(
+            [(x0, y), (x0 + 14, y + 14)],
+            color.filled(),
+        ))?;
+        page.draw(&Rectangle::new(
+            [(x0, y), (x0 + 14, y + 14)],
+            BLACK.stroke_width(1),
+        ))?;
+        page.draw(&Text::new(text, (x0 + 20, y - 1), font(LEGEND_PX)))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,51 @@
+//! The plots need no system font library: no fontconfig/freetype crate may
+//! be in the normal dependency tree (plotters' default features pull them
+//! in; a fresh machine without the C libraries would fail to build).
+
+const FORBIDDEN: [&str; 5] = [
+    "fontconfig",
+    "freetype",
+    "servo-fontconfig",
+    "yeslogic-fontconfig",
+    "font-kit",
+];
+
+#[test]
+fn plot_deps_no_system_font_crates() {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args(["tree", "--prefix", "none", "-e", "normal", "--offline"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output();
+    let out = match out {
+        Ok(o) if o.status.success() => o,
+        Ok(o) => {
+            println!(
+                "note: `cargo tree` failed, dependency check skipped: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            return;
+        }
+        Err(e) => {
+            println!("note: cannot run cargo ({e}), dependency check skipped");
+            return;
+        }
+    };
+    let tree = String::from_utf8_lossy(&out.stdout);
+    // The tree must at least list plotters, or the check proves nothing.
+    assert!(
+        tree.lines().any(|l| l.starts_with("plotters ")),
+        "unexpected cargo tree output:\n{tree}"
+    );
+    let bad: Vec<&str> = tree
+        .lines()
+        .filter(|l| {
+            FORBIDDEN
+                .iter()
+                .any(|f| l.starts_with(&format!("{f} ")) || l.starts_with(&format!("{f}-sys ")))
+        })
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "system font crates in the dependency tree: {bad:?}"
+    );
+}
