@@ -34,6 +34,7 @@
 //! - `[Steele2014]` G. Steele, D. Lea, C. Flood, *Fast splittable pseudorandom
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
+pub mod atomic;
 pub mod beam;
 pub mod claims;
 pub mod error;
@@ -42,7 +43,9 @@ pub mod field;
 pub mod linalg;
 pub mod model;
 pub mod params;
+pub mod plot;
 pub mod quadrature;
+pub mod report;
 pub mod scene;
 pub mod signal;
 pub mod units;
