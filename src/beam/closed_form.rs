@@ -26,7 +26,8 @@ use crate::params::Params;
 use super::moment::MomentProfile;
 
 /// What m(z, t) in Eq (67) stands for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MReading {
     /// m = M_zy(z, t) (the symbol taken as the moment itself; units N·m).
     Printed,

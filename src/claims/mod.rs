@@ -5,6 +5,7 @@
 //! scene passes when every residual was computed reliably (finite, and
 //! within its own accuracy), whatever the verdicts are.
 
+mod beam;
 mod mechanics;
 mod potential;
 mod series;
@@ -104,7 +105,7 @@ pub struct LedgerInputs {
     pub options: ModelOptions,
 }
 
-/// Every model claim (the beam claims are added by the beam stage).
+/// Every claim of the ledger.
 pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
     let mut out = Vec::new();
     out.extend(transport::claims(inputs)?);
@@ -112,6 +113,7 @@ pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
     out.extend(series::claims(inputs)?);
     out.extend(mechanics::claims(inputs)?);
     out.extend(units::claims(inputs)?);
+    out.extend(beam::claims(inputs)?);
     Ok(out)
 }
 

@@ -1,4 +1,20 @@
 //! Scenes: JSON files naming the stages to run, their parameters and the
-//! checks with tolerances (schema: `verify/scenes/README.md`).
+//! checks with tolerances (schema: `verify/scenes/README.md`). Only the
+//! listed stages run: a beam-only scene builds no 3D grid.
 
+mod beam;
+mod claims;
+mod ctx;
+mod extremes;
+mod fd;
+mod fd_physical;
 pub mod load;
+mod pareto;
+mod run;
+pub mod schema;
+mod series;
+mod stability;
+pub mod validate;
+
+pub use run::{load_scene, produces_check, run_scene, SceneOutcome};
+pub use schema::{Scene, Stage};

@@ -1,0 +1,144 @@
+//! The physical family of the `fd` stage: blocking electrodes at ±V_I(t)/2
+//! on the paper's (stiff) parameters, compared with the model, and the
+//! FD field's bending moment driving the elastica.
+
+use ndarray::Array3;
+use serde::Serialize;
+
+use super::ctx::Ctx;
+use super::fd::error_maps as fd_error_maps;
+use crate::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
+use crate::error::{finite, Result};
+use crate::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use crate::model::potential::Model;
+use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+
+#[derive(Serialize)]
+struct TipRow {
+    t: f64,
+    v: f64,
+    charge: f64,
+    tip_fd: Option<f64>,
+    tip_model: Option<f64>,
+}
+
+/// ∂u/∂c along axis `axis` on nonuniform nodes (2nd-order central inside,
+/// one-sided at the ends).
+fn derivative(u: &Array3<f64>, c: &[f64], axis: usize, idx: [usize; 3]) -> f64 {
+    let n = c.len();
+    let at = |m: usize| {
+        let mut q = idx;
+        q[axis] = m;
+        u[q]
+    };
+    let i = idx[axis];
+    if i == 0 {
+        (at(1) - at(0)) / (c[1] - c[0])
+    } else if i == n - 1 {
+        (at(n - 1) - at(n - 2)) / (c[n - 1] - c[n - 2])
+    } else {
+        let (hm, hp) = (c[i] - c[i - 1], c[i + 1] - c[i]);
+        (hm * hm * (at(i + 1) - at(i)) + hp * hp * (at(i) - at(i - 1))) / (hm * hp * (hm + hp))
+    }
+}
+
+/// M_zy(z_k) [N·m] of the FD field: Eq (51) with σ of Eqs (37), (39), (40)
+/// from ψ_FD (∇ψ by differences, the section integral by the dual-cell volumes).
+pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f64>> {
+    let p = model.params();
+    let pre = -p.kappa_e * p.sigma_0 / (p.faraday * model.derived().r_hat);
+    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+    let (vx, vy) = (grid.x.volumes(), grid.y.volumes());
+    let mut out = Vec::with_capacity(zs.len());
+    for k in 0..zs.len() {
+        let mut m = 0.0;
+        for j in 0..ys.len() {
+            for i in 0..xs.len() {
+                let q = [i, j, k];
+                let dot = p.r_m * derivative(psi, xs, 0, q) + p.r_ew * derivative(psi, ys, 1, q) + p.r_el * derivative(psi, zs, 2, q);
+                m += vx[i] * vy[j] * xs[i] * pre * dot;
+            }
+        }
+        out.push(finite("fd", "M_zy of the FD field", m)?);
+    }
+    Ok(out)
+}
+
+/// The elastica tip for a tabulated moment, or `None` (with the reason recorded) if refused.
+fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) -> Option<f64> {
+    let tol = Tolerance::new(ctx.scene.beam.tolerance).ok()?;
+    let r = Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural)
+        .and_then(|table| solve_arc_length(beam, &table, ctx.scene.beam.coordinate, &tol));
+    match r {
+        Ok(shape) => Some(shape.tip_x),
+        Err(e) => {
+            ctx.report.push_error(&format!("fd.tip_{what} at t = {t} s"), &e);
+            None
+        }
+    }
+}
+
+/// Runs the physical family.
+pub fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
+    let s = ctx.scene;
+    let p = &s.params;
+    let fd = &s.fd;
+    let cells = fd.grids[fd.grids.len() - 1];
+    let grid = Grid::new(p, cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
+    let mut times: Vec<f64> = fd.output_times.clone();
+    times.push(fd.t_end);
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let o = RunOptions { scheme: fd.scheme, dt: fd.dt, output_times: times.clone(), probes: vec![], solver: fd.solver };
+    let sol = integrate(&grid, p, BoundaryFamily::Physical { input: s.input, attenuate: fd.attenuate }, &o)?;
+    let last = sol.phi.len() - 1;
+    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+    let reference = model.grid(xs, ys, zs, fd.t_end, false)?;
+    let scale = super::fd::model_scale(model, fd.t_end)?.max(0.5 * s.input.at(fd.t_end).abs());
+    let err = sol.phi[last].iter().zip(reference.iter()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    ctx.check("fd_model_error_max", err / scale, format!("max |φ_FD − φ_model| / max(|φ_model|, |V_I|/2) at t = {} s, physical family on {}×{}×{} cells", fd.t_end, cells[0], cells[1], cells[2]));
+    fd_error_maps(ctx, &grid, &sol.phi[last], &reference, "physical")?;
+
+    // Charge Σ V ψ: conserved by blocking electrodes.
+    let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
+    let charge = |u: &Array3<f64>| -> (f64, f64) {
+        let (mut q, mut a) = (0.0, 0.0);
+        for ((i, j, k), v) in u.indexed_iter() {
+            let w = vx[i] * vy[j] * vz[k];
+            q += w * v;
+            a += w * v.abs();
+        }
+        (q, a)
+    };
+    let mut drift: f64 = 0.0;
+    let beam = Beam::from_params(p, s.beam.inertia)?;
+    let mut rows = Vec::new();
+    for (n, &t) in sol.times.iter().enumerate() {
+        let (q, a) = charge(&sol.psi[n]);
+        if a > 0.0 {
+            drift = drift.max(q.abs() / a);
+        }
+        let m_fd = fd_moment(model, &grid, &sol.psi[n])?;
+        let m_model: Vec<f64> = zs.iter().map(|&z| model.moment_separable(z, t)).collect::<Result<_>>()?;
+        let tip_fd = tip(ctx, &beam, zs, m_fd, "fd", t);
+        let tip_model = tip(ctx, &beam, zs, m_model, "model", t);
+        rows.push(TipRow { t, v: s.input.at(t), charge: q, tip_fd, tip_model });
+    }
+    ctx.check("fd_charge_drift", drift, "max over output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
+    let series = vec![
+        LineSeries::new("tip, FD moment (Eq 51 on ψ_FD)", rows.iter().map(|r| r.t).collect(), rows.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect()),
+        LineSeries::new("tip, model moment (Eq 51)", rows.iter().map(|r| r.t).collect(), rows.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect()),
+    ];
+    let spec = LinesSpec {
+        title: format!("Tip deflection, physical FD vs model ({})", s.beam.coordinate.name()),
+        x_label: "t [s]".into(),
+        y_label: "tip deflection x(L) [m]".into(),
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series,
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("tip_fd_vs_model.png");
+    lines(&path, &spec)?;
+    ctx.series("fd", "tip_fd_vs_model", &rows)
+}

@@ -1,0 +1,109 @@
+//! Running a scene: stage by stage, each timed; a failing stage is recorded
+//! and the others still run. The report and plots land atomically.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::ctx::Ctx;
+use super::load::{merge_patch, read_json, typed};
+use super::schema::{Scene, Stage};
+use super::validate::validate;
+use super::{beam, claims, extremes, fd, pareto, series, stability};
+use crate::atomic::remove_stale_temps;
+use crate::error::{Error, Result};
+use crate::report::{ProbeResult, Report};
+
+/// Can a stage of `scene` produce a check called `name`?
+pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
+    scene_stages.iter().any(|s| {
+        let patterns: &[&str] = match s {
+            Stage::Claims => claims::CHECKS,
+            Stage::Series => series::CHECKS,
+            Stage::Fd => fd::CHECKS,
+            Stage::Beam => beam::CHECKS,
+            Stage::Stability => stability::CHECKS,
+            Stage::Extremes => extremes::CHECKS,
+            Stage::Pareto => pareto::CHECKS,
+        };
+        patterns.iter().any(|p| match p.strip_suffix('*') {
+            Some(prefix) => name.starts_with(prefix),
+            None => name == *p,
+        }) || name == format!("{}_completed", s.name())
+    })
+}
+
+/// Reads, patches (`quick`) and validates a scene file.
+pub fn load_scene(file: &Path, quick: bool) -> Result<Scene> {
+    let mut value = read_json(file)?;
+    if quick {
+        if let Some(patch) = value.get("quick").cloned() {
+            merge_patch(&mut value, &patch);
+        }
+    }
+    let scene: Scene = typed(file, value)?;
+    validate(file, &scene, &|n| produces_check(&scene.stages, n))?;
+    Ok(scene)
+}
+
+/// What a finished scene left.
+pub struct SceneOutcome {
+    /// The report (also written to `dir/report.json`).
+    pub report: Report,
+    /// `results/<scene>/`.
+    pub dir: PathBuf,
+    /// Path of the report file.
+    pub report_file: PathBuf,
+}
+
+/// Runs every stage of `scene` writing into `out/<scene.name>/`; `progress`
+/// is told each stage's name as it starts.
+pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<SceneOutcome> {
+    let dir = out.join(&scene.name);
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+    remove_stale_temps(&dir)?;
+    let mut ctx = Ctx::new(scene, &dir);
+    ctx.report.set_params(&scene.params)?;
+    let total = Instant::now();
+    for &stage in &scene.stages {
+        progress(stage.name());
+        let t0 = Instant::now();
+        let outcome = match stage {
+            Stage::Claims => claims::run(&mut ctx),
+            Stage::Series => series::run(&mut ctx),
+            Stage::Fd => fd::run(&mut ctx),
+            Stage::Beam => beam::run(&mut ctx),
+            Stage::Stability => stability::run(&mut ctx),
+            Stage::Extremes => extremes::run(&mut ctx),
+            Stage::Pareto => pareto::run(&mut ctx),
+        };
+        let name = format!("{}_completed", stage.name());
+        match outcome {
+            Ok(()) => ctx.check_holds(&name, true, ""),
+            Err(e) => {
+                ctx.report.push_error(stage.name(), &e);
+                ctx.check_holds(&name, false, e.to_string());
+            }
+        }
+        ctx.report.set_seconds(stage.name(), t0.elapsed().as_secs_f64())?;
+    }
+    ctx.report.set_seconds("total", total.elapsed().as_secs_f64())?;
+    // A tolerance given for a check no stage produced is a failure, not silence.
+    let missing: Vec<String> = scene
+        .checks
+        .keys()
+        .filter(|k| !ctx.report.checks.iter().any(|c| &c.name == *k))
+        .cloned()
+        .collect();
+    for k in missing {
+        ctx.check_holds(&k, false, "not computed (its stage failed or did not produce it)");
+    }
+    for pr in &scene.probes {
+        let values = ctx.probes.remove(&pr.name).unwrap_or_default();
+        ctx.report.add_probe(
+            "probes",
+            ProbeResult { name: pr.name.clone(), x: pr.x, y: pr.y, z: pr.z, t: pr.t, values },
+        )?;
+    }
+    let report_file = ctx.report.write(&dir)?;
+    Ok(SceneOutcome { report: ctx.report, dir, report_file })
+}

@@ -1,0 +1,184 @@
+//! Range checks of a parsed scene, beyond what the types enforce. Every
+//! error names the file, the JSON path and the allowed range.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use super::load::scene_error;
+use super::schema::{BeamCase, Scene, Stage};
+use crate::error::{Error, Result};
+use crate::fd::Grid;
+use crate::params::MAX_HARMONICS;
+
+/// Memory the run may plan for [bytes]: 16 GiB of the machine's 24.
+pub const MEMORY_BUDGET: f64 = 16.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Re-keys a parameter error under `prefix` (e.g. `params.h`).
+fn under(file: &Path, prefix: &str, e: Error) -> Error {
+    match e {
+        Error::InvalidParameter { name, value, allowed } => scene_error(
+            file,
+            format!("{prefix}{name}"),
+            format!("{value} is out of range: allowed {allowed}"),
+        ),
+        other => scene_error(file, prefix.trim_end_matches('.'), other.to_string()),
+    }
+}
+
+fn positive_list(file: &Path, key: &str, v: &[f64], max: f64) -> Result<()> {
+    for (i, x) in v.iter().enumerate() {
+        if !(x.is_finite() && *x > 0.0 && *x <= max) {
+            return Err(scene_error(file, format!("{key}[{i}]"), format!("{x} is out of range: allowed (0, {max:e}]")));
+        }
+    }
+    Ok(())
+}
+
+/// Estimated peak memory of the scene [bytes], and the stage that needs it.
+pub fn memory_estimate(s: &Scene) -> (f64, &'static str) {
+    let mut worst = (0.0, "");
+    if s.stages.contains(&Stage::Series) || s.stages.contains(&Stage::Claims) {
+        let n = s.series.reference_harmonics.max(s.params.harmonics) as f64;
+        let g = s.series.grid.iter().map(|&c| c as f64).product::<f64>();
+        // a, c, −|k|²a tensors plus the contraction temporaries and a few grids.
+        let bytes = 8.0 * (4.0 * n.powi(3) + 6.0 * g);
+        if bytes > worst.0 {
+            worst = (bytes, "series");
+        }
+    }
+    if s.stages.contains(&Stage::Fd) {
+        for g in &s.fd.grids {
+            let nodes: f64 = g.iter().map(|&c| (c + 1) as f64).product();
+            // φ, ψ, stage vectors, right-hand sides, transforms: ~24 arrays of f64.
+            let outputs = s.fd.output_times.len().max(1) as f64;
+            let bytes = 8.0 * nodes * (24.0 + 2.0 * outputs);
+            if bytes > worst.0 {
+                worst = (bytes, "fd");
+            }
+        }
+    }
+    worst
+}
+
+/// Checks every range; `check_names` are the names the scene's stages can produce.
+pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> Result<()> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    if s.name.is_empty() || !s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        return Err(err("name", format!("{:?}: must be non-empty, letters, digits, '-' or '_' (it names the results directory)", s.name)));
+    }
+    if s.stages.is_empty() {
+        return Err(err("stages", format!("empty: list at least one of {:?}", Stage::ALL.map(Stage::name))));
+    }
+    let mut seen = BTreeSet::new();
+    for (i, st) in s.stages.iter().enumerate() {
+        if !seen.insert(st) {
+            return Err(err(&format!("stages[{i}]"), format!("`{}` is listed twice", st.name())));
+        }
+    }
+    s.params.validate().map_err(|e| under(file, "params.", e))?;
+    s.input.validate().map_err(|e| under(file, "", e))?;
+
+    let sc = &s.series;
+    for (i, &n) in sc.harmonics.iter().enumerate() {
+        if n == 0 || n > MAX_HARMONICS {
+            return Err(err(&format!("series.harmonics[{i}]"), format!("{n} is out of range: allowed 1 ..= {MAX_HARMONICS}")));
+        }
+    }
+    if sc.reference_harmonics == 0 || sc.reference_harmonics > MAX_HARMONICS {
+        return Err(err("series.reference_harmonics", format!("{} is out of range: allowed 1 ..= {MAX_HARMONICS}", sc.reference_harmonics)));
+    }
+    if let Some(&m) = sc.harmonics.iter().max() {
+        if s.stages.contains(&Stage::Series) && m >= sc.reference_harmonics {
+            return Err(err("series.reference_harmonics", format!("{} must exceed every entry of series.harmonics (max {m})", sc.reference_harmonics)));
+        }
+    }
+    for (i, &g) in sc.grid.iter().enumerate() {
+        if !(2..=1024).contains(&g) {
+            return Err(err(&format!("series.grid[{i}]"), format!("{g} is out of range: allowed 2 ..= 1024")));
+        }
+    }
+
+    let fd = &s.fd;
+    if s.stages.contains(&Stage::Fd) {
+        if fd.grids.is_empty() {
+            return Err(err("fd.grids", "empty: give at least one [nx, ny, nz]".into()));
+        }
+        for (i, g) in fd.grids.iter().enumerate() {
+            Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
+                .map_err(|e| under(file, &format!("fd.grids[{i}]."), e))?;
+        }
+    }
+    if !(fd.dt.is_finite() && fd.dt > 0.0) {
+        return Err(err("fd.dt", format!("{} is out of range: allowed finite and > 0 s", fd.dt)));
+    }
+    if !(fd.t_end.is_finite() && fd.t_end >= 0.0) {
+        return Err(err("fd.t_end", format!("{} is out of range: allowed finite and >= 0 s", fd.t_end)));
+    }
+    for (i, &t) in fd.output_times.iter().enumerate() {
+        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t)) {
+            return Err(err(&format!("fd.output_times[{i}]"), format!("{t} is out of range: allowed [0, t_end = {}] s", fd.t_end)));
+        }
+    }
+
+    let b = &s.beam;
+    if !(b.tolerance.is_finite() && (1e-13..=0.1).contains(&b.tolerance)) {
+        return Err(err("beam.tolerance", format!("{} is out of range: allowed [1e-13, 0.1]", b.tolerance)));
+    }
+    for (i, c) in b.cases.iter().enumerate() {
+        let key = |k: &str| format!("beam.cases[{i}].{k}");
+        match c {
+            BeamCase::UniformMoment { kappa_l } => positive_list(file, &key("kappa_l"), kappa_l, 1e3)?,
+            BeamCase::TipLoad { alpha } => positive_list(file, &key("alpha"), alpha, 1e4)?,
+            BeamCase::ToleranceSweep { tolerances } => {
+                positive_list(file, &key("tolerances"), tolerances, 0.1)?;
+                if let Some(t) = tolerances.iter().find(|&&t| t < 1e-13) {
+                    return Err(err(&key("tolerances"), format!("{t} is out of range: allowed [1e-13, 0.1]")));
+                }
+            }
+            BeamCase::Trajectory { times, .. } | BeamCase::ClosedForm { times, .. } => {
+                if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+                    return Err(err(&key("times"), format!("{t} is out of range: allowed finite and >= 0 s")));
+                }
+                if let BeamCase::Trajectory { inputs, .. } = c {
+                    for (k, inp) in inputs.iter().enumerate() {
+                        inp.validate().map_err(|e| under(file, &format!("beam.cases[{i}].inputs[{k}]."), e))?;
+                    }
+                }
+            }
+        }
+    }
+    positive_list(file, "stability.k_dt", &s.stability.k_dt, 1e12)?;
+    if s.stability.cells < 3 {
+        return Err(err("stability.cells", format!("{} is out of range: allowed >= 3", s.stability.cells)));
+    }
+
+    let p = &s.params;
+    let mut names = BTreeSet::new();
+    for (i, pr) in s.probes.iter().enumerate() {
+        let key = |k: &str| format!("probes[{i}].{k}");
+        if !names.insert(pr.name.clone()) {
+            return Err(err(&key("name"), format!("{:?} is used twice", pr.name)));
+        }
+        for (k, v, lo, hi) in [("x", pr.x, -p.h, p.h), ("y", pr.y, 0.0, p.w), ("z", pr.z, 0.0, p.l), ("t", pr.t, 0.0, f64::INFINITY)] {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                return Err(err(&key(k), format!("{v} is outside the box: allowed [{lo:e}, {hi:e}]")));
+            }
+        }
+    }
+    for (name, lim) in &s.checks {
+        if !check_names(name) {
+            return Err(err(&format!("checks.{name}"), "no listed stage produces a check of this name (see verify/scenes/README.md)".into()));
+        }
+        if lim.max.is_none() && lim.min.is_none() || lim.max.into_iter().chain(lim.min).any(|v| !v.is_finite()) {
+            return Err(err(&format!("checks.{name}"), "give a finite \"max\" or \"min\"".into()));
+        }
+    }
+    let (bytes, stage) = memory_estimate(s);
+    if bytes > MEMORY_BUDGET {
+        return Err(err(
+            stage,
+            format!("needs about {:.1} GiB, more than the {:.0} GiB budget: use fewer harmonics or cells", bytes / 1024f64.powi(3), MEMORY_BUDGET / 1024f64.powi(3)),
+        ));
+    }
+    Ok(())
+}
