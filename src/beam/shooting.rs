@@ -47,7 +47,7 @@ pub struct BlockingForce {
     pub force: f64,
     /// The tip-load solution at P = −F_b.
     pub tip: TipLoad,
-    /// Outer iterations on P.
+    /// Outer solves on P: continuation steps plus secant/bisection iterations.
     pub iterations: usize,
     /// End-condition residual |x(L)|/L.
     pub residual: f64,
@@ -61,10 +61,13 @@ struct Root {
 }
 
 /// Secant on f with bisection fallback. `lo`, `hi` bracket a root with
-/// sign(f(lo)) = `sign_lo`; `x0` is the first guess.
+/// sign(f(lo)) = `sign_lo`; `x0` is the first guess and `slope` an estimate of
+/// f′ for the first (Newton-like) step.
+#[allow(clippy::too_many_arguments)]
 fn secant_bracketed<F>(
     mut f: F,
     x0: f64,
+    slope: f64,
     mut lo: f64,
     mut hi: f64,
     sign_lo: f64,
@@ -75,7 +78,12 @@ where
     F: FnMut(f64) -> Result<f64>,
 {
     let mut prev: Option<(f64, f64)> = None;
-    let mut x = x0;
+    let inside0 = x0 >= lo.min(hi) && x0 <= lo.max(hi);
+    let mut x = if inside0 && x0.is_finite() {
+        x0
+    } else {
+        0.5 * (lo + hi)
+    };
     let mut best = f64::INFINITY;
     for it in 1..=MAX_ITER {
         let fx = f(x)?;
@@ -91,7 +99,8 @@ where
         let mid = 0.5 * (lo + hi);
         let next = match prev {
             Some((xp, fp)) if fp != fx => x - fx * (x - xp) / (fx - fp),
-            _ => mid,
+            Some(_) => mid,
+            None => x - fx / slope,
         };
         let inside = next > lo.min(hi) && next < lo.max(hi);
         prev = Some((x, fx));
@@ -111,6 +120,11 @@ where
 
 /// Shoots the tip-load cantilever, optionally with an active moment profile.
 ///
+/// The shooting starts from the undeformed tip ζ = z_L/L = 1. A pure tip load
+/// has one equilibrium; with an active moment and a large load several exist
+/// (looped shapes), and a cold start may land on any: [`blocking_force`]
+/// therefore continues in P from the free shape.
+///
 /// ```
 /// use ipmc3d::beam::{reference::tip_load_elastica, shoot_tip_load, Beam, Tolerance};
 /// let beam = Beam::new(1.0, 1.0).unwrap();
@@ -128,6 +142,17 @@ pub fn shoot_tip_load(
     if !load.is_finite() {
         return Err(Error::invalid("tip load P", load, "a finite number [N]"));
     }
+    shoot_from(beam, active, load, 1.0, tol)
+}
+
+/// The tip-load shooting warm-started at ζ0 = z_L/L.
+fn shoot_from(
+    beam: &Beam,
+    active: Option<(&dyn MomentProfile, MomentCoordinate)>,
+    load: f64,
+    zeta0: f64,
+    tol: &Tolerance,
+) -> Result<TipLoad> {
     let l = beam.length;
     let mut total = Stats::default();
     let mut last: Option<(f64, Shape)> = None;
@@ -148,9 +173,11 @@ pub fn shoot_tip_load(
         last = Some((r, shape));
         Ok(r)
     };
+    // r(ζ) = z(L)/L − ζ: slope −1 makes the first step the fixed-point update ζ + r.
     let root = secant_bracketed(
         &mut solve,
-        1.0,
+        zeta0,
+        -1.0,
         -1.0,
         1.0,
         1.0,
@@ -174,7 +201,15 @@ pub fn shoot_tip_load(
     })
 }
 
+/// Continuation steps per linear-theory blocking force (ΔP = F_lin/`STEPS_PER_LINEAR`).
+const STEPS_PER_LINEAR: f64 = 8.0;
+
 /// The blocking force of an active moment: the tip load that keeps x(L) = 0.
+///
+/// Continuation in P from the free shape (P = 0) in steps of F_lin/8, each
+/// shooting warm-started at the previous z_L, until x(L) changes sign; then a
+/// secant/bisection on that step. The equilibrium returned is the one
+/// connected to the free shape (large moments admit looped ones too).
 ///
 /// ```
 /// use ipmc3d::beam::{blocking_force, Beam, MomentCoordinate, Tolerance, Uniform};
@@ -193,6 +228,7 @@ pub fn blocking_force(
 ) -> Result<BlockingForce> {
     tol.validate()?;
     let l = beam.length;
+    let active = Some((profile, coordinate));
     // Linear theory: x(L) = [∫₀^L m(s) ds + P L³/3]/(YI), m = ∫₀^s M (trapezoid, 64 panels).
     let n = 64;
     let int_m: f64 = (0..=n)
@@ -204,7 +240,7 @@ pub fn blocking_force(
         * l
         / n as f64;
     let linear = 3.0 * int_m / l.powi(3);
-    let free = shoot_tip_load(beam, Some((profile, coordinate)), 0.0, tol)?;
+    let free = shoot_from(beam, active, 0.0, 1.0, tol)?;
     let x0 = free.shape.tip_x / l;
     if x0 == 0.0 {
         return Ok(BlockingForce {
@@ -215,41 +251,47 @@ pub fn blocking_force(
             linear_estimate: linear,
         });
     }
-    let tip_at = |p: f64| shoot_tip_load(beam, Some((profile, coordinate)), p, tol);
-    // Bracket: P = 0 has sign(x0); step against it from the linear estimate until the sign flips.
-    let mut p_far = if linear != 0.0 {
-        -linear
+    // Continuation: P_k = −k·ΔP with ΔP of the sign that pushes against x0.
+    let dp = if linear * x0 > 0.0 {
+        linear
     } else {
-        -x0.signum() * beam.yi / (l * l)
-    };
-    let mut expansions = 0;
-    let x_far = loop {
-        let x = tip_at(p_far)?.shape.tip_x / l;
-        if x * x0 <= 0.0 {
-            break x;
-        }
-        expansions += 1;
-        if expansions > 60 {
+        x0 * beam.yi / (l * l)
+    } / STEPS_PER_LINEAR;
+    let mut prev = (0.0, free);
+    let mut steps = 0;
+    let next = loop {
+        steps += 1;
+        if steps > 100 * STEPS_PER_LINEAR as usize {
             return Err(Error::NoConvergence {
-                solver: "blocking-force bracket".to_string(),
-                iterations: expansions,
-                residual: x.abs(),
+                solver: "blocking-force continuation in P".to_string(),
+                iterations: steps,
+                residual: (prev.1.shape.tip_x / l).abs(),
                 tolerance: tol.rel,
             });
         }
-        p_far *= 2.0;
+        let p = prev.0 - dp;
+        let t = shoot_from(beam, active, p, prev.1.shape.tip_z / l, tol)?;
+        if t.shape.tip_x / l * x0 <= 0.0 {
+            break (p, t);
+        }
+        prev = (p, t);
     };
+    // Root on [prev.0, next.0], each solve warm-started from the last z_L.
+    let mut zeta = prev.1.shape.tip_z / l;
     let mut last: Option<TipLoad> = None;
+    let slope = l * l / (3.0 * beam.yi);
     let root = secant_bracketed(
         |p| {
-            let t = tip_at(p)?;
+            let t = shoot_from(beam, active, p, zeta, tol)?;
+            zeta = t.shape.tip_z / l;
             let x = t.shape.tip_x / l;
             last = Some(t);
             Ok(x)
         },
-        p_far * x0 / (x0 - x_far),
-        0.0,
-        p_far,
+        prev.0 - (prev.1.shape.tip_x / l) / slope,
+        slope,
+        prev.0,
+        next.0,
         x0.signum(),
         10.0 * tol.rel,
         "blocking force on P",
@@ -265,7 +307,7 @@ pub fn blocking_force(
     Ok(BlockingForce {
         force: -tip.load,
         tip,
-        iterations: root.iterations + expansions,
+        iterations: root.iterations + steps,
         residual,
         linear_estimate: linear,
     })
