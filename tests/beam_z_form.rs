@@ -2,6 +2,7 @@
 //! arc-length elastica; Eq (70) against Eq (71).
 
 use ipmc3d::beam::reference::circular_arc_tip;
+use ipmc3d::beam::z_form::omega_at_length;
 use ipmc3d::beam::{
     solve_arc_length, solve_z_form, Beam, MomentCoordinate, Polynomial, Tolerance, Uniform,
 };
@@ -58,7 +59,14 @@ fn eq70_vs_eq71_gap_grows_with_deflection() {
         )
         .unwrap();
         let (x71, _, _) = circular_arc_tip(kl, 1.0);
-        let w70 = z.omega_at_length.unwrap();
+        let w70 = omega_at_length(
+            &beam,
+            &Uniform::new(kl).unwrap(),
+            MomentCoordinate::DeformedZ,
+            &tol,
+        )
+        .unwrap()
+        .unwrap();
         let exact70 = (1.0 - (1.0 - kl * kl).sqrt()) / kl;
         let gap = (w70 - z.tip_x) / z.tip_x;
         eprintln!("kL = {kl}: Eq71 δ/L = {:.6} (exact {x71:.6}), Eq70 ω(L)/L = {w70:.6}, relative gap {gap:.3e}", z.tip_x);
@@ -78,14 +86,20 @@ fn eq70_vs_eq71_gap_grows_with_deflection() {
         &tol,
     )
     .unwrap();
-    let gap = (z.omega_at_length.unwrap() - z.tip_x) / z.tip_x;
-    assert!((gap / (0.05f64.powi(2) / 3.0) - 1.0).abs() < 0.01, "{gap}");
-    let past = solve_z_form(
+    let w70 = omega_at_length(
         &beam,
-        &Uniform::new(1.2).unwrap(),
+        &Uniform::new(0.05).unwrap(),
         MomentCoordinate::DeformedZ,
         &tol,
     )
     .unwrap();
-    assert!(past.omega_at_length.is_none());
+    let gap = (w70.unwrap() - z.tip_x) / z.tip_x;
+    assert!((gap / (0.05f64.powi(2) / 3.0) - 1.0).abs() < 0.01, "{gap}");
+    let past = omega_at_length(
+        &beam,
+        &Uniform::new(1.2).unwrap(),
+        MomentCoordinate::DeformedZ,
+        &tol,
+    );
+    assert!(past.unwrap().is_none());
 }

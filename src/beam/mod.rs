@@ -15,7 +15,8 @@
 //!     M(s) = M_a(s) + P (z_L − z(s))
 //! ```
 //!
-//! Solvers: [`solve_arc_length`] ([`elastica`]), [`solve_z_form`]
+//! Solvers: [`solve_arc_length`] ([`elastica`]), [`solve_z_form`] and
+//! [`z_form::omega_at_length`] (Eq 70)
 //! ([`z_form`]), [`shoot_tip_load`] and [`blocking_force`] ([`shooting`]), all
 //! on the Dormand–Prince 5(4) integrator of [`rk`]. The paper's closed form is
 //! [`closed_form::PaperOmega`]; exact references are in [`reference`].

@@ -16,7 +16,7 @@
 use crate::error::{finite, Error, Result};
 
 use super::moment::{MomentCoordinate, MomentProfile};
-use super::rk::{self, Control, Stats};
+use super::rk::{self, Control, Stats, Trajectory};
 use super::{Beam, Tolerance};
 
 /// |ω′| above which the slope counts as vertical (within 1e-7 rad of 90°).
@@ -31,9 +31,6 @@ pub struct ZShape {
     pub tip_x: f64,
     /// Tip slope angle atan ω′(z_L) [rad].
     pub tip_theta: f64,
-    /// ω(L) [m] [paper Eq (70)]; `None` when the slope diverges before z = L
-    /// (the beam's continuation past its own length would turn vertical).
-    pub omega_at_length: Option<f64>,
     /// Integrator work up to z_L.
     pub stats: Stats,
 }
@@ -44,7 +41,50 @@ enum Outcome {
     Vertical { z: f64, s: f64 },
 }
 
-/// Solves Eq (63) in z from the clamp, the tip by Eqs (71)–(72), and Eq (70).
+/// Integrates Eq (63) with the arc length from ẑ = 0, stopping where the arc
+/// length reaches L (`stop_at_length`) or the slope turns vertical.
+fn integrate_z(
+    beam: &Beam,
+    profile: &dyn MomentProfile,
+    coordinate: MomentCoordinate,
+    tol: &Tolerance,
+    stop_at_length: bool,
+) -> Result<(Trajectory<3>, Outcome)> {
+    tol.validate()?;
+    let l = beam.length;
+    let scale = l / beam.yi;
+    let rhs = |zh: f64, y: &[f64; 3]| {
+        let m = profile.moment(coordinate.pick(y[2] * l, zh * l));
+        let w = 1.0 + y[1] * y[1];
+        [y[1], scale * m * w * w.sqrt(), w.sqrt()] // Eq (63), Eq (72)
+    };
+    let mut outcome = Outcome::Reached;
+    let tr = rk::integrate(
+        ("z form of Eq (63)", "z/L"),
+        rhs,
+        0.0,
+        [0.0; 3],
+        1.0,
+        tol,
+        |zh, y| {
+            if y[1].abs() > SLOPE_LIMIT || !y[1].is_finite() {
+                outcome = Outcome::Vertical {
+                    z: zh * l,
+                    s: y[2] * l,
+                };
+                return Ok(Control::Stop);
+            }
+            if stop_at_length && y[2] >= 1.0 {
+                return Ok(Control::Stop);
+            }
+            Ok(Control::Continue)
+        },
+    )
+    .map_err(|e| vertical_from_underflow(e, l))?;
+    Ok((tr, outcome))
+}
+
+/// Solves Eq (63) in z from the clamp, with the tip by Eqs (71)–(72).
 ///
 /// Errors: [`Error::Domain`] (equation "63") when ω′ → ∞ before the arc length
 /// reaches L, naming z and s there.
@@ -63,45 +103,10 @@ pub fn solve_z_form(
     coordinate: MomentCoordinate,
     tol: &Tolerance,
 ) -> Result<ZShape> {
-    tol.validate()?;
     let l = beam.length;
-    let scale = l / beam.yi;
-    let rhs = |zh: f64, y: &[f64; 3]| {
-        let m = profile.moment(coordinate.pick(y[2] * l, zh * l));
-        let w = 1.0 + y[1] * y[1];
-        [y[1], scale * m * w * w.sqrt(), w.sqrt()] // Eq (63), Eq (72)
-    };
-    let mut outcome = Outcome::Reached;
-    let observe = |stop_at_length: bool| {
-        move |zh: f64, y: &[f64; 3], outcome: &mut Outcome| {
-            if y[1].abs() > SLOPE_LIMIT || !y[1].is_finite() {
-                *outcome = Outcome::Vertical {
-                    z: zh * l,
-                    s: y[2] * l,
-                };
-                return Control::Stop;
-            }
-            if stop_at_length && y[2] >= 1.0 {
-                return Control::Stop;
-            }
-            Control::Continue
-        }
-    };
-    let first = observe(true);
-    let tr = rk::integrate(
-        ("z form of Eq (63)", "z/L"),
-        rhs,
-        0.0,
-        [0.0; 3],
-        1.0,
-        tol,
-        |zh, y| Ok(first(zh, y, &mut outcome)),
-    )
-    .map_err(|e| vertical_from_underflow(e, l))?;
+    let (tr, outcome) = integrate_z(beam, profile, coordinate, tol, true)?;
     if let Outcome::Vertical { z, s } = outcome {
-        if s < l {
-            return Err(vertical_error(z, s));
-        }
+        return Err(vertical_error(z, s));
     }
     if tr.y_last[2] < 1.0 {
         // z reached L with arc length < L: impossible since s ≥ z, kept as a guard.
@@ -126,33 +131,41 @@ pub fn solve_z_form(
     }
     let zl = 0.5 * (lo + hi);
     let y = tr.at(zl);
-    // Eq (70): continue from where the first pass stopped to z = L.
-    let omega_at_length = if tr.t_last >= 1.0 {
-        Some(tr.y_last[0] * l)
-    } else {
-        let mut outcome2 = Outcome::Reached;
-        let second = observe(false);
-        let rest = rk::integrate(
-            ("z form, Eq (70)", "z/L"),
-            rhs,
-            tr.t_last,
-            tr.y_last,
-            1.0,
-            tol,
-            |zh, y| Ok(second(zh, y, &mut outcome2)),
-        );
-        match (rest, outcome2) {
-            (Ok(r), Outcome::Reached) => Some(r.y_last[0] * l),
-            _ => None,
-        }
-    };
     Ok(ZShape {
         z_tip: finite("beam z form", "z_L", zl * l)?,
         tip_x: finite("beam z form", "ω(z_L)", y[0] * l)?,
         tip_theta: finite("beam z form", "tip slope", y[1].atan())?,
-        omega_at_length,
         stats: tr.stats,
     })
+}
+
+/// ω(L) [m], the tip by [paper Eq (70)]: Eq (63) integrated in z to z = L,
+/// ignoring that the arc length reaches L earlier. `None` when the slope turns
+/// vertical before z = L (the continuation of the beam past its length would
+/// curl over). A profile is read beyond its length as its type documents.
+///
+/// ```
+/// use ipmc3d::beam::{z_form::omega_at_length, Beam, MomentCoordinate, Tolerance, Uniform};
+/// let beam = Beam::new(1.0, 1.0).unwrap(); // κL = 0.6: ω(L) = (1 − √(1 − 0.36))/0.6 = 1/3
+/// let w = omega_at_length(&beam, &Uniform::new(0.6).unwrap(), MomentCoordinate::DeformedZ,
+///     &Tolerance::new(1e-12).unwrap()).unwrap();
+/// assert!((w.unwrap() - 1.0 / 3.0).abs() < 1e-11);
+/// ```
+pub fn omega_at_length(
+    beam: &Beam,
+    profile: &dyn MomentProfile,
+    coordinate: MomentCoordinate,
+    tol: &Tolerance,
+) -> Result<Option<f64>> {
+    match integrate_z(beam, profile, coordinate, tol, false) {
+        Ok((tr, Outcome::Reached)) => Ok(Some(finite(
+            "beam z form",
+            "ω(L)",
+            tr.y_last[0] * beam.length,
+        )?)),
+        Ok((_, Outcome::Vertical { .. })) | Err(Error::Domain { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
 }
 
 fn vertical_error(z: f64, s: f64) -> Error {
@@ -219,7 +232,13 @@ mod tests {
             &tol,
         )
         .unwrap();
-        assert!(z.omega_at_length.is_none());
+        let w = omega_at_length(
+            &beam,
+            &Uniform::new(1.2).unwrap(),
+            MomentCoordinate::DeformedZ,
+            &tol,
+        );
+        assert!(w.unwrap().is_none());
         assert!((z.tip_x - (1.0 - 1.2f64.cos()) / 1.2).abs() < 1e-9);
     }
 }
