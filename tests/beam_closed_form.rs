@@ -156,3 +156,62 @@ fn closed_form_generic_moment_fails_clamp_and_eq63() {
     assert!(c.omega0.abs() > 1e-3 && c.slope0.abs() > 1e-3);
     assert!(c.max_residual / c.curvature_scale > 0.1);
 }
+
+/// Where Eq (64) is an exact clamped solution (the tuned exponential moment,
+/// read at the deformed z as Eq 63 is written), its tips by Eq (71)–(72) and
+/// Eq (70) must match the numerical z form and the arc-length elastica.
+/// Seen: |Δδ| ≈ 1e-13 m, |Δz_L| ≈ 1e-13 m on L = 1 m (δ = −0.083 m).
+#[test]
+fn closed_form_tips_match_numerical_where_exact() {
+    use ipmc3d::beam::z_form::omega_at_length;
+    use ipmc3d::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance};
+    let (yi, f, l): (f64, f64, f64) = (1.0, 0.1, 1.0);
+    let s = ((yi - f) * (yi + f)).sqrt();
+    let g = f * ((yi + s) / (yi - s)).ln() / s;
+    let m = Exponential { a: -f, ell: 1.0 };
+    let w = PaperOmega::with_coefficients((f, 1e300, g, 1e300), yi, &m, MReading::Printed, 0.0)
+        .unwrap();
+    let (zl, d71) = w.tip_eq71(l).unwrap();
+    let d70 = w.tip_eq70(l).unwrap();
+    let beam = Beam::new(yi, l).unwrap();
+    let tol = Tolerance::new(1e-12).unwrap();
+    let zf = solve_z_form(&beam, &m, MomentCoordinate::DeformedZ, &tol).unwrap();
+    let arc = solve_arc_length(&beam, &m, MomentCoordinate::DeformedZ, &tol).unwrap();
+    let w70 = omega_at_length(&beam, &m, MomentCoordinate::DeformedZ, &tol)
+        .unwrap()
+        .unwrap();
+    eprintln!(
+        "Eq71: z_L {zl:.12} δ {d71:.12}; z form {:.12} {:.12}; arc {:.12} {:.12}; Eq70 {d70:.12} vs {w70:.12}",
+        zf.z_tip, zf.tip_x, arc.tip_z, arc.tip_x
+    );
+    assert!((d71 - zf.tip_x).abs() < 1e-10 && (zl - zf.z_tip).abs() < 1e-10);
+    assert!((d71 - arc.tip_x).abs() < 1e-10 && (zl - arc.tip_z).abs() < 1e-10);
+    assert!((d70 - w70).abs() < 1e-10);
+}
+
+/// Eq (67): at t* + 1 s (Table 2, standard YI) f/YI ≈ 0.977, so a moment of
+/// 1e-7 N·m (0.06 YI/m) pushes (m + f)/YI past 1: refused, naming Eq (67), z and t.
+#[test]
+fn closed_form_arcsin_argument_outside_unit_interval_is_domain_error() {
+    let p = Params::default();
+    let yi = yi_of(InertiaReading::Standard);
+    let t = real_s_from(p.k_f, p.tau_f, yi) + 1.0;
+    let m = Polynomial::new(vec![0.0, 1e-5]).unwrap(); // M = 1e-5 z: m = M reaches 2.8e-7 at z = L
+    let w = PaperOmega::new(&p, yi, &m, MReading::Printed, t).unwrap();
+    match w.omega(p.l) {
+        Err(Error::Domain {
+            equation,
+            detail,
+            value,
+        }) => {
+            assert_eq!(equation, "67");
+            assert!(
+                detail.contains("z = 2.8e-2 m") && detail.contains(&format!("t = {t} s")),
+                "{detail}"
+            );
+            assert!(value > 1.0, "{value}");
+        }
+        other => panic!("expected Eq (67) error, got {other:?}"),
+    }
+    assert!(w.omega(0.0).is_ok());
+}

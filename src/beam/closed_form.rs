@@ -68,11 +68,11 @@ pub struct PaperOmega<'a> {
     profile: &'a dyn MomentProfile,
     reading: MReading,
     yi: f64,
-    /// Time t [s].
+    /// Time t \[s\].
     pub t: f64,
     /// f(t) of Eq (68) [N·m²].
     pub f: f64,
-    /// g(t) of Eq (69) [m].
+    /// g(t) of Eq (69) \[m\].
     pub g: f64,
     /// S(t) of Eq (66) [N·m²].
     pub s: f64,
@@ -83,7 +83,7 @@ pub struct PaperOmega<'a> {
 /// What the Eq (63) check measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClosedFormCheck {
-    /// ω(0) [m] (the clamp demands 0).
+    /// ω(0) \[m\] (the clamp demands 0).
     pub omega0: f64,
     /// ω′(0) (the clamp demands 0).
     pub slope0: f64,
@@ -126,7 +126,7 @@ impl<'a> PaperOmega<'a> {
         )
     }
 
-    /// As [`PaperOmega::new`] with explicit (k_f, τ_f [s], k_g, τ_g [s]).
+    /// As [`PaperOmega::new`] with explicit (k_f, τ_f \[s\], k_g, τ_g \[s\]).
     pub fn with_coefficients(
         (k_f, tau_f, k_g, tau_g): (f64, f64, f64, f64),
         yi: f64,
@@ -213,7 +213,7 @@ impl<'a> PaperOmega<'a> {
         Ok(lp)
     }
 
-    /// ω(z) [m] of Eq (64).
+    /// ω(z) \[m\] of Eq (64).
     ///
     /// ```
     /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Uniform};
@@ -243,7 +243,7 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// ω″ − (M/YI)(1 + ω′²)^{3/2} at z [1/m] (Eq 63), ω″ by a Richardson-extrapolated
-    /// central difference of the analytic ω′ (4th order, step `h` [m]).
+    /// central difference of the analytic ω′ (4th order, step `h` \[m\]).
     pub fn residual_eq63(&self, z: f64, h: f64) -> Result<f64> {
         let d =
             |h: f64| -> Result<f64> { Ok((self.slope(z + h)? - self.slope(z - h)?) / (2.0 * h)) };
@@ -270,12 +270,12 @@ impl<'a> PaperOmega<'a> {
         })
     }
 
-    /// δ_tip by Eq (70): ω(L) [m].
+    /// δ_tip by Eq (70): ω(L) \[m\].
     pub fn tip_eq70(&self, length: f64) -> Result<f64> {
         self.omega(length)
     }
 
-    /// (z_L, δ_tip) [m] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
+    /// (z_L, δ_tip) \[m\] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
     /// [0, L] for the arc length of ω, bisection inside the crossing panel.
     pub fn tip_eq71(&self, length: f64) -> Result<(f64, f64)> {
         const X: [f64; 5] = [

@@ -20,24 +20,24 @@ pub const SAMPLES: usize = 101;
 /// One point of the deformed centre line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShapeSample {
-    /// Arc length s [m].
+    /// Arc length s \[m\].
     pub s: f64,
-    /// Slope angle θ [rad].
+    /// Slope angle θ \[rad\].
     pub theta: f64,
-    /// Deflection x [m].
+    /// Deflection x \[m\].
     pub x: f64,
-    /// Horizontal coordinate z [m].
+    /// Horizontal coordinate z \[m\].
     pub z: f64,
 }
 
 /// A solved elastica.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shape {
-    /// Tip deflection x(L) [m].
+    /// Tip deflection x(L) \[m\].
     pub tip_x: f64,
-    /// Tip abscissa z(L) [m].
+    /// Tip abscissa z(L) \[m\].
     pub tip_z: f64,
-    /// Tip slope θ(L) [rad].
+    /// Tip slope θ(L) \[rad\].
     pub tip_theta: f64,
     /// [`SAMPLES`] points evenly spaced in s ∈ [0, L], from the dense output.
     pub samples: Vec<ShapeSample>,
@@ -116,6 +116,7 @@ pub fn solve_arc_length(
     coordinate: MomentCoordinate,
     tol: &Tolerance,
 ) -> Result<Shape> {
+    beam.validate()?;
     tol.validate()?;
     let tr = integrate_with(beam, |s, z| profile.moment(coordinate.pick(s, z)), tol)?;
     Shape::from_trajectory(beam, &tr)

@@ -19,7 +19,7 @@
 //! [`z_form::omega_at_length`] (Eq 70)
 //! ([`z_form`]), [`shoot_tip_load`] and [`blocking_force`] ([`shooting`]), all
 //! on the Dormand–Prince 5(4) integrator of [`rk`]. The paper's closed form is
-//! [`closed_form::PaperOmega`]; exact references are in [`reference`].
+//! [`closed_form::PaperOmega`]; exact references are in [`mod@reference`].
 //! M is a [`MomentProfile`], read at the material arc length or at the
 //! deformed z ([`MomentCoordinate`]).
 //!
@@ -40,12 +40,14 @@ pub mod moment;
 pub mod reference;
 pub mod rk;
 pub mod shooting;
+pub mod tabulated;
 pub mod z_form;
 
 pub use elastica::{solve_arc_length, Shape, ShapeSample};
-pub use moment::{Interpolation, MomentCoordinate, MomentProfile, Polynomial, Tabulated, Uniform};
+pub use moment::{MomentCoordinate, MomentProfile, Polynomial, Uniform};
 pub use rk::Stats;
 pub use shooting::{blocking_force, shoot_tip_load, BlockingForce, TipLoad};
+pub use tabulated::{Interpolation, Tabulated};
 pub use z_form::{solve_z_form, ZShape};
 
 use crate::error::{Error, Result};
@@ -103,25 +105,32 @@ impl Tolerance {
 pub struct Beam {
     /// Bending stiffness Y·I [N·m²] (see [`crate::params::InertiaReading`]).
     pub yi: f64,
-    /// Length L [m] (the arc length of the strip).
+    /// Length L \[m\] (the arc length of the strip).
     pub length: f64,
 }
 
 impl Beam {
-    /// A beam with stiffness `yi` [N·m²] and length `length` [m], both finite and > 0.
+    /// A beam with stiffness `yi` [N·m²] and length `length` \[m\], both finite and > 0.
     ///
     /// ```
     /// let b = ipmc3d::beam::Beam::new(1.6e-6, 0.028).unwrap();
     /// assert_eq!(b.length, 0.028);
     /// ```
     pub fn new(yi: f64, length: f64) -> Result<Self> {
-        if !(yi.is_finite() && yi > 0.0) {
-            return Err(Error::invalid("YI", yi, "finite and > 0 N·m²"));
+        let b = Beam { yi, length };
+        b.validate()?;
+        Ok(b)
+    }
+
+    /// Checks YI and L (the fields are public, so the solvers re-check).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.yi.is_finite() && self.yi > 0.0) {
+            return Err(Error::invalid("YI", self.yi, "finite and > 0 N·m²"));
         }
-        if !(length.is_finite() && length > 0.0) {
-            return Err(Error::invalid("L", length, "finite and > 0 m"));
+        if !(self.length.is_finite() && self.length > 0.0) {
+            return Err(Error::invalid("L", self.length, "finite and > 0 m"));
         }
-        Ok(Beam { yi, length })
+        Ok(())
     }
 
     /// The beam of [`crate::params::Params`] with the chosen reading of I [paper Eq (60)]:

@@ -1,6 +1,6 @@
 //! Exact references for the beam solvers: the circular arc of a uniform
-//! moment, and the tip-loaded elastica [Bisshopp1945] by elliptic integrals
-//! computed with Carlson's symmetric forms [Carlson1995].
+//! moment, and the tip-loaded elastica \[Bisshopp1945\] by elliptic integrals
+//! computed with Carlson's symmetric forms \[Carlson1995\].
 //!
 //! Tip load P ⊥ the clamp axis, load parameter α = PL²/(YI). With the tip
 //! slope θ₀ and k² = (1 + sin θ₀)/2, sin φ₁ = 1/(k√2):
@@ -19,7 +19,7 @@ use crate::error::{Error, Result};
 /// Relative accuracy target of the Carlson iterations.
 const CARLSON_R: f64 = 1e-16;
 
-/// Carlson's R_F(x, y, z) for x, y, z ≥ 0, at most one zero [Carlson1995] §2.
+/// Carlson's R_F(x, y, z) for x, y, z ≥ 0, at most one zero \[Carlson1995\] §2.
 ///
 /// ```
 /// use ipmc3d::beam::reference::carlson_rf;
@@ -50,7 +50,7 @@ pub fn carlson_rf(x: f64, y: f64, z: f64) -> f64 {
     (1.0 - e2 / 10.0 + e3 / 14.0 + e2 * e2 / 24.0 - 3.0 * e2 * e3 / 44.0) / a.sqrt()
 }
 
-/// Carlson's R_D(x, y, z) for x, y ≥ 0 (not both 0), z > 0 [Carlson1995] §2.
+/// Carlson's R_D(x, y, z) for x, y ≥ 0 (not both 0), z > 0 \[Carlson1995\] §2.
 ///
 /// ```
 /// use ipmc3d::beam::reference::carlson_rd;
@@ -113,7 +113,7 @@ pub fn elliptic_fe(phi: f64, k: f64) -> (f64, f64) {
     legendre_fe(s, c * c, 1.0 - k * k * s * s, k * k)
 }
 
-/// Tip of a uniform-curvature arc: (x, z, θ) for curvature κ [1/m] and length L [m].
+/// Tip of a uniform-curvature arc: (x, z, θ) for curvature κ [1/m] and length L \[m\].
 ///
 /// x = (1 − cos κL)/κ = 2 sin²(κL/2)/κ, z = sin κL/κ, θ = κL (κ = 0: (0, L, 0)).
 ///
@@ -139,15 +139,15 @@ pub struct ElasticaTip {
     pub x_over_l: f64,
     /// Abscissa z_tip/L along the clamp axis.
     pub z_over_l: f64,
-    /// Tip slope θ₀ [rad].
+    /// Tip slope θ₀ \[rad\].
     pub theta: f64,
 }
 
-/// The classic tip-loaded elastica [Bisshopp1945] for α = PL²/(YI) ∈ (0, 1e4].
+/// The classic tip-loaded elastica \[Bisshopp1945\] for α = PL²/(YI) ∈ (0, 1e4].
 ///
 /// ```
 /// let tip = ipmc3d::beam::reference::tip_load_elastica(1.0).unwrap();
-/// assert!((tip.x_over_l - 0.30172).abs() < 1e-5); // [Bisshopp1945]: δ/L ≈ 0.302
+/// assert!((tip.x_over_l - 0.30172).abs() < 1e-5); // \[Bisshopp1945\]: δ/L ≈ 0.302
 /// ```
 pub fn tip_load_elastica(alpha: f64) -> Result<ElasticaTip> {
     if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1e4) {
@@ -191,7 +191,7 @@ pub fn tip_load_elastica(alpha: f64) -> Result<ElasticaTip> {
 mod tests {
     use super::*;
 
-    /// Carlson's test values [Carlson1995] §2 (his 14 digits, extended to 20 with
+    /// Carlson's test values \[Carlson1995\] §2 (his 14 digits, extended to 20 with
     /// the same integrals in mpmath: elliprf, elliprd); f64 reaches ~2 ulp.
     #[test]
     fn carlson_rf_rd_published_values() {

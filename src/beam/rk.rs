@@ -2,8 +2,8 @@
 //! controller, for a fixed-size state `[f64; N]`.
 //!
 //! The tableau, the error weights and the dense-output coefficients are those
-//! of [Dormand1980] as printed in [Hairer1993] Table II.5.2 and the code
-//! `DOPRI5` (`contd5`); the PI controller is [Hairer1993] §IV.2 (β = 0.04,
+//! of \[Dormand1980\] as printed in \[Hairer1993\] Table II.5.2 and the code
+//! `DOPRI5` (`contd5`); the PI controller is \[Hairer1993\] §IV.2 (β = 0.04,
 //! safety 0.9, factor bounds [0.2, 10]). The solution is advanced in the 5th-order
 //! value (local extrapolation); the error estimate is the difference to the
 //! embedded 4th-order value.
@@ -79,7 +79,7 @@ struct DenseStep<const N: usize> {
 }
 
 impl<const N: usize> DenseStep<N> {
-    /// y(t0 + θh) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ) r5))) [Hairer1993] `contd5`.
+    /// y(t0 + θh) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ) r5))) \[Hairer1993\] `contd5`.
     fn eval(&self, t: f64) -> [f64; N] {
         let th = (t - self.t0) / self.h;
         let th1 = 1.0 - th;
@@ -105,16 +105,12 @@ pub struct Trajectory<const N: usize> {
 impl<const N: usize> Trajectory<N> {
     /// The dense-output state at `t`, clamped into the integrated interval.
     pub fn at(&self, t: f64) -> [f64; N] {
-        let Some(first) = self.steps.first() else {
+        let (Some(first), Some(last)) = (self.steps.first(), self.steps.last()) else {
             return self.y_last;
         };
         let k = self.steps.partition_point(|st| st.t0 + st.h < t);
-        let st = self
-            .steps
-            .get(k)
-            .unwrap_or(&self.steps[self.steps.len() - 1]);
-        let tc = t.clamp(first.t0, self.t_last);
-        st.eval(tc)
+        let st = self.steps.get(k).unwrap_or(last);
+        st.eval(t.clamp(first.t0, self.t_last))
     }
 
     /// Start points of the accepted steps and the last point (the step mesh).
@@ -325,7 +321,7 @@ where
     y
 }
 
-/// Starting step [Hairer1993] §II.4 (DOPRI5 `hinit`), capped at the span.
+/// Starting step \[Hairer1993\] §II.4 (DOPRI5 `hinit`), capped at the span.
 fn initial_step<const N: usize, F>(
     f: &mut F,
     t: f64,

@@ -1,6 +1,6 @@
 //! Shooting for the variants whose conditions sit at both ends.
 //!
-//! A dead tip load P [N] along +x adds the moment P (z_L − z(s)) at s, with the
+//! A dead tip load P \[N\] along +x adds the moment P (z_L − z(s)) at s, with the
 //! tip abscissa z_L unknown until the shape is known. Shooting parameter
 //! ζ = z_L/L ∈ [−1, 1]; end-condition residual r(ζ) = z(L)/L − ζ. Since
 //! |z(L)| ≤ L, r(−1) ≥ 0 ≥ r(1): a bracket exists before any solve, so the
@@ -27,7 +27,7 @@ const MAX_ITER: usize = 200;
 pub struct TipLoad {
     /// The converged shape.
     pub shape: Shape,
-    /// The load [N].
+    /// The load \[N\].
     pub load: f64,
     /// Load parameter α = PL²/(YI).
     pub load_parameter: f64,
@@ -42,7 +42,7 @@ pub struct TipLoad {
 /// A solved blocking-force problem.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BlockingForce {
-    /// The blocking force F_b = −P [N]: the force against the free deflection
+    /// The blocking force F_b = −P \[N\]: the force against the free deflection
     /// that holds the tip at x = 0 (positive when the free tip moves to +x).
     pub force: f64,
     /// The tip-load solution at P = −F_b.
@@ -51,7 +51,7 @@ pub struct BlockingForce {
     pub iterations: usize,
     /// End-condition residual |x(L)|/L.
     pub residual: f64,
-    /// The linear-theory estimate 3∫₀^L m(s) ds / L³ that started the iteration [N].
+    /// The linear-theory estimate 3∫₀^L m(s) ds / L³ that started the iteration \[N\].
     pub linear_estimate: f64,
 }
 
@@ -138,6 +138,7 @@ pub fn shoot_tip_load(
     load: f64,
     tol: &Tolerance,
 ) -> Result<TipLoad> {
+    beam.validate()?;
     tol.validate()?;
     if !load.is_finite() {
         return Err(Error::invalid("tip load P", load, "a finite number [N]"));
@@ -226,6 +227,7 @@ pub fn blocking_force(
     coordinate: MomentCoordinate,
     tol: &Tolerance,
 ) -> Result<BlockingForce> {
+    beam.validate()?;
     tol.validate()?;
     let l = beam.length;
     let active = Some((profile, coordinate));

@@ -25,11 +25,11 @@ pub const SLOPE_LIMIT: f64 = 1e7;
 /// A solved z form.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZShape {
-    /// z_L [m], the abscissa where the arc length reaches L [paper Eq (72)].
+    /// z_L \[m\], the abscissa where the arc length reaches L [paper Eq (72)].
     pub z_tip: f64,
-    /// δ_tip = ω(z_L) [m] [paper Eq (71)].
+    /// δ_tip = ω(z_L) \[m\] [paper Eq (71)].
     pub tip_x: f64,
-    /// Tip slope angle atan ω′(z_L) [rad].
+    /// Tip slope angle atan ω′(z_L) \[rad\].
     pub tip_theta: f64,
     /// Integrator work up to z_L.
     pub stats: Stats,
@@ -50,6 +50,7 @@ fn integrate_z(
     tol: &Tolerance,
     stop_at_length: bool,
 ) -> Result<(Trajectory<3>, Outcome)> {
+    beam.validate()?;
     tol.validate()?;
     let l = beam.length;
     let scale = l / beam.yi;
@@ -139,7 +140,7 @@ pub fn solve_z_form(
     })
 }
 
-/// ω(L) [m], the tip by [paper Eq (70)]: Eq (63) integrated in z to z = L,
+/// ω(L) \[m\], the tip by [paper Eq (70)]: Eq (63) integrated in z to z = L,
 /// ignoring that the arc length reaches L earlier. `None` when the slope turns
 /// vertical before z = L (the continuation of the beam past its length would
 /// curl over). A profile is read beyond its length as its type documents.
