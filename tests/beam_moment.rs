@@ -201,3 +201,35 @@ fn moment_readings_at_paper_2_3_volts() {
         );
     }
 }
+
+/// The paper's closed form fed with the paper's own moment (Eq 55 as printed,
+/// 2.3 V, Table 2, standard YI) is not evaluable at any time tried: before
+/// t* = 556.6 s S is imaginary (Eq 66); after it the Printed reading's arcsin
+/// argument (M + f)/YI is ≈ 2.2e4 at 600 s (Eq 67) and the Integrated reading has
+/// P(0) = 0 (Eq 65). Seen: Eq (66) for t = 0.01 … 556 s, then 67 / 65 at 600 and 1000 s.
+#[test]
+fn closed_form_with_paper_moment_is_never_defined() {
+    use ipmc3d::beam::closed_form::{MReading, PaperOmega};
+    let p = Params::default();
+    let yi = Beam::from_params(&p, InertiaReading::Standard).unwrap().yi;
+    for t in [0.01, 0.5, 1.5625, 10.0, 100.0, 556.0, 600.0, 1000.0] {
+        let m = eq55_as_printed(&p, 2.3, t);
+        for reading in [MReading::Printed, MReading::Integrated] {
+            let r = PaperOmega::new(&p, yi, &m, reading, t).and_then(|w| w.omega(p.l / 2.0));
+            let eq = match r {
+                Err(Error::Domain { equation, .. }) => equation,
+                other => panic!(
+                    "t = {t}, {}: expected a domain error, got {other:?}",
+                    reading.name()
+                ),
+            };
+            eprintln!("t = {t} s, {}: Eq ({eq})", reading.name());
+            let expected = match (t < 556.57, reading) {
+                (true, _) => "66",
+                (false, MReading::Printed) => "67",
+                (false, MReading::Integrated) => "65",
+            };
+            assert_eq!(eq, expected, "t = {t}, {}", reading.name());
+        }
+    }
+}

@@ -150,3 +150,52 @@ impl Beam {
         Beam::new(p.young * reading.inertia(p.h, p.w, p.l), p.l)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bad input is refused at the boundary with the key, the value and the range.
+    #[test]
+    fn beam_inputs_rejected_with_key_and_range() {
+        let cases = [
+            (Beam::new(-1.0, 1.0).map(|_| ()), "`YI`", "> 0"),
+            (Beam::new(1.0, f64::NAN).map(|_| ()), "`L`", "> 0"),
+            (
+                Tolerance::new(1e-14).map(|_| ()),
+                "tolerance.rel",
+                "[1e-13, 0.1]",
+            ),
+            (
+                Tolerance::new(0.5).map(|_| ()),
+                "tolerance.rel",
+                "[1e-13, 0.1]",
+            ),
+            (
+                Uniform::new(f64::INFINITY).map(|_| ()),
+                "`moment`",
+                "finite",
+            ),
+            (
+                Polynomial::new(vec![]).map(|_| ()),
+                "`polynomial`",
+                "at least one",
+            ),
+        ];
+        for (r, key, range) in cases {
+            let msg = r.unwrap_err().to_string();
+            assert!(msg.contains(key) && msg.contains(range), "{msg}");
+        }
+        // Public fields: a beam built by hand is re-checked by the solvers.
+        let bad = Beam {
+            yi: 0.0,
+            length: 1.0,
+        };
+        let tol = Tolerance::new(1e-8).unwrap();
+        let u = Uniform::new(1.0).unwrap();
+        let e = solve_arc_length(&bad, &u, MomentCoordinate::DeformedZ, &tol).unwrap_err();
+        assert!(e.to_string().contains("`YI`"), "{e}");
+        let e = shoot_tip_load(&Beam::new(1.0, 1.0).unwrap(), None, f64::NAN, &tol).unwrap_err();
+        assert!(e.to_string().contains("tip load P"), "{e}");
+    }
+}
