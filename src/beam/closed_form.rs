@@ -232,6 +232,15 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// ω′(z), differentiated analytically.
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let h = 1e-5;
+    /// let fd = (w.omega(0.5 + h).unwrap() - w.omega(0.5 - h).unwrap()) / (2.0 * h);
+    /// assert!((w.slope(0.5).unwrap() - fd).abs() < 1e-8);
+    /// ```
     pub fn slope(&self, z: f64) -> Result<f64> {
         let (q, dq) = self.q(z)?;
         let c = (q / 2.0).cos();
@@ -253,6 +262,15 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// Clamp values and the max Eq (63) residual on `n` interior points of (0, L).
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let c = w.check(1.0, 32).unwrap();
+    /// assert!((c.omega0 - 0.2027).abs() < 1e-4 && (c.slope0 - 0.6277).abs() < 1e-4); // not (0, 0)
+    /// assert!(c.max_residual > c.curvature_scale); // Eq (63) fails by more than its own terms
+    /// ```
     pub fn check(&self, length: f64, n: usize) -> Result<ClosedFormCheck> {
         let h = 1e-3 * length / n.max(1) as f64;
         let mut max_residual: f64 = 0.0;
@@ -277,6 +295,15 @@ impl<'a> PaperOmega<'a> {
 
     /// (z_L, δ_tip) \[m\] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
     /// [0, L] for the arc length of ω, bisection inside the crossing panel.
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let (zl, d71) = w.tip_eq71(1.0).unwrap();
+    /// let d70 = w.tip_eq70(1.0).unwrap();
+    /// assert!(zl < 1.0 && (d71 - w.omega(zl).unwrap()).abs() < 1e-15 && d70 != d71);
+    /// ```
     pub fn tip_eq71(&self, length: f64) -> Result<(f64, f64)> {
         const X: [f64; 5] = [
             0.0,

@@ -144,6 +144,22 @@ mod tests {
         assert_eq!(shape.samples[SAMPLES - 1].s, 0.03);
     }
 
+    /// A moment that overflows to inf along the beam ends in a typed error, never in inf/NaN.
+    #[test]
+    fn elastica_overflowing_moment_is_error_not_nan() {
+        let beam = Beam::new(1.0, 10.0).unwrap();
+        let p = Polynomial::new(vec![0.0, 0.0, 1e308]).unwrap(); // M = 1e308 s²: inf for s > 1
+        let tol = Tolerance::new(1e-8).unwrap();
+        let e = solve_arc_length(&beam, &p, MomentCoordinate::MaterialArcLength, &tol).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                crate::Error::StepSizeTooSmall { .. } | crate::Error::NoConvergence { .. }
+            ),
+            "{e}"
+        );
+    }
+
     /// Uniform moment: the two moment readings coincide exactly.
     #[test]
     fn elastica_uniform_moment_readings_agree() {

@@ -151,6 +151,15 @@ fn rms_norm<const N: usize>(v: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &To
 /// return an error (used for event and singularity detection). Errors:
 /// [`Error::StepSizeTooSmall`] when the step underflows (`variable` names t),
 /// [`Error::NoConvergence`] after `tol.max_steps` steps.
+///
+/// ```
+/// use ipmc3d::beam::{rk::{integrate, Control}, Tolerance};
+/// // y′ = −y on [0, 1]: y(1) = 1/e; the dense output gives y(0.5) = e^{−1/2}.
+/// let tr = integrate(("decay", "t"), |_, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0,
+///     &Tolerance::new(1e-10).unwrap(), |_, _| Ok(Control::Continue)).unwrap();
+/// assert!((tr.y_last[0] - (-1f64).exp()).abs() < 1e-10);
+/// assert!((tr.at(0.5)[0] - (-0.5f64).exp()).abs() < 1e-9);
+/// ```
 pub fn integrate<const N: usize, F, O>(
     (solver, variable): (&str, &str),
     mut f: F,
