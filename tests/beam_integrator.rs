@@ -2,8 +2,9 @@
 //! falling with the requested tolerance on the beam problems.
 
 use ipmc3d::beam::reference::circular_arc_tip;
-use ipmc3d::beam::rk::{integrate_fixed, ORDER};
+use ipmc3d::beam::rk::{integrate, integrate_fixed, Control, ORDER};
 use ipmc3d::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
+use ipmc3d::Error;
 
 /// The rotation y″ = −y as (y₁, y₂)′ = (y₂, −y₁) on [0, 10], n = 25 … 400
 /// equal steps; error = |y(10) − (cos 10, −sin 10)|. Linear, so the error is
@@ -58,5 +59,65 @@ fn tip_error_falls_with_tolerance_both_forms() {
         for (e, t) in errs.iter().zip(tols) {
             assert!(*e < 100.0 * t, "{form}: {e} at {t}");
         }
+    }
+}
+
+/// y′ = y, y(0) = 1 on [0, 1]: the endpoint error falls with the tolerance and
+/// the 4th-order dense output stays close between mesh points. Seen (rel: end,
+/// dense max, steps): 1e-4: 2.9e-6, 4.4e-6, 4; 1e-8: 4.7e-9, 9.3e-9, 13;
+/// 1e-12: 6.4e-13, 1.2e-12, 67.
+#[test]
+fn dopri_exponential_end_and_dense_error() {
+    let mut prev = f64::INFINITY;
+    for rel in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
+        let tol = Tolerance::new(rel).unwrap();
+        let tr = integrate(
+            ("exp", "t"),
+            |_, y: &[f64; 1]| [y[0]],
+            0.0,
+            [1.0],
+            1.0,
+            &tol,
+            |_, _| Ok(Control::Continue),
+        )
+        .unwrap();
+        let err = (tr.y_last[0] - 1f64.exp()).abs();
+        // DOPRI5's global error tracks the requested tolerance within a small factor.
+        assert!(err < 50.0 * rel, "rel {rel}: err {err}");
+        assert!(err < prev, "rel {rel}: err {err} not below {prev}");
+        prev = err;
+        let dense = (0..=40)
+            .map(|i| (tr.at(i as f64 / 40.0)[0] - (i as f64 / 40.0).exp()).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "rel {rel:e}: end error {err:.2e}, dense max error {dense:.2e}, steps {}",
+            tr.stats.steps
+        );
+        assert!(dense < 200.0 * rel, "rel {rel}: dense err {dense}");
+    }
+}
+
+/// y′ = 1/(1 − t)², y = t/(1 − t), blows up at t = 1: the integrator stops with
+/// a typed error at t ≈ 1, never an inf (seen: step 3.4e-15 at t = 1 − 1.6e-12).
+#[test]
+fn dopri_singular_rhs_step_too_small() {
+    let tol = Tolerance::new(1e-8).unwrap();
+    let err = integrate(
+        ("blowup", "t"),
+        |t, _: &[f64; 1]| [1.0 / (1.0 - t).powi(2)],
+        0.0,
+        [0.0],
+        2.0,
+        &tol,
+        |_, _| Ok(Control::Continue),
+    )
+    .unwrap_err();
+    eprintln!("{err}");
+    match err {
+        Error::StepSizeTooSmall { at, variable, .. } => {
+            assert!((at - 1.0).abs() < 1e-3, "at {at}");
+            assert_eq!(variable, "t");
+        }
+        e => panic!("unexpected {e}"),
     }
 }

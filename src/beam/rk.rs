@@ -369,42 +369,6 @@ where
 mod tests {
     use super::*;
 
-    fn tol(rel: f64) -> Tolerance {
-        Tolerance::new(rel).unwrap()
-    }
-
-    /// y′ = y, y(0) = 1 on [0, 1]: the endpoint error falls with the
-    /// tolerance and the dense output is accurate between mesh points.
-    #[test]
-    fn dopri_exponential_end_and_dense_error() {
-        let mut prev = f64::INFINITY;
-        for rel in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
-            let tr = integrate(
-                ("exp", "t"),
-                |_, y: &[f64; 1]| [y[0]],
-                0.0,
-                [1.0],
-                1.0,
-                &tol(rel),
-                |_, _| Ok(Control::Continue),
-            )
-            .unwrap();
-            let err = (tr.y_last[0] - 1f64.exp()).abs();
-            // DOPRI5's global error tracks the requested tolerance within a small factor.
-            assert!(err < 50.0 * rel, "rel {rel}: err {err}");
-            assert!(err < prev, "rel {rel}: err {err} not below {prev}");
-            prev = err;
-            // Dense output is 4th order: its error at mid-steps stays within ~the step error.
-            let dense = (0..=40)
-                .map(|i| {
-                    let t = i as f64 / 40.0;
-                    (tr.at(t)[0] - t.exp()).abs()
-                })
-                .fold(0.0, f64::max);
-            assert!(dense < 200.0 * rel, "rel {rel}: dense err {dense}");
-        }
-    }
-
     /// The tableau is consistent: Σ_j a_ij = c_i, Σ b_i = 1, Σ e_i = 0.
     #[test]
     fn dopri_tableau_row_sums() {
@@ -421,25 +385,5 @@ mod tests {
         }
         assert!((E1 + E3 + E4 + E5 + E6 + E7).abs() < 1e-15);
         assert!((D1 + D3 + D4 + D5 + D6 + D7).abs() < 1e-12);
-    }
-
-    /// y′ = 1/(1 − t) blows up at t = 1: the integrator reports where, never inf.
-    #[test]
-    fn dopri_singular_rhs_step_too_small() {
-        let err = integrate(
-            ("blowup", "t"),
-            |t, _: &[f64; 1]| [1.0 / (1.0 - t).powi(2)],
-            0.0,
-            [0.0],
-            2.0,
-            &tol(1e-8),
-            |_, _| Ok(Control::Continue),
-        )
-        .unwrap_err();
-        match err {
-            Error::StepSizeTooSmall { at, .. } => assert!((at - 1.0).abs() < 1e-3, "at {at}"),
-            Error::NoConvergence { .. } => {}
-            e => panic!("unexpected {e}"),
-        }
     }
 }
