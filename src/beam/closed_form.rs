@@ -69,11 +69,11 @@ pub struct PaperOmega<'a> {
     profile: &'a dyn MomentProfile,
     reading: MReading,
     yi: f64,
-    /// Time t [s].
+    /// Time t \[s\].
     pub t: f64,
     /// f(t) of Eq (68) [N·m²].
     pub f: f64,
-    /// g(t) of Eq (69) [m].
+    /// g(t) of Eq (69) \[m\].
     pub g: f64,
     /// S(t) of Eq (66) [N·m²].
     pub s: f64,
@@ -84,7 +84,7 @@ pub struct PaperOmega<'a> {
 /// What the Eq (63) check measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClosedFormCheck {
-    /// ω(0) [m] (the clamp demands 0).
+    /// ω(0) \[m\] (the clamp demands 0).
     pub omega0: f64,
     /// ω′(0) (the clamp demands 0).
     pub slope0: f64,
@@ -127,7 +127,7 @@ impl<'a> PaperOmega<'a> {
         )
     }
 
-    /// As [`PaperOmega::new`] with explicit (k_f, τ_f [s], k_g, τ_g [s]).
+    /// As [`PaperOmega::new`] with explicit (k_f, τ_f \[s\], k_g, τ_g \[s\]).
     pub fn with_coefficients(
         (k_f, tau_f, k_g, tau_g): (f64, f64, f64, f64),
         yi: f64,
@@ -214,7 +214,7 @@ impl<'a> PaperOmega<'a> {
         Ok(lp)
     }
 
-    /// ω(z) [m] of Eq (64).
+    /// ω(z) \[m\] of Eq (64).
     ///
     /// ```
     /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Uniform};
@@ -233,6 +233,15 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// ω′(z), differentiated analytically.
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let h = 1e-5;
+    /// let fd = (w.omega(0.5 + h).unwrap() - w.omega(0.5 - h).unwrap()) / (2.0 * h);
+    /// assert!((w.slope(0.5).unwrap() - fd).abs() < 1e-8);
+    /// ```
     pub fn slope(&self, z: f64) -> Result<f64> {
         let (q, dq) = self.q(z)?;
         let c = (q / 2.0).cos();
@@ -244,7 +253,7 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// ω″ − (M/YI)(1 + ω′²)^{3/2} at z [1/m] (Eq 63), ω″ by a Richardson-extrapolated
-    /// central difference of the analytic ω′ (4th order, step `h` [m]).
+    /// central difference of the analytic ω′ (4th order, step `h` \[m\]).
     pub fn residual_eq63(&self, z: f64, h: f64) -> Result<f64> {
         let d =
             |h: f64| -> Result<f64> { Ok((self.slope(z + h)? - self.slope(z - h)?) / (2.0 * h)) };
@@ -254,6 +263,15 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// Clamp values and the max Eq (63) residual on `n` interior points of (0, L).
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let c = w.check(1.0, 32).unwrap();
+    /// assert!((c.omega0 - 0.2027).abs() < 1e-4 && (c.slope0 - 0.6277).abs() < 1e-4); // not (0, 0)
+    /// assert!(c.max_residual > c.curvature_scale); // Eq (63) fails by more than its own terms
+    /// ```
     pub fn check(&self, length: f64, n: usize) -> Result<ClosedFormCheck> {
         let h = 1e-3 * length / n.max(1) as f64;
         let mut max_residual: f64 = 0.0;
@@ -271,13 +289,22 @@ impl<'a> PaperOmega<'a> {
         })
     }
 
-    /// δ_tip by Eq (70): ω(L) [m].
+    /// δ_tip by Eq (70): ω(L) \[m\].
     pub fn tip_eq70(&self, length: f64) -> Result<f64> {
         self.omega(length)
     }
 
-    /// (z_L, δ_tip) [m] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
+    /// (z_L, δ_tip) \[m\] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
     /// [0, L] for the arc length of ω, bisection inside the crossing panel.
+    ///
+    /// ```
+    /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};
+    /// let m = Polynomial::new(vec![0.2, 0.3]).unwrap(); // M = 0.2 + 0.3 z, YI = 1, f = 0.1, g = 0.5
+    /// let w = PaperOmega::with_coefficients((0.1, 1e300, 0.5, 1e300), 1.0, &m, MReading::Printed, 0.0).unwrap();
+    /// let (zl, d71) = w.tip_eq71(1.0).unwrap();
+    /// let d70 = w.tip_eq70(1.0).unwrap();
+    /// assert!(zl < 1.0 && (d71 - w.omega(zl).unwrap()).abs() < 1e-15 && d70 != d71);
+    /// ```
     pub fn tip_eq71(&self, length: f64) -> Result<(f64, f64)> {
         const X: [f64; 5] = [
             0.0,

@@ -20,24 +20,24 @@ pub const SAMPLES: usize = 101;
 /// One point of the deformed centre line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShapeSample {
-    /// Arc length s [m].
+    /// Arc length s \[m\].
     pub s: f64,
-    /// Slope angle θ [rad].
+    /// Slope angle θ \[rad\].
     pub theta: f64,
-    /// Deflection x [m].
+    /// Deflection x \[m\].
     pub x: f64,
-    /// Horizontal coordinate z [m].
+    /// Horizontal coordinate z \[m\].
     pub z: f64,
 }
 
 /// A solved elastica.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shape {
-    /// Tip deflection x(L) [m].
+    /// Tip deflection x(L) \[m\].
     pub tip_x: f64,
-    /// Tip abscissa z(L) [m].
+    /// Tip abscissa z(L) \[m\].
     pub tip_z: f64,
-    /// Tip slope θ(L) [rad].
+    /// Tip slope θ(L) \[rad\].
     pub tip_theta: f64,
     /// [`SAMPLES`] points evenly spaced in s ∈ [0, L], from the dense output.
     pub samples: Vec<ShapeSample>,
@@ -116,6 +116,7 @@ pub fn solve_arc_length(
     coordinate: MomentCoordinate,
     tol: &Tolerance,
 ) -> Result<Shape> {
+    beam.validate()?;
     tol.validate()?;
     let tr = integrate_with(beam, |s, z| profile.moment(coordinate.pick(s, z)), tol)?;
     Shape::from_trajectory(beam, &tr)
@@ -141,6 +142,22 @@ mod tests {
         );
         assert_eq!(shape.samples.len(), SAMPLES);
         assert_eq!(shape.samples[SAMPLES - 1].s, 0.03);
+    }
+
+    /// A moment that overflows to inf along the beam ends in a typed error, never in inf/NaN.
+    #[test]
+    fn elastica_overflowing_moment_is_error_not_nan() {
+        let beam = Beam::new(1.0, 10.0).unwrap();
+        let p = Polynomial::new(vec![0.0, 0.0, 1e308]).unwrap(); // M = 1e308 s²: inf for s > 1
+        let tol = Tolerance::new(1e-8).unwrap();
+        let e = solve_arc_length(&beam, &p, MomentCoordinate::MaterialArcLength, &tol).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                crate::Error::StepSizeTooSmall { .. } | crate::Error::NoConvergence { .. }
+            ),
+            "{e}"
+        );
     }
 
     /// Uniform moment: the two moment readings coincide exactly.

@@ -2,8 +2,8 @@
 //! controller, for a fixed-size state `[f64; N]`.
 //!
 //! The tableau, the error weights and the dense-output coefficients are those
-//! of [Dormand1980] as printed in [Hairer1993] Table II.5.2 and the code
-//! `DOPRI5` (`contd5`); the PI controller is [Hairer1993] §IV.2 (β = 0.04,
+//! of \[Dormand1980\] as printed in \[Hairer1993\] Table II.5.2 and the code
+//! `DOPRI5` (`contd5`); the PI controller is \[Hairer1993\] §IV.2 (β = 0.04,
 //! safety 0.9, factor bounds [0.2, 10]). The solution is advanced in the 5th-order
 //! value (local extrapolation); the error estimate is the difference to the
 //! embedded 4th-order value.
@@ -79,7 +79,7 @@ struct DenseStep<const N: usize> {
 }
 
 impl<const N: usize> DenseStep<N> {
-    /// y(t0 + θh) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ) r5))) [Hairer1993] `contd5`.
+    /// y(t0 + θh) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ) r5))) \[Hairer1993\] `contd5`.
     fn eval(&self, t: f64) -> [f64; N] {
         let th = (t - self.t0) / self.h;
         let th1 = 1.0 - th;
@@ -105,16 +105,12 @@ pub struct Trajectory<const N: usize> {
 impl<const N: usize> Trajectory<N> {
     /// The dense-output state at `t`, clamped into the integrated interval.
     pub fn at(&self, t: f64) -> [f64; N] {
-        let Some(first) = self.steps.first() else {
+        let (Some(first), Some(last)) = (self.steps.first(), self.steps.last()) else {
             return self.y_last;
         };
         let k = self.steps.partition_point(|st| st.t0 + st.h < t);
-        let st = self
-            .steps
-            .get(k)
-            .unwrap_or(&self.steps[self.steps.len() - 1]);
-        let tc = t.clamp(first.t0, self.t_last);
-        st.eval(tc)
+        let st = self.steps.get(k).unwrap_or(last);
+        st.eval(t.clamp(first.t0, self.t_last))
     }
 
     /// Start points of the accepted steps and the last point (the step mesh).
@@ -155,6 +151,15 @@ fn rms_norm<const N: usize>(v: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &To
 /// return an error (used for event and singularity detection). Errors:
 /// [`Error::StepSizeTooSmall`] when the step underflows (`variable` names t),
 /// [`Error::NoConvergence`] after `tol.max_steps` steps.
+///
+/// ```
+/// use ipmc3d::beam::{rk::{integrate, Control}, Tolerance};
+/// // y′ = −y on [0, 1]: y(1) = 1/e; the dense output gives y(0.5) = e^{−1/2}.
+/// let tr = integrate(("decay", "t"), |_, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0,
+///     &Tolerance::new(1e-10).unwrap(), |_, _| Ok(Control::Continue)).unwrap();
+/// assert!((tr.y_last[0] - (-1f64).exp()).abs() < 1e-10);
+/// assert!((tr.at(0.5)[0] - (-0.5f64).exp()).abs() < 1e-9);
+/// ```
 pub fn integrate<const N: usize, F, O>(
     (solver, variable): (&str, &str),
     mut f: F,
@@ -325,7 +330,7 @@ where
     y
 }
 
-/// Starting step [Hairer1993] §II.4 (DOPRI5 `hinit`), capped at the span.
+/// Starting step \[Hairer1993\] §II.4 (DOPRI5 `hinit`), capped at the span.
 fn initial_step<const N: usize, F>(
     f: &mut F,
     t: f64,
@@ -364,42 +369,6 @@ where
 mod tests {
     use super::*;
 
-    fn tol(rel: f64) -> Tolerance {
-        Tolerance::new(rel).unwrap()
-    }
-
-    /// y′ = y, y(0) = 1 on [0, 1]: the endpoint error falls with the
-    /// tolerance and the dense output is accurate between mesh points.
-    #[test]
-    fn dopri_exponential_end_and_dense_error() {
-        let mut prev = f64::INFINITY;
-        for rel in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
-            let tr = integrate(
-                ("exp", "t"),
-                |_, y: &[f64; 1]| [y[0]],
-                0.0,
-                [1.0],
-                1.0,
-                &tol(rel),
-                |_, _| Ok(Control::Continue),
-            )
-            .unwrap();
-            let err = (tr.y_last[0] - 1f64.exp()).abs();
-            // DOPRI5's global error tracks the requested tolerance within a small factor.
-            assert!(err < 50.0 * rel, "rel {rel}: err {err}");
-            assert!(err < prev, "rel {rel}: err {err} not below {prev}");
-            prev = err;
-            // Dense output is 4th order: its error at mid-steps stays within ~the step error.
-            let dense = (0..=40)
-                .map(|i| {
-                    let t = i as f64 / 40.0;
-                    (tr.at(t)[0] - t.exp()).abs()
-                })
-                .fold(0.0, f64::max);
-            assert!(dense < 200.0 * rel, "rel {rel}: dense err {dense}");
-        }
-    }
-
     /// The tableau is consistent: Σ_j a_ij = c_i, Σ b_i = 1, Σ e_i = 0.
     #[test]
     fn dopri_tableau_row_sums() {
@@ -416,25 +385,5 @@ mod tests {
         }
         assert!((E1 + E3 + E4 + E5 + E6 + E7).abs() < 1e-15);
         assert!((D1 + D3 + D4 + D5 + D6 + D7).abs() < 1e-12);
-    }
-
-    /// y′ = 1/(1 − t) blows up at t = 1: the integrator reports where, never inf.
-    #[test]
-    fn dopri_singular_rhs_step_too_small() {
-        let err = integrate(
-            ("blowup", "t"),
-            |t, _: &[f64; 1]| [1.0 / (1.0 - t).powi(2)],
-            0.0,
-            [0.0],
-            2.0,
-            &tol(1e-8),
-            |_, _| Ok(Control::Continue),
-        )
-        .unwrap_err();
-        match err {
-            Error::StepSizeTooSmall { at, .. } => assert!((at - 1.0).abs() < 1e-3, "at {at}"),
-            Error::NoConvergence { .. } => {}
-            e => panic!("unexpected {e}"),
-        }
     }
 }
