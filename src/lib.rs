@@ -34,6 +34,10 @@
 //! - `[Steele2014]` G. Steele, D. Lea, C. Flood, *Fast splittable pseudorandom
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
+// STYLE.md writes units as `[m²/s]` and citations as `[paper Eq (25)]`; they
+// are text, not intra-doc links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod atomic;
 pub mod beam;
 pub mod claims;

@@ -16,14 +16,14 @@ use ipmc3d::scene::{load_scene, run_scene, Scene};
 /// Verification harness for the closed-form 3D IPMC model of Annabestani et al.
 ///
 /// Without arguments, runs every scene in verify/scenes/ (see
-/// verify/scenes/README.md for the schema) and writes results/<scene>/.
+/// verify/scenes/README.md for the schema) and writes results/SCENE/.
 #[derive(Parser, Debug)]
 #[command(name = "verify", version, about, long_about = None)]
 struct Cli {
     /// Run only this scene file (JSON).
     #[arg(long, value_name = "FILE")]
     scene: Option<PathBuf>,
-    /// Output directory; each scene writes <DIR>/<scene name>/.
+    /// Output directory; each scene writes DIR/SCENE/ (report.json and PNGs).
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
     /// List the scenes (name, stages, file) and exit.
@@ -41,7 +41,8 @@ struct Cli {
 }
 
 fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let rd = std::fs::read_dir(dir).map_err(|e| format!("{}: cannot list scenes: {e}", dir.display()))?;
+    let rd = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: cannot list scenes: {e}", dir.display()))?;
     let mut files: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
@@ -60,7 +61,10 @@ fn main() -> ExitCode {
             eprintln!("error: --threads 0: allowed 1 or more");
             return ExitCode::from(2);
         }
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
             eprintln!("error: --threads {n}: {e}");
             return ExitCode::from(2);
         }
@@ -101,8 +105,14 @@ fn main() -> ExitCode {
     let mut failed = false;
     let mut totals = Vec::new();
     for (_, scene) in &scenes {
-        let bar = ProgressBar::with_draw_target(Some(scene.stages.len() as u64), ProgressDrawTarget::stderr());
-        bar.set_style(ProgressStyle::with_template("{prefix:>16} [{bar:20}] {pos}/{len} {msg} ({elapsed})").unwrap_or_else(|_| ProgressStyle::default_bar()));
+        let bar = ProgressBar::with_draw_target(
+            Some(scene.stages.len() as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>16} [{bar:20}] {pos}/{len} {msg} ({elapsed})")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
         bar.set_prefix(scene.name.clone());
         bar.enable_steady_tick(Duration::from_millis(200));
         let t0 = Instant::now();
@@ -119,7 +129,11 @@ fn main() -> ExitCode {
                 for e in &o.report.errors {
                     eprintln!("{}: stage {} failed: {}", scene.name, e.stage, e.message);
                 }
-                totals.push((scene.name.clone(), t0.elapsed().as_secs_f64(), o.report_file.display().to_string()));
+                totals.push((
+                    scene.name.clone(),
+                    t0.elapsed().as_secs_f64(),
+                    o.report_file.display().to_string(),
+                ));
                 for c in o.report.checks {
                     rows.push((scene.name.clone(), c));
                 }
@@ -130,18 +144,33 @@ fn main() -> ExitCode {
             }
         }
     }
-    println!("{:<18} {:<52} {:>12} {:>12} {:>5}", "scene", "check", "value", "limit", "pass");
+    println!(
+        "{:<18} {:<52} {:>12} {:>12} {:>5}",
+        "scene", "check", "value", "limit", "pass"
+    );
     for (scene, c) in &rows {
         let v = c.value.map_or("-".to_string(), |v| format!("{v:.4e}"));
         let l = c.limit.map_or("-".to_string(), |v| format!("{v:.1e}"));
-        println!("{:<18} {:<52} {:>12} {:>12} {:>5}", scene, truncate(&c.name, 52), v, l, if c.pass { "ok" } else { "FAIL" });
+        println!(
+            "{:<18} {:<52} {:>12} {:>12} {:>5}",
+            scene,
+            truncate(&c.name, 52),
+            v,
+            l,
+            if c.pass { "ok" } else { "FAIL" }
+        );
     }
     println!();
     for (name, secs, file) in &totals {
         println!("{name:<18} {secs:>8.2} s  {file}");
     }
     let fails = rows.iter().filter(|(_, c)| !c.pass).count();
-    println!("{} checks, {} passed, {} failed", rows.len(), rows.len() - fails, fails);
+    println!(
+        "{} checks, {} passed, {} failed",
+        rows.len(),
+        rows.len() - fails,
+        fails
+    );
     if failed {
         ExitCode::from(1)
     } else {

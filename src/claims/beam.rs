@@ -3,6 +3,7 @@
 use super::{Claim, LedgerInputs};
 use crate::beam::closed_form::{real_s_from, MReading, PaperOmega};
 use crate::beam::reference::circular_arc_tip;
+use crate::beam::z_form::omega_at_length;
 use crate::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
 use crate::error::Result;
 use crate::params::InertiaReading;
@@ -83,7 +84,7 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
             1e-8,
             "z form of Eq (63) + Eqs (71)–(72), tolerance 1e-12, against the arc-length elastica",
         ));
-        match z.omega_at_length {
+        match omega_at_length(&beam, &u, MomentCoordinate::DeformedZ, &tol)? {
             Some(w70) => out.push(Claim::measured(
                 &format!("evidence4_eq70_error_kl_{kl}"),
                 "70, 71",

@@ -30,7 +30,7 @@ use crate::error::{Error, Result};
 
 /// Upper limit on harmonics per axis (memory and run-time guard; the
 /// coefficient tensor holds harmonics³ numbers).
-pub const MAX_HARMONICS: usize = 512;
+pub const MAX_HARMONICS: usize = 256;
 
 /// All model parameters, SI units. Keys are the paper's symbols.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -308,7 +308,7 @@ mod tests {
                     ..Params::default()
                 },
                 "`harmonics`",
-                "1 ..= 512",
+                "1 ..= 256",
             ),
             (
                 Params {
@@ -316,7 +316,7 @@ mod tests {
                     ..Params::default()
                 },
                 "`harmonics`",
-                "1 ..= 512",
+                "1 ..= 256",
             ),
             (
                 Params {

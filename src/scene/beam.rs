@@ -10,7 +10,10 @@ use super::ctx::Ctx;
 use super::schema::BeamCase;
 use crate::beam::closed_form::PaperOmega;
 use crate::beam::reference::{circular_arc_tip, tip_load_elastica};
-use crate::beam::{shoot_tip_load, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate, Tabulated, Tolerance, Uniform};
+use crate::beam::{
+    shoot_tip_load, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate,
+    Tabulated, Tolerance, Uniform,
+};
 use crate::error::Result;
 use crate::model::paper_moment::PaperMoment;
 use crate::model::potential::Model;
@@ -18,7 +21,14 @@ use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::signal::VoltageInput;
 
 /// Check names this stage produces.
-pub const CHECKS: &[&str] = &["beam_arc_*", "beam_tip_load_*", "beam_tolerance_*", "beam_closed_form_*", "beam_trajectory_*", "beam_yi_*"];
+pub const CHECKS: &[&str] = &[
+    "beam_arc_*",
+    "beam_tip_load_*",
+    "beam_tolerance_*",
+    "beam_closed_form_*",
+    "beam_trajectory_*",
+    "beam_yi_*",
+];
 
 #[derive(Serialize)]
 struct TrajRow {
@@ -37,7 +47,14 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     let p = &s.params;
     let beam = Beam::from_params(p, s.beam.inertia)?;
     for r in crate::params::InertiaReading::ALL {
-        ctx.check(&format!("beam_yi_{}", r.name()), p.young * r.inertia(p.h, p.w, p.l), format!("YI with I of Eq (60) read as {} [N·m² for the standard reading]", r.name()));
+        ctx.check(
+            &format!("beam_yi_{}", r.name()),
+            p.young * r.inertia(p.h, p.w, p.l),
+            format!(
+                "YI with I of Eq (60) read as {} [N·m² for the standard reading]",
+                r.name()
+            ),
+        );
     }
     let tol = Tolerance::new(s.beam.tolerance)?;
     for case in &s.beam.cases {
@@ -67,8 +84,18 @@ fn uniform(ctx: &mut Ctx, beam: &Beam, kappa_l: &[f64], tol: &Tolerance) -> Resu
             worst_z = worst_z.max((zf.tip_x - x).abs() / scale);
         }
     }
-    ctx.check("beam_arc_error", worst, format!("max (|Δx| + |Δz|)/L of the arc-length tip against the exact arc over κL = {kappa_l:?}"));
-    ctx.check("beam_arc_z_form_error", worst_z, "max |Δx|/L of the z form (Eqs 63, 71–72) against the exact arc, κL < π/2");
+    ctx.check(
+        "beam_arc_error",
+        worst,
+        format!(
+            "max (|Δx| + |Δz|)/L of the arc-length tip against the exact arc over κL = {kappa_l:?}"
+        ),
+    );
+    ctx.check(
+        "beam_arc_z_form_error",
+        worst_z,
+        "max |Δx|/L of the z form (Eqs 63, 71–72) against the exact arc, κL < π/2",
+    );
     Ok(())
 }
 
@@ -79,11 +106,17 @@ fn tip_load(ctx: &mut Ctx, alpha: &[f64], tol: &Tolerance) -> Result<()> {
     for &a in alpha {
         let sol = shoot_tip_load(&beam, None, a, tol)?;
         let exact = tip_load_elastica(a)?;
-        let e = (sol.shape.tip_x - exact.x_over_l).abs().max((sol.shape.tip_z - exact.z_over_l).abs());
+        let e = (sol.shape.tip_x - exact.x_over_l)
+            .abs()
+            .max((sol.shape.tip_z - exact.z_over_l).abs());
         worst = worst.max(e);
         rows.push(serde_json::json!({"alpha": a, "x_over_l": sol.shape.tip_x, "exact_x_over_l": exact.x_over_l, "z_over_l": sol.shape.tip_z, "exact_z_over_l": exact.z_over_l, "iterations": sol.iterations, "residual": sol.residual}));
     }
-    ctx.check("beam_tip_load_error", worst, "max |Δ|/L of the shooting tip against the elliptic-integral elastica [Bisshopp1945]");
+    ctx.check(
+        "beam_tip_load_error",
+        worst,
+        "max |Δ|/L of the shooting tip against the elliptic-integral elastica [Bisshopp1945]",
+    );
     ctx.series("beam", "tip_load", &rows)
 }
 
@@ -101,15 +134,27 @@ fn sweep(ctx: &mut Ctx, tolerances: &[f64]) -> Result<()> {
         errs.push((shape.tip_x - x).abs().max(1e-17));
     }
     let monotone = errs.windows(2).all(|w| w[1] <= w[0] * 1.5);
-    ctx.check_holds("beam_tolerance_monotone", monotone, format!("tip error vs requested tolerance {tolerances:?}: {errs:?}"));
-    ctx.series("beam", "tolerance_sweep", &serde_json::json!({"tolerance": tolerances, "error": errs, "seconds": secs}))?;
+    ctx.check_holds(
+        "beam_tolerance_monotone",
+        monotone,
+        format!("tip error vs requested tolerance {tolerances:?}: {errs:?}"),
+    );
+    ctx.series(
+        "beam",
+        "tolerance_sweep",
+        &serde_json::json!({"tolerance": tolerances, "error": errs, "seconds": secs}),
+    )?;
     let spec = LinesSpec {
         title: "Elastica tip error vs requested tolerance (κL = 2)".into(),
         x_label: "relative tolerance".into(),
         y_label: "|x_tip − exact| / L".into(),
         x_scale: Scale::Log,
         y_scale: Scale::Log,
-        series: vec![LineSeries::new("Dormand–Prince 5(4), arc length", tolerances.to_vec(), errs)],
+        series: vec![LineSeries::new(
+            "Dormand–Prince 5(4), arc length",
+            tolerances.to_vec(),
+            errs,
+        )],
         ..LinesSpec::default()
     };
     let path = ctx.plot("beam_tolerance.png");
@@ -121,7 +166,9 @@ fn closed_form(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result
     let m = Uniform::new(moment)?;
     let mut rows = Vec::new();
     for &t in times {
-        match PaperOmega::new(&s.params, beam.yi, &m, s.beam.m_reading, t).and_then(|w| w.check(beam.length, 32)) {
+        match PaperOmega::new(&s.params, beam.yi, &m, s.beam.m_reading, t)
+            .and_then(|w| w.check(beam.length, 32))
+        {
             Ok(c) => {
                 let rel = c.max_residual / c.curvature_scale.max(f64::MIN_POSITIVE);
                 rows.push(serde_json::json!({"t": t, "eq63_relative_residual": rel, "omega0": c.omega0, "slope0": c.slope0}));
@@ -129,7 +176,11 @@ fn closed_form(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result
             }
             Err(e) => {
                 rows.push(serde_json::json!({"t": t, "refused": e.to_string()}));
-                ctx.check_holds(&format!("beam_closed_form_refused_t{t}"), true, format!("typed refusal: {e}"));
+                ctx.check_holds(
+                    &format!("beam_closed_form_refused_t{t}"),
+                    true,
+                    format!("typed refusal: {e}"),
+                );
             }
         }
     }
@@ -139,7 +190,11 @@ fn closed_form(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result
 fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
-    let inputs: Vec<VoltageInput> = if inputs.is_empty() { vec![s.input] } else { inputs.to_vec() };
+    let inputs: Vec<VoltageInput> = if inputs.is_empty() {
+        vec![s.input]
+    } else {
+        inputs.to_vec()
+    };
     let tol = Tolerance::new(s.beam.tolerance)?;
     let zs: Vec<f64> = (0..=32).map(|i| p.l * i as f64 / 32.0).collect();
     let mut rows = Vec::new();
@@ -150,34 +205,96 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
         let printed = PaperMoment::new(p, model.derived(), s.model.eq53);
         for &t in times {
             let v = input.at(t);
-            let eq51: Vec<f64> = zs.iter().map(|&z| model.moment_separable(z, t)).collect::<Result<_>>()?;
-            let tip51 = Tabulated::new(zs.clone(), eq51, Interpolation::CubicNatural).and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol)).map(|sh| sh.tip_x).ok();
+            let eq51: Vec<f64> = zs
+                .iter()
+                .map(|&z| model.moment_separable(z, t))
+                .collect::<Result<_>>()?;
+            let tip51 = Tabulated::new(zs.clone(), eq51, Interpolation::CubicNatural)
+                .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
+                .map(|sh| sh.tip_x)
+                .ok();
             let eq52: Result<Vec<f64>> = zs.iter().map(|&z| printed.eq52(z, v)).collect();
-            let tip52 = eq52.and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural)).and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol)).map(|sh| sh.tip_x).ok();
-            let eq52_table = zs.iter().map(|&z| printed.eq52(z, v)).collect::<Result<Vec<f64>>>().and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural));
-            let (tip71, refusal) = match eq52_table.and_then(|m| PaperOmega::new(p, beam.yi, &m, s.beam.m_reading, t).and_then(|w| w.tip_eq71(beam.length))) {
+            let tip52 = eq52
+                .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural))
+                .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
+                .map(|sh| sh.tip_x)
+                .ok();
+            let eq52_table = zs
+                .iter()
+                .map(|&z| printed.eq52(z, v))
+                .collect::<Result<Vec<f64>>>()
+                .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural));
+            let (tip71, refusal) = match eq52_table.and_then(|m| {
+                PaperOmega::new(p, beam.yi, &m, s.beam.m_reading, t)
+                    .and_then(|w| w.tip_eq71(beam.length))
+            }) {
                 Ok((_, d)) => (Some(d), None),
                 Err(e) => (None, Some(e.to_string())),
             };
-            rows.push(TrajRow { input: name.clone(), t, v, tip_eq51: tip51, tip_eq52: tip52, tip_eq71: tip71, refusal_eq71: refusal });
+            rows.push(TrajRow {
+                input: name.clone(),
+                t,
+                v,
+                tip_eq51: tip51,
+                tip_eq52: tip52,
+                tip_eq71: tip71,
+                refusal_eq71: refusal,
+            });
         }
         let r: Vec<&TrajRow> = rows.iter().filter(|r| r.input == name).collect();
         let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
-        let pick = |f: fn(&TrajRow) -> Option<f64>| r.iter().map(|x| f(x).unwrap_or(f64::NAN)).collect::<Vec<f64>>();
-        let mut a = LineSeries::new(format!("{name}: shooting, M of Eq 51"), tt.clone(), pick(|x| x.tip_eq51));
+        let pick = |f: fn(&TrajRow) -> Option<f64>| {
+            r.iter()
+                .map(|x| f(x).unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>()
+        };
+        let mut a = LineSeries::new(
+            format!("{name}: shooting, M of Eq 51"),
+            tt.clone(),
+            pick(|x| x.tip_eq51),
+        );
         a.markers = false;
-        let mut b = LineSeries::new(format!("{name}: shooting, M of Eq 52 (printed)"), tt.clone(), pick(|x| x.tip_eq52));
+        let mut b = LineSeries::new(
+            format!("{name}: shooting, M of Eq 52 (printed)"),
+            tt.clone(),
+            pick(|x| x.tip_eq52),
+        );
         b.markers = false;
         b.dashed = true;
-        let c = LineSeries::new(format!("{name}: closed form Eqs 64–72"), tt, pick(|x| x.tip_eq71));
+        let c = LineSeries::new(
+            format!("{name}: closed form Eqs 64–72"),
+            tt,
+            pick(|x| x.tip_eq71),
+        );
         lines_out.extend([a, b, c]);
         let refused = r.iter().filter(|x| x.refusal_eq71.is_some()).count();
-        ctx.check(&format!("beam_trajectory_{name}_closed_form_refused"), refused as f64, format!("times (of {}) at which Eqs 64–72 have no real value; first reason: {}", r.len(), r.iter().find_map(|x| x.refusal_eq71.clone()).unwrap_or_default()));
-        let peak = r.iter().filter_map(|x| x.tip_eq51).fold(0.0f64, |m, v| m.max(v.abs()));
-        ctx.check(&format!("beam_trajectory_{name}_peak_tip_eq51"), peak, "peak |tip deflection| [m] driven by the model's moment (Eq 51)");
+        ctx.check(
+            &format!("beam_trajectory_{name}_closed_form_refused"),
+            refused as f64,
+            format!(
+                "times (of {}) at which Eqs 64–72 have no real value; first reason: {}",
+                r.len(),
+                r.iter()
+                    .find_map(|x| x.refusal_eq71.clone())
+                    .unwrap_or_default()
+            ),
+        );
+        let peak = r
+            .iter()
+            .filter_map(|x| x.tip_eq51)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        ctx.check(
+            &format!("beam_trajectory_{name}_peak_tip_eq51"),
+            peak,
+            "peak |tip deflection| [m] driven by the model's moment (Eq 51)",
+        );
     }
     let spec = LinesSpec {
-        title: format!("Tip trajectories ({}; YI = {:.3e})", s.beam.coordinate.name(), beam.yi),
+        title: format!(
+            "Tip trajectories ({}; YI = {:.3e})",
+            s.beam.coordinate.name(),
+            beam.yi
+        ),
         x_label: "t [s]".into(),
         y_label: "tip deflection [m]".into(),
         x_scale: Scale::Linear,

@@ -15,7 +15,11 @@ pub const CHECKS: &[&str] = &["claim_*", "claims_counted"];
 /// Runs the ledger.
 pub fn run(ctx: &mut Ctx) -> Result<()> {
     let s = ctx.scene;
-    let claims = ledger(&LedgerInputs { params: s.params.clone(), input: s.input, options: s.model })?;
+    let claims = ledger(&LedgerInputs {
+        params: s.params.clone(),
+        input: s.input,
+        options: s.model,
+    })?;
     let (mut holds, mut fails, mut undefined) = (0, 0, 0);
     for c in &claims {
         let verdict = match c.verdict {
@@ -32,7 +36,10 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
                 "UNDEFINED"
             }
         };
-        let note = format!("{verdict} [Eq {}] {} — {}", c.equation, c.statement, c.detail);
+        let note = format!(
+            "{verdict} [Eq {}] {} — {}",
+            c.equation, c.statement, c.detail
+        );
         match c.residual {
             Some(r) => ctx.check(&format!("claim_{}", c.id), r, note),
             None => ctx.check_holds(&format!("claim_{}", c.id), true, note),
@@ -41,7 +48,10 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     ctx.check_holds(
         "claims_counted",
         true,
-        format!("{} claims: {holds} hold, {fails} fail, {undefined} undefined", claims.len()),
+        format!(
+            "{} claims: {holds} hold, {fails} fail, {undefined} undefined",
+            claims.len()
+        ),
     );
     ctx.series("claims", "claims", &claims)
 }

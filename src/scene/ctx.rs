@@ -63,11 +63,19 @@ impl<'a> Ctx<'a> {
 
     /// Records `key` = `value` at probe `probe`.
     pub fn probe_value(&mut self, probe: &str, key: &str, value: f64) {
-        self.probes.entry(probe.to_string()).or_default().insert(key.to_string(), value);
+        self.probes
+            .entry(probe.to_string())
+            .or_default()
+            .insert(key.to_string(), value);
     }
 
     /// Records the numbers behind a plot.
-    pub fn series<T: serde::Serialize + ?Sized>(&mut self, stage: &str, name: &str, data: &T) -> Result<()> {
+    pub fn series<T: serde::Serialize + ?Sized>(
+        &mut self,
+        stage: &str,
+        name: &str,
+        data: &T,
+    ) -> Result<()> {
         self.report.add_series(stage, name, data)
     }
 }

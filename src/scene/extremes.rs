@@ -28,23 +28,44 @@ struct Outcome {
 }
 
 /// One step: `Ok(v)` must be finite; `Err` must be a typed refusal.
-fn step(out: &mut Vec<Outcome>, case: &str, name: &'static str, f: impl FnOnce() -> Result<f64>) -> bool {
+fn step(
+    out: &mut Vec<Outcome>,
+    case: &str,
+    name: &'static str,
+    f: impl FnOnce() -> Result<f64>,
+) -> bool {
     let r = catch_unwind(AssertUnwindSafe(f));
     let (ok, value, refusal) = match r {
         Ok(Ok(v)) if v.is_finite() => (true, Some(v), None),
         Ok(Ok(v)) => (false, None, Some(format!("non-finite value {v}"))),
         // A refusal must be about the domain, not an overflow caught late.
-        Ok(Err(e)) => (!matches!(e, Error::NonFinite { .. }), None, Some(e.to_string())),
+        Ok(Err(e)) => (
+            !matches!(e, Error::NonFinite { .. }),
+            None,
+            Some(e.to_string()),
+        ),
         Err(_) => (false, None, Some("panicked".to_string())),
     };
-    out.push(Outcome { case: case.to_string(), step: name, value, refusal });
+    out.push(Outcome {
+        case: case.to_string(),
+        step: name,
+        value,
+        refusal,
+    });
     ok
 }
 
 fn case_params(base: &Params, case: &ExtremeCase) -> Result<Params> {
-    let mut v = serde_json::to_value(base).map_err(|e| Error::invalid("params", e, "serializable"))?;
+    let mut v =
+        serde_json::to_value(base).map_err(|e| Error::invalid("params", e, "serializable"))?;
     merge_patch(&mut v, &case.params);
-    let p: Params = serde_json::from_value(v).map_err(|e| Error::invalid(&format!("extremes.{}.params", case.name), e, "valid parameters"))?;
+    let p: Params = serde_json::from_value(v).map_err(|e| {
+        Error::invalid(
+            &format!("extremes.{}.params", case.name),
+            e,
+            "valid parameters",
+        )
+    })?;
     Ok(p)
 }
 
@@ -58,7 +79,12 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         let params = case_params(&s.params, case);
         let input = case.input.unwrap_or(s.input);
         let mut ok = true;
-        ok &= step(&mut out, name, "params", || params.as_ref().map(|_| 0.0).map_err(|e| Error::invalid("params", e, "valid")));
+        ok &= step(&mut out, name, "params", || {
+            params
+                .as_ref()
+                .map(|_| 0.0)
+                .map_err(|e| Error::invalid("params", e, "valid"))
+        });
         if let Ok(p) = &params {
             ok &= step(&mut out, name, "model_phi", || {
                 let m = Model::new(p, input, s.model)?;
@@ -71,28 +97,47 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
                 }
                 Ok(worst)
             });
-            ok &= step(&mut out, name, "model_moment_eq51", || Model::new(p, input, s.model)?.moment_separable(0.5 * p.l, 0.7));
+            ok &= step(&mut out, name, "model_moment_eq51", || {
+                Model::new(p, input, s.model)?.moment_separable(0.5 * p.l, 0.7)
+            });
             let m = case.moment;
             ok &= step(&mut out, name, "beam_arc_length_tip", || {
                 let beam = Beam::from_params(p, s.beam.inertia)?;
                 let moment = m.unwrap_or(1e-9);
-                Ok(solve_arc_length(&beam, &Uniform::new(moment)?, MomentCoordinate::MaterialArcLength, &Tolerance::new(1e-10)?)?.tip_x)
+                Ok(solve_arc_length(
+                    &beam,
+                    &Uniform::new(moment)?,
+                    MomentCoordinate::MaterialArcLength,
+                    &Tolerance::new(1e-10)?,
+                )?
+                .tip_x)
             });
             ok &= step(&mut out, name, "beam_z_form_tip", || {
                 let beam = Beam::from_params(p, s.beam.inertia)?;
-                Ok(solve_z_form(&beam, &Uniform::new(m.unwrap_or(1e-9))?, MomentCoordinate::DeformedZ, &Tolerance::new(1e-10)?)?.tip_x)
+                Ok(solve_z_form(
+                    &beam,
+                    &Uniform::new(m.unwrap_or(1e-9))?,
+                    MomentCoordinate::DeformedZ,
+                    &Tolerance::new(1e-10)?,
+                )?
+                .tip_x)
             });
             ok &= step(&mut out, name, "closed_form_eq71_tip", || {
                 let beam = Beam::from_params(p, s.beam.inertia)?;
                 let u = Uniform::new(m.unwrap_or(1e-9))?;
-                Ok(PaperOmega::new(p, beam.yi, &u, s.beam.m_reading, 600.0)?.tip_eq71(beam.length)?.1)
+                Ok(PaperOmega::new(p, beam.yi, &u, s.beam.m_reading, 600.0)?
+                    .tip_eq71(beam.length)?
+                    .1)
             });
         }
-        let summary: Vec<String> = out[before..].iter().map(|o| match (&o.value, &o.refusal) {
-            (Some(v), _) => format!("{}: {v:.3e}", o.step),
-            (None, Some(r)) => format!("{}: refused ({r})", o.step),
-            _ => o.step.to_string(),
-        }).collect();
+        let summary: Vec<String> = out[before..]
+            .iter()
+            .map(|o| match (&o.value, &o.refusal) {
+                (Some(v), _) => format!("{}: {v:.3e}", o.step),
+                (None, Some(r)) => format!("{}: refused ({r})", o.step),
+                _ => o.step.to_string(),
+            })
+            .collect();
         ctx.check_holds(&format!("extremes_{name}"), ok, summary.join("; "));
     }
     ctx.series("extremes", "extremes", &out)

@@ -20,7 +20,13 @@ use crate::model::potential::Model;
 use crate::plot::{heatmap, lines, HeatmapSpec, LineSeries, LinesSpec, ReferenceSlope, Scale};
 
 /// Check names this stage produces.
-pub const CHECKS: &[&str] = &["fd_mms_order_*", "fd_mms_error_*", "fd_model_order_*", "fd_model_error_*", "fd_charge_drift"];
+pub const CHECKS: &[&str] = &[
+    "fd_mms_order_*",
+    "fd_mms_error_*",
+    "fd_model_order_*",
+    "fd_model_error_*",
+    "fd_charge_drift",
+];
 
 #[derive(Serialize)]
 struct Level {
@@ -36,7 +42,15 @@ struct Level {
 }
 
 fn h_max(g: &Grid) -> f64 {
-    g.axes().iter().map(|a| a.nodes().windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)).fold(0.0, f64::max)
+    g.axes()
+        .iter()
+        .map(|a| {
+            a.nodes()
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Observed order from the last pair of levels.
@@ -50,15 +64,39 @@ fn order(e: &[f64], h: &[f64]) -> f64 {
 
 fn run_options(ctx: &Ctx, level: usize, t_out: Vec<f64>) -> RunOptions {
     let fd = &ctx.scene.fd;
-    let refine = if fd.refine_dt { (fd.grids[level][0] as f64 / fd.grids[0][0] as f64).max(1.0) } else { 1.0 };
-    RunOptions { scheme: fd.scheme, dt: fd.dt / refine, output_times: t_out, probes: vec![], solver: fd.solver }
+    let refine = if fd.refine_dt {
+        (fd.grids[level][0] as f64 / fd.grids[0][0] as f64).max(1.0)
+    } else {
+        1.0
+    };
+    RunOptions {
+        scheme: fd.scheme,
+        dt: fd.dt / refine,
+        output_times: t_out,
+        probes: vec![],
+        solver: fd.solver,
+    }
 }
 
 /// |a − b| on the x–z slice through the node nearest y, and the y–z slice nearest x.
-pub(super) fn error_maps(ctx: &mut Ctx, grid: &Grid, fd: &Array3<f64>, model: &Array3<f64>, tag: &str) -> Result<()> {
+pub(super) fn error_maps(
+    ctx: &mut Ctx,
+    grid: &Grid,
+    fd: &Array3<f64>,
+    model: &Array3<f64>,
+    tag: &str,
+) -> Result<()> {
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let jy = ys.len() / 2;
-    let ix = xs.iter().enumerate().min_by(|a, b| (a.1 - 0.5 * xs[xs.len() - 1]).abs().total_cmp(&(b.1 - 0.5 * xs[xs.len() - 1]).abs())).map_or(0, |v| v.0);
+    let ix = xs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - 0.5 * xs[xs.len() - 1])
+                .abs()
+                .total_cmp(&(b.1 - 0.5 * xs[xs.len() - 1]).abs())
+        })
+        .map_or(0, |v| v.0);
     let mut xz = Vec::with_capacity(xs.len() * zs.len());
     for k in 0..zs.len() {
         for i in 0..xs.len() {
@@ -72,7 +110,10 @@ pub(super) fn error_maps(ctx: &mut Ctx, grid: &Grid, fd: &Array3<f64>, model: &A
         }
     }
     let xz_spec = HeatmapSpec {
-        title: format!("|φ_model − φ_FD| on the x–z slice y = {:.3} mm ({tag})", ys[jy] * 1e3),
+        title: format!(
+            "|φ_model − φ_FD| on the x–z slice y = {:.3} mm ({tag})",
+            ys[jy] * 1e3
+        ),
         x_label: "x [µm]".into(),
         y_label: "z [mm]".into(),
         value_label: "|φ_model − φ_FD| [V]".into(),
@@ -84,7 +125,10 @@ pub(super) fn error_maps(ctx: &mut Ctx, grid: &Grid, fd: &Array3<f64>, model: &A
         ..HeatmapSpec::default()
     };
     let yz_spec = HeatmapSpec {
-        title: format!("|φ_model − φ_FD| on the y–z slice x = {:.2} µm ({tag})", xs[ix] * 1e6),
+        title: format!(
+            "|φ_model − φ_FD| on the y–z slice x = {:.2} µm ({tag})",
+            xs[ix] * 1e6
+        ),
         x_label: "y [mm]".into(),
         y_label: "z [mm]".into(),
         value_label: "|φ_model − φ_FD| [V]".into(),
@@ -105,14 +149,22 @@ pub(super) fn error_maps(ctx: &mut Ctx, grid: &Grid, fd: &Array3<f64>, model: &A
 
 fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Model) -> Result<()> {
     for pr in ctx.scene.probes.clone() {
-        if let Some(n) = sol.times.iter().position(|t| (t - pr.t).abs() <= 1e-12 * (1.0 + pr.t)) {
+        if let Some(n) = sol
+            .times
+            .iter()
+            .position(|t| (t - pr.t).abs() <= 1e-12 * (1.0 + pr.t))
+        {
             let phi = probe::interpolate(grid, &sol.phi[n], pr.x, pr.y, pr.z)?;
             let psi = probe::interpolate(grid, &sol.psi[n], pr.x, pr.y, pr.z)?;
             let p = model.params();
             ctx.probe_value(&pr.name, "phi_fd", phi);
             ctx.probe_value(&pr.name, "psi_fd", psi);
             ctx.probe_value(&pr.name, "rho_fd", -p.kappa_e * psi);
-            ctx.probe_value(&pr.name, "c_plus_fd", p.c_minus - p.kappa_e / p.faraday * psi);
+            ctx.probe_value(
+                &pr.name,
+                "c_plus_fd",
+                p.c_minus - p.kappa_e / p.faraday * psi,
+            );
         }
     }
     Ok(())
@@ -126,7 +178,11 @@ pub fn model_probes(ctx: &mut Ctx, model: &Model) -> Result<()> {
         ctx.probe_value(&pr.name, "psi_model", v.psi);
         ctx.probe_value(&pr.name, "rho_model", v.rho);
         ctx.probe_value(&pr.name, "c_plus_model", v.c_plus);
-        ctx.probe_value(&pr.name, "sigma_model", model.sigma(Point::new(pr.x, pr.y, pr.z, pr.t))?);
+        ctx.probe_value(
+            &pr.name,
+            "sigma_model",
+            model.sigma(Point::new(pr.x, pr.y, pr.z, pr.t))?,
+        );
     }
     Ok(())
 }
@@ -144,7 +200,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
 
 fn output_times(ctx: &Ctx) -> Vec<f64> {
     let t_end = ctx.scene.fd.t_end;
-    let mut t: Vec<f64> = ctx.scene.probes.iter().map(|p| p.t).filter(|&t| t <= t_end).collect();
+    let mut t: Vec<f64> = ctx
+        .scene
+        .probes
+        .iter()
+        .map(|p| p.t)
+        .filter(|&t| t <= t_end)
+        .collect();
     t.push(t_end);
     t.sort_by(f64::total_cmp);
     t.dedup();
@@ -158,7 +220,16 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let t_end = fd.t_end;
     // A manufactured field with one to two wavelengths per axis, decaying on 1/K.
     let k = model.derived().k;
-    let mms = Mms::new(p, [1.3 * std::f64::consts::PI / (2.0 * p.h), 1.1 * std::f64::consts::PI / p.w, 0.9 * std::f64::consts::PI / p.l], [0.3, 0.5, 0.7], 0.5 * k);
+    let mms = Mms::new(
+        p,
+        [
+            1.3 * std::f64::consts::PI / (2.0 * p.h),
+            1.1 * std::f64::consts::PI / p.w,
+            0.9 * std::f64::consts::PI / p.l,
+        ],
+        [0.3, 0.5, 0.7],
+        0.5 * k,
+    );
     let mut levels = Vec::new();
     let mut finest = None;
     for (i, cells) in fd.grids.iter().enumerate() {
@@ -167,7 +238,10 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
             let o = run_options(ctx, i, vec![t_end]);
             let sol = integrate(&grid, p, BoundaryFamily::Verification { field: &mms }, &o)?;
             let f = |q: Point| mms.phi(q);
-            (max_error(&grid, &sol.phi[0], t_end, &f), l2_error(&grid, &sol.phi[0], t_end, &f))
+            (
+                max_error(&grid, &sol.phi[0], t_end, &f),
+                l2_error(&grid, &sol.phi[0], t_end, &f),
+            )
         } else {
             (f64::NAN, f64::NAN)
         };
@@ -196,12 +270,24 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let col = |f: fn(&Level) -> f64| levels.iter().map(f).collect::<Vec<f64>>();
     if fd.manufactured {
         ctx.check("fd_mms_order_max", order(&col(|l| l.mms_max), &hs), "observed order of the FD on a manufactured solution (max norm), last pair of grids; declared 2");
-        ctx.check("fd_mms_order_l2", order(&col(|l| l.mms_l2), &hs), "observed order, volume-weighted L2 norm; declared 2");
-        ctx.check("fd_mms_error_max", col(|l| l.mms_max)[levels.len() - 1], "max |φ_FD − φ_MMS| on the finest grid [V]");
+        ctx.check(
+            "fd_mms_order_l2",
+            order(&col(|l| l.mms_l2), &hs),
+            "observed order, volume-weighted L2 norm; declared 2",
+        );
+        ctx.check(
+            "fd_mms_error_max",
+            col(|l| l.mms_max)[levels.len() - 1],
+            "max |φ_FD − φ_MMS| on the finest grid [V]",
+        );
     }
     let rel = model_scale(model, t_end)?;
     ctx.check("fd_model_order_max", order(&col(|l| l.model_max), &hs), "observed order of |φ_FD − φ_model| (max); ≈ 2 iff the model solves Eq (16), ≈ 0 when its defect dominates");
-    ctx.check("fd_model_error_max", col(|l| l.model_max)[levels.len() - 1] / rel, "max |φ_FD − φ_model| / max |φ_model| on the finest grid");
+    ctx.check(
+        "fd_model_error_max",
+        col(|l| l.model_max)[levels.len() - 1] / rel,
+        "max |φ_FD − φ_model| / max |φ_model| on the finest grid",
+    );
     let mut series = vec![
         LineSeries::new("|φ_FD − φ_model| max", hs.clone(), col(|l| l.model_max)),
         LineSeries::new("|φ_FD − φ_model| L2", hs.clone(), col(|l| l.model_l2)),
@@ -210,15 +296,26 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
         series.push(LineSeries::new("MMS max", hs.clone(), col(|l| l.mms_max)));
         series.push(LineSeries::new("MMS L2", hs.clone(), col(|l| l.mms_l2)));
     }
-    let anchor = if fd.manufactured { col(|l| l.mms_max)[0] } else { col(|l| l.model_max)[0] };
+    let anchor = if fd.manufactured {
+        col(|l| l.mms_max)[0]
+    } else {
+        col(|l| l.model_max)[0]
+    };
     let spec = LinesSpec {
-        title: format!("FD observed order ({}, verification family)", fd.scheme.name()),
+        title: format!(
+            "FD observed order ({}, verification family)",
+            fd.scheme.name()
+        ),
         x_label: "largest cell h [m]".into(),
         y_label: "error [V]".into(),
         x_scale: Scale::Log,
         y_scale: Scale::Log,
         series,
-        reference_slopes: vec![ReferenceSlope { order: 2.0, anchor_x: hs[0], anchor_y: anchor }],
+        reference_slopes: vec![ReferenceSlope {
+            order: 2.0,
+            anchor_x: hs[0],
+            anchor_y: anchor,
+        }],
         size: None,
     };
     let path = ctx.plot("order.png");
@@ -233,11 +330,13 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
 /// max |φ_model| over a coarse sample, the scale of relative errors.
 pub fn model_scale(model: &Model, t: f64) -> Result<f64> {
     let p = model.params();
-    let xs: Vec<f64> = (0..=16).map(|i| -p.h + 2.0 * p.h * i as f64 / 16.0).collect();
+    let xs: Vec<f64> = (0..=16)
+        .map(|i| -p.h + 2.0 * p.h * i as f64 / 16.0)
+        .collect();
     let ys: Vec<f64> = (0..=8).map(|i| p.w * i as f64 / 8.0).collect();
     let zs: Vec<f64> = (0..=8).map(|i| p.l * i as f64 / 8.0).collect();
     let g = model.grid(&xs, &ys, &zs, t, false)?;
-    Ok(g.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE))
+    Ok(g.iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE))
 }
-
-

@@ -52,11 +52,13 @@ pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f6
     let mut out = Vec::with_capacity(zs.len());
     for k in 0..zs.len() {
         let mut m = 0.0;
-        for j in 0..ys.len() {
-            for i in 0..xs.len() {
+        for (j, wy) in vy.iter().enumerate() {
+            for (i, (wx, x)) in vx.iter().zip(xs).enumerate() {
                 let q = [i, j, k];
-                let dot = p.r_m * derivative(psi, xs, 0, q) + p.r_ew * derivative(psi, ys, 1, q) + p.r_el * derivative(psi, zs, 2, q);
-                m += vx[i] * vy[j] * xs[i] * pre * dot;
+                let dot = p.r_m * derivative(psi, xs, 0, q)
+                    + p.r_ew * derivative(psi, ys, 1, q)
+                    + p.r_el * derivative(psi, zs, 2, q);
+                m += wx * wy * x * pre * dot;
             }
         }
         out.push(finite("fd", "M_zy of the FD field", m)?);
@@ -72,7 +74,8 @@ fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) 
     match r {
         Ok(shape) => Some(shape.tip_x),
         Err(e) => {
-            ctx.report.push_error(&format!("fd.tip_{what} at t = {t} s"), &e);
+            ctx.report
+                .push_error(&format!("fd.tip_{what} at t = {t} s"), &e);
             None
         }
     }
@@ -89,15 +92,41 @@ pub fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     times.push(fd.t_end);
     times.sort_by(f64::total_cmp);
     times.dedup();
-    let o = RunOptions { scheme: fd.scheme, dt: fd.dt, output_times: times.clone(), probes: vec![], solver: fd.solver };
-    let sol = integrate(&grid, p, BoundaryFamily::Physical { input: s.input, attenuate: fd.attenuate }, &o)?;
-    let last = sol.phi.len() - 1;
+    let o = RunOptions {
+        scheme: fd.scheme,
+        dt: fd.dt,
+        output_times: times.clone(),
+        probes: vec![],
+        solver: fd.solver,
+    };
+    let sol = integrate(
+        &grid,
+        p,
+        BoundaryFamily::Physical {
+            input: s.input,
+            attenuate: fd.attenuate,
+        },
+        &o,
+    )?;
+    // Compare at the output time of largest |V_I| (the field vanishes with V_I).
+    let peak = (0..sol.times.len())
+        .max_by(|&a, &b| {
+            s.input
+                .at(sol.times[a])
+                .abs()
+                .total_cmp(&s.input.at(sol.times[b]).abs())
+        })
+        .unwrap_or(0);
+    let t_peak = sol.times[peak];
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
-    let reference = model.grid(xs, ys, zs, fd.t_end, false)?;
-    let scale = super::fd::model_scale(model, fd.t_end)?.max(0.5 * s.input.at(fd.t_end).abs());
-    let err = sol.phi[last].iter().zip(reference.iter()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    ctx.check("fd_model_error_max", err / scale, format!("max |φ_FD − φ_model| / max(|φ_model|, |V_I|/2) at t = {} s, physical family on {}×{}×{} cells", fd.t_end, cells[0], cells[1], cells[2]));
-    fd_error_maps(ctx, &grid, &sol.phi[last], &reference, "physical")?;
+    let reference = model.grid(xs, ys, zs, t_peak, false)?;
+    let scale = (0.5 * s.input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
+    let err = sol.phi[peak]
+        .iter()
+        .zip(reference.iter())
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    ctx.check("fd_model_error_max", err / scale, format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]));
+    fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
 
     // Charge Σ V ψ: conserved by blocking electrodes.
     let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
@@ -119,18 +148,40 @@ pub fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             drift = drift.max(q.abs() / a);
         }
         let m_fd = fd_moment(model, &grid, &sol.psi[n])?;
-        let m_model: Vec<f64> = zs.iter().map(|&z| model.moment_separable(z, t)).collect::<Result<_>>()?;
+        let m_model: Vec<f64> = zs
+            .iter()
+            .map(|&z| model.moment_separable(z, t))
+            .collect::<Result<_>>()?;
         let tip_fd = tip(ctx, &beam, zs, m_fd, "fd", t);
         let tip_model = tip(ctx, &beam, zs, m_model, "model", t);
-        rows.push(TipRow { t, v: s.input.at(t), charge: q, tip_fd, tip_model });
+        rows.push(TipRow {
+            t,
+            v: s.input.at(t),
+            charge: q,
+            tip_fd,
+            tip_model,
+        });
     }
     ctx.check("fd_charge_drift", drift, "max over output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
     let series = vec![
-        LineSeries::new("tip, FD moment (Eq 51 on ψ_FD)", rows.iter().map(|r| r.t).collect(), rows.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect()),
-        LineSeries::new("tip, model moment (Eq 51)", rows.iter().map(|r| r.t).collect(), rows.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect()),
+        LineSeries::new(
+            "tip, FD moment (Eq 51 on ψ_FD)",
+            rows.iter().map(|r| r.t).collect(),
+            rows.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
+        ),
+        LineSeries::new(
+            "tip, model moment (Eq 51)",
+            rows.iter().map(|r| r.t).collect(),
+            rows.iter()
+                .map(|r| r.tip_model.unwrap_or(f64::NAN))
+                .collect(),
+        ),
     ];
     let spec = LinesSpec {
-        title: format!("Tip deflection, physical FD vs model ({})", s.beam.coordinate.name()),
+        title: format!(
+            "Tip deflection, physical FD vs model ({})",
+            s.beam.coordinate.name()
+        ),
         x_label: "t [s]".into(),
         y_label: "tip deflection x(L) [m]".into(),
         x_scale: Scale::Linear,

@@ -59,7 +59,10 @@ pub struct SceneOutcome {
 /// is told each stage's name as it starts.
 pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<SceneOutcome> {
     let dir = out.join(&scene.name);
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+        path: dir.clone(),
+        source,
+    })?;
     remove_stale_temps(&dir)?;
     let mut ctx = Ctx::new(scene, &dir);
     ctx.report.set_params(&scene.params)?;
@@ -84,9 +87,11 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
                 ctx.check_holds(&name, false, e.to_string());
             }
         }
-        ctx.report.set_seconds(stage.name(), t0.elapsed().as_secs_f64())?;
+        ctx.report
+            .set_seconds(stage.name(), t0.elapsed().as_secs_f64())?;
     }
-    ctx.report.set_seconds("total", total.elapsed().as_secs_f64())?;
+    ctx.report
+        .set_seconds("total", total.elapsed().as_secs_f64())?;
     // A tolerance given for a check no stage produced is a failure, not silence.
     let missing: Vec<String> = scene
         .checks
@@ -95,15 +100,30 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
         .cloned()
         .collect();
     for k in missing {
-        ctx.check_holds(&k, false, "not computed (its stage failed or did not produce it)");
+        ctx.check_holds(
+            &k,
+            false,
+            "not computed (its stage failed or did not produce it)",
+        );
     }
     for pr in &scene.probes {
         let values = ctx.probes.remove(&pr.name).unwrap_or_default();
         ctx.report.add_probe(
             "probes",
-            ProbeResult { name: pr.name.clone(), x: pr.x, y: pr.y, z: pr.z, t: pr.t, values },
+            ProbeResult {
+                name: pr.name.clone(),
+                x: pr.x,
+                y: pr.y,
+                z: pr.z,
+                t: pr.t,
+                values,
+            },
         )?;
     }
     let report_file = ctx.report.write(&dir)?;
-    Ok(SceneOutcome { report: ctx.report, dir, report_file })
+    Ok(SceneOutcome {
+        report: ctx.report,
+        dir,
+        report_file,
+    })
 }

@@ -263,7 +263,9 @@ pub struct StabilityConfig {
 impl Default for StabilityConfig {
     fn default() -> Self {
         StabilityConfig {
-            k_dt: (0..=32).map(|i| 10f64.powf(-2.0 + 0.25 * i as f64)).collect(),
+            k_dt: (0..=32)
+                .map(|i| 10f64.powf(-2.0 + 0.25 * i as f64))
+                .collect(),
             cells: 32,
         }
     }

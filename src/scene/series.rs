@@ -30,7 +30,9 @@ struct Row {
 }
 
 fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|i| a + (b - a) * (i as f64 + 0.5) / n as f64).collect()
+    (0..n)
+        .map(|i| a + (b - a) * (i as f64 + 0.5) / n as f64)
+        .collect()
 }
 
 fn rel(a: &ndarray::Array3<f64>, b: &ndarray::Array3<f64>) -> (f64, f64) {
@@ -58,43 +60,108 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     );
     let psi = Psi::from_constants(&p.upsilon, &p.gamma, s.model.psi);
     let odd = psi.odd_in_x();
-    let odd_grid = ndarray::Array3::from_shape_fn((xs.len(), ys.len(), zs.len()), |(i, j, k)| odd.value(xs[i], ys[j], zs[k]));
+    let odd_grid = ndarray::Array3::from_shape_fn((xs.len(), ys.len(), zs.len()), |(i, j, k)| {
+        odd.value(xs[i], ys[j], zs[k])
+    });
 
     // Harness self-check: the separable contraction equals the naive triple loop.
-    let small = U2Series::new(Coefficients::from_psi(p.h, p.w, p.l, 6, d.k_hat, &psi, s.model.coefficients)?);
-    let (sx, sy, sz) = (&xs[..xs.len().min(10)], &ys[..ys.len().min(10)], &zs[..zs.len().min(10)]);
+    let small = U2Series::new(Coefficients::from_psi(
+        p.h,
+        p.w,
+        p.l,
+        6,
+        d.k_hat,
+        &psi,
+        s.model.coefficients,
+    )?);
+    let (sx, sy, sz) = (
+        &xs[..xs.len().min(10)],
+        &ys[..ys.len().min(10)],
+        &zs[..zs.len().min(10)],
+    );
     let fast = small.grid(sx, sy, sz, SeriesQuantity::Value)?;
     let naive = small.grid_naive(sx, sy, sz, SeriesQuantity::Value)?;
     let (_, dmax) = rel(&fast, &naive);
-    ctx.check("series_separable_vs_naive", dmax, "max |separable − naive| / max |naive|, N = 6 on ≤ 10³ points");
+    ctx.check(
+        "series_separable_vs_naive",
+        dmax,
+        "max |separable − naive| / max |naive|, N = 6 on ≤ 10³ points",
+    );
 
     let mut rows = Vec::new();
     for reading in CoefficientReading::ALL {
-        let reference = U2Series::new(Coefficients::from_psi(p.h, p.w, p.l, cfg.reference_harmonics, d.k_hat, &psi, reading)?)
-            .grid(&xs, &ys, &zs, SeriesQuantity::Value)?;
+        let reference = U2Series::new(Coefficients::from_psi(
+            p.h,
+            p.w,
+            p.l,
+            cfg.reference_harmonics,
+            d.k_hat,
+            &psi,
+            reading,
+        )?)
+        .grid(&xs, &ys, &zs, SeriesQuantity::Value)?;
         for &n in &cfg.harmonics {
             let t0 = Instant::now();
-            let series = U2Series::new(Coefficients::from_psi(p.h, p.w, p.l, n, d.k_hat, &psi, reading)?);
+            let series = U2Series::new(Coefficients::from_psi(
+                p.h, p.w, p.l, n, d.k_hat, &psi, reading,
+            )?);
             let u = series.grid(&xs, &ys, &zs, SeriesQuantity::Value)?;
             let seconds = t0.elapsed().as_secs_f64();
             let src = series.grid(&xs, &ys, &zs, SeriesQuantity::Source)?;
             let (rel_l2, rel_max) = rel(&u, &reference);
             let (source_rel_l2, _) = rel(&src, &odd_grid);
-            rows.push(Row { reading: reading.name(), harmonics: n, rel_l2, rel_max, source_rel_l2, seconds });
+            rows.push(Row {
+                reading: reading.name(),
+                harmonics: n,
+                rel_l2,
+                rel_max,
+                source_rel_l2,
+                seconds,
+            });
             ctx.check(
                 &format!("series_error_{}_n{n}", reading.name()),
                 rel_l2,
-                format!("‖U2_N − U2_{}‖₂/‖U2_{}‖₂ on the {}×{}×{} grid", cfg.reference_harmonics, cfg.reference_harmonics, xs.len(), ys.len(), zs.len()),
+                format!(
+                    "‖U2_N − U2_{}‖₂/‖U2_{}‖₂ on the {}×{}×{} grid",
+                    cfg.reference_harmonics,
+                    cfg.reference_harmonics,
+                    xs.len(),
+                    ys.len(),
+                    zs.len()
+                ),
             );
         }
     }
     let mut series = Vec::new();
     for reading in CoefficientReading::ALL {
-        let r: Vec<&Row> = rows.iter().filter(|r| r.reading == reading.name()).collect();
+        let r: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.reading == reading.name())
+            .collect();
         let n: Vec<f64> = r.iter().map(|r| r.harmonics as f64).collect();
-        series.push(LineSeries::new(format!("{}: rel L2 vs N={}", reading.name(), cfg.reference_harmonics), n.clone(), r.iter().map(|r| r.rel_l2).collect()));
-        series.push(LineSeries::new(format!("{}: rel max vs N={}", reading.name(), cfg.reference_harmonics), n.clone(), r.iter().map(|r| r.rel_max).collect()));
-        let mut src = LineSeries::new(format!("{}: ‖S_N − Ψ_odd‖/‖Ψ_odd‖", reading.name()), n, r.iter().map(|r| r.source_rel_l2).collect());
+        series.push(LineSeries::new(
+            format!(
+                "{}: rel L2 vs N={}",
+                reading.name(),
+                cfg.reference_harmonics
+            ),
+            n.clone(),
+            r.iter().map(|r| r.rel_l2).collect(),
+        ));
+        series.push(LineSeries::new(
+            format!(
+                "{}: rel max vs N={}",
+                reading.name(),
+                cfg.reference_harmonics
+            ),
+            n.clone(),
+            r.iter().map(|r| r.rel_max).collect(),
+        ));
+        let mut src = LineSeries::new(
+            format!("{}: ‖S_N − Ψ_odd‖/‖Ψ_odd‖", reading.name()),
+            n,
+            r.iter().map(|r| r.source_rel_l2).collect(),
+        );
         src.dashed = true;
         series.push(src);
     }

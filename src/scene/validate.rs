@@ -16,7 +16,11 @@ pub const MEMORY_BUDGET: f64 = 16.0 * 1024.0 * 1024.0 * 1024.0;
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 fn under(file: &Path, prefix: &str, e: Error) -> Error {
     match e {
-        Error::InvalidParameter { name, value, allowed } => scene_error(
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => scene_error(
             file,
             format!("{prefix}{name}"),
             format!("{value} is out of range: allowed {allowed}"),
@@ -28,7 +32,11 @@ fn under(file: &Path, prefix: &str, e: Error) -> Error {
 fn positive_list(file: &Path, key: &str, v: &[f64], max: f64) -> Result<()> {
     for (i, x) in v.iter().enumerate() {
         if !(x.is_finite() && *x > 0.0 && *x <= max) {
-            return Err(scene_error(file, format!("{key}[{i}]"), format!("{x} is out of range: allowed (0, {max:e}]")));
+            return Err(scene_error(
+                file,
+                format!("{key}[{i}]"),
+                format!("{x} is out of range: allowed (0, {max:e}]"),
+            ));
         }
     }
     Ok(())
@@ -63,16 +71,30 @@ pub fn memory_estimate(s: &Scene) -> (f64, &'static str) {
 /// Checks every range; `check_names` are the names the scene's stages can produce.
 pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> Result<()> {
     let err = |key: &str, msg: String| scene_error(file, key, msg);
-    if s.name.is_empty() || !s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+    if s.name.is_empty()
+        || !s
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
         return Err(err("name", format!("{:?}: must be non-empty, letters, digits, '-' or '_' (it names the results directory)", s.name)));
     }
     if s.stages.is_empty() {
-        return Err(err("stages", format!("empty: list at least one of {:?}", Stage::ALL.map(Stage::name))));
+        return Err(err(
+            "stages",
+            format!(
+                "empty: list at least one of {:?}",
+                Stage::ALL.map(Stage::name)
+            ),
+        ));
     }
     let mut seen = BTreeSet::new();
     for (i, st) in s.stages.iter().enumerate() {
         if !seen.insert(st) {
-            return Err(err(&format!("stages[{i}]"), format!("`{}` is listed twice", st.name())));
+            return Err(err(
+                &format!("stages[{i}]"),
+                format!("`{}` is listed twice", st.name()),
+            ));
         }
     }
     s.params.validate().map_err(|e| under(file, "params.", e))?;
@@ -81,27 +103,48 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
     let sc = &s.series;
     for (i, &n) in sc.harmonics.iter().enumerate() {
         if n == 0 || n > MAX_HARMONICS {
-            return Err(err(&format!("series.harmonics[{i}]"), format!("{n} is out of range: allowed 1 ..= {MAX_HARMONICS}")));
+            return Err(err(
+                &format!("series.harmonics[{i}]"),
+                format!("{n} is out of range: allowed 1 ..= {MAX_HARMONICS}"),
+            ));
         }
     }
     if sc.reference_harmonics == 0 || sc.reference_harmonics > MAX_HARMONICS {
-        return Err(err("series.reference_harmonics", format!("{} is out of range: allowed 1 ..= {MAX_HARMONICS}", sc.reference_harmonics)));
+        return Err(err(
+            "series.reference_harmonics",
+            format!(
+                "{} is out of range: allowed 1 ..= {MAX_HARMONICS}",
+                sc.reference_harmonics
+            ),
+        ));
     }
     if let Some(&m) = sc.harmonics.iter().max() {
         if s.stages.contains(&Stage::Series) && m >= sc.reference_harmonics {
-            return Err(err("series.reference_harmonics", format!("{} must exceed every entry of series.harmonics (max {m})", sc.reference_harmonics)));
+            return Err(err(
+                "series.reference_harmonics",
+                format!(
+                    "{} must exceed every entry of series.harmonics (max {m})",
+                    sc.reference_harmonics
+                ),
+            ));
         }
     }
     for (i, &g) in sc.grid.iter().enumerate() {
         if !(2..=1024).contains(&g) {
-            return Err(err(&format!("series.grid[{i}]"), format!("{g} is out of range: allowed 2 ..= 1024")));
+            return Err(err(
+                &format!("series.grid[{i}]"),
+                format!("{g} is out of range: allowed 2 ..= 1024"),
+            ));
         }
     }
 
     let fd = &s.fd;
     if s.stages.contains(&Stage::Fd) {
         if fd.grids.is_empty() {
-            return Err(err("fd.grids", "empty: give at least one [nx, ny, nz]".into()));
+            return Err(err(
+                "fd.grids",
+                "empty: give at least one [nx, ny, nz]".into(),
+            ));
         }
         for (i, g) in fd.grids.iter().enumerate() {
             Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
@@ -109,39 +152,74 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
         }
     }
     if !(fd.dt.is_finite() && fd.dt > 0.0) {
-        return Err(err("fd.dt", format!("{} is out of range: allowed finite and > 0 s", fd.dt)));
+        return Err(err(
+            "fd.dt",
+            format!("{} is out of range: allowed finite and > 0 s", fd.dt),
+        ));
     }
     if !(fd.t_end.is_finite() && fd.t_end >= 0.0) {
-        return Err(err("fd.t_end", format!("{} is out of range: allowed finite and >= 0 s", fd.t_end)));
+        return Err(err(
+            "fd.t_end",
+            format!("{} is out of range: allowed finite and >= 0 s", fd.t_end),
+        ));
     }
+    let on_step = |t: f64| {
+        let k = t / fd.dt;
+        (k - k.round()).abs() <= 1e-9 * k.max(1.0)
+    };
     for (i, &t) in fd.output_times.iter().enumerate() {
-        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t)) {
-            return Err(err(&format!("fd.output_times[{i}]"), format!("{t} is out of range: allowed [0, t_end = {}] s", fd.t_end)));
+        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t) && on_step(t)) {
+            return Err(err(
+                &format!("fd.output_times[{i}]"),
+                format!(
+                    "{t} is out of range: allowed multiples of dt = {} s in [0, t_end = {}] s",
+                    fd.dt, fd.t_end
+                ),
+            ));
         }
+    }
+    if s.stages.contains(&Stage::Fd) && !on_step(fd.t_end) {
+        return Err(err(
+            "fd.t_end",
+            format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
+        ));
     }
 
     let b = &s.beam;
     if !(b.tolerance.is_finite() && (1e-13..=0.1).contains(&b.tolerance)) {
-        return Err(err("beam.tolerance", format!("{} is out of range: allowed [1e-13, 0.1]", b.tolerance)));
+        return Err(err(
+            "beam.tolerance",
+            format!("{} is out of range: allowed [1e-13, 0.1]", b.tolerance),
+        ));
     }
     for (i, c) in b.cases.iter().enumerate() {
         let key = |k: &str| format!("beam.cases[{i}].{k}");
         match c {
-            BeamCase::UniformMoment { kappa_l } => positive_list(file, &key("kappa_l"), kappa_l, 1e3)?,
+            BeamCase::UniformMoment { kappa_l } => {
+                positive_list(file, &key("kappa_l"), kappa_l, 1e3)?
+            }
             BeamCase::TipLoad { alpha } => positive_list(file, &key("alpha"), alpha, 1e4)?,
             BeamCase::ToleranceSweep { tolerances } => {
                 positive_list(file, &key("tolerances"), tolerances, 0.1)?;
                 if let Some(t) = tolerances.iter().find(|&&t| t < 1e-13) {
-                    return Err(err(&key("tolerances"), format!("{t} is out of range: allowed [1e-13, 0.1]")));
+                    return Err(err(
+                        &key("tolerances"),
+                        format!("{t} is out of range: allowed [1e-13, 0.1]"),
+                    ));
                 }
             }
             BeamCase::Trajectory { times, .. } | BeamCase::ClosedForm { times, .. } => {
                 if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
-                    return Err(err(&key("times"), format!("{t} is out of range: allowed finite and >= 0 s")));
+                    return Err(err(
+                        &key("times"),
+                        format!("{t} is out of range: allowed finite and >= 0 s"),
+                    ));
                 }
                 if let BeamCase::Trajectory { inputs, .. } = c {
                     for (k, inp) in inputs.iter().enumerate() {
-                        inp.validate().map_err(|e| under(file, &format!("beam.cases[{i}].inputs[{k}]."), e))?;
+                        inp.validate().map_err(|e| {
+                            under(file, &format!("beam.cases[{i}].inputs[{k}]."), e)
+                        })?;
                     }
                 }
             }
@@ -149,7 +227,10 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
     }
     positive_list(file, "stability.k_dt", &s.stability.k_dt, 1e12)?;
     if s.stability.cells < 3 {
-        return Err(err("stability.cells", format!("{} is out of range: allowed >= 3", s.stability.cells)));
+        return Err(err(
+            "stability.cells",
+            format!("{} is out of range: allowed >= 3", s.stability.cells),
+        ));
     }
 
     let p = &s.params;
@@ -159,18 +240,35 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
         if !names.insert(pr.name.clone()) {
             return Err(err(&key("name"), format!("{:?} is used twice", pr.name)));
         }
-        for (k, v, lo, hi) in [("x", pr.x, -p.h, p.h), ("y", pr.y, 0.0, p.w), ("z", pr.z, 0.0, p.l), ("t", pr.t, 0.0, f64::INFINITY)] {
+        for (k, v, lo, hi) in [
+            ("x", pr.x, -p.h, p.h),
+            ("y", pr.y, 0.0, p.w),
+            ("z", pr.z, 0.0, p.l),
+            ("t", pr.t, 0.0, f64::INFINITY),
+        ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err(err(&key(k), format!("{v} is outside the box: allowed [{lo:e}, {hi:e}]")));
+                return Err(err(
+                    &key(k),
+                    format!("{v} is outside the box: allowed [{lo:e}, {hi:e}]"),
+                ));
             }
         }
     }
     for (name, lim) in &s.checks {
         if !check_names(name) {
-            return Err(err(&format!("checks.{name}"), "no listed stage produces a check of this name (see verify/scenes/README.md)".into()));
+            return Err(err(
+                &format!("checks.{name}"),
+                "no listed stage produces a check of this name (see verify/scenes/README.md)"
+                    .into(),
+            ));
         }
-        if lim.max.is_none() && lim.min.is_none() || lim.max.into_iter().chain(lim.min).any(|v| !v.is_finite()) {
-            return Err(err(&format!("checks.{name}"), "give a finite \"max\" or \"min\"".into()));
+        if lim.max.is_none() && lim.min.is_none()
+            || lim.max.into_iter().chain(lim.min).any(|v| !v.is_finite())
+        {
+            return Err(err(
+                &format!("checks.{name}"),
+                "give a finite \"max\" or \"min\"".into(),
+            ));
         }
     }
     let (bytes, stage) = memory_estimate(s);
