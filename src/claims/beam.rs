@@ -31,12 +31,14 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
         ),
     ));
 
-    // Eq (64) vs Eq (63), in a regime where every piece is real: f = 0.3·YI,
-    // g = 1 mm, uniform M with κL = 0.5.
-    let kappa = 0.5 / p.l;
-    let m = Uniform::new(kappa * beam.yi)?;
-    for reading in MReading::ALL {
-        let id = format!("eq64_solves_eq63_m_{}", reading.name());
+    // Eq (64) vs Eq (63) with f = 0.3·YI, g = 1 mm and a uniform M: κL = 0.01
+    // keeps the printed reading's arcsin argument (M + f)/YI inside [−1, 1].
+    for (kl, reading) in MReading::ALL
+        .iter()
+        .flat_map(|r| [0.01, 0.5].map(|kl| (kl, *r)))
+    {
+        let m = Uniform::new(kl / p.l * beam.yi)?;
+        let id = format!("eq64_solves_eq63_m_{}_kl_{kl}", reading.name());
         let st = "ω of Eq (64) solves Eq (63) with the clamp ω(0) = ω′(0) = 0";
         let coef = (0.3 * beam.yi, 1e9, 1e-3, 1e9); // k_f, τ_f, k_g, τ_g: f, g constant
         match PaperOmega::with_coefficients(coef, beam.yi, &m, reading, 1.0).and_then(|w| w.check(p.l, 64)) {
@@ -47,7 +49,7 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
                 c.max_residual / c.curvature_scale,
                 1e-6,
                 format!(
-                    "f = 0.3·YI, g = 1 mm, uniform M (κL = 0.5): max |ω″ − (M/YI)(1 + ω′²)^{{3/2}}| / (M/YI) on 64 points; clamp ω(0) = {:.3e} m, ω′(0) = {:.3e}",
+                    "f = 0.3·YI, g = 1 mm, uniform M (κL = {kl}): max |ω″ − (M/YI)(1 + ω′²)^{{3/2}}| / (M/YI) on 64 points; clamp ω(0) = {:.3e} m, ω′(0) = {:.3e}",
                     c.omega0, c.slope0
                 ),
             )),

@@ -8,6 +8,7 @@
 use super::ctx::Ctx;
 use crate::claims::{ledger, LedgerInputs, Verdict};
 use crate::error::Result;
+use crate::model::potential::Model;
 
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &["claim_*", "claims_counted"];
@@ -53,5 +54,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             claims.len()
         ),
     );
+    let model = Model::new(&s.params, s.input, s.model)?;
+    super::fd::model_probes(ctx, &model)?;
     ctx.series("claims", "claims", &claims)
 }
