@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::ctx::Ctx;
 use super::load::merge_patch;
 use super::schema::ExtremeCase;
-use crate::beam::closed_form::PaperOmega;
+use crate::beam::closed_form::{MReading, PaperOmega};
 use crate::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
 use crate::error::{finite, Error, Result};
 use crate::field::Point;
@@ -55,17 +55,18 @@ fn step(
     ok
 }
 
+/// The scene's parameters with the case's overrides (a JSON merge patch), validated.
 fn case_params(base: &Params, case: &ExtremeCase) -> Result<Params> {
-    let mut v =
-        serde_json::to_value(base).map_err(|e| Error::invalid("params", e, "serializable"))?;
+    if case.params.is_null() {
+        return Ok(base.clone());
+    }
+    let key = format!("extremes.cases.{}.params", case.name);
+    let mut v = serde_json::to_value(base)
+        .map_err(|e| Error::invalid(&key, e, "serializable parameters"))?;
     merge_patch(&mut v, &case.params);
-    let p: Params = serde_json::from_value(v).map_err(|e| {
-        Error::invalid(
-            &format!("extremes.{}.params", case.name),
-            e,
-            "valid parameters",
-        )
-    })?;
+    let p: Params = serde_json::from_value(v)
+        .map_err(|e| Error::invalid(&key, e, "the keys and types of `params`"))?;
+    p.validate()?;
     Ok(p)
 }
 
@@ -78,16 +79,17 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         let before = out.len();
         let params = case_params(&s.params, case);
         let input = case.input.unwrap_or(s.input);
+        let opts = case.model.unwrap_or(s.model);
         let mut ok = true;
-        ok &= step(&mut out, name, "params", || {
-            params
-                .as_ref()
-                .map(|_| 0.0)
-                .map_err(|e| Error::invalid("params", e, "valid"))
+        out.push(Outcome {
+            case: name.to_string(),
+            step: "params",
+            value: None,
+            refusal: params.as_ref().err().map(|e| e.to_string()),
         });
         if let Ok(p) = &params {
             ok &= step(&mut out, name, "model_phi", || {
-                let m = Model::new(p, input, s.model)?;
+                let m = Model::new(p, input, opts)?;
                 let d = m.derived();
                 let mut worst: f64 = 0.0;
                 for x in [-p.h, -p.h + 1.0 / d.a, 0.0, p.h - 1.0 / d.a, p.h] {
@@ -122,13 +124,18 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
                 )?
                 .tip_x)
             });
-            ok &= step(&mut out, name, "closed_form_eq71_tip", || {
-                let beam = Beam::from_params(p, s.beam.inertia)?;
-                let u = Uniform::new(m.unwrap_or(1e-9))?;
-                Ok(PaperOmega::new(p, beam.yi, &u, s.beam.m_reading, 600.0)?
-                    .tip_eq71(beam.length)?
-                    .1)
-            });
+            for (label, reading) in [
+                ("closed_form_eq71_tip_m_printed", MReading::Printed),
+                ("closed_form_eq71_tip_m_integrated", MReading::Integrated),
+            ] {
+                ok &= step(&mut out, name, label, || {
+                    let beam = Beam::from_params(p, s.beam.inertia)?;
+                    let u = Uniform::new(m.unwrap_or(1e-9))?;
+                    Ok(PaperOmega::new(p, beam.yi, &u, reading, 600.0)?
+                        .tip_eq71(beam.length)?
+                        .1)
+                });
+            }
         }
         let summary: Vec<String> = out[before..]
             .iter()

@@ -282,6 +282,8 @@ pub struct ExtremeCase {
     pub params: serde_json::Value,
     /// Replacement input, if any.
     pub input: Option<VoltageInput>,
+    /// Replacement readings, if any.
+    pub model: Option<ModelOptions>,
     /// Uniform moment [N·m] for the beam (large values curl the strip).
     pub moment: Option<f64>,
 }
