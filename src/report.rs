@@ -22,6 +22,9 @@
 //!
 //! Reports are written atomically ([`crate::atomic`]).
 
+// Units in brackets (`[m]`, `[V]`) and reference keys are text, not links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 mod finite;
 
 use std::collections::BTreeMap;

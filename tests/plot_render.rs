@@ -7,11 +7,30 @@ use std::path::{Path, PathBuf};
 use ipmc3d::plot::*;
 use ipmc3d::Error;
 
-fn dir(name: &str) -> PathBuf {
+/// A fresh directory, removed when dropped unless `IPMC3D_KEEP_PLOTS` is
+/// set (then the PNGs stay in the system temp dir for viewing).
+struct TestDir(PathBuf);
+
+impl std::ops::Deref for TestDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TestDir {
+    fn drop(&mut self) {
+        if std::env::var_os("IPMC3D_KEEP_PLOTS").is_none() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn dir(name: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("ipmc3d-plot-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TestDir(d)
 }
 
 /// Asserts `p` is a PNG (signature, IHDR size) of at least `min_bytes`,
@@ -138,13 +157,15 @@ fn lines_degenerate_inputs_render_without_panic() {
         ),
     ];
     for (name, series) in cases {
-        let p = d.join(format!("{name}.png"));
+        let p = d.join(format!("{name}_log.png"));
         lines(&p, &log_lines(series.clone())).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_png(&p, DEFAULT_SIZE, 5_000);
         let mut lin = log_lines(series);
         lin.x_scale = Scale::Linear;
         lin.y_scale = Scale::Linear;
+        let p = d.join(format!("{name}_lin.png"));
         lines(&p, &lin).unwrap_or_else(|e| panic!("{name} (linear): {e}"));
+        assert_png(&p, DEFAULT_SIZE, 5_000);
     }
 }
 
@@ -155,7 +176,7 @@ fn lines_length_mismatch_is_error_naming_series_and_writes_nothing() {
     let spec = log_lines(vec![LineSeries::new("L2", vec![1.0; 5], vec![1.0; 4])]);
     let m = plot_message(lines(&p, &spec).unwrap_err());
     assert_eq!(m, "series `L2`: x has 5 values, y has 4");
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0);
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 0);
 }
 
 #[test]
@@ -255,7 +276,7 @@ fn heatmap_bad_inputs_are_clear_errors() {
     s.x_unit = 0.0;
     assert!(plot_message(heatmap(&p, &s).unwrap_err()).contains("x_unit = 0"));
     assert_eq!(
-        std::fs::read_dir(&d).unwrap().count(),
+        std::fs::read_dir(&*d).unwrap().count(),
         0,
         "nothing written on error"
     );

@@ -7,11 +7,27 @@ use std::path::{Path, PathBuf};
 use ipmc3d::atomic::{remove_stale_temps, write_atomic, write_atomic_with, PendingFile};
 use ipmc3d::Error;
 
-fn fresh_dir(name: &str) -> PathBuf {
+/// A fresh directory, removed when dropped.
+struct TestDir(PathBuf);
+
+impl std::ops::Deref for TestDir {
+    type Target = PathBuf;
+    fn deref(&self) -> &PathBuf {
+        &self.0
+    }
+}
+
+impl Drop for TestDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn fresh_dir(name: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("ipmc3d-test-{name}-{}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).unwrap();
-    d
+    TestDir(d)
 }
 
 fn names(dir: &Path) -> Vec<String> {

@@ -71,6 +71,7 @@ fn report_round_trip_preserves_every_field() {
     // Only report.json in the directory: no temp left.
     let n = std::fs::read_dir(&dir).unwrap().count();
     assert_eq!(n, 1);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn non_finite(e: Error) -> (String, String, f64) {
@@ -158,6 +159,7 @@ fn report_hand_edited_nan_refused_at_write() {
     let (_, q, _) = non_finite(r.write(&dir).unwrap_err());
     assert_eq!(q, "report.seconds.beam");
     assert!(!dir.join("report.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

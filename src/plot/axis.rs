@@ -75,7 +75,7 @@ impl Axis {
         }
         let span = hi - lo;
         let min_span = match scale {
-            Scale::Log => 0.3,
+            Scale::Log => 1.0,
             Scale::Linear => (lo.abs().max(hi.abs()) * 0.2).max(1e-300),
         };
         if span < min_span {
@@ -229,12 +229,12 @@ pub(crate) fn log_label(u: f64, plain: bool) -> String {
 /// Label of a linear tick with the given step: fixed decimals, or
 /// scientific notation for very large or very small values.
 pub(crate) fn linear_label(u: f64, step: f64) -> String {
-    let step = step.abs().max(1e-300);
+    let step = step.abs().max(f64::MIN_POSITIVE);
     let u = if u.abs() < step * 1e-9 { 0.0 } else { u };
     let text = if u != 0.0 && (u.abs() >= 1e5 || step < 1e-4) {
         let e = u.abs().log10().floor();
         let digits = ((e - step.log10().floor()).max(0.0) as usize).min(6);
-        trim_sci(format!("{u:.digits$e}"))
+        format!("{u:.digits$e}")
     } else {
         format!("{u:.*}", decimals_for(step))
     };
@@ -257,14 +257,6 @@ fn trim(s: String) -> String {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
-    }
-}
-
-/// "1.50e-4" → "1.5e-4".
-fn trim_sci(s: String) -> String {
-    match s.split_once('e') {
-        Some((m, e)) => format!("{}e{}", trim(m.to_string()), e),
-        None => s,
     }
 }
 
@@ -293,5 +285,39 @@ impl plotters::coord::ranged1d::Ranged for Axis {
 
     fn range(&self) -> std::ops::Range<f64> {
         self.lo..self.hi
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_labels_use_superscripts_or_plain_decimals() {
+        assert_eq!(log_label(-16.0, false), "10⁻¹⁶");
+        assert_eq!(log_label(2f64.log10() - 5.0, false), "2×10⁻⁵");
+        assert_eq!(log_label(2f64.log10() - 2.0, true), "0.02");
+        assert_eq!(log_label(2.0 + 5f64.log10(), true), "500");
+    }
+
+    #[test]
+    fn linear_labels_have_the_step_decimals() {
+        assert_eq!(linear_label(-75.0, 25.0), "−75");
+        assert_eq!(linear_label(0.5, 0.25), "0.50");
+        assert_eq!(linear_label(5e-4, 5e-4), "0.0005");
+        assert_eq!(linear_label(0.0, 0.5), "0.0");
+        assert_eq!(linear_label(1.2e-300, 2e-301), "1.2e−300");
+        assert_eq!(linear_label(3.0e6, 5e5), "3.0e6");
+    }
+
+    #[test]
+    fn log_ticks_decades_thinned_for_huge_ranges() {
+        // 1e-16 … 1e3: 20 decades → every 3rd decade labelled (≤ 8 labels).
+        let a = Axis::exact(Scale::Log, -16.0, 3.0);
+        assert!(a.bold.len() <= 8 && a.bold.len() >= 5, "{:?}", a.bold);
+        assert!(a.bold.iter().all(|u| u.fract() == 0.0));
+        // Under 3 decades: 1-2-5 mantissas.
+        let a = Axis::exact(Scale::Log, 0.0, 1.6);
+        assert_eq!(a.bold.len(), 5, "{:?}", a.bold);
     }
 }

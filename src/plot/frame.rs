@@ -31,7 +31,7 @@ pub(crate) fn frame<'a, 'b>(
         .margin_left(10)
         .margin_bottom(6)
         .x_label_area_size(TICK_PX + DESC_PX + 22)
-        .y_label_area_size(widest + DESC_PX + 28)
+        .y_label_area_size(widest + DESC_PX + 36)
         .build_cartesian_2d(x.clone(), y.clone())?;
     let xf = |u: &f64| x.label(*u);
     let yf = |u: &f64| y.label(*u);

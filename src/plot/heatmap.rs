@@ -114,6 +114,26 @@ fn check_axis(path: &Path, name: &str, c: &[f64], unit: f64) -> Result<Vec<f64>>
 /// Errors: coordinates not finite or not strictly increasing, a value
 /// count other than `x.len()·y.len()`, a bad unit or `log_range`. Empty
 /// coordinates give a "no data" page.
+///
+/// ```
+/// use ipmc3d::plot::{heatmap, HeatmapSpec};
+/// let p = std::env::temp_dir().join(format!("ipmc3d-doc-heat-{}.png", std::process::id()));
+/// let spec = HeatmapSpec {
+///     x_label: "x [µm]".into(),
+///     y_label: "z [mm]".into(),
+///     x_unit: 1e6,
+///     y_unit: 1e3,
+///     x: vec![-1e-4, -9e-5, 0.0, 9e-5, 1e-4], // graded toward the faces
+///     y: vec![0.0, 5e-3, 1e-2],
+///     values: (0..15).map(|k| 10f64.powi(-k)).collect(),
+///     size: Some((800, 600)),
+///     ..Default::default()
+/// };
+/// heatmap(&p, &spec).unwrap();
+/// let png = std::fs::read(&p).unwrap();
+/// assert_eq!(&png[16..24], &[0, 0, 3, 32, 0, 0, 2, 88]); // 800×600
+/// # std::fs::remove_file(&p).unwrap();
+/// ```
 pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
     let xs = check_axis(path, "x", &spec.x, spec.x_unit)?;
     let ys = check_axis(path, "y", &spec.y, spec.y_unit)?;

@@ -83,6 +83,26 @@ pub struct LinesSpec {
 /// the line is broken there, and a note under the plot says how many. If no
 /// point at all can be shown the PNG says "no data" and why. A series whose
 /// `x` and `y` lengths differ is an error.
+///
+/// ```
+/// use ipmc3d::plot::{lines, LineSeries, LinesSpec, Scale};
+/// let p = std::env::temp_dir().join(format!("ipmc3d-doc-lines-{}.png", std::process::id()));
+/// let n = vec![1.0, 2.0, 4.0, 8.0];
+/// let e = vec![1e-2, 2.5e-3, 6.2e-4, 0.0]; // the 0 is skipped on the log axis
+/// let spec = LinesSpec {
+///     title: "truncation".into(),
+///     x_label: "harmonics N".into(),
+///     y_label: "L2 error [V]".into(),
+///     x_scale: Scale::Log,
+///     y_scale: Scale::Log,
+///     series: vec![LineSeries::new("L2", n, e)],
+///     ..Default::default()
+/// };
+/// lines(&p, &spec).unwrap();
+/// let png = std::fs::read(&p).unwrap();
+/// assert_eq!(&png[16..24], &[0, 0, 3, 232, 0, 0, 2, 188]); // 1000×700
+/// # std::fs::remove_file(&p).unwrap();
+/// ```
 pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
     for s in &spec.series {
         if s.x.len() != s.y.len() {

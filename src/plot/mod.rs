@@ -20,6 +20,9 @@
 //!
 //! How to read each plot: `results/README.md`.
 
+// Units in brackets (`[m]`, `[V]`) and reference keys are text, not links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 mod axis;
 mod canvas;
 pub mod colormap;
