@@ -36,6 +36,12 @@ fn dir(name: &str) -> TestDir {
 /// Asserts `p` is a PNG (signature, IHDR size) of at least `min_bytes`,
 /// and that no temporary file is left beside it.
 fn assert_png(p: &Path, size: (u32, u32), min_bytes: usize) {
+    assert_png_file(p, size, min_bytes);
+    assert_no_temps(p.parent().unwrap());
+}
+
+/// Asserts `p` is a PNG (signature, IHDR size) of at least `min_bytes`.
+fn assert_png_file(p: &Path, size: (u32, u32), min_bytes: usize) {
     let b = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     assert_eq!(
         &b[..8],
@@ -55,7 +61,11 @@ fn assert_png(p: &Path, size: (u32, u32), min_bytes: usize) {
         p.display(),
         b.len()
     );
-    let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+}
+
+/// Asserts no hidden (temporary) file is in `dir`.
+fn assert_no_temps(dir: &Path) {
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
         .filter_map(|e| e.ok())
         .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
@@ -411,4 +421,36 @@ fn stability_degenerate_inputs_render_or_error_clearly() {
     }
     let m = plot_message(stability(&d.join("bad.png"), &c(vec![1.0], vec![])).unwrap_err());
     assert_eq!(m, "scheme `X`: k_dt has 1 values, g has 0");
+}
+
+#[test]
+fn plot_encoder_failure_leaves_no_partial_file() {
+    // Drawing succeeds, then encoding fails (no encoder for `.xyz`): the
+    // error must surface and neither the target nor the temp may remain.
+    let d = dir("encode-fail");
+    let spec = log_lines(vec![LineSeries::new("a", vec![1.0, 2.0], vec![1.0, 0.5])]);
+    let e = lines(&d.join("plot.xyz"), &spec).unwrap_err();
+    assert!(matches!(e, Error::Plot { .. }), "{e:?}");
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 0);
+}
+
+#[test]
+fn plots_render_concurrently_from_threads() {
+    // The font is registered once (OnceLock) however many threads plot.
+    let d = dir("threads");
+    std::thread::scope(|s| {
+        for k in 0..4 {
+            let d = &d;
+            s.spawn(move || {
+                let x: Vec<f64> = (1..=10).map(f64::from).collect();
+                let y: Vec<f64> = x.iter().map(|n| n.powi(-(k + 1))).collect();
+                let p = d.join(format!("t{k}.png"));
+                lines(&p, &log_lines(vec![LineSeries::new("e", x, y)])).unwrap();
+                // Other threads' temps may exist right now; checked after the scope.
+                assert_png_file(&p, DEFAULT_SIZE, 20_000);
+            });
+        }
+    });
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 4);
+    assert_no_temps(&d);
 }

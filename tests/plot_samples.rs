@@ -171,6 +171,13 @@ fn samples_pareto_stability() {
         seconds: 0.0,
         error: f64::NAN,
     });
+    // Dominated: slower than 32³ and less accurate.
+    points.push(ParetoPoint {
+        method: "FD BDF2".into(),
+        setting: "16³, dt/4".into(),
+        seconds: 0.3,
+        error: 1.5e-3,
+    });
     let spec = ParetoSpec {
         title: "Error vs wall time (series-vs-fd)".into(),
         y_label: "max |φ − φ_ref| [V]".into(),

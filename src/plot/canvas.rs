@@ -287,3 +287,54 @@ pub(crate) fn text_width(page: &Page, text: &str, px: u32) -> u32 {
         .map(|(w, _)| w)
         .unwrap_or(px * text.chars().count() as u32 * 6 / 10)
 }
+
+/// One legend entry for a legend drawn as a strip of rows (see [`legend_strip`]).
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub color: RGBColor,
+    pub dashed: bool,
+    pub marker: Option<Marker>,
+}
+
+/// Entries laid out in centred rows that fit `width`: (row, x offset) per
+/// entry and the row widths.
+fn strip_layout(page: &Page, entries: &[LegendEntry], width: u32) -> (Vec<(usize, i32)>, Vec<i32>) {
+    let (mut pos, mut rows) = (Vec::new(), vec![0i32]);
+    for e in entries {
+        let w = 34 + text_width(page, &e.label, LEGEND_PX) as i32 + 26;
+        let last = rows.len() - 1;
+        if rows[last] > 0 && rows[last] + w > width as i32 - 40 {
+            rows.push(0);
+        }
+        let r = rows.len() - 1;
+        pos.push((r, rows[r]));
+        rows[r] += w;
+    }
+    (pos, rows)
+}
+
+/// Height [px] of the legend strip for `entries` on an area `width` wide.
+pub(crate) fn legend_strip_height(page: &Page, entries: &[LegendEntry], width: u32) -> u32 {
+    let (_, rows) = strip_layout(page, entries, width);
+    rows.len() as u32 * (LEGEND_PX + 10) + 6
+}
+
+/// Draws `entries` as centred rows across `area` (a legend outside the
+/// axes, for figures whose panels have no free corner).
+pub(crate) fn legend_strip(page: &Page, area: &Page, entries: &[LegendEntry]) -> DrawResult {
+    let (w, _) = area.dim_in_pixel();
+    let (pos, rows) = strip_layout(page, entries, w);
+    for (e, (r, x)) in entries.iter().zip(pos) {
+        let x0 = (w as i32 - rows[r]) / 2 + x;
+        let y = 4 + r as i32 * (LEGEND_PX as i32 + 10) + LEGEND_PX as i32 / 2;
+        area.draw(&LegendSample {
+            at: (x0 + 4, y),
+            color: e.color,
+            dashed: e.dashed,
+            marker: e.marker,
+        })?;
+        let style = font(LEGEND_PX).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw_text(&e.label, &style, (x0 + 34, y))?;
+    }
+    Ok(())
+}

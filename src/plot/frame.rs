@@ -51,15 +51,109 @@ pub(crate) fn frame<'a, 'b>(
     Ok(chart)
 }
 
-/// Chooses the legend corner: the first of upper right, upper left, lower
-/// right, lower left whose legend box holds no data point. If every corner
-/// is occupied, the y range is extended upward to make room and the legend
-/// goes upper right. `labels` are the legend texts; `plot_px` the
-/// approximate plotting-area size in pixels.
+/// The legend's size as fractions of the plotting area, and the margin.
+struct LegendBox {
+    w: f64,
+    h: f64,
+    m: f64,
+}
+
+impl LegendBox {
+    fn new(labels: &[String], page: &Page, plot_px: (u32, u32)) -> LegendBox {
+        let widest = labels
+            .iter()
+            .map(|l| text_width(page, l, LEGEND_PX))
+            .max()
+            .unwrap_or(0);
+        let (pw, ph) = (f64::from(plot_px.0.max(100)), f64::from(plot_px.1.max(100)));
+        LegendBox {
+            w: (f64::from(widest) + 60.0) / pw,
+            h: (labels.len() as f64 * f64::from(LEGEND_PX + 7) + 16.0) / ph,
+            m: 14.0 / ph,
+        }
+    }
+
+    /// How many of the (normalized) points each corner's box would cover:
+    /// upper right, upper left, lower right, lower left.
+    fn hits(&self, pts: &[(f64, f64)]) -> [(SeriesLabelPosition, usize); 4] {
+        let corners = [
+            (SeriesLabelPosition::UpperRight, true, true),
+            (SeriesLabelPosition::UpperLeft, false, true),
+            (SeriesLabelPosition::LowerRight, true, false),
+            (SeriesLabelPosition::LowerLeft, false, false),
+        ];
+        corners.map(|(pos, right, up)| {
+            let n = pts
+                .iter()
+                .filter(|(a, b)| {
+                    let in_x = if right {
+                        *a >= 1.0 - self.w - self.m
+                    } else {
+                        *a <= self.w + self.m
+                    };
+                    let in_y = if up {
+                        *b >= 1.0 - self.h - self.m
+                    } else {
+                        *b <= self.h + self.m
+                    };
+                    in_x && in_y
+                })
+                .count();
+            (pos, n)
+        })
+    }
+}
+
+/// The polylines `runs` in coordinates normalized to the frame, with extra
+/// points every 1/100 of the frame along each segment (so a line crossing a
+/// corner counts, not only its vertices).
+fn densify(runs: &[&[(f64, f64)]], x: &Axis, y: &Axis) -> Vec<(f64, f64)> {
+    let norm = |(u, v): (f64, f64)| ((u - x.lo) / (x.hi - x.lo), (v - y.lo) / (y.hi - y.lo));
+    let inside = |p: &(f64, f64)| (0.0..=1.0).contains(&p.0) && (0.0..=1.0).contains(&p.1);
+    let mut out = Vec::new();
+    for r in runs {
+        out.extend(r.iter().map(|p| norm(*p)).filter(inside));
+        for w in r.windows(2) {
+            let Some((a, b)) = clip(w[0], w[1], x, y) else {
+                continue;
+            };
+            let (a, b) = (norm(a), norm(b));
+            let n = (((b.0 - a.0).hypot(b.1 - a.1) * 100.0).ceil() as usize).clamp(1, 400);
+            out.extend((0..=n).map(|k| {
+                let t = k as f64 / n as f64;
+                (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+            }));
+        }
+    }
+    out
+}
+
+/// The first free corner (upper right, upper left, lower right, lower
+/// left) for a legend of `labels` over the polylines `runs`, if any.
+pub(crate) fn free_corner(
+    x: &Axis,
+    y: &Axis,
+    runs: &[&[(f64, f64)]],
+    labels: &[String],
+    page: &Page,
+    plot_px: (u32, u32),
+) -> Option<SeriesLabelPosition> {
+    let b = LegendBox::new(labels, page, plot_px);
+    let pts = densify(runs, x, y);
+    b.hits(&pts)
+        .into_iter()
+        .find(|(_, n)| *n == 0)
+        .map(|(p, _)| p)
+}
+
+/// Chooses the legend corner: the first free one (see [`free_corner`]);
+/// if none, the y range is extended upward to make room (when the legend
+/// takes under about half the height) and the legend goes upper right;
+/// failing that, the corner covering the fewest points.
 pub(crate) fn place_legend(
     x: &Axis,
     y: &mut Axis,
-    pts: &[(f64, f64)],
+    runs: &[&[(f64, f64)]],
     labels: &[String],
     page: &Page,
     plot_px: (u32, u32),
@@ -67,47 +161,30 @@ pub(crate) fn place_legend(
     if labels.is_empty() {
         return SeriesLabelPosition::UpperRight;
     }
-    let widest = labels
+    if let Some(p) = free_corner(x, y, runs, labels, page, plot_px) {
+        return p;
+    }
+    let b = LegendBox::new(labels, page, plot_px);
+    let room = 1.0 - b.h - 2.0 * b.m;
+    let vmax = runs
         .iter()
-        .map(|l| text_width(page, l, LEGEND_PX))
-        .max()
-        .unwrap_or(0);
-    let (pw, ph) = (f64::from(plot_px.0.max(100)), f64::from(plot_px.1.max(100)));
-    let lw = (f64::from(widest) + 60.0) / pw;
-    let lh = (labels.len() as f64 * f64::from(LEGEND_PX + 10) + 16.0) / ph;
-    let m = 14.0 / ph;
-    let norm =
-        |(u, v): (f64, f64), y: &Axis| ((u - x.lo) / (x.hi - x.lo), (v - y.lo) / (y.hi - y.lo));
-    let corners = [
-        (SeriesLabelPosition::UpperRight, true, true),
-        (SeriesLabelPosition::UpperLeft, false, true),
-        (SeriesLabelPosition::LowerRight, true, false),
-        (SeriesLabelPosition::LowerLeft, false, false),
-    ];
-    for (pos, right, up) in corners {
-        let hit = pts.iter().any(|p| {
-            let (a, b) = norm(*p, y);
-            let in_x = if right {
-                a >= 1.0 - lw - m
-            } else {
-                a <= lw + m
-            };
-            let in_y = if up { b >= 1.0 - lh - m } else { b <= lh + m };
-            in_x && in_y
-        });
-        if !hit {
-            return pos;
+        .flat_map(|r| r.iter())
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hi = y.lo + (vmax - y.lo) / room;
+    if room > 0.5 && hi.is_finite() && hi > y.hi {
+        *y = Axis::exact(y.scale, y.lo, hi);
+        return SeriesLabelPosition::UpperRight;
+    }
+    let pts = densify(runs, x, y);
+    let hits = b.hits(&pts);
+    let mut best = 0;
+    for k in 1..hits.len() {
+        if hits[k].1 < hits[best].1 {
+            best = k;
         }
     }
-    let room = 1.0 - lh - 2.0 * m;
-    if room > 0.45 {
-        let vmax = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-        let hi = y.lo + (vmax - y.lo) / room;
-        if hi.is_finite() && hi > y.hi {
-            *y = Axis::exact(y.scale, y.lo, hi);
-        }
-    }
-    SeriesLabelPosition::UpperRight
+    hits[best].0.clone()
 }
 
 /// Draws the legend at `pos` (labels come from the drawn series).

@@ -164,10 +164,11 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
         let mut y = Axis::fit(spec.y_scale, pts.iter().map(|p| p.1), 0.05);
         let labels: Vec<String> = spec.series.iter().map(|s| s.name.clone()).collect();
         let (bw, bh) = body.dim_in_pixel();
+        let rs: Vec<&[(f64, f64)]> = all_runs.iter().flatten().map(|r| r.as_slice()).collect();
         let pos = place_legend(
             &x,
             &mut y,
-            &pts,
+            &rs,
             &labels,
             &body,
             (bw.saturating_sub(150), bh.saturating_sub(70)),

@@ -115,10 +115,20 @@ pub fn pareto(path: &Path, spec: &ParetoSpec) -> Result<()> {
         let mut y = Axis::fit(Scale::Log, pts.iter().map(|p| p.1), 0.08);
         let labels: Vec<String> = methods.iter().map(|m| m.to_string()).collect();
         let (bw, bh) = body.dim_in_pixel();
+        // Each point, and each method's front line, must stay clear of the legend.
+        let fronts: Vec<Vec<(f64, f64)>> = groups
+            .iter()
+            .map(|g| {
+                let raw: Vec<(f64, f64)> = g.iter().map(|p| p.0).collect();
+                pareto_front(&raw).into_iter().map(|i| raw[i]).collect()
+            })
+            .collect();
+        let mut rs: Vec<&[(f64, f64)]> = fronts.iter().map(|f| f.as_slice()).collect();
+        rs.extend(pts.iter().map(std::slice::from_ref));
         let pos = place_legend(
             &x,
             &mut y,
-            &pts,
+            &rs,
             &labels,
             &body,
             (bw.saturating_sub(150), bh.saturating_sub(70)),

@@ -10,12 +10,18 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::axis::{Axis, Scale};
-use super::canvas::{layout, no_data, render, series_color, LegendSample, Marker};
+use super::canvas::{
+    layout, legend_strip, legend_strip_height, no_data, render, series_color, LegendEntry,
+    LegendSample, Marker,
+};
 use super::frame::{cap_notes, frame, legend, place_legend, polyline, runs};
 use crate::error::Result;
 
 /// The signed panel's range of g.
 const G_RANGE: (f64, f64) = (-1.15, 1.15);
+
+/// Legend text of the dashed |g| = 1 line.
+const UNIT_LINE: &str = "|g| = 1 (above: unstable)";
 
 /// One scheme's amplification factor over a range of K·dt.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -94,75 +100,91 @@ pub fn stability(path: &Path, spec: &StabilitySpec) -> Result<()> {
             return no_data(page, &spec.title, "no point with K·dt > 0 and finite g ≠ 0");
         }
         let body = layout(page, &spec.title, &notes)?;
-        let (bw, bh) = body.dim_in_pixel();
-        let (upper, lower) = if spec.show_sign {
-            body.split_vertically(bh * 3 / 5)
-        } else {
-            body.split_vertically(bh)
-        };
+        let many = many_points(&top);
+        let mut entries: Vec<LegendEntry> = spec
+            .curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| LegendEntry {
+                label: c.scheme.clone(),
+                color: series_color(i),
+                dashed: false,
+                marker: (!many).then_some(Marker::nth(i)),
+            })
+            .collect();
+        entries.push(LegendEntry {
+            label: UNIT_LINE.into(),
+            color: BLACK,
+            dashed: true,
+            marker: None,
+        });
         let x = Axis::fit(Scale::Log, pts.iter().map(|p| p.0), 0.03);
         // The |g| = 1 line is always in range.
         let mut y = Axis::fit(Scale::Log, pts.iter().map(|p| p.1).chain([0.0]), 0.06);
-        let mut labels: Vec<String> = spec.curves.iter().map(|c| c.scheme.clone()).collect();
-        labels.push("|g| = 1 (above: unstable)".into());
-        let (_, uh) = upper.dim_in_pixel();
-        let pos = place_legend(
-            &x,
-            &mut y,
-            &pts,
-            &labels,
-            &upper,
-            (bw.saturating_sub(150), uh.saturating_sub(70)),
-        );
-        let x_desc = if spec.show_sign { "" } else { "K·dt" };
-        let mut chart = frame(&upper, &x, &y, x_desc, "|g| per step")?;
-        // Unstable region |g| > 1, lightly shaded, and the |g| = 1 line.
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(x.lo, 0.0), (x.hi, y.hi)],
-            RGBColor(253, 235, 235).filled(),
-        )))?;
-        polyline(
-            &mut chart,
-            &[(x.lo, 0.0), (x.hi, 0.0)],
-            BLACK.stroke_width(2),
-            Some((9.0, 6.0)),
-        )?;
-        draw_curves(&mut chart, spec, &top, true)?;
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("|g| = 1 (above: unstable)")
-            .legend(|at| LegendSample {
-                at,
-                color: BLACK,
-                dashed: true,
-                marker: None,
-            });
-        legend(&mut chart, pos)?;
-        if spec.show_sign {
-            let y2 = Axis::exact(Scale::Linear, G_RANGE.0, G_RANGE.1);
-            let mut c2 = frame(&lower, &x, &y2, "K·dt", "g (signed)")?;
-            let grey = RGBColor(90, 90, 90).stroke_width(1);
-            for g in [-1.0, 0.0, 1.0] {
-                polyline(&mut c2, &[(x.lo, g), (x.hi, g)], grey, Some((4.0, 4.0)))?;
-            }
-            draw_curves(&mut c2, spec, &bottom, false)?;
+        let y2 = Axis::exact(Scale::Linear, G_RANGE.0, G_RANGE.1);
+        let (bw, bh) = body.dim_in_pixel();
+        if !spec.show_sign {
+            let top_runs: Vec<&[(f64, f64)]> = top.iter().flatten().map(|r| r.as_slice()).collect();
+            let labels: Vec<String> = entries.iter().map(|e| e.label.clone()).collect();
+            let px = (bw.saturating_sub(150), bh.saturating_sub(70));
+            let pos = place_legend(&x, &mut y, &top_runs, &labels, &body, px);
+            let mut chart = magnitude_panel(&body, &x, &y, "K·dt")?;
+            draw_curves(&mut chart, spec, &top, Some(&entries))?;
+            return legend(&mut chart, pos);
         }
+        // Two panels: a legend strip on top (no panel corner is reliably free).
+        let strip_h = legend_strip_height(page, &entries, bw);
+        let (strip, rest) = body.split_vertically(strip_h);
+        legend_strip(page, &strip, &entries)?;
+        let (upper, lower) = rest.split_vertically((bh - strip_h) * 3 / 5);
+        let mut chart = magnitude_panel(&upper, &x, &y, "")?;
+        draw_curves(&mut chart, spec, &top, None)?;
+        let mut c2 = frame(&lower, &x, &y2, "K·dt", "g (signed)")?;
+        let grey = RGBColor(90, 90, 90).stroke_width(1);
+        for g in [-1.0, 0.0, 1.0] {
+            polyline(&mut c2, &[(x.lo, g), (x.hi, g)], grey, Some((4.0, 4.0)))?;
+        }
+        draw_curves(&mut c2, spec, &bottom, None)?;
         Ok(())
     })
 }
 
-/// Draws every curve's runs with its colour and marker (labelled once if `label`).
+/// The |g| panel: frame, the shaded unstable region |g| > 1 and the dashed |g| = 1 line.
+fn magnitude_panel<'a, 'b>(
+    area: &'a super::canvas::Page<'b>,
+    x: &Axis,
+    y: &Axis,
+    x_desc: &str,
+) -> std::result::Result<super::frame::Chart<'a, 'b>, Box<dyn std::error::Error>> {
+    let mut chart = frame(area, x, y, x_desc, "|g| per step")?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(x.lo, 0.0), (x.hi, y.hi)],
+        RGBColor(253, 235, 235).filled(),
+    )))?;
+    polyline(
+        &mut chart,
+        &[(x.lo, 0.0), (x.hi, 0.0)],
+        BLACK.stroke_width(2),
+        Some((9.0, 6.0)),
+    )?;
+    Ok(chart)
+}
+
+/// True when the curves are dense enough that markers would clutter.
+fn many_points(runs: &[Vec<Vec<(f64, f64)>>]) -> bool {
+    runs.iter().flatten().flatten().count() > 60 * runs.len().max(1)
+}
+
+/// Draws every curve's runs with its colour and marker; with `entries`,
+/// also registers them as the chart's legend labels.
 fn draw_curves(
     chart: &mut super::frame::Chart,
     spec: &StabilitySpec,
     runs: &[Vec<Vec<(f64, f64)>>],
-    label: bool,
+    entries: Option<&[LegendEntry]>,
 ) -> std::result::Result<(), Box<dyn std::error::Error>> {
-    let (yr, many) = (
-        chart.y_range(),
-        runs.iter().flatten().flatten().count() > 60 * runs.len().max(1),
-    );
-    for (i, (c, rs)) in spec.curves.iter().zip(runs).enumerate() {
+    let (yr, many) = (chart.y_range(), many_points(runs));
+    for (i, rs) in runs.iter().enumerate().take(spec.curves.len()) {
         let color = series_color(i);
         let marker = Marker::nth(i);
         for r in rs {
@@ -172,18 +194,18 @@ fn draw_curves(
                 chart.draw_series(inside.map(|p| marker.at(*p, 4, color)))?;
             }
         }
-        if label {
-            let m = (!many).then_some(marker);
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                .label(c.scheme.clone())
-                .legend(move |at| LegendSample {
-                    at,
-                    color,
-                    dashed: false,
-                    marker: m,
-                });
-        }
+    }
+    for e in entries.unwrap_or(&[]) {
+        let (color, dashed, marker) = (e.color, e.dashed, e.marker);
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(e.label.clone())
+            .legend(move |at| LegendSample {
+                at,
+                color,
+                dashed,
+                marker,
+            });
     }
     Ok(())
 }
