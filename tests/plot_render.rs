@@ -158,6 +158,14 @@ fn lines_degenerate_inputs_render_without_panic() {
             )],
         ),
         (
+            "extreme_linear",
+            vec![LineSeries::new(
+                "a",
+                vec![-1e308, 1e308],
+                vec![1e308, -1e308],
+            )],
+        ),
+        (
             "tiny_values",
             vec![LineSeries::new(
                 "a",

@@ -73,6 +73,11 @@ impl Axis {
         if lo > hi {
             (lo, hi) = (0.0, 1.0);
         }
+        if !(hi - lo).is_finite() {
+            // A span beyond f64: shrink the range so it and its padding are
+            // representable; the extreme points are then clipped at the frame.
+            (lo, hi) = (lo.max(-f64::MAX / 4.0), hi.min(f64::MAX / 4.0));
+        }
         let span = hi - lo;
         let min_span = match scale {
             Scale::Log => 1.0,
@@ -176,7 +181,7 @@ fn linear_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
         .unwrap_or(10.0 * mag);
     let multiples = |s: f64| -> Vec<f64> {
         let (a, b) = ((lo / s).ceil() as i64, (hi / s).floor() as i64);
-        if b - a > 1000 {
+        if b.saturating_sub(a) > 1000 {
             return Vec::new();
         }
         (a..=b).map(|i| i as f64 * s).collect()

@@ -205,15 +205,18 @@ pub(crate) fn legend<'a, 'b: 'a>(
 }
 
 /// Clips the segment a→b to the frame (Liang–Barsky), in plot space.
+/// Works in coordinates normalized to the frame (halves first, so even
+/// ±f64::MAX endpoints do not overflow).
 fn clip(a: (f64, f64), b: (f64, f64), x: &Axis, y: &Axis) -> Option<((f64, f64), (f64, f64))> {
+    let n = |v: f64, ax: &Axis| (v / 2.0 - ax.lo / 2.0) / (ax.hi / 2.0 - ax.lo / 2.0);
+    let d = |t: f64, ax: &Axis| ax.lo + t * (ax.hi - ax.lo);
+    let (a, b) = ((n(a.0, x), n(a.1, y)), (n(b.0, x), n(b.1, y)));
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, a.0 - x.lo),
-        (dx, x.hi - a.0),
-        (-dy, a.1 - y.lo),
-        (dy, y.hi - a.1),
-    ] {
+    for (p, q) in [(-dx, a.0), (dx, 1.0 - a.0), (-dy, a.1), (dy, 1.0 - a.1)] {
+        if !(p.is_finite() && q.is_finite()) {
+            return None;
+        }
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -227,10 +230,14 @@ fn clip(a: (f64, f64), b: (f64, f64), x: &Axis, y: &Axis) -> Option<((f64, f64),
             }
         }
     }
-    (t0 <= t1).then_some((
-        (a.0 + t0 * dx, a.1 + t0 * dy),
-        (a.0 + t1 * dx, a.1 + t1 * dy),
-    ))
+    let at = |t: f64| (d(a.0 + t * dx, x), d(a.1 + t * dy, y));
+    (t0 <= t1).then(|| (at(t0), at(t1)))
+}
+
+/// True if the plot-space point lies inside the frame (markers outside it
+/// are not drawn; plotters would squash them onto the border).
+pub(crate) fn in_frame(p: &(f64, f64), x: &Axis, y: &Axis) -> bool {
+    (x.lo..=x.hi).contains(&p.0) && (y.lo..=y.hi).contains(&p.1)
 }
 
 /// Draws a polyline given in plot space, clipped to the frame (plotters

@@ -12,7 +12,7 @@ use super::canvas::{
     font, layout, no_data, plot_error, render, series_color, LegendSample, Marker, LEGEND_PX,
 };
 use super::frame::{
-    cap_notes, frame, from_plot, legend, place_legend, polyline, runs, skip_reason,
+    cap_notes, frame, from_plot, in_frame, legend, place_legend, polyline, runs, skip_reason,
 };
 use crate::error::Result;
 
@@ -184,7 +184,11 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
             for run in rs {
                 polyline(&mut chart, run, style, s.dashed.then_some((10.0, 6.0)))?;
                 if let Some(m) = marker {
-                    chart.draw_series(run.iter().map(|p| m.at(*p, 5, color)))?;
+                    chart.draw_series(
+                        run.iter()
+                            .filter(|p| in_frame(p, &x, &y))
+                            .map(|p| m.at(*p, 5, color)),
+                    )?;
                 }
             }
             let (dashed, name) = (s.dashed, s.name.clone());
