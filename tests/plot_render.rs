@@ -272,6 +272,28 @@ fn heatmap_degenerate_inputs_render_without_panic() {
 }
 
 #[test]
+fn heatmap_window_zooms_or_says_no_data() {
+    let d = dir("heat-window");
+    let x: Vec<f64> = (0..50)
+        .map(|i| 1e-4 * (f64::from(i) / 49.0).powi(3))
+        .collect();
+    let y = vec![0.0, 1e-3];
+    let v: Vec<f64> = (0..100).map(|k| 1e-9 * f64::from(k + 1)).collect();
+    let mut s = heat(x, y, v);
+    s.x_window = Some((0.0, 1e-6));
+    let p = d.join("zoom.png");
+    heatmap(&p, &s).unwrap();
+    assert_png(&p, DEFAULT_SIZE, 15_000);
+    s.x_window = Some((1.0, 2.0)); // beyond the grid
+    let p = d.join("outside.png");
+    heatmap(&p, &s).unwrap();
+    assert_png(&p, DEFAULT_SIZE, 5_000);
+    s.x_window = Some((2.0, 1.0));
+    let m = plot_message(heatmap(&d.join("bad.png"), &s).unwrap_err());
+    assert!(m.contains("x_window (2, 1)"), "{m}");
+}
+
+#[test]
 fn heatmap_bad_inputs_are_clear_errors() {
     let d = dir("heat-bad");
     let p = d.join("bad.png");

@@ -237,3 +237,62 @@ fn samples_pareto_stability() {
     };
     stability(&out("stability.png"), &spec).unwrap();
 }
+
+#[test]
+#[ignore]
+fn samples_stiff_and_small() {
+    // Table-1-like: Debye layer 1/a ≈ 17 nm on h = 88.9 µm, graded grid.
+    let h = 88.9e-6;
+    let x = graded(-h, h, 201, 6.0);
+    let y: Vec<f64> = (0..=30).map(|j| 3e-3 * f64::from(j) / 30.0).collect();
+    let mut v = Vec::new();
+    for _ in &y {
+        for xx in &x {
+            let d = h - xx.abs();
+            v.push(1e-2 * (-d / 1.7e-8).exp() + 1e-9 * (1.0 + xx / h));
+        }
+    }
+    let spec = HeatmapSpec {
+        title: "|φ_model − φ_FD|, x–y slice z = L/2 (graded toward the electrodes)".into(),
+        x_label: "x [µm]".into(),
+        y_label: "y [mm]".into(),
+        value_label: "|φ_model − φ_FD| [V]".into(),
+        x_unit: 1e6,
+        y_unit: 1e3,
+        x,
+        y,
+        values: v,
+        ..Default::default()
+    };
+    heatmap(&out("heatmap_stiff.png"), &spec).unwrap();
+    let mut zoom = spec.clone();
+    zoom.title = "Zoom: the Debye layer at the electrode x = h".into();
+    zoom.x_label = "x [nm]".into();
+    zoom.x_unit = 1e9;
+    zoom.x_window = Some((h - 2e-7, h));
+    heatmap(&out("heatmap_zoom.png"), &zoom).unwrap();
+    let mut small = spec.clone();
+    small.size = Some((640, 480));
+    heatmap(&out("heatmap_small.png"), &small).unwrap();
+
+    let n: Vec<f64> = (1..=12).map(f64::from).collect();
+    let e: Vec<f64> = n.iter().map(|k| 0.1 * k.powi(-3)).collect();
+    let spec = LinesSpec {
+        title: "Truncation vs accuracy (640×480)".into(),
+        x_label: "harmonics N".into(),
+        y_label: "L2 error [V]".into(),
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series: vec![
+            LineSeries::new("L2", n.clone(), e.clone()),
+            LineSeries::new(
+                "L∞ (very long legend name)",
+                n,
+                e.iter().map(|v| v * 3.0).collect(),
+            ),
+        ],
+        size: Some((640, 480)),
+        ..Default::default()
+    };
+    lines(&out("lines_small.png"), &spec).unwrap();
+}

@@ -43,6 +43,12 @@ pub struct HeatmapSpec {
     /// Colour range [lo, hi] of the values (both > 0); `None` = the data's
     /// positive range, at most [`MAX_DECADES`] wide.
     pub log_range: Option<(f64, f64)>,
+    /// Show only x ∈ [lo, hi] (same unit as `x`), e.g. to zoom into a
+    /// boundary layer; `None` = the whole grid. Colour range and counts
+    /// then refer to the cells shown.
+    pub x_window: Option<(f64, f64)>,
+    /// Show only y ∈ [lo, hi] (same unit as `y`).
+    pub y_window: Option<(f64, f64)>,
     /// Image size [px]; `None` = 1000×700.
     pub size: Option<(u32, u32)>,
 }
@@ -60,6 +66,8 @@ impl Default for HeatmapSpec {
             y: Vec::new(),
             values: Vec::new(),
             log_range: None,
+            x_window: None,
+            y_window: None,
             size: None,
         }
     }
@@ -109,6 +117,31 @@ fn check_axis(path: &Path, name: &str, c: &[f64], unit: f64) -> Result<Vec<f64>>
     Ok(d)
 }
 
+/// The displayed range: the grid's edge range `e`, cut to `w`·`unit` if
+/// given. `None` when the two do not overlap (or the grid is empty).
+fn window(
+    path: &Path,
+    name: &str,
+    w: Option<(f64, f64)>,
+    unit: f64,
+    e: &[f64],
+) -> Result<Option<(f64, f64)>> {
+    let (Some(&a), Some(&b)) = (e.first(), e.last()) else {
+        return Ok(None);
+    };
+    let Some((lo, hi)) = w else {
+        return Ok(Some((a, b)));
+    };
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(plot_error(
+            path,
+            format!("{name} ({lo}, {hi}): need finite lo < hi"),
+        ));
+    }
+    let (lo, hi) = ((lo * unit).max(a), (hi * unit).min(b));
+    Ok((lo < hi).then_some((lo, hi)))
+}
+
 /// Renders `spec` as a PNG at `path` (atomically).
 ///
 /// Errors: coordinates not finite or not strictly increasing, a value
@@ -156,17 +189,35 @@ pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
             ));
         }
     }
+    let (ex, ey) = (edges(&xs), edges(&ys));
+    let wx = window(path, "x_window", spec.x_window, spec.x_unit, &ex)?;
+    let wy = window(path, "y_window", spec.y_window, spec.y_unit, &ey)?;
+    let nx = xs.len();
+    // The cells shown (those meeting the window), drawn in order of value
+    // so that where many thin cells share a pixel, the largest error shows.
+    let mut cells: Vec<usize> = match (wx, wy) {
+        (Some(wx), Some(wy)) => (0..spec.values.len())
+            .filter(|k| {
+                let (i, j) = (k % nx, k / nx);
+                ex[i] < wx.1 && ex[i + 1] > wx.0 && ey[j] < wy.1 && ey[j + 1] > wy.0
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     let logs: Vec<Option<f64>> = spec.values.iter().map(|v| Scale::Log.to_plot(*v)).collect();
-    let n_nonfinite = spec.values.iter().filter(|v| !v.is_finite()).count();
-    let n_nonpos = spec
-        .values
-        .iter()
-        .filter(|v| v.is_finite() && **v <= 0.0)
-        .count();
+    let rank = |k: &usize| match logs[*k] {
+        Some(u) => u,
+        None if spec.values[*k].is_finite() => f64::NEG_INFINITY,
+        None => f64::INFINITY,
+    };
+    cells.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
+    let shown = || cells.iter().map(|k| spec.values[*k]);
+    let n_nonfinite = shown().filter(|v| !v.is_finite()).count();
+    let n_nonpos = shown().filter(|v| v.is_finite() && *v <= 0.0).count();
     let (mut lo, mut hi) = match spec.log_range {
         Some((a, b)) => (a.log10(), b.log10()),
         None => {
-            let it = || logs.iter().flatten().copied();
+            let it = || cells.iter().filter_map(|k| logs[*k]);
             let hi = it().fold(f64::NEG_INFINITY, f64::max);
             (it().fold(f64::INFINITY, f64::min).max(hi - MAX_DECADES), hi)
         }
@@ -180,8 +231,45 @@ pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
         let c = 0.5 * (lo + hi);
         (lo, hi) = (c - 0.5, c + 0.5);
     }
-    let below = logs.iter().flatten().filter(|u| **u < lo).count();
-    let above = logs.iter().flatten().filter(|u| **u > hi).count();
+    let below = cells
+        .iter()
+        .filter_map(|k| logs[*k])
+        .filter(|u| *u < lo)
+        .count();
+    let above = cells
+        .iter()
+        .filter_map(|k| logs[*k])
+        .filter(|u| *u > hi)
+        .count();
+    // Columns/rows thinner than a pixel (at the default layout) hide a
+    // boundary layer: say so, and how to see it.
+    let plot_w = f64::from(
+        spec.size
+            .unwrap_or(super::canvas::DEFAULT_SIZE)
+            .0
+            .saturating_sub(300)
+            .max(100),
+    );
+    let plot_h = f64::from(
+        spec.size
+            .unwrap_or(super::canvas::DEFAULT_SIZE)
+            .1
+            .saturating_sub(170)
+            .max(100),
+    );
+    let thin = |e: &[f64], w: Option<(f64, f64)>, px: f64| match w {
+        Some((a, b)) => e
+            .windows(2)
+            .filter(|c| c[0] < b && c[1] > a && (c[1] - c[0]) < (b - a) / px)
+            .count(),
+        None => 0,
+    };
+    let (tx, ty) = (thin(&ex, wx, plot_w), thin(&ey, wy, plot_h));
+    if tx + ty > 0 {
+        notes.push(format!(
+            "{tx} columns and {ty} rows are thinner than a pixel (drawn largest value on top); zoom with x_window/y_window"
+        ));
+    }
     if below > 0 {
         notes.push(format!(
             "{below} cells below {} drawn in the bottom colour",
@@ -195,45 +283,52 @@ pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
         ));
     }
     render(path, spec.size, |page| {
-        if xs.is_empty() || ys.is_empty() {
-            return no_data(page, &spec.title, "empty grid");
-        }
+        let (Some(wx), Some(wy)) = (wx, wy) else {
+            let why = if xs.is_empty() || ys.is_empty() {
+                "empty grid"
+            } else {
+                "the window holds no cell"
+            };
+            return no_data(page, &spec.title, why);
+        };
         let body = layout(page, &spec.title, &notes)?;
         let (bw, _) = body.dim_in_pixel();
         let bar_w = 120 + text_width(page, "10⁻¹⁶", TICK_PX).max(40);
         let (main, bar) = body.split_horizontally(bw.saturating_sub(bar_w));
-        let (ex, ey) = (edges(&xs), edges(&ys));
-        let ax = Axis::exact(Scale::Linear, ex[0], ex[ex.len() - 1]);
-        let ay = Axis::exact(Scale::Linear, ey[0], ey[ey.len() - 1]);
-        let mut chart = frame(&main, &ax, &ay, &spec.x_label, &spec.y_label)?;
-        let nx = xs.len();
-        chart.draw_series(
-            spec.values
-                .iter()
-                .zip(&logs)
-                .enumerate()
-                .map(|(k, (v, l))| {
-                    let (i, j) = (k % nx, k / nx);
-                    let color = match l {
-                        Some(u) => viridis((u - lo) / (hi - lo)),
-                        None if v.is_finite() => NON_POSITIVE,
-                        None => NON_FINITE,
-                    };
-                    Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled())
-                }),
-        )?;
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(ax.lo, ay.lo), (ax.hi, ay.hi)],
+        let ax = Axis::exact(Scale::Linear, wx.0, wx.1);
+        let ay = Axis::exact(Scale::Linear, wy.0, wy.1);
+        let chart = frame(&main, &ax, &ay, &spec.x_label, &spec.y_label)?;
+        // Cells are filled in pixel space, at least one pixel each: the
+        // bitmap backend skips a rectangle of zero width, which would drop
+        // exactly the thinnest cells of a graded grid.
+        for &k in &cells {
+            let (i, j) = (k % nx, k / nx);
+            let color = match logs[k] {
+                Some(u) => viridis((u - lo) / (hi - lo)),
+                None if spec.values[k].is_finite() => NON_POSITIVE,
+                None => NON_FINITE,
+            };
+            let a = chart.backend_coord(&(ex[i].max(wx.0), ey[j + 1].min(wy.1)));
+            let b = chart.backend_coord(&(ex[i + 1].min(wx.1), ey[j].max(wy.0)));
+            let b = (b.0.max(a.0 + 1), b.1.max(a.1 + 1));
+            page.draw(&Rectangle::new([a, b], color.filled()))?;
+        }
+        // Frame just outside the cells (pixel ends are exclusive), so edge
+        // cells (often the thinnest, at an electrode) are not hidden under it.
+        let p0 = chart.backend_coord(&(ax.lo, ay.hi));
+        let p1 = chart.backend_coord(&(ax.hi, ay.lo));
+        page.draw(&Rectangle::new(
+            [(p0.0 - 1, p0.1 - 1), p1],
             BLACK.stroke_width(1),
-        )))?;
+        ))?;
         // Rug: one short tick per grid point outside the top and right edges
         // of the frame (away from the axis ticks), so the grading is visible.
         let grey = RGBColor(60, 60, 60).stroke_width(1);
-        for &x in &xs {
+        for &x in xs.iter().filter(|x| (wx.0..=wx.1).contains(*x)) {
             let (px, py) = chart.backend_coord(&(x, ay.hi));
             page.draw(&PathElement::new(vec![(px, py - 7), (px, py - 1)], grey))?;
         }
-        for &y in &ys {
+        for &y in ys.iter().filter(|y| (wy.0..=wy.1).contains(*y)) {
             let (px, py) = chart.backend_coord(&(ax.hi, y));
             page.draw(&PathElement::new(vec![(px + 1, py), (px + 7, py)], grey))?;
         }
