@@ -95,21 +95,71 @@ pub(crate) fn font(px: u32) -> TextStyle<'static> {
 /// Splits a page into (title strip, body, footer with `notes`).
 /// The footer is empty space when there are no notes.
 pub(crate) fn layout<'a>(page: &Page<'a>, title: &str, notes: &[String]) -> DrawResult<Page<'a>> {
-    let (_, h) = page.dim_in_pixel();
+    let (w, h) = page.dim_in_pixel();
+    let avail = w.saturating_sub(40);
+    // A title too wide for the page is set smaller, down to 14 px, then cut.
+    let mut title_px = TITLE_PX;
+    while title_px > 14 && text_width(page, title, title_px) > avail {
+        title_px -= 1;
+    }
+    let title = fit(page, title, title_px, avail);
+    let lines: Vec<String> = notes
+        .iter()
+        .flat_map(|n| wrap(page, n, NOTE_PX, avail))
+        .collect();
     let title_h = if title.is_empty() { 10 } else { TITLE_PX + 22 };
-    let foot_h = 10 + notes.len() as u32 * (NOTE_PX + 6);
+    let foot_h = 10 + lines.len() as u32 * (NOTE_PX + 6);
     let (head, rest) = page.split_vertically(title_h);
     let (body, foot) = rest.split_vertically(h.saturating_sub(title_h + foot_h).max(50));
     if !title.is_empty() {
-        let (w, _) = head.dim_in_pixel();
-        let style = font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Center));
-        head.draw_text(title, &style, (w as i32 / 2, (title_h / 2 + 4) as i32))?;
+        let style = font(title_px).pos(Pos::new(HPos::Center, VPos::Center));
+        head.draw_text(&title, &style, (w as i32 / 2, (title_h / 2 + 4) as i32))?;
     }
-    for (i, n) in notes.iter().enumerate() {
+    for (i, n) in lines.iter().enumerate() {
         let y = 2 + i as i32 * (NOTE_PX as i32 + 6);
         foot.draw_text(n, &font(NOTE_PX).color(&RGBColor(90, 90, 90)), (20, y))?;
     }
     Ok(body)
+}
+
+/// `text` cut (with "…") to fit `width` pixels at `px`.
+fn fit(page: &Page, text: &str, px: u32, width: u32) -> String {
+    if text_width(page, text, px) <= width {
+        return text.to_string();
+    }
+    let chars: Vec<char> = text.chars().collect();
+    for n in (0..chars.len()).rev() {
+        let t: String = chars[..n].iter().chain(['…'].iter()).collect();
+        if text_width(page, &t, px) <= width {
+            return t;
+        }
+    }
+    String::new()
+}
+
+/// `text` broken at spaces into lines of at most `width` pixels at `px`
+/// (a single word wider than that is cut).
+fn wrap(page: &Page, text: &str, px: u32, width: u32) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in text.split(' ') {
+        let cand = if cur.is_empty() {
+            word.to_string()
+        } else {
+            format!("{cur} {word}")
+        };
+        if text_width(page, &cand, px) <= width || cur.is_empty() {
+            cur = cand;
+        } else {
+            lines.push(std::mem::take(&mut cur));
+            cur = word.to_string();
+        }
+    }
+    lines.push(cur);
+    lines
+        .into_iter()
+        .map(|l| fit(page, &l, px, width))
+        .collect()
 }
 
 /// Draws a page that says there is nothing to plot, and why.
