@@ -296,3 +296,24 @@ fn samples_stiff_and_small() {
     };
     lines(&out("lines_small.png"), &spec).unwrap();
 }
+
+#[test]
+#[ignore]
+fn samples_large_heatmap_timing() {
+    let x: Vec<f64> = (0..500).map(|i| f64::from(i) * 1e-6).collect();
+    let y: Vec<f64> = (0..500).map(|j| f64::from(j) * 1e-5).collect();
+    let v: Vec<f64> = (0..250_000)
+        .map(|k| 1e-9 * (1.0 + f64::from(k % 977)))
+        .collect();
+    let spec = HeatmapSpec {
+        x,
+        y,
+        values: v,
+        x_unit: 1e6,
+        y_unit: 1e3,
+        ..Default::default()
+    };
+    let t = std::time::Instant::now();
+    heatmap(&out("heatmap_large.png"), &spec).unwrap();
+    println!("500×500 heatmap: {:.3} s", t.elapsed().as_secs_f64());
+}

@@ -216,3 +216,27 @@ fn report_all_pass_requires_passing_checks_and_no_stage_error() {
     r.push_check(Check::at_most("bad", 2.0, 1.0));
     assert!(!r.all_pass());
 }
+
+#[test]
+fn report_series_takes_plot_specs_and_refuses_their_nan() {
+    use ipmc3d::plot::{HeatmapSpec, LineSeries, LinesSpec};
+    let mut r = Report::new("s", "");
+    let spec = LinesSpec {
+        series: vec![LineSeries::new("L2", vec![1.0, 2.0], vec![1e-3, 2.5e-4])],
+        ..Default::default()
+    };
+    r.add_series("model", "truncation", &spec).unwrap();
+    assert_eq!(r.series["truncation"]["series"][0]["y"][1], 2.5e-4);
+    assert_eq!(r.series["truncation"]["x_scale"], "linear");
+    let map = HeatmapSpec {
+        x: vec![0.0, 1.0],
+        y: vec![0.0],
+        values: vec![1e-6, f64::NAN],
+        ..Default::default()
+    };
+    let (stage, q, _) = non_finite(r.add_series("compare", "error_xz", &map).unwrap_err());
+    assert_eq!(
+        (stage.as_str(), q.as_str()),
+        ("compare", "error_xz.values[1]")
+    );
+}

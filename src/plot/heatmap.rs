@@ -227,7 +227,8 @@ pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
         (lo, hi) = (-1.0, 0.0);
         notes.push("no positive finite value: the colour scale is arbitrary".to_string());
     }
-    if hi - lo < 0.3 {
+    if spec.log_range.is_none() && hi - lo < 0.3 {
+        // Near-constant data: a one-decade scale centred on it.
         let c = 0.5 * (lo + hi);
         (lo, hi) = (c - 0.5, c + 0.5);
     }
