@@ -7,16 +7,41 @@ use std::path::{Path, PathBuf};
 use ipmc3d::plot::*;
 use ipmc3d::Error;
 
-fn dir(name: &str) -> PathBuf {
+/// A fresh directory, removed when dropped unless `IPMC3D_KEEP_PLOTS` is
+/// set (then the PNGs stay in the system temp dir for viewing).
+struct TestDir(PathBuf);
+
+impl std::ops::Deref for TestDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TestDir {
+    fn drop(&mut self) {
+        if std::env::var_os("IPMC3D_KEEP_PLOTS").is_none() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn dir(name: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("ipmc3d-plot-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TestDir(d)
 }
 
 /// Asserts `p` is a PNG (signature, IHDR size) of at least `min_bytes`,
 /// and that no temporary file is left beside it.
 fn assert_png(p: &Path, size: (u32, u32), min_bytes: usize) {
+    assert_png_file(p, size, min_bytes);
+    assert_no_temps(p.parent().unwrap());
+}
+
+/// Asserts `p` is a PNG (signature, IHDR size) of at least `min_bytes`.
+fn assert_png_file(p: &Path, size: (u32, u32), min_bytes: usize) {
     let b = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     assert_eq!(
         &b[..8],
@@ -36,7 +61,11 @@ fn assert_png(p: &Path, size: (u32, u32), min_bytes: usize) {
         p.display(),
         b.len()
     );
-    let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+}
+
+/// Asserts no hidden (temporary) file is in `dir`.
+fn assert_no_temps(dir: &Path) {
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
         .filter_map(|e| e.ok())
         .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
@@ -129,6 +158,14 @@ fn lines_degenerate_inputs_render_without_panic() {
             )],
         ),
         (
+            "extreme_linear",
+            vec![LineSeries::new(
+                "a",
+                vec![-1e308, 1e308],
+                vec![1e308, -1e308],
+            )],
+        ),
+        (
             "tiny_values",
             vec![LineSeries::new(
                 "a",
@@ -138,13 +175,15 @@ fn lines_degenerate_inputs_render_without_panic() {
         ),
     ];
     for (name, series) in cases {
-        let p = d.join(format!("{name}.png"));
+        let p = d.join(format!("{name}_log.png"));
         lines(&p, &log_lines(series.clone())).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_png(&p, DEFAULT_SIZE, 5_000);
         let mut lin = log_lines(series);
         lin.x_scale = Scale::Linear;
         lin.y_scale = Scale::Linear;
+        let p = d.join(format!("{name}_lin.png"));
         lines(&p, &lin).unwrap_or_else(|e| panic!("{name} (linear): {e}"));
+        assert_png(&p, DEFAULT_SIZE, 5_000);
     }
 }
 
@@ -155,7 +194,7 @@ fn lines_length_mismatch_is_error_naming_series_and_writes_nothing() {
     let spec = log_lines(vec![LineSeries::new("L2", vec![1.0; 5], vec![1.0; 4])]);
     let m = plot_message(lines(&p, &spec).unwrap_err());
     assert_eq!(m, "series `L2`: x has 5 values, y has 4");
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0);
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 0);
 }
 
 #[test]
@@ -233,6 +272,28 @@ fn heatmap_degenerate_inputs_render_without_panic() {
 }
 
 #[test]
+fn heatmap_window_zooms_or_says_no_data() {
+    let d = dir("heat-window");
+    let x: Vec<f64> = (0..50)
+        .map(|i| 1e-4 * (f64::from(i) / 49.0).powi(3))
+        .collect();
+    let y = vec![0.0, 1e-3];
+    let v: Vec<f64> = (0..100).map(|k| 1e-9 * f64::from(k + 1)).collect();
+    let mut s = heat(x, y, v);
+    s.x_window = Some((0.0, 1e-6));
+    let p = d.join("zoom.png");
+    heatmap(&p, &s).unwrap();
+    assert_png(&p, DEFAULT_SIZE, 15_000);
+    s.x_window = Some((1.0, 2.0)); // beyond the grid
+    let p = d.join("outside.png");
+    heatmap(&p, &s).unwrap();
+    assert_png(&p, DEFAULT_SIZE, 5_000);
+    s.x_window = Some((2.0, 1.0));
+    let m = plot_message(heatmap(&d.join("bad.png"), &s).unwrap_err());
+    assert!(m.contains("x_window (2, 1)"), "{m}");
+}
+
+#[test]
 fn heatmap_bad_inputs_are_clear_errors() {
     let d = dir("heat-bad");
     let p = d.join("bad.png");
@@ -255,7 +316,7 @@ fn heatmap_bad_inputs_are_clear_errors() {
     s.x_unit = 0.0;
     assert!(plot_message(heatmap(&p, &s).unwrap_err()).contains("x_unit = 0"));
     assert_eq!(
-        std::fs::read_dir(&d).unwrap().count(),
+        std::fs::read_dir(&*d).unwrap().count(),
         0,
         "nothing written on error"
     );
@@ -390,4 +451,36 @@ fn stability_degenerate_inputs_render_or_error_clearly() {
     }
     let m = plot_message(stability(&d.join("bad.png"), &c(vec![1.0], vec![])).unwrap_err());
     assert_eq!(m, "scheme `X`: k_dt has 1 values, g has 0");
+}
+
+#[test]
+fn plot_encoder_failure_leaves_no_partial_file() {
+    // Drawing succeeds, then encoding fails (no encoder for `.xyz`): the
+    // error must surface and neither the target nor the temp may remain.
+    let d = dir("encode-fail");
+    let spec = log_lines(vec![LineSeries::new("a", vec![1.0, 2.0], vec![1.0, 0.5])]);
+    let e = lines(&d.join("plot.xyz"), &spec).unwrap_err();
+    assert!(matches!(e, Error::Plot { .. }), "{e:?}");
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 0);
+}
+
+#[test]
+fn plots_render_concurrently_from_threads() {
+    // The font is registered once (OnceLock) however many threads plot.
+    let d = dir("threads");
+    std::thread::scope(|s| {
+        for k in 0..4 {
+            let d = &d;
+            s.spawn(move || {
+                let x: Vec<f64> = (1..=10).map(f64::from).collect();
+                let y: Vec<f64> = x.iter().map(|n| n.powi(-(k + 1))).collect();
+                let p = d.join(format!("t{k}.png"));
+                lines(&p, &log_lines(vec![LineSeries::new("e", x, y)])).unwrap();
+                // Other threads' temps may exist right now; checked after the scope.
+                assert_png_file(&p, DEFAULT_SIZE, 20_000);
+            });
+        }
+    });
+    assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 4);
+    assert_no_temps(&d);
 }

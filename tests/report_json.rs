@@ -71,6 +71,7 @@ fn report_round_trip_preserves_every_field() {
     // Only report.json in the directory: no temp left.
     let n = std::fs::read_dir(&dir).unwrap().count();
     assert_eq!(n, 1);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn non_finite(e: Error) -> (String, String, f64) {
@@ -158,6 +159,7 @@ fn report_hand_edited_nan_refused_at_write() {
     let (_, q, _) = non_finite(r.write(&dir).unwrap_err());
     assert_eq!(q, "report.seconds.beam");
     assert!(!dir.join("report.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -213,4 +215,28 @@ fn report_all_pass_requires_passing_checks_and_no_stage_error() {
     let mut r = sample();
     r.push_check(Check::at_most("bad", 2.0, 1.0));
     assert!(!r.all_pass());
+}
+
+#[test]
+fn report_series_takes_plot_specs_and_refuses_their_nan() {
+    use ipmc3d::plot::{HeatmapSpec, LineSeries, LinesSpec};
+    let mut r = Report::new("s", "");
+    let spec = LinesSpec {
+        series: vec![LineSeries::new("L2", vec![1.0, 2.0], vec![1e-3, 2.5e-4])],
+        ..Default::default()
+    };
+    r.add_series("model", "truncation", &spec).unwrap();
+    assert_eq!(r.series["truncation"]["series"][0]["y"][1], 2.5e-4);
+    assert_eq!(r.series["truncation"]["x_scale"], "linear");
+    let map = HeatmapSpec {
+        x: vec![0.0, 1.0],
+        y: vec![0.0],
+        values: vec![1e-6, f64::NAN],
+        ..Default::default()
+    };
+    let (stage, q, _) = non_finite(r.add_series("compare", "error_xz", &map).unwrap_err());
+    assert_eq!(
+        (stage.as_str(), q.as_str()),
+        ("compare", "error_xz.values[1]")
+    );
 }

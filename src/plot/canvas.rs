@@ -95,21 +95,71 @@ pub(crate) fn font(px: u32) -> TextStyle<'static> {
 /// Splits a page into (title strip, body, footer with `notes`).
 /// The footer is empty space when there are no notes.
 pub(crate) fn layout<'a>(page: &Page<'a>, title: &str, notes: &[String]) -> DrawResult<Page<'a>> {
-    let (_, h) = page.dim_in_pixel();
+    let (w, h) = page.dim_in_pixel();
+    let avail = w.saturating_sub(40);
+    // A title too wide for the page is set smaller, down to 14 px, then cut.
+    let mut title_px = TITLE_PX;
+    while title_px > 14 && text_width(page, title, title_px) > avail {
+        title_px -= 1;
+    }
+    let title = fit(page, title, title_px, avail);
+    let lines: Vec<String> = notes
+        .iter()
+        .flat_map(|n| wrap(page, n, NOTE_PX, avail))
+        .collect();
     let title_h = if title.is_empty() { 10 } else { TITLE_PX + 22 };
-    let foot_h = 10 + notes.len() as u32 * (NOTE_PX + 6);
+    let foot_h = 10 + lines.len() as u32 * (NOTE_PX + 6);
     let (head, rest) = page.split_vertically(title_h);
     let (body, foot) = rest.split_vertically(h.saturating_sub(title_h + foot_h).max(50));
     if !title.is_empty() {
-        let (w, _) = head.dim_in_pixel();
-        let style = font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Center));
-        head.draw_text(title, &style, (w as i32 / 2, (title_h / 2 + 4) as i32))?;
+        let style = font(title_px).pos(Pos::new(HPos::Center, VPos::Center));
+        head.draw_text(&title, &style, (w as i32 / 2, (title_h / 2 + 4) as i32))?;
     }
-    for (i, n) in notes.iter().enumerate() {
+    for (i, n) in lines.iter().enumerate() {
         let y = 2 + i as i32 * (NOTE_PX as i32 + 6);
         foot.draw_text(n, &font(NOTE_PX).color(&RGBColor(90, 90, 90)), (20, y))?;
     }
     Ok(body)
+}
+
+/// `text` cut (with "…") to fit `width` pixels at `px`.
+fn fit(page: &Page, text: &str, px: u32, width: u32) -> String {
+    if text_width(page, text, px) <= width {
+        return text.to_string();
+    }
+    let chars: Vec<char> = text.chars().collect();
+    for n in (0..chars.len()).rev() {
+        let t: String = chars[..n].iter().chain(['…'].iter()).collect();
+        if text_width(page, &t, px) <= width {
+            return t;
+        }
+    }
+    String::new()
+}
+
+/// `text` broken at spaces into lines of at most `width` pixels at `px`
+/// (a single word wider than that is cut).
+fn wrap(page: &Page, text: &str, px: u32, width: u32) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in text.split(' ') {
+        let cand = if cur.is_empty() {
+            word.to_string()
+        } else {
+            format!("{cur} {word}")
+        };
+        if text_width(page, &cand, px) <= width || cur.is_empty() {
+            cur = cand;
+        } else {
+            lines.push(std::mem::take(&mut cur));
+            cur = word.to_string();
+        }
+    }
+    lines.push(cur);
+    lines
+        .into_iter()
+        .map(|l| fit(page, &l, px, width))
+        .collect()
 }
 
 /// Draws a page that says there is nothing to plot, and why.
@@ -286,4 +336,55 @@ pub(crate) fn text_width(page: &Page, text: &str, px: u32) -> u32 {
     page.estimate_text_size(text, &font(px))
         .map(|(w, _)| w)
         .unwrap_or(px * text.chars().count() as u32 * 6 / 10)
+}
+
+/// One legend entry for a legend drawn as a strip of rows (see [`legend_strip`]).
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub color: RGBColor,
+    pub dashed: bool,
+    pub marker: Option<Marker>,
+}
+
+/// Entries laid out in centred rows that fit `width`: (row, x offset) per
+/// entry and the row widths.
+fn strip_layout(page: &Page, entries: &[LegendEntry], width: u32) -> (Vec<(usize, i32)>, Vec<i32>) {
+    let (mut pos, mut rows) = (Vec::new(), vec![0i32]);
+    for e in entries {
+        let w = 34 + text_width(page, &e.label, LEGEND_PX) as i32 + 26;
+        let last = rows.len() - 1;
+        if rows[last] > 0 && rows[last] + w > width as i32 - 40 {
+            rows.push(0);
+        }
+        let r = rows.len() - 1;
+        pos.push((r, rows[r]));
+        rows[r] += w;
+    }
+    (pos, rows)
+}
+
+/// Height [px] of the legend strip for `entries` on an area `width` wide.
+pub(crate) fn legend_strip_height(page: &Page, entries: &[LegendEntry], width: u32) -> u32 {
+    let (_, rows) = strip_layout(page, entries, width);
+    rows.len() as u32 * (LEGEND_PX + 10) + 6
+}
+
+/// Draws `entries` as centred rows across `area` (a legend outside the
+/// axes, for figures whose panels have no free corner).
+pub(crate) fn legend_strip(page: &Page, area: &Page, entries: &[LegendEntry]) -> DrawResult {
+    let (w, _) = area.dim_in_pixel();
+    let (pos, rows) = strip_layout(page, entries, w);
+    for (e, (r, x)) in entries.iter().zip(pos) {
+        let x0 = (w as i32 - rows[r]) / 2 + x;
+        let y = 4 + r as i32 * (LEGEND_PX as i32 + 10) + LEGEND_PX as i32 / 2;
+        area.draw(&LegendSample {
+            at: (x0 + 4, y),
+            color: e.color,
+            dashed: e.dashed,
+            marker: e.marker,
+        })?;
+        let style = font(LEGEND_PX).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw_text(&e.label, &style, (x0 + 34, y))?;
+    }
+    Ok(())
 }

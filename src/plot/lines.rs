@@ -12,7 +12,7 @@ use super::canvas::{
     font, layout, no_data, plot_error, render, series_color, LegendSample, Marker, LEGEND_PX,
 };
 use super::frame::{
-    cap_notes, frame, from_plot, legend, place_legend, polyline, runs, skip_reason,
+    cap_notes, frame, from_plot, in_frame, legend, place_legend, polyline, runs, skip_reason,
 };
 use crate::error::Result;
 
@@ -83,6 +83,26 @@ pub struct LinesSpec {
 /// the line is broken there, and a note under the plot says how many. If no
 /// point at all can be shown the PNG says "no data" and why. A series whose
 /// `x` and `y` lengths differ is an error.
+///
+/// ```
+/// use ipmc3d::plot::{lines, LineSeries, LinesSpec, Scale};
+/// let p = std::env::temp_dir().join(format!("ipmc3d-doc-lines-{}.png", std::process::id()));
+/// let n = vec![1.0, 2.0, 4.0, 8.0];
+/// let e = vec![1e-2, 2.5e-3, 6.2e-4, 0.0]; // the 0 is skipped on the log axis
+/// let spec = LinesSpec {
+///     title: "truncation".into(),
+///     x_label: "harmonics N".into(),
+///     y_label: "L2 error [V]".into(),
+///     x_scale: Scale::Log,
+///     y_scale: Scale::Log,
+///     series: vec![LineSeries::new("L2", n, e)],
+///     ..Default::default()
+/// };
+/// lines(&p, &spec).unwrap();
+/// let png = std::fs::read(&p).unwrap();
+/// assert_eq!(&png[16..24], &[0, 0, 3, 232, 0, 0, 2, 188]); // 1000×700
+/// # std::fs::remove_file(&p).unwrap();
+/// ```
 pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
     for s in &spec.series {
         if s.x.len() != s.y.len() {
@@ -144,10 +164,11 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
         let mut y = Axis::fit(spec.y_scale, pts.iter().map(|p| p.1), 0.05);
         let labels: Vec<String> = spec.series.iter().map(|s| s.name.clone()).collect();
         let (bw, bh) = body.dim_in_pixel();
+        let rs: Vec<&[(f64, f64)]> = all_runs.iter().flatten().map(|r| r.as_slice()).collect();
         let pos = place_legend(
             &x,
             &mut y,
-            &pts,
+            &rs,
             &labels,
             &body,
             (bw.saturating_sub(150), bh.saturating_sub(70)),
@@ -163,7 +184,11 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
             for run in rs {
                 polyline(&mut chart, run, style, s.dashed.then_some((10.0, 6.0)))?;
                 if let Some(m) = marker {
-                    chart.draw_series(run.iter().map(|p| m.at(*p, 5, color)))?;
+                    chart.draw_series(
+                        run.iter()
+                            .filter(|p| in_frame(p, &x, &y))
+                            .map(|p| m.at(*p, 5, color)),
+                    )?;
                 }
             }
             let (dashed, name) = (s.dashed, s.name.clone());
