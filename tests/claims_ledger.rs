@@ -98,3 +98,24 @@ fn ledger_measures_the_papers_inconsistencies() {
     assert!(residual(&l, "units_m_eq52_printed") > 0.5);
     assert_eq!(find(&l, "eq41_vs_eq39").verdict, Verdict::Fails);
 }
+
+/// Evidence 2: the 1D limit of Eq (20) has Eq (30)'s form only at V = 0, and
+/// Eq (30)'s own ρ(h) is −ρ0 (misfit 0.85 at 2.3 V; 0 to rounding at 0 V).
+#[test]
+fn ledger_evidence2_holds_only_for_zero_voltage() {
+    let mut params = Params::default();
+    params.upsilon[0] = 1e3;
+    let run = |v: f64| {
+        ledger(&LedgerInputs {
+            params: params.clone(),
+            input: VoltageInput::Constant { value: v },
+            options: ModelOptions::default(),
+        })
+        .unwrap()
+    };
+    let driven = run(2.3);
+    let shorted = run(0.0);
+    assert!(residual(&driven, "evidence2_eq30_form") > 0.5);
+    assert!(residual(&shorted, "evidence2_eq30_form") < 1e-12);
+    assert!((residual(&driven, "eq30_rho0_is_boundary_value") - 2.0).abs() < 1e-12);
+}

@@ -6,6 +6,7 @@
 //! within its own accuracy), whatever the verdicts are.
 
 mod beam;
+mod evidence2;
 mod mechanics;
 mod potential;
 mod series;
@@ -111,6 +112,7 @@ pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
     out.extend(transport::claims(inputs)?);
     out.extend(potential::claims(inputs)?);
     out.extend(series::claims(inputs)?);
+    out.extend(evidence2::claims(inputs)?);
     out.extend(mechanics::claims(inputs)?);
     out.extend(units::claims(inputs)?);
     out.extend(beam::claims(inputs)?);
