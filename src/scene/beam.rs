@@ -307,7 +307,8 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     ctx.series("beam", "tip_trajectories", &rows)
 }
 
-fn input_name(v: &VoltageInput) -> String {
+/// Short name of an input kind, for check names and legends.
+pub fn input_name(v: &VoltageInput) -> String {
     match v {
         VoltageInput::Constant { .. } => "constant",
         VoltageInput::Step { .. } => "step",

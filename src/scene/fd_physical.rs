@@ -15,6 +15,7 @@ use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 
 #[derive(Serialize)]
 struct TipRow {
+    input: String,
     t: f64,
     v: f64,
     charge: f64,
@@ -81,8 +82,20 @@ fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) 
     }
 }
 
-/// Runs the physical family.
-pub fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
+/// Σ V ψ and Σ V |ψ| over the grid.
+fn charge(grid: &Grid, u: &Array3<f64>) -> (f64, f64) {
+    let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
+    let (mut q, mut a) = (0.0, 0.0);
+    for ((i, j, k), v) in u.indexed_iter() {
+        let w = vx[i] * vy[j] * vz[k];
+        q += w * v;
+        a += w * v.abs();
+    }
+    (q, a)
+}
+
+/// Runs the physical family, once per input (`fd.inputs`, default the scene's).
+pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
     let fd = &s.fd;
@@ -95,91 +108,114 @@ pub fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let o = RunOptions {
         scheme: fd.scheme,
         dt: fd.dt,
-        output_times: times.clone(),
+        output_times: times,
         probes: vec![],
         solver: fd.solver,
     };
-    let sol = integrate(
-        &grid,
-        p,
-        BoundaryFamily::Physical {
-            input: s.input,
-            attenuate: fd.attenuate,
-        },
-        &o,
-    )?;
-    // Compare at the output time of largest |V_I| (the field vanishes with V_I).
-    let peak = (0..sol.times.len())
-        .max_by(|&a, &b| {
-            s.input
-                .at(sol.times[a])
-                .abs()
-                .total_cmp(&s.input.at(sol.times[b]).abs())
-        })
-        .unwrap_or(0);
-    let t_peak = sol.times[peak];
-    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
-    let reference = model.grid(xs, ys, zs, t_peak, false)?;
-    let scale = (0.5 * s.input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
-    let err = sol.phi[peak]
-        .iter()
-        .zip(reference.iter())
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    ctx.check("fd_model_error_max", err / scale, format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]));
-    fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
-
-    // Charge Σ V ψ: conserved by blocking electrodes.
-    let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
-    let charge = |u: &Array3<f64>| -> (f64, f64) {
-        let (mut q, mut a) = (0.0, 0.0);
-        for ((i, j, k), v) in u.indexed_iter() {
-            let w = vx[i] * vy[j] * vz[k];
-            q += w * v;
-            a += w * v.abs();
-        }
-        (q, a)
+    let inputs = if fd.inputs.is_empty() {
+        vec![s.input]
+    } else {
+        fd.inputs.clone()
     };
-    let mut drift: f64 = 0.0;
     let beam = Beam::from_params(p, s.beam.inertia)?;
+    let zs = grid.z.nodes().to_vec();
     let mut rows = Vec::new();
-    for (n, &t) in sol.times.iter().enumerate() {
-        let (q, a) = charge(&sol.psi[n]);
-        if a > 0.0 {
-            drift = drift.max(q.abs() / a);
+    let mut drift: f64 = 0.0;
+    let mut series = Vec::new();
+    for (which, input) in inputs.iter().enumerate() {
+        let model = if which == 0 && *input == s.input {
+            scene_model.clone()
+        } else {
+            Model::new(p, *input, s.model)?
+        };
+        let sol = integrate(
+            &grid,
+            p,
+            BoundaryFamily::Physical {
+                input: *input,
+                attenuate: fd.attenuate,
+            },
+            &o,
+        )?;
+        let name = super::beam::input_name(input);
+        if which == 0 {
+            // Compare at the output time of largest |V_I| (the field vanishes with V_I).
+            let peak = (0..sol.times.len())
+                .max_by(|&a, &b| {
+                    input
+                        .at(sol.times[a])
+                        .abs()
+                        .total_cmp(&input.at(sol.times[b]).abs())
+                })
+                .unwrap_or(0);
+            let t_peak = sol.times[peak];
+            let reference = model.grid(grid.x.nodes(), grid.y.nodes(), &zs, t_peak, false)?;
+            let scale = (0.5 * input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
+            let err = sol.phi[peak]
+                .iter()
+                .zip(reference.iter())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            ctx.check(
+                "fd_model_error_max",
+                err / scale,
+                format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]),
+            );
+            fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
         }
-        let m_fd = fd_moment(model, &grid, &sol.psi[n])?;
-        let m_model: Vec<f64> = zs
+        let first = rows.len();
+        for (n, &t) in sol.times.iter().enumerate() {
+            let (q, a) = charge(&grid, &sol.psi[n]);
+            if a > 0.0 {
+                drift = drift.max(q.abs() / a);
+            }
+            let m_fd = fd_moment(&model, &grid, &sol.psi[n])?;
+            let m_model: Vec<f64> = zs
+                .iter()
+                .map(|&z| model.moment_separable(z, t))
+                .collect::<Result<_>>()?;
+            let tip_fd = tip(ctx, &beam, &zs, m_fd, "fd", t);
+            let tip_model = tip(ctx, &beam, &zs, m_model, "model", t);
+            rows.push(TipRow {
+                input: name.clone(),
+                t,
+                v: input.at(t),
+                charge: q,
+                tip_fd,
+                tip_model,
+            });
+        }
+        let r = &rows[first..];
+        let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
+        series.push(LineSeries::new(
+            format!("{name}: FD moment (Eq 51 on ψ_FD)"),
+            tt.clone(),
+            r.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
+        ));
+        let mut m = LineSeries::new(
+            format!("{name}: model moment (Eq 51)"),
+            tt,
+            r.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect(),
+        );
+        m.dashed = true;
+        series.push(m);
+        let gap = r
             .iter()
-            .map(|&z| model.moment_separable(z, t))
-            .collect::<Result<_>>()?;
-        let tip_fd = tip(ctx, &beam, zs, m_fd, "fd", t);
-        let tip_model = tip(ctx, &beam, zs, m_model, "model", t);
-        rows.push(TipRow {
-            t,
-            v: s.input.at(t),
-            charge: q,
-            tip_fd,
-            tip_model,
-        });
+            .filter_map(|r| Some((r.tip_fd? - r.tip_model?).abs()))
+            .fold(0.0f64, f64::max);
+        let peak = r
+            .iter()
+            .filter_map(|r| r.tip_model)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        ctx.check(
+            &format!("fd_tip_gap_{name}"),
+            gap / peak.max(f64::MIN_POSITIVE),
+            "max over time of |tip(FD moment) − tip(model moment)| / peak |tip(model moment)|",
+        );
     }
-    ctx.check("fd_charge_drift", drift, "max over output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
-    let series = vec![
-        LineSeries::new(
-            "tip, FD moment (Eq 51 on ψ_FD)",
-            rows.iter().map(|r| r.t).collect(),
-            rows.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
-        ),
-        LineSeries::new(
-            "tip, model moment (Eq 51)",
-            rows.iter().map(|r| r.t).collect(),
-            rows.iter()
-                .map(|r| r.tip_model.unwrap_or(f64::NAN))
-                .collect(),
-        ),
-    ];
+    ctx.check("fd_charge_drift", drift, "max over inputs and output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
     let spec = LinesSpec {
         title: format!(
-            "Tip deflection, physical FD vs model ({})",
+            "Tip deflection from the physical FD field vs the model ({})",
             s.beam.coordinate.name()
         ),
         x_label: "t [s]".into(),

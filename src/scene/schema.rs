@@ -163,6 +163,8 @@ pub struct FdConfig {
     pub solver: SolverChoice,
     /// Physical family: attenuate the electrode voltage along z to a_L at z = L.
     pub attenuate: bool,
+    /// Physical family: the inputs to run (empty = the scene's input).
+    pub inputs: Vec<VoltageInput>,
     /// Also run a manufactured solution on the same grids (the FD's own order check).
     pub manufactured: bool,
 }
@@ -180,6 +182,7 @@ impl Default for FdConfig {
             output_times: Vec::new(),
             solver: SolverChoice::Separable,
             attenuate: false,
+            inputs: Vec::new(),
             manufactured: true,
         }
     }

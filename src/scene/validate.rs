@@ -58,7 +58,7 @@ pub fn memory_estimate(s: &Scene) -> (f64, &'static str) {
         for g in &s.fd.grids {
             let nodes: f64 = g.iter().map(|&c| (c + 1) as f64).product();
             // φ, ψ, stage vectors, right-hand sides, transforms: ~24 arrays of f64.
-            let outputs = s.fd.output_times.len().max(1) as f64;
+            let outputs = (s.fd.output_times.len() + 1) as f64;
             let bytes = 8.0 * nodes * (24.0 + 2.0 * outputs);
             if bytes > worst.0 {
                 worst = (bytes, "fd");
@@ -183,6 +183,11 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
             "fd.t_end",
             format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
         ));
+    }
+
+    for (i, inp) in fd.inputs.iter().enumerate() {
+        inp.validate()
+            .map_err(|e| under(file, &format!("fd.inputs[{i}]."), e))?;
     }
 
     let b = &s.beam;
