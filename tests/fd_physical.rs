@@ -145,3 +145,36 @@ fn physical_charge_conserved_every_scheme() {
         }
     }
 }
+
+/// Memory check: one TR-BDF2 step of the physical family on 256×128×128 cells.
+/// Run: `/usr/bin/time -v cargo test --release --test fd_physical -- --ignored physical_big_grid`
+/// and read "Maximum resident set size".
+#[test]
+#[ignore]
+fn physical_big_grid_one_step_runs() {
+    let p = Params::default();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(5e-9),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [256, 128, 128], sp).unwrap();
+    let o = RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt: 1e-3,
+        output_times: vec![2e-3],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 1.0 },
+        attenuate: true,
+    };
+    let s = integrate(&g, &p, fam, &o).unwrap();
+    println!("stats {:?}", s.stats);
+    assert_eq!(s.stats.steps, 2);
+    assert!(s.phi[0].iter().all(|v| v.is_finite()));
+}

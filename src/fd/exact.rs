@@ -7,7 +7,9 @@ use ndarray::{Array3, Zip};
 
 use super::Grid;
 use crate::error::Result;
-use crate::linalg::{prolong_into, restrict, transform_x, transform_yz, AxisBc, Eigen1d};
+use crate::linalg::{
+    prolong_into, restrict, transform_x, transform_yz, AxisBc, Direction, Eigen1d,
+};
 use crate::params::Params;
 
 /// ψ at time `t` [s] from `psi0` (node array; its boundary values are taken as 0).
@@ -32,10 +34,8 @@ pub fn propagate(grid: &Grid, p: &Params, psi0: &Array3<f64>, t: f64) -> Result<
         .map(|a| Eigen1d::new(a, AxisBc::Dirichlet))
         .collect();
     let u = restrict(psi0, bc);
-    let mut h = transform_x(
-        &transform_yz(&u, &e[1].forward, &e[2].forward),
-        &e[0].forward,
-    );
+    let fw = transform_yz(&u, &e[1], &e[2], Direction::Forward);
+    let mut h = transform_x(&fw, &e[0].forward);
     let (d, k) = (p.d, dv.k);
     Zip::indexed(&mut h).par_for_each(|(i, j, l), v| {
         let lam = e[0].values[i] + e[1].values[j] + e[2].values[l];
@@ -43,8 +43,9 @@ pub fn propagate(grid: &Grid, p: &Params, psi0: &Array3<f64>, t: f64) -> Result<
     });
     let back = transform_yz(
         &transform_x(&h, &e[0].inverse),
-        &e[1].inverse,
-        &e[2].inverse,
+        &e[1],
+        &e[2],
+        Direction::Inverse,
     );
     let mut out = Array3::zeros(psi0.dim());
     prolong_into(&back, &mut out, bc);

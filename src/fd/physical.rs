@@ -28,7 +28,7 @@ use rayon::prelude::*;
 use super::stepper::{Problem, State};
 use super::{laplacian, Grid};
 use crate::error::{Error, Result};
-use crate::linalg::{solve_block2, transform_yz, AxisBc, Eigen1d};
+use crate::linalg::{solve_block2, transform_plane, transform_yz, AxisBc, Direction, Eigen1d};
 use crate::params::Attenuation;
 use crate::signal::VoltageInput;
 
@@ -92,8 +92,12 @@ impl<'a> Physical<'a> {
         qn: &Array2<f64>,
     ) -> (Array3<f64>, Array3<f64>) {
         let (nx, ny, nz) = r.dim();
-        let rh = transform_yz(r, &c.ey.forward, &c.ez.forward);
-        let fwd = |q: &Array2<f64>| c.ey.forward.dot(q).dot(&c.ez.forward.t());
+        let rh = transform_yz(r, &c.ey, &c.ez, Direction::Forward);
+        let fwd = |q: &Array2<f64>| {
+            let mut h = q.clone();
+            transform_plane(&mut h.view_mut(), &c.ey, &c.ez, Direction::Forward);
+            h
+        };
         let (qh0, qhn) = (fwd(q0), fwd(qn));
         let modes = ny * nz;
         let rs = rh.as_slice().expect("layout");
@@ -147,8 +151,8 @@ impl<'a> Physical<'a> {
                 *p = v[0];
                 *q = v[1];
             });
-        let psi = transform_yz(&ph, &c.ey.inverse, &c.ez.inverse);
-        let mut q = transform_yz(&qh, &c.ey.inverse, &c.ez.inverse);
+        let psi = transform_yz(&ph, &c.ey, &c.ez, Direction::Inverse);
+        let mut q = transform_yz(&qh, &c.ey, &c.ez, Direction::Inverse);
         q.slice_mut(s![0, .., ..]).assign(q0);
         q.slice_mut(s![nx - 1, .., ..]).assign(qn);
         (psi, q)

@@ -1,19 +1,55 @@
 //! Generalized eigendecomposition of a 1D conservative operator (fast
-//! diagonalization [Lynch1964]).
+//! diagonalization [Lynch1964]), with a DST-I / DCT-I fast path on uniform axes.
 //!
 //! With M = diag(V) the dual-cell lengths, M·L is symmetric, so
-//! L = S Λ S⁻¹ with Sᵀ M S = I and S⁻¹ = Sᵀ M. The symmetric problem
-//! M^{1/2} L M^{−1/2} = Q Λ Qᵀ is solved by nalgebra; S = M^{−1/2} Q.
+//! L = S Λ S⁻¹ with S⁻¹ = Sᵀ M after normalising Sᵀ M S = I. On a graded axis
+//! the symmetric problem M^{1/2} L M^{−1/2} = Q Λ Qᵀ is solved by nalgebra and
+//! S = M^{−1/2} Q. On a uniform axis the eigenvectors are known:
+//!
+//! ```text
+//! Dirichlet (m interior nodes):  S_rk = sin(π(r+1)(k+1)/(m+1)),  λ_k = −(4/Δ²) sin²(π(k+1)/(2(m+1)))
+//! Neumann   (N nodes):           S_rk = cos(π r k/(N−1)),        λ_k = −(4/Δ²) sin²(π k/(2(N−1)))
+//! ```
+//!
+//! so û = S⁻¹u is one DST-I (resp. DCT-I) of `rustdct`, O(N log N) per line.
 //!
 //! # References
 //! - `[Lynch1964]` R. E. Lynch, J. R. Rice, D. H. Thomas, *Direct solution of
 //!   partial difference equations by tensor product methods*, Numer. Math. 6 (1964).
 
+use std::f64::consts::PI;
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, SymmetricEigen};
 use ndarray::Array2;
+use rustdct::{Dct1, DctPlanner, Dst1};
 
 use super::AxisBc;
 use crate::fd::Axis;
+
+/// Transform direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// û = S⁻¹ u.
+    Forward,
+    /// u = S û.
+    Inverse,
+}
+
+#[derive(Clone)]
+enum Fast {
+    Dst1(Arc<dyn Dst1<f64>>),
+    Dct1(Arc<dyn Dct1<f64>>),
+}
+
+impl std::fmt::Debug for Fast {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Fast::Dst1(_) => write!(f, "Dst1"),
+            Fast::Dct1(_) => write!(f, "Dct1"),
+        }
+    }
+}
 
 /// Λ, S and S⁻¹ of one axis operator restricted to its unknowns.
 #[derive(Debug, Clone)]
@@ -24,11 +60,83 @@ pub struct Eigen1d {
     pub inverse: Array2<f64>,
     /// S⁻¹ = Sᵀ M (û = S⁻¹ u).
     pub forward: Array2<f64>,
+    fast: Option<Fast>,
+}
+
+fn smooth(mut n: usize) -> bool {
+    for p in [2, 3, 5, 7] {
+        while n % p == 0 {
+            n /= p;
+        }
+    }
+    n == 1
+}
+
+fn is_uniform(axis: &Axis) -> bool {
+    let n = axis.nodes();
+    let dx = (n[n.len() - 1] - n[0]) / (n.len() - 1) as f64;
+    n.windows(2)
+        .all(|w| ((w[1] - w[0]) / dx - 1.0).abs() < 1e-12)
 }
 
 impl Eigen1d {
-    /// Decomposes the operator of `axis` with closure `bc`.
+    /// Decomposes the operator of `axis` with closure `bc`: the DST/DCT fast
+    /// path when the axis is uniform and the FFT length behind the type-1
+    /// transform (2(m+1) resp. 2(N−1)) is 2·3·5·7-smooth (rustdct's prime-size
+    /// FFTs are slower than the dense product at these sizes), else dense.
     pub fn new(axis: &Axis, bc: AxisBc) -> Eigen1d {
+        let fft_len = 2 * axis.cells();
+        if is_uniform(axis) && smooth(fft_len) {
+            Eigen1d::uniform(axis, bc)
+        } else {
+            Eigen1d::dense(axis, bc)
+        }
+    }
+
+    fn uniform(axis: &Axis, bc: AxisBc) -> Eigen1d {
+        let n = axis.cells();
+        let dx = (axis.nodes()[n] - axis.nodes()[0]) / n as f64;
+        let mut planner = DctPlanner::new();
+        let (m, values, s, f, fast) = match bc {
+            AxisBc::Dirichlet => {
+                let m = n - 1;
+                let arg = |r: usize, k: usize| PI * ((r + 1) * (k + 1)) as f64 / (m + 1) as f64;
+                let vals = (0..m)
+                    .map(|k| {
+                        -4.0 / (dx * dx)
+                            * (PI * (k + 1) as f64 / (2 * (m + 1)) as f64).sin().powi(2)
+                    })
+                    .collect();
+                let s = Array2::from_shape_fn((m, m), |(r, k)| arg(r, k).sin());
+                let f =
+                    Array2::from_shape_fn((m, m), |(k, r)| 2.0 / (m + 1) as f64 * arg(r, k).sin());
+                (m, vals, s, f, Fast::Dst1(planner.plan_dst1(m)))
+            }
+            AxisBc::Neumann => {
+                let nn = n + 1;
+                let w = |i: usize| if i == 0 || i == n { 0.5 } else { 1.0 };
+                let arg = |r: usize, k: usize| PI * (r * k) as f64 / n as f64;
+                let vals = (0..nn)
+                    .map(|k| -4.0 / (dx * dx) * (PI * k as f64 / (2 * n) as f64).sin().powi(2))
+                    .collect();
+                let s = Array2::from_shape_fn((nn, nn), |(r, k)| arg(r, k).cos());
+                let f = Array2::from_shape_fn((nn, nn), |(k, r)| {
+                    2.0 / n as f64 * w(k) * w(r) * arg(r, k).cos()
+                });
+                (nn, vals, s, f, Fast::Dct1(planner.plan_dct1(nn)))
+            }
+        };
+        debug_assert_eq!(s.nrows(), m);
+        Eigen1d {
+            values,
+            inverse: s,
+            forward: f,
+            fast: Some(fast),
+        }
+    }
+
+    /// The dense generalized eigendecomposition (any grading).
+    pub fn dense(axis: &Axis, bc: AxisBc) -> Eigen1d {
         let nodes = axis.nodes().len();
         let idx: Vec<usize> = bc.unknowns(nodes).collect();
         let m = idx.len();
@@ -57,6 +165,92 @@ impl Eigen1d {
             values: eig.eigenvalues.iter().copied().collect(),
             inverse,
             forward,
+            fast: None,
+        }
+    }
+
+    /// Whether lines are transformed by a DST/DCT rather than a dense product.
+    pub fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// Transforms one contiguous line in place (fast path only; returns false
+    /// when this axis has no fast path). `scratch` must be long enough.
+    pub(crate) fn line(&self, dir: Direction, x: &mut [f64], scratch: &mut Vec<f64>) -> bool {
+        let n = x.len();
+        match &self.fast {
+            None => return false,
+            Some(Fast::Dst1(t)) => {
+                scratch.resize(t.get_scratch_len(), 0.0);
+                t.process_dst1_with_scratch(x, scratch);
+                if dir == Direction::Forward {
+                    let c = 2.0 / (n + 1) as f64;
+                    x.iter_mut().for_each(|v| *v *= c);
+                }
+            }
+            Some(Fast::Dct1(t)) => {
+                scratch.resize(t.get_scratch_len(), 0.0);
+                if dir == Direction::Inverse {
+                    x[0] *= 2.0;
+                    x[n - 1] *= 2.0;
+                }
+                t.process_dct1_with_scratch(x, scratch);
+                if dir == Direction::Forward {
+                    let c = 2.0 / (n - 1) as f64;
+                    x.iter_mut().for_each(|v| *v *= c);
+                    x[0] *= 0.5;
+                    x[n - 1] *= 0.5;
+                }
+            }
+        }
+        true
+    }
+
+    /// The dense matrix of direction `dir`.
+    pub fn matrix(&self, dir: Direction) -> &Array2<f64> {
+        match dir {
+            Direction::Forward => &self.forward,
+            Direction::Inverse => &self.inverse,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fd::Spacing;
+
+    #[test]
+    fn eigen1d_fast_equals_dense_and_inverts() {
+        for bc in AxisBc::ALL {
+            let a = Axis::new("grid.y", 0.0, 2.0, 9, Spacing::Uniform).unwrap();
+            let fast = Eigen1d::new(&a, bc);
+            let dense = Eigen1d::dense(&a, bc);
+            let m = fast.values.len();
+            let x: Vec<f64> = (0..m).map(|i| ((i * 7 + 3) % 5) as f64 - 2.0).collect();
+            let mut scratch = vec![];
+            for dir in [Direction::Forward, Direction::Inverse] {
+                let mut y = x.clone();
+                assert!(fast.line(dir, &mut y, &mut scratch));
+                let want = fast.matrix(dir).dot(&ndarray::Array1::from(x.clone()));
+                for (a, b) in y.iter().zip(want.iter()) {
+                    assert!((a - b).abs() < 1e-12, "{bc:?} {dir:?}: {a} vs {b}");
+                }
+            }
+            let id = fast.forward.dot(&fast.inverse);
+            for ((r, c), v) in id.indexed_iter() {
+                assert!((v - if r == c { 1.0 } else { 0.0 }).abs() < 1e-12, "{bc:?}");
+            }
+            let mut lv = fast.values.clone();
+            let mut dv = dense.values.clone();
+            lv.sort_by(f64::total_cmp);
+            dv.sort_by(f64::total_cmp);
+            for (a, b) in lv.iter().zip(&dv) {
+                assert!(
+                    (a - b).abs() < 1e-10 * b.abs().max(1.0),
+                    "{bc:?}: {a} vs {b}"
+                );
+            }
         }
     }
 }

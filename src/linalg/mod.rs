@@ -18,9 +18,11 @@ mod pcg;
 mod separable;
 mod tridiag;
 
-pub use eigen1d::Eigen1d;
+pub use eigen1d::{Direction, Eigen1d};
 pub use pcg::{Pcg, Preconditioner};
-pub use separable::{prolong_into, restrict, transform_x, transform_yz, Separable};
+pub use separable::{
+    prolong_into, restrict, transform_plane, transform_x, transform_yz, Separable,
+};
 pub use tridiag::{solve_block2, thomas};
 
 use ndarray::Array3;

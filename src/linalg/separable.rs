@@ -13,6 +13,7 @@
 
 use ndarray::{s, Array2, Array3, ArrayView2, Axis as NdAxis, Zip};
 
+use super::eigen1d::Direction;
 use super::{AxisBc, Eigen1d, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
 use crate::fd::Grid;
@@ -32,14 +33,43 @@ pub fn prolong_into(u: &Array3<f64>, full: &mut Array3<f64>, bc: [AxisBc; 3]) {
     full.slice_mut(s![rx, ry, rz]).assign(u);
 }
 
-/// û_i = Ty · u_i · Tzᵀ for every x-plane i (parallel over planes).
-pub fn transform_yz(u: &Array3<f64>, ty: &Array2<f64>, tz: &Array2<f64>) -> Array3<f64> {
-    let (nx, _, _) = u.dim();
-    let mut out = Array3::zeros((nx, ty.nrows(), tz.nrows()));
-    let tzt = tz.t();
-    Zip::from(out.outer_iter_mut())
-        .and(u.outer_iter())
-        .par_for_each(|mut o, p| o.assign(&ty.dot(&p).dot(&tzt)));
+/// Applies S⁻¹ (Forward) or S (Inverse) of `ey` along y and of `ez` along z
+/// to one (ny, nz) plane in place.
+pub fn transform_plane(
+    p: &mut ndarray::ArrayViewMut2<f64>,
+    ey: &Eigen1d,
+    ez: &Eigen1d,
+    dir: Direction,
+) {
+    let mut scratch = Vec::new();
+    if ez.is_fast() {
+        for mut row in p.rows_mut() {
+            if let Some(sl) = row.as_slice_mut() {
+                ez.line(dir, sl, &mut scratch);
+            }
+        }
+    } else {
+        let r = p.dot(&ez.matrix(dir).t());
+        p.assign(&r);
+    }
+    if ey.is_fast() {
+        let mut t = p.t().as_standard_layout().into_owned();
+        for mut row in t.rows_mut() {
+            if let Some(sl) = row.as_slice_mut() {
+                ey.line(dir, sl, &mut scratch);
+            }
+        }
+        p.assign(&t.t());
+    } else {
+        let r = ey.matrix(dir).dot(p);
+        p.assign(&r);
+    }
+}
+
+/// Applies the in-plane transforms to every x-plane (parallel over planes).
+pub fn transform_yz(u: &Array3<f64>, ey: &Eigen1d, ez: &Eigen1d, dir: Direction) -> Array3<f64> {
+    let mut out = u.clone();
+    Zip::from(out.outer_iter_mut()).par_for_each(|mut p| transform_plane(&mut p, ey, ez, dir));
     out
 }
 
@@ -153,7 +183,7 @@ impl Separable {
 
 impl LinearSolver for Separable {
     fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
-        let rh = transform_yz(rhs, &self.ey.forward, &self.ez.forward);
+        let rh = transform_yz(rhs, &self.ey, &self.ez, Direction::Forward);
         let (mx, my, mz) = rh.dim();
         let mut f = rh.into_shape_with_order((mx, my * mz)).expect("layout");
         // Forward elimination: d′_r = (r_r − sub_r d′_{r−1}) / pivot_r.
@@ -183,7 +213,7 @@ impl LinearSolver for Separable {
                 .par_for_each(|c, &nv, &cpv| *c -= cpv * nv);
         }
         let f = f.into_shape_with_order((mx, my, mz)).expect("layout");
-        let u = transform_yz(&f, &self.ey.inverse, &self.ez.inverse);
+        let u = transform_yz(&f, &self.ey, &self.ez, Direction::Inverse);
         if let Some(v) = u.iter().find(|v| !v.is_finite()) {
             return Err(Error::NonFinite {
                 stage: "separable solve".into(),
