@@ -41,29 +41,9 @@ pub fn transform_plane(
     ez: &Eigen1d,
     dir: Direction,
 ) {
-    let mut scratch = Vec::new();
-    if ez.is_fast() {
-        for mut row in p.rows_mut() {
-            if let Some(sl) = row.as_slice_mut() {
-                ez.line(dir, sl, &mut scratch);
-            }
-        }
-    } else {
-        let r = p.dot(&ez.matrix(dir).t());
-        p.assign(&r);
-    }
-    if ey.is_fast() {
-        let mut t = p.t().as_standard_layout().into_owned();
-        for mut row in t.rows_mut() {
-            if let Some(sl) = row.as_slice_mut() {
-                ey.line(dir, sl, &mut scratch);
-            }
-        }
-        p.assign(&t.t());
-    } else {
-        let r = ey.matrix(dir).dot(p);
-        p.assign(&r);
-    }
+    let z = ez.right_apply(dir, p.view());
+    let y = ey.right_apply(dir, z.t());
+    p.assign(&y.t());
 }
 
 /// Applies the in-plane transforms to every x-plane (parallel over planes).
