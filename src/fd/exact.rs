@@ -12,7 +12,7 @@ use crate::linalg::{
 };
 use crate::params::Params;
 
-/// ψ at time `t` [s] from `psi0` (node array; its boundary values are taken as 0).
+/// ψ at time `t` \[s\] from `psi0` (node array; its boundary values are taken as 0).
 ///
 /// ```
 /// use ipmc3d::fd::{exact, manufactured::{Mms, SineMode}, Grid};

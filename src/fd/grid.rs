@@ -28,7 +28,7 @@ pub enum Stretch {
     /// Geometric: the growth ratio of consecutive cells (≥ 1). Tanh: the
     /// parameter δ > 0 of the map.
     Factor(f64),
-    /// The size of the cell touching the refined face [m].
+    /// The size of the cell touching the refined face \[m\].
     FirstCell(f64),
 }
 
@@ -58,13 +58,13 @@ pub enum Spacing {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     nodes: Vec<f64>,
-    /// Dual-cell length V_i [m].
+    /// Dual-cell length V_i \[m\].
     vol: Vec<f64>,
-    /// c_{i−1/2}/V_i [1/m²] (0 at i = 0).
+    /// c_{i−1/2}/V_i \[1/m²\] (0 at i = 0).
     lo: Vec<f64>,
-    /// c_{i+1/2}/V_i [1/m²] (0 at i = n).
+    /// c_{i+1/2}/V_i \[1/m²\] (0 at i = n).
     up: Vec<f64>,
-    /// Face coefficients c_{i+1/2} = 1/(x_{i+1} − x_i) [1/m], i = 0 … n−1.
+    /// Face coefficients c_{i+1/2} = 1/(x_{i+1} − x_i) \[1/m\], i = 0 … n−1.
     face: Vec<f64>,
 }
 
@@ -209,7 +209,7 @@ impl Axis {
         }
     }
 
-    /// Node coordinates x_0 … x_n [m].
+    /// Node coordinates x_0 … x_n \[m\].
     pub fn nodes(&self) -> &[f64] {
         &self.nodes
     }
@@ -217,23 +217,23 @@ impl Axis {
     pub fn cells(&self) -> usize {
         self.nodes.len() - 1
     }
-    /// Dual-cell lengths V_i [m].
+    /// Dual-cell lengths V_i \[m\].
     pub fn volumes(&self) -> &[f64] {
         &self.vol
     }
-    /// Lower stencil coefficients c_{i−1/2}/V_i [1/m²].
+    /// Lower stencil coefficients c_{i−1/2}/V_i \[1/m²\].
     pub fn lower(&self) -> &[f64] {
         &self.lo
     }
-    /// Upper stencil coefficients c_{i+1/2}/V_i [1/m²].
+    /// Upper stencil coefficients c_{i+1/2}/V_i \[1/m²\].
     pub fn upper(&self) -> &[f64] {
         &self.up
     }
-    /// Face coefficients c_{i+1/2} = 1/(x_{i+1} − x_i) [1/m].
+    /// Face coefficients c_{i+1/2} = 1/(x_{i+1} − x_i) \[1/m\].
     pub fn faces(&self) -> &[f64] {
         &self.face
     }
-    /// Smallest cell [m].
+    /// Smallest cell \[m\].
     pub fn min_cell(&self) -> f64 {
         self.nodes
             .windows(2)

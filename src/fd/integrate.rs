@@ -63,16 +63,16 @@ pub enum SolverChoice {
     },
 }
 
-/// A named probe point [m].
+/// A named probe point \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Probe {
     /// Name used in reports.
     pub name: String,
-    /// Coordinates [m].
+    /// Coordinates \[m\].
     pub x: f64,
-    /// [m]
+    /// \[m\]
     pub y: f64,
-    /// [m]
+    /// \[m\]
     pub z: f64,
 }
 
@@ -81,9 +81,9 @@ pub struct Probe {
 pub struct RunOptions {
     /// Time-stepping scheme.
     pub scheme: Scheme,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
-    /// Output times [s], each a multiple of dt (0 allowed), increasing.
+    /// Output times \[s\], each a multiple of dt (0 allowed), increasing.
     pub output_times: Vec<f64>,
     /// Probe points; evaluated at every output time.
     pub probes: Vec<Probe>,
@@ -119,20 +119,20 @@ pub struct RunStats {
 pub struct ProbeSeries {
     /// Probe name.
     pub name: String,
-    /// φ [V] at each output time.
+    /// φ \[V\] at each output time.
     pub phi: Vec<f64>,
-    /// ψ [V/m²] at each output time.
+    /// ψ \[V/m²\] at each output time.
     pub psi: Vec<f64>,
 }
 
 /// The result of [`integrate`].
 #[derive(Debug, Clone)]
 pub struct Solution {
-    /// Output times [s].
+    /// Output times \[s\].
     pub times: Vec<f64>,
-    /// φ on every node at each output time [V].
+    /// φ on every node at each output time \[V\].
     pub phi: Vec<Array3<f64>>,
-    /// ψ = ∇²φ on every node at each output time [V/m²].
+    /// ψ = ∇²φ on every node at each output time \[V/m²\].
     pub psi: Vec<Array3<f64>>,
     /// Probe series.
     pub probes: Vec<ProbeSeries>,

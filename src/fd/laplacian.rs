@@ -41,27 +41,47 @@ pub fn apply(grid: &Grid, u: &Array3<f64>, out: &mut Array3<f64>) {
             let jp = (j + 1).min(ny - 1);
             let (cym, cyp) = (ylo[j], yup[j]);
             let row = |a: usize, b: usize| &us[a * plane + b * nz..a * plane + b * nz + nz];
-            let c = row(i, j);
-            let xm = row(im, j);
-            let xp = row(ip, j);
-            let ym = row(i, jm);
-            let yp = row(i, jp);
+            let (c, xm, xp, ym, yp) = (row(i, j), row(im, j), row(ip, j), row(i, jm), row(i, jp));
             let o = &mut op[j * nz..j * nz + nz];
-            let base = |k: usize| {
-                let v = c[k];
-                cxm * (xm[k] - v) + cxp * (xp[k] - v) + cym * (ym[k] - v) + cyp * (yp[k] - v)
-            };
-            o[0] = base(0) + zup[0] * (c[1] - c[0]);
+            let (zl, zu) = (&zlo[..nz], &zup[..nz]);
+            // Interior of the line: z-neighbours from the same row; the two
+            // ends get their single z-face below (zlo[0] = zup[nz−1] = 0).
             for k in 1..nz - 1 {
                 let v = c[k];
-                o[k] = base(k) + zlo[k] * (c[k - 1] - v) + zup[k] * (c[k + 1] - v);
+                o[k] = cxm * (xm[k] - v)
+                    + cxp * (xp[k] - v)
+                    + cym * (ym[k] - v)
+                    + cyp * (yp[k] - v)
+                    + zl[k] * (c[k - 1] - v)
+                    + zu[k] * (c[k + 1] - v);
             }
-            o[nz - 1] = base(nz - 1) + zlo[nz - 1] * (c[nz - 2] - c[nz - 1]);
+            for k in [0, nz - 1] {
+                let v = c[k];
+                let z = if k == 0 {
+                    zu[0] * (c[1] - v)
+                } else {
+                    zl[k] * (c[k - 1] - v)
+                };
+                o[k] = cxm * (xm[k] - v)
+                    + cxp * (xp[k] - v)
+                    + cym * (ym[k] - v)
+                    + cyp * (yp[k] - v)
+                    + z;
+            }
         }
     });
 }
 
 /// Volume-weighted sum Σ V_ijk u_ijk (the discrete ∫u dV).
+///
+/// ```
+/// use ipmc3d::fd::{laplacian, Grid};
+/// use ipmc3d::params::Params;
+/// let p = Params { h: 0.5, w: 2.0, l: 3.0, ..Params::default() };
+/// let g = Grid::uniform(&p, [4, 5, 6]).unwrap();
+/// let one = ndarray::Array3::from_elem(g.shape(), 1.0);
+/// assert!((laplacian::integral(&g, &one) - 6.0).abs() < 1e-12); // 1 × 2 × 3
+/// ```
 pub fn integral(grid: &Grid, u: &Array3<f64>) -> f64 {
     let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
     u.outer_iter()

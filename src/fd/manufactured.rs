@@ -13,23 +13,23 @@ use crate::params::Params;
 /// the forcing s = ψ_t − d∇²ψ + Kψ = (d|k|² + K − β)ψ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mms {
-    /// Wavenumbers k_a [1/m].
+    /// Wavenumbers k_a \[1/m\].
     pub k: [f64; 3],
     /// Phases c_a.
     pub phase: [f64; 3],
-    /// Decay rate β [1/s].
+    /// Decay rate β \[1/s\].
     pub beta: f64,
-    /// Lower corner (−h, 0, 0) [m].
+    /// Lower corner (−h, 0, 0) \[m\].
     pub origin: [f64; 3],
-    /// d [m²/s].
+    /// d \[m²/s\].
     pub d: f64,
-    /// K [1/s].
+    /// K \[1/s\].
     pub kk: f64,
 }
 
 impl Mms {
     /// Parameters on the box [−½, ½]×[0, 1]×[0, 1] m with diffusivity `d`
-    /// [m²/s] and K = `k` [1/s] (C⁻ chosen to give K, everything else Table 1).
+    /// \[m²/s\] and K = `k` \[1/s\] (C⁻ chosen to give K, everything else Table 1).
     ///
     /// ```
     /// let p = ipmc3d::fd::manufactured::Mms::unit_params(2.0, 5.0);
@@ -136,7 +136,7 @@ impl SineMode {
         })
     }
 
-    /// Growth rate σ = dλ − K [1/s] of the semi-discrete mode.
+    /// Growth rate σ = dλ − K \[1/s\] of the semi-discrete mode.
     pub fn sigma(&self) -> f64 {
         self.sigma
     }

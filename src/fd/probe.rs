@@ -12,7 +12,7 @@ fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     (i, w.clamp(0.0, 1.0))
 }
 
-/// Trilinear interpolation of `u` (node values) at (x, y, z) [m].
+/// Trilinear interpolation of `u` (node values) at (x, y, z) \[m\].
 ///
 /// ```
 /// use ipmc3d::fd::{probe::interpolate, Grid};

@@ -44,7 +44,7 @@ pub enum Scheme {
     CrankNicolson,
 }
 
-/// γ = 2 − √2 of TR-BDF2 [Hosea1996].
+/// γ = 2 − √2 of TR-BDF2 `[Hosea1996]`.
 pub const TRBDF2_GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
 
 impl Scheme {

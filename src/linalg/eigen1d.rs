@@ -1,5 +1,5 @@
 //! Generalized eigendecomposition of a 1D conservative operator (fast
-//! diagonalization [Lynch1964]), with a DST-I / DCT-I fast path on uniform axes.
+//! diagonalization `[Lynch1964]`), with a DST-I / DCT-I fast path on uniform axes.
 //!
 //! With M = diag(V) the dual-cell lengths, M·L is symmetric, so
 //! L = S Λ S⁻¹ with S⁻¹ = Sᵀ M after normalising Sᵀ M S = I. On a graded axis
@@ -54,7 +54,7 @@ impl std::fmt::Debug for Fast {
 /// Λ, S and S⁻¹ of one axis operator restricted to its unknowns.
 #[derive(Debug, Clone)]
 pub struct Eigen1d {
-    /// Eigenvalues λ ≤ 0 [1/m²].
+    /// Eigenvalues λ ≤ 0 \[1/m²\].
     pub values: Vec<f64>,
     /// S: column q is eigenvector q (u = S û).
     pub inverse: Array2<f64>,
@@ -133,6 +133,16 @@ fn is_uniform(axis: &Axis) -> bool {
 }
 
 impl Eigen1d {
+    /// ```
+    /// use ipmc3d::fd::{Axis, Spacing};
+    /// use ipmc3d::linalg::{AxisBc, Eigen1d};
+    /// let a = Axis::new("grid.y", 0.0, 1.0, 8, Spacing::Uniform).unwrap();
+    /// let e = Eigen1d::new(&a, AxisBc::Dirichlet);
+    /// // Smallest |λ| = (4/Δ²) sin²(π/16) with Δ = 1/8.
+    /// let want = 256.0 * (std::f64::consts::PI / 16.0).sin().powi(2);
+    /// assert!((e.values[0] + want).abs() < 1e-12);
+    /// ```
+    ///
     /// Decomposes the operator of `axis` with closure `bc`: the DST/DCT fast
     /// path when the axis is uniform and the FFT length behind the type-1
     /// transform (2(m+1) resp. 2(N−1)) is 2·3·5·7-smooth (rustdct's prime-size

@@ -72,6 +72,17 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 impl Pcg {
     /// Assembles and prepares PCG; `tol` is the relative residual to reach.
+    ///
+    /// ```
+    /// use ipmc3d::fd::Grid;
+    /// use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner};
+    /// use ipmc3d::params::Params;
+    /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
+    /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
+    /// let s = Pcg::new(&g, [AxisBc::Dirichlet; 3], 3.0, 0.0, Preconditioner::Line, 1e-12, 10).unwrap();
+    /// let (u, info) = s.solve(&ndarray::Array3::from_elem((7, 7, 7), 6.0)).unwrap();
+    /// assert!((u[[1, 2, 3]] - 2.0).abs() < 1e-12 && info.iterations == 1);
+    /// ```
     pub fn new(
         grid: &Grid,
         bc: [AxisBc; 3],

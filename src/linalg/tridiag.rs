@@ -1,7 +1,7 @@
 //! Thomas algorithm: scalar tridiagonal and 2×2-block tridiagonal.
 
-/// Solves the tridiagonal system sub[i]·u[i−1] + diag[i]·u[i] + sup[i]·u[i+1] = rhs[i]
-/// in place in `rhs` (sub[0], sup[n−1] ignored). No pivoting: the caller
+/// Solves the tridiagonal system sub\[i\]·u\[i−1\] + diag\[i\]·u\[i\] + sup\[i\]·u\[i+1\] = rhs\[i\]
+/// in place in `rhs` (sub\[0\], sup\[n−1\] ignored). No pivoting: the caller
 /// guarantees diagonal dominance (all systems of [`crate::fd`] have it).
 ///
 /// ```
@@ -46,7 +46,7 @@ fn inv(a: &Block) -> Block {
     [a[3] / det, -a[1] / det, -a[2] / det, a[0] / det]
 }
 
-/// Block Thomas for A[i]·X[i−1] + B[i]·X[i] + C[i]·X[i+1] = R[i] with 2×2
+/// Block Thomas for A\[i\]·X\[i−1\] + B\[i\]·X\[i\] + C\[i\]·X\[i+1\] = R\[i\] with 2×2
 /// blocks; the solution overwrites `r`. Block LU without pivoting (the
 /// diagonal blocks of the coupled ψ–φ system stay non-singular).
 ///
