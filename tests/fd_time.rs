@@ -129,3 +129,32 @@ fn scheme_temporal_order_graded_vs_exact_propagator() {
         assert_order(scheme.name(), &errs, scheme.order());
     }
 }
+
+/// Time-dependent Dirichlet data and forcing (MMS with β = 5): temporal order
+/// on one fixed grid from successive differences |u_dt − u_dt/2| (dt = T/8 …
+/// T/128), so the spatial error cancels. Checks the boundary lifting and the
+/// forcing at every stage time.
+/// Seen: backward_euler 1.02 1.02 1.01; bdf2 2.09 2.04 2.02; tr_bdf2 2.04 2.02 2.01;
+/// crank_nicolson 2.00 2.00 2.00.
+#[test]
+fn scheme_temporal_order_time_dependent_boundary_data() {
+    let p = Mms::unit_params(1.0, 1.0);
+    let f = Mms::new(&p, [2.0, 1.5, 1.0], [0.3, 0.5, 0.7], 5.0);
+    let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
+    let t_end = 0.2;
+    let fam = BoundaryFamily::Verification { field: &f };
+    for scheme in Scheme::ALL {
+        let runs: Vec<ndarray::Array3<f64>> = [8, 16, 32, 64, 128]
+            .iter()
+            .map(|&n| {
+                let s = integrate(&g, &p, fam, &opts(scheme, t_end / n as f64, t_end)).unwrap();
+                s.phi[0].clone()
+            })
+            .collect();
+        let diffs: Vec<f64> = runs
+            .windows(2)
+            .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
+            .collect();
+        assert_order(scheme.name(), &diffs, scheme.order());
+    }
+}
