@@ -178,3 +178,67 @@ fn physical_big_grid_one_step_runs() {
     assert_eq!(s.stats.steps, 2);
     assert!(s.phi[0].iter().all(|v| v.is_finite()));
 }
+
+/// The monolithic 2×2-block solve satisfies the discrete coupled equations:
+/// one backward-Euler step from rest, ψ − Δt f(ψ, φ) = 0 at every node and
+/// L_N φ = ψ off the electrodes, on a 3D graded grid with attenuation.
+/// Seen: relative residuals 1.6e-15 (ψ rows) and 1.5e-15 (φ rows).
+#[test]
+fn physical_block_solve_satisfies_discrete_equations() {
+    use ipmc3d::fd::laplacian::apply;
+    let p = Params::default();
+    let dv = p.derived().unwrap();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(4.0),
+        },
+        Spacing::Geometric {
+            toward: Side::High,
+            stretch: Stretch::Factor(1.1),
+        },
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [40, 6, 7], sp).unwrap();
+    let dt = 0.05;
+    let o = RunOptions {
+        scheme: Scheme::BackwardEuler,
+        dt,
+        output_times: vec![dt],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 2.3 },
+        attenuate: true,
+    };
+    let s = integrate(&g, &p, fam, &o).unwrap();
+    let (psi, phi) = (&s.psi[0], &s.phi[0]);
+    let (mut lpsi, mut lphi) = (psi.clone(), phi.clone());
+    apply(&g, psi, &mut lpsi);
+    apply(&g, phi, &mut lphi);
+    let a2 = dv.a * dv.a;
+    let nx = g.shape().0;
+    let max = |a: &ndarray::Array3<f64>| a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = max(psi) * (1.0 + dt * dv.k) + dt * p.d * (max(&lpsi) + a2 * max(&lphi));
+    let (mut rpsi, mut rphi) = (0.0f64, 0.0f64);
+    for ((i, j, k), &ps) in psi.indexed_iter() {
+        let edge = i == 0 || i == nx - 1;
+        let f = if edge {
+            p.d * (lpsi[[i, j, k]] + a2 * ps - a2 * lphi[[i, j, k]]) - dv.k * ps
+        } else {
+            p.d * lpsi[[i, j, k]] - dv.k * ps
+        };
+        rpsi = rpsi.max((ps - dt * f).abs() / scale);
+        if !edge {
+            rphi = rphi.max((lphi[[i, j, k]] - ps).abs() / max(&lphi).max(max(psi)));
+        }
+    }
+    println!("relative residuals: psi rows {rpsi:e}, phi rows {rphi:e}");
+    assert!(max(psi) > 1e10, "the step must charge the layers");
+    assert!(rpsi < 1e-11 && rphi < 1e-11, "psi {rpsi:e}, phi {rphi:e}");
+    // Electrode values: +V/2·A(z) at x = +h with A(L) = a_L.
+    let (_, ny, nz) = g.shape();
+    let want = 0.5 * 2.3 * p.a_l.at(2.3);
+    assert!((phi[[nx - 1, ny / 2, nz - 1]] - want).abs() < 1e-12);
+}
