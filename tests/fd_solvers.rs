@@ -97,13 +97,13 @@ fn laplacian_matrix_free_equals_sprs_graded() {
     assert!(a.iter().all(|(v, (r, c))| t.get(r, c) == Some(v)));
 }
 
-/// Seen on the Table 1 box (32×12×10 cells, x tanh δ = 4: cells ~1e4× thinner
-/// across than in-plane), tol 1e-13: stage (dt = 1 s, K·θ ≈ 1e4) Jacobi 6 / line 2
+/// Seen on the Table 1 box (32×12×11 cells, x tanh δ = 4: cells ~1e4× thinner
+/// across than in-plane; z uniform with 11 cells takes the even/odd dense path), tol 1e-13: stage (dt = 1 s, K·θ ≈ 1e4) Jacobi 6 / line 2
 /// iterations; Poisson Jacobi 93 / line 7. Separable residual 1e-15 and 3e-15;
 /// PCG solutions within 2.4e-13 of the separable one.
 #[test]
 fn separable_vs_pcg_agree_physical_box() {
-    let (p, g) = physical_like_grid([32, 12, 10]);
+    let (p, g) = physical_like_grid([32, 12, 11]);
     let k = p.derived().unwrap().k;
     let bc = [AxisBc::Dirichlet; 3];
     let th = 1.0 * ipmc3d::fd::TRBDF2_GAMMA / 2.0; // dt = 1 s
