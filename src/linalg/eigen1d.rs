@@ -21,9 +21,10 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, SymmetricEigen};
-use ndarray::{s, Array2, ArrayView2};
+use ndarray::{Array2, ArrayView2};
 use rustdct::{Dct1, DctPlanner, Dst1};
 
+use super::parity::{split_eigen, Parity};
 use super::AxisBc;
 use crate::fd::Axis;
 
@@ -62,58 +63,6 @@ pub struct Eigen1d {
     pub forward: Array2<f64>,
     fast: Option<Fast>,
     parity: Option<Parity>,
-}
-
-/// Even/odd split of the eigenvectors of a mirror-symmetric axis: modes are
-/// ordered even first, and each dense product is done on half-length vectors
-/// (half the flops).
-#[derive(Debug, Clone)]
-struct Parity {
-    ne: usize,
-    /// Forward, even modes × first ⌈m/2⌉ nodes.
-    fe: Array2<f64>,
-    /// Forward, odd modes × first ⌊m/2⌋ nodes.
-    fo: Array2<f64>,
-    /// Inverse, first ⌈m/2⌉ nodes × even modes.
-    se: Array2<f64>,
-    /// Inverse, first ⌊m/2⌋ nodes × odd modes.
-    so: Array2<f64>,
-}
-
-/// Eigenpairs of a symmetric, persymmetric matrix from its even and odd
-/// halves, so that every eigenvector has exact mirror parity (nearly
-/// degenerate pairs — one mode in each end layer of a stretched axis —
-/// would otherwise come out mixed). Even vectors first.
-fn split_eigen(b: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
-    let m = b.nrows();
-    let (h, hc) = (m / 2, m.div_ceil(2));
-    let r2 = std::f64::consts::FRAC_1_SQRT_2;
-    let mut qe = DMatrix::<f64>::zeros(m, hc);
-    let mut qo = DMatrix::<f64>::zeros(m, h);
-    for r in 0..h {
-        qe[(r, r)] = r2;
-        qe[(m - 1 - r, r)] = r2;
-        qo[(r, r)] = r2;
-        qo[(m - 1 - r, r)] = -r2;
-    }
-    if hc > h {
-        qe[(h, h)] = 1.0;
-    }
-    let mut vals = Vec::with_capacity(m);
-    let mut q = DMatrix::<f64>::zeros(m, m);
-    let mut col = 0;
-    for basis in [qe, qo] {
-        let bb = basis.transpose() * b * &basis;
-        let bb = (&bb + bb.transpose()) * 0.5;
-        let eig = SymmetricEigen::new(bb);
-        let full = &basis * &eig.eigenvectors;
-        for c in 0..full.ncols() {
-            q.set_column(col, &full.column(c));
-            vals.push(eig.eigenvalues[c]);
-            col += 1;
-        }
-    }
-    (vals, q)
 }
 
 fn smooth(mut n: usize) -> bool {
@@ -245,50 +194,18 @@ impl Eigen1d {
         e.with_parity()
     }
 
-    /// Detects mirror parity of every eigenvector; if all have one, reorders
-    /// the modes even-first and prepares the half-size products.
+    /// Reorders the modes even-first and attaches the half-size products
+    /// when every eigenvector has mirror parity.
     fn with_parity(self) -> Eigen1d {
-        let m = self.values.len();
-        let s = &self.inverse;
-        let mut even = vec![];
-        let mut odd = vec![];
-        for k in 0..m {
-            let big = (0..m).fold(0.0f64, |a, r| a.max(s[[r, k]].abs()));
-            let dev = |sg: f64| {
-                (0..m).fold(0.0f64, |a, r| {
-                    a.max((s[[r, k]] - sg * s[[m - 1 - r, k]]).abs())
-                })
-            };
-            if dev(1.0) <= 1e-11 * big {
-                even.push(k);
-            } else if dev(-1.0) <= 1e-11 * big {
-                odd.push(k);
-            } else {
-                return self;
-            }
-        }
-        let (h, hc) = (m / 2, m.div_ceil(2));
-        if even.len() != hc || odd.len() != h {
-            return self;
-        }
-        let order: Vec<usize> = even.iter().chain(&odd).copied().collect();
-        let values = order.iter().map(|&k| self.values[k]).collect();
-        let inverse = Array2::from_shape_fn((m, m), |(r, q)| s[[r, order[q]]]);
-        let forward = Array2::from_shape_fn((m, m), |(q, r)| self.forward[[order[q], r]]);
-        let ne = even.len();
-        let parity = Parity {
-            ne,
-            fe: Array2::from_shape_fn((ne, hc), |(q, r)| forward[[q, r]]),
-            fo: Array2::from_shape_fn((m - ne, h), |(q, r)| forward[[ne + q, r]]),
-            se: Array2::from_shape_fn((hc, ne), |(r, q)| inverse[[r, q]]),
-            so: Array2::from_shape_fn((h, m - ne), |(r, q)| inverse[[r, ne + q]]),
-        };
-        Eigen1d {
-            values,
-            inverse,
-            forward,
-            fast: None,
-            parity: Some(parity),
+        match Parity::detect(&self.values, &self.inverse, &self.forward) {
+            Some((values, inverse, forward, parity)) => Eigen1d {
+                values,
+                inverse,
+                forward,
+                fast: None,
+                parity: Some(parity),
+            },
+            None => self,
         }
     }
 
@@ -308,39 +225,7 @@ impl Eigen1d {
         let Some(par) = &self.parity else {
             return p.dot(&self.matrix(dir).t());
         };
-        let m = p.ncols();
-        let (h, hc, ne) = (m / 2, m.div_ceil(2), par.ne);
-        let mut out = Array2::zeros((p.nrows(), m));
-        match dir {
-            Direction::Forward => {
-                // u_s = u_r + u_{m−1−r} (centre once), u_a = u_r − u_{m−1−r}.
-                let mut us = Array2::zeros((p.nrows(), hc));
-                let mut ua = Array2::zeros((p.nrows(), h));
-                for r in 0..h {
-                    let (a, b) = (p.column(r), p.column(m - 1 - r));
-                    us.column_mut(r).assign(&(&a + &b));
-                    ua.column_mut(r).assign(&(&a - &b));
-                }
-                if hc > h {
-                    us.column_mut(h).assign(&p.column(h));
-                }
-                out.slice_mut(s![.., ..ne]).assign(&us.dot(&par.fe.t()));
-                out.slice_mut(s![.., ne..]).assign(&ua.dot(&par.fo.t()));
-            }
-            Direction::Inverse => {
-                let e = p.slice(s![.., ..ne]).dot(&par.se.t());
-                let o = p.slice(s![.., ne..]).dot(&par.so.t());
-                for r in 0..h {
-                    let (er, or) = (e.column(r), o.column(r));
-                    out.column_mut(r).assign(&(&er + &or));
-                    out.column_mut(m - 1 - r).assign(&(&er - &or));
-                }
-                if hc > h {
-                    out.column_mut(h).assign(&e.column(h));
-                }
-            }
-        }
-        out
+        par.right_apply(dir, p)
     }
 
     /// Whether lines are transformed by a DST/DCT rather than a dense product.

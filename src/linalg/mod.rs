@@ -14,6 +14,7 @@
 //! volume-weighted (hence symmetric) operator.
 
 mod eigen1d;
+mod parity;
 mod pcg;
 mod separable;
 mod tridiag;

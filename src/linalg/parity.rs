@@ -1,0 +1,146 @@
+//! Even/odd (mirror-parity) split of the 1D eigenproblem of a
+//! mirror-symmetric axis: exact-parity eigenvectors and half-size transforms.
+
+use nalgebra::{DMatrix, SymmetricEigen};
+use ndarray::{s, Array2, ArrayView2};
+
+use super::Direction;
+
+/// Even/odd split of the eigenvectors of a mirror-symmetric axis: modes are
+/// ordered even first, and each dense product is done on half-length vectors
+/// (half the flops).
+#[derive(Debug, Clone)]
+pub(super) struct Parity {
+    ne: usize,
+    /// Forward, even modes × first ⌈m/2⌉ nodes.
+    fe: Array2<f64>,
+    /// Forward, odd modes × first ⌊m/2⌋ nodes.
+    fo: Array2<f64>,
+    /// Inverse, first ⌈m/2⌉ nodes × even modes.
+    se: Array2<f64>,
+    /// Inverse, first ⌊m/2⌋ nodes × odd modes.
+    so: Array2<f64>,
+}
+
+/// Eigenpairs of a symmetric, persymmetric matrix from its even and odd
+/// halves, so that every eigenvector has exact mirror parity (nearly
+/// degenerate pairs — one mode in each end layer of a stretched axis —
+/// would otherwise come out mixed). Even vectors first.
+pub(super) fn split_eigen(b: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let m = b.nrows();
+    let (h, hc) = (m / 2, m.div_ceil(2));
+    let r2 = std::f64::consts::FRAC_1_SQRT_2;
+    let mut qe = DMatrix::<f64>::zeros(m, hc);
+    let mut qo = DMatrix::<f64>::zeros(m, h);
+    for r in 0..h {
+        qe[(r, r)] = r2;
+        qe[(m - 1 - r, r)] = r2;
+        qo[(r, r)] = r2;
+        qo[(m - 1 - r, r)] = -r2;
+    }
+    if hc > h {
+        qe[(h, h)] = 1.0;
+    }
+    let mut vals = Vec::with_capacity(m);
+    let mut q = DMatrix::<f64>::zeros(m, m);
+    let mut col = 0;
+    for basis in [qe, qo] {
+        let bb = basis.transpose() * b * &basis;
+        let bb = (&bb + bb.transpose()) * 0.5;
+        let eig = SymmetricEigen::new(bb);
+        let full = &basis * &eig.eigenvectors;
+        for c in 0..full.ncols() {
+            q.set_column(col, &full.column(c));
+            vals.push(eig.eigenvalues[c]);
+            col += 1;
+        }
+    }
+    (vals, q)
+}
+
+/// (values, S, S⁻¹, parity) with the modes reordered even-first.
+type Reordered = (Vec<f64>, Array2<f64>, Array2<f64>, Parity);
+
+impl Parity {
+    /// Detects mirror parity of every eigenvector (columns of `inverse`);
+    /// `None` when one has none (asymmetric axis).
+    pub(super) fn detect(
+        values: &[f64],
+        inverse: &Array2<f64>,
+        forward: &Array2<f64>,
+    ) -> Option<Reordered> {
+        let m = values.len();
+        let s = inverse;
+        let mut even = vec![];
+        let mut odd = vec![];
+        for k in 0..m {
+            let big = (0..m).fold(0.0f64, |a, r| a.max(s[[r, k]].abs()));
+            let dev = |sg: f64| {
+                (0..m).fold(0.0f64, |a, r| {
+                    a.max((s[[r, k]] - sg * s[[m - 1 - r, k]]).abs())
+                })
+            };
+            if dev(1.0) <= 1e-11 * big {
+                even.push(k);
+            } else if dev(-1.0) <= 1e-11 * big {
+                odd.push(k);
+            } else {
+                return None;
+            }
+        }
+        let (h, hc) = (m / 2, m.div_ceil(2));
+        if even.len() != hc || odd.len() != h {
+            return None;
+        }
+        let order: Vec<usize> = even.iter().chain(&odd).copied().collect();
+        let vals = order.iter().map(|&k| values[k]).collect();
+        let inv = Array2::from_shape_fn((m, m), |(r, q)| s[[r, order[q]]]);
+        let fwd = Array2::from_shape_fn((m, m), |(q, r)| forward[[order[q], r]]);
+        let ne = even.len();
+        let parity = Parity {
+            ne,
+            fe: Array2::from_shape_fn((ne, hc), |(q, r)| fwd[[q, r]]),
+            fo: Array2::from_shape_fn((m - ne, h), |(q, r)| fwd[[ne + q, r]]),
+            se: Array2::from_shape_fn((hc, ne), |(r, q)| inv[[r, q]]),
+            so: Array2::from_shape_fn((h, m - ne), |(r, q)| inv[[r, ne + q]]),
+        };
+        Some((vals, inv, fwd, parity))
+    }
+
+    /// out = p · Tᵀ on half-length vectors (p: rows × m).
+    pub(super) fn right_apply(&self, dir: Direction, p: ArrayView2<f64>) -> Array2<f64> {
+        let m = p.ncols();
+        let (h, hc, ne) = (m / 2, m.div_ceil(2), self.ne);
+        let mut out = Array2::zeros((p.nrows(), m));
+        match dir {
+            Direction::Forward => {
+                // u_s = u_r + u_{m−1−r} (centre once), u_a = u_r − u_{m−1−r}.
+                let mut us = Array2::zeros((p.nrows(), hc));
+                let mut ua = Array2::zeros((p.nrows(), h));
+                for r in 0..h {
+                    let (a, b) = (p.column(r), p.column(m - 1 - r));
+                    us.column_mut(r).assign(&(&a + &b));
+                    ua.column_mut(r).assign(&(&a - &b));
+                }
+                if hc > h {
+                    us.column_mut(h).assign(&p.column(h));
+                }
+                out.slice_mut(s![.., ..ne]).assign(&us.dot(&self.fe.t()));
+                out.slice_mut(s![.., ne..]).assign(&ua.dot(&self.fo.t()));
+            }
+            Direction::Inverse => {
+                let e = p.slice(s![.., ..ne]).dot(&self.se.t());
+                let o = p.slice(s![.., ne..]).dot(&self.so.t());
+                for r in 0..h {
+                    let (er, or) = (e.column(r), o.column(r));
+                    out.column_mut(r).assign(&(&er + &or));
+                    out.column_mut(m - 1 - r).assign(&(&er - &or));
+                }
+                if hc > h {
+                    out.column_mut(h).assign(&e.column(h));
+                }
+            }
+        }
+        out
+    }
+}
