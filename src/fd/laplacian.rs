@@ -41,33 +41,22 @@ pub fn apply(grid: &Grid, u: &Array3<f64>, out: &mut Array3<f64>) {
             let jp = (j + 1).min(ny - 1);
             let (cym, cyp) = (ylo[j], yup[j]);
             let row = |a: usize, b: usize| &us[a * plane + b * nz..a * plane + b * nz + nz];
-            let (c, xm, xp, ym, yp) = (row(i, j), row(im, j), row(ip, j), row(i, jm), row(i, jp));
+            let c = row(i, j);
+            let xm = row(im, j);
+            let xp = row(ip, j);
+            let ym = row(i, jm);
+            let yp = row(i, jp);
             let o = &mut op[j * nz..j * nz + nz];
-            let (zl, zu) = (&zlo[..nz], &zup[..nz]);
-            // Interior of the line: z-neighbours from the same row; the two
-            // ends get their single z-face below (zlo[0] = zup[nz−1] = 0).
+            let base = |k: usize| {
+                let v = c[k];
+                cxm * (xm[k] - v) + cxp * (xp[k] - v) + cym * (ym[k] - v) + cyp * (yp[k] - v)
+            };
+            o[0] = base(0) + zup[0] * (c[1] - c[0]);
             for k in 1..nz - 1 {
                 let v = c[k];
-                o[k] = cxm * (xm[k] - v)
-                    + cxp * (xp[k] - v)
-                    + cym * (ym[k] - v)
-                    + cyp * (yp[k] - v)
-                    + zl[k] * (c[k - 1] - v)
-                    + zu[k] * (c[k + 1] - v);
+                o[k] = base(k) + zlo[k] * (c[k - 1] - v) + zup[k] * (c[k + 1] - v);
             }
-            for k in [0, nz - 1] {
-                let v = c[k];
-                let z = if k == 0 {
-                    zu[0] * (c[1] - v)
-                } else {
-                    zl[k] * (c[k - 1] - v)
-                };
-                o[k] = cxm * (xm[k] - v)
-                    + cxp * (xp[k] - v)
-                    + cym * (ym[k] - v)
-                    + cyp * (yp[k] - v)
-                    + z;
-            }
+            o[nz - 1] = base(nz - 1) + zlo[nz - 1] * (c[nz - 2] - c[nz - 1]);
         }
     });
 }
