@@ -101,6 +101,24 @@ fn integrate_rejects_bad_options_with_key() {
     };
     let e = integrate(&g, &p, fam, &base()).unwrap_err().to_string();
     assert!(e.contains("input.frequency"), "{e}");
+    // PCG is not offered for the coupled physical stage.
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 1.0 },
+        attenuate: false,
+    };
+    let o = RunOptions {
+        solver: SolverChoice::Pcg {
+            preconditioner: Preconditioner::Line,
+            tol: 1e-10,
+            max_iter: 10,
+        },
+        ..base()
+    };
+    let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();
+    assert!(
+        e.contains("physical family") && e.contains("separable"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -217,6 +217,13 @@ pub fn integrate(
     let out_steps = validate(grid, params, opts)?;
     if let BoundaryFamily::Physical { input, .. } = family {
         input.validate()?;
+        if let SolverChoice::Pcg { tol, .. } = opts.solver {
+            return Err(Error::Unsupported {
+                what: "solver = pcg with the physical family (tol)".into(),
+                value: tol,
+                allowed: "solver = separable: the coupled ψ–φ blocking-electrode stage is solved by the monolithic block solver only".into(),
+            });
+        }
     }
     let mut problem: Box<dyn Problem + '_> = match family {
         BoundaryFamily::Verification { field } => {

@@ -33,11 +33,28 @@
 //! ([`crate::linalg::Pcg`]). [`exact::propagate`] advances the semi-discrete
 //! problem exactly in time.
 //!
-//! *Boundary families* ([`BoundaryFamily`]): verification (Dirichlet φ, ψ on all
-//! faces from a [`crate::field::Field`]) and physical (blocking electrodes, see
-//! the `physical` module: ψ and φ are solved together, per in-plane cosine mode
-//! a 2×2-block tridiagonal system across the thickness; total charge Σ V ψ is
-//! conserved exactly by construction).
+//! *Boundary families* ([`BoundaryFamily`]):
+//!
+//! - verification: φ and ψ Dirichlet on all six faces, and ψ at t = 0, from a
+//!   [`crate::field::Field`]; the boundary values enter the interior systems
+//!   through the lifting θ d (L g). ψ evolves alone; φ is one Poisson solve per
+//!   output time.
+//! - physical [paper Eq (19)]: φ = ±V_I(t)/2·A(z) at x = ±h (A = 1, or linear
+//!   from 1 at z = 0 to a_L(V_I) at z = L), blocking ∂x(ψ − a²φ) = 0 there, zero
+//!   flux of φ and ψ on the four other faces, φ = ψ = 0 at t = 0. The ψ flux
+//!   through an electrode is a² times the φ flux, read off the half-cell
+//!   Poisson balance at the electrode node, ∂xφ|₀ = V₀[(L_Nφ)₀ − ψ₀]. Hence
+//!
+//! ```text
+//! electrode nodes:  f = d L_N ψ + (d a² − K) ψ − d a² L_N φ
+//! other nodes:      f = d L_N ψ − K ψ,         L_N φ = ψ
+//! Σ V f = (d a² − K) Σ V ψ = 0                  (K = d a², Eq 18)
+//! ```
+//!
+//!   so the discrete charge Σ V ψ is conserved exactly. Each stage
+//!   ψ − θ f(ψ, φ) = r together with the Poisson rows is solved monolithically:
+//!   in (y, z)-cosine space one 2×2-block tridiagonal system per mode across x,
+//!   in the unknowns (ψ, a²φ).
 
 pub mod assemble;
 pub mod exact;
