@@ -98,8 +98,9 @@ fn laplacian_matrix_free_equals_sprs_graded() {
 }
 
 /// Seen on the Table 1 box (32×12×11 cells, x tanh δ = 4: cells ~1e4× thinner
-/// across than in-plane; z uniform with 11 cells takes the even/odd dense path), tol 1e-13: stage (dt = 1 s, K·θ ≈ 1e4) Jacobi 6 / line 2
-/// iterations; Poisson Jacobi 93 / line 7. Separable residual 1e-15 and 3e-15;
+/// across than in-plane; z uniform with 11 cells takes the even/odd dense path),
+/// tol 1e-13: stage (dt = 1 s, K·θ ≈ 1e4) Jacobi 6 / line 2 iterations;
+/// Poisson Jacobi 93 / line 7. Separable residual 1e-15 and 3e-15;
 /// PCG solutions within 2.4e-13 of the separable one.
 #[test]
 fn separable_vs_pcg_agree_physical_box() {
