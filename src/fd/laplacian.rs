@@ -8,8 +8,11 @@ use rayon::prelude::*;
 
 use super::grid::Grid;
 
-/// out = L_N u on every node of `grid` (`u`, `out` in standard layout with
-/// the grid's shape).
+/// out = L_N u on every node of `grid`.
+///
+/// # Panics
+/// If `u` or `out` does not have the grid's shape or is not in standard
+/// (row-major) layout — a caller contract, not an input error.
 ///
 /// ```
 /// use ipmc3d::fd::{laplacian, Grid};

@@ -192,6 +192,13 @@ impl Pcg {
 
 impl LinearSolver for Pcg {
     fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
+        if rhs.dim() != self.shape {
+            return Err(Error::invalid(
+                "pcg.rhs shape",
+                format!("{:?}", rhs.dim()),
+                &format!("{:?} (the unknowns of the assembled operator)", self.shape),
+            ));
+        }
         let n = self.weight.len();
         let b: Vec<f64> = rhs.iter().zip(&self.weight).map(|(r, w)| r * w).collect();
         let bnorm = dot(&b, &b).sqrt();

@@ -48,7 +48,7 @@ pub fn transform_plane(
 
 /// Applies the in-plane transforms to every x-plane (parallel over planes).
 pub fn transform_yz(u: &Array3<f64>, ey: &Eigen1d, ez: &Eigen1d, dir: Direction) -> Array3<f64> {
-    let mut out = u.clone();
+    let mut out = u.as_standard_layout().into_owned();
     Zip::from(out.outer_iter_mut()).par_for_each(|mut p| transform_plane(&mut p, ey, ez, dir));
     out
 }
@@ -56,17 +56,19 @@ pub fn transform_yz(u: &Array3<f64>, ey: &Eigen1d, ez: &Eigen1d, dir: Direction)
 /// û = Tx applied along x.
 pub fn transform_x(u: &Array3<f64>, tx: &Array2<f64>) -> Array3<f64> {
     let (nx, ny, nz) = u.dim();
-    let flat: ArrayView2<f64> = u
+    let std = u.as_standard_layout();
+    // A standard-layout (nx, ny, nz) array always reshapes to (nx, ny·nz).
+    let flat: ArrayView2<f64> = std
         .view()
         .into_shape_with_order((nx, ny * nz))
-        .expect("layout");
+        .expect("standard layout reshapes");
     let mut out = Array2::zeros((tx.nrows(), ny * nz));
     out.axis_chunks_iter_mut(NdAxis(1), 1024)
         .into_par_iter()
         .zip(flat.axis_chunks_iter(NdAxis(1), 1024).into_par_iter())
         .for_each(|(mut o, f)| o.assign(&tx.dot(&f)));
     out.into_shape_with_order((tx.nrows(), ny, nz))
-        .expect("layout")
+        .expect("fresh array reshapes")
 }
 
 /// The factored separable solver of (αI − βL)u = r.
@@ -75,7 +77,7 @@ pub struct Separable {
     bc: [AxisBc; 3],
     ey: Eigen1d,
     ez: Eigen1d,
-    /// Thomas coefficients per x row: −β·lo, −β·up.
+    /// Thomas sub-diagonal per x row: −β·lo.
     sub: Vec<f64>,
     /// c′ (mx × modes) and 1/pivot (mx × modes).
     cp: Array2<f64>,
@@ -163,6 +165,14 @@ impl Separable {
 
 impl LinearSolver for Separable {
     fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
+        let want = (self.cp.nrows(), self.ey.values.len(), self.ez.values.len());
+        if rhs.dim() != want {
+            return Err(Error::invalid(
+                "separable.rhs shape",
+                format!("{:?}", rhs.dim()),
+                &format!("{want:?} (the unknowns of the factored operator)"),
+            ));
+        }
         let rh = transform_yz(rhs, &self.ey, &self.ez, Direction::Forward);
         let (mx, my, mz) = rh.dim();
         let mut f = rh.into_shape_with_order((mx, my * mz)).expect("layout");
