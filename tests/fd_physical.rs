@@ -242,3 +242,64 @@ fn physical_block_solve_satisfies_discrete_equations() {
     let want = 0.5 * 2.3 * p.a_l.at(2.3);
     assert!((phi[[nx - 1, ny / 2, nz - 1]] - want).abs() < 1e-12);
 }
+
+/// Temporal order of every scheme on the stiff physical family (Table 1,
+/// K·dt = 440 … 28 at dt = T/8 … T/128), from successive differences
+/// |φ_dt − φ_dt/2| on one graded 1D grid: no order reduction.
+/// Seen: backward_euler 1.11 1.06 1.03; bdf2 1.96 2.01 2.01; tr_bdf2 2.01 2.01 2.00;
+/// crank_nicolson 2.01 2.00 2.00.
+#[test]
+fn physical_temporal_order_every_scheme() {
+    let p = Params::default();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(4.0),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [100, 3, 3], sp).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 5.0,
+        phase: 0.0,
+    };
+    let fam = BoundaryFamily::Physical {
+        input,
+        attenuate: false,
+    };
+    let t_end = 0.1;
+    for scheme in Scheme::ALL {
+        let runs: Vec<ndarray::Array3<f64>> = [8, 16, 32, 64, 128]
+            .iter()
+            .map(|&n| {
+                let o = RunOptions {
+                    scheme,
+                    dt: t_end / n as f64,
+                    output_times: vec![t_end],
+                    probes: vec![],
+                    solver: Default::default(),
+                };
+                integrate(&g, &p, fam, &o).unwrap().phi[0].clone()
+            })
+            .collect();
+        let d: Vec<f64> = runs
+            .windows(2)
+            .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
+            .collect();
+        let r: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+        println!("{}: diffs {d:?} rates {r:?}", scheme.name());
+        assert!(
+            d.windows(2).all(|w| w[1] < w[0]),
+            "{}: not monotone",
+            scheme.name()
+        );
+        let last = r[r.len() - 1];
+        assert!(
+            (last - scheme.order() as f64).abs() <= 0.1,
+            "{}: rate {last}",
+            scheme.name()
+        );
+    }
+}
