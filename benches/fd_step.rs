@@ -4,6 +4,13 @@
 //!
 //! `cargo bench --bench fd_step` (prints the roofline fraction and wall times;
 //! criterion keeps its own statistics).
+//!
+//! Seen 2026-12-13 on the shared 2-core AMD EPYC VM (load average 4–8, so the
+//! two-thread numbers are not a scaling measurement): triad 14–15 GB/s with 1
+//! or 2 threads; Laplacian 370–516 Mcell-updates/s, 41–58 % of the triad;
+//! stage solve 128×64×64 separable 0.035 s, PCG-line 1.75 s (69 iterations,
+//! tol 1e-10); graded 256×64×181 separable 0.33–0.49 s, PCG-line 0.35–0.42 s
+//! (2 iterations at dt = 1 ms); physical TR-BDF2 step 256×64×181 1.8–2.7 s.
 
 use std::hint::black_box;
 use std::time::Instant;
