@@ -145,3 +145,161 @@ fn physical_charge_conserved_every_scheme() {
         }
     }
 }
+
+/// Memory check: one TR-BDF2 step of the physical family on 256×128×128 cells.
+/// Run: `/usr/bin/time -v cargo test --release --test fd_physical -- --ignored physical_big_grid`
+/// and read "Maximum resident set size".
+#[test]
+#[ignore]
+fn physical_big_grid_one_step_runs() {
+    let p = Params::default();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(5e-9),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [256, 128, 128], sp).unwrap();
+    let o = RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt: 1e-3,
+        output_times: vec![2e-3],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 1.0 },
+        attenuate: true,
+    };
+    let s = integrate(&g, &p, fam, &o).unwrap();
+    println!("stats {:?}", s.stats);
+    assert_eq!(s.stats.steps, 2);
+    assert!(s.phi[0].iter().all(|v| v.is_finite()));
+}
+
+/// The monolithic 2×2-block solve satisfies the discrete coupled equations:
+/// one backward-Euler step from rest, ψ − Δt f(ψ, φ) = 0 at every node and
+/// L_N φ = ψ off the electrodes, on a 3D graded grid with attenuation.
+/// Seen: relative residuals 1.6e-15 (ψ rows) and 1.5e-15 (φ rows).
+#[test]
+fn physical_block_solve_satisfies_discrete_equations() {
+    use ipmc3d::fd::laplacian::apply;
+    let p = Params::default();
+    let dv = p.derived().unwrap();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(4.0),
+        },
+        Spacing::Geometric {
+            toward: Side::High,
+            stretch: Stretch::Factor(1.1),
+        },
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [40, 6, 7], sp).unwrap();
+    let dt = 0.05;
+    let o = RunOptions {
+        scheme: Scheme::BackwardEuler,
+        dt,
+        output_times: vec![dt],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 2.3 },
+        attenuate: true,
+    };
+    let s = integrate(&g, &p, fam, &o).unwrap();
+    let (psi, phi) = (&s.psi[0], &s.phi[0]);
+    let (mut lpsi, mut lphi) = (psi.clone(), phi.clone());
+    apply(&g, psi, &mut lpsi);
+    apply(&g, phi, &mut lphi);
+    let a2 = dv.a * dv.a;
+    let nx = g.shape().0;
+    let max = |a: &ndarray::Array3<f64>| a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = max(psi) * (1.0 + dt * dv.k) + dt * p.d * (max(&lpsi) + a2 * max(&lphi));
+    let (mut rpsi, mut rphi) = (0.0f64, 0.0f64);
+    for ((i, j, k), &ps) in psi.indexed_iter() {
+        let edge = i == 0 || i == nx - 1;
+        let f = if edge {
+            p.d * (lpsi[[i, j, k]] + a2 * ps - a2 * lphi[[i, j, k]]) - dv.k * ps
+        } else {
+            p.d * lpsi[[i, j, k]] - dv.k * ps
+        };
+        rpsi = rpsi.max((ps - dt * f).abs() / scale);
+        if !edge {
+            rphi = rphi.max((lphi[[i, j, k]] - ps).abs() / max(&lphi).max(max(psi)));
+        }
+    }
+    println!("relative residuals: psi rows {rpsi:e}, phi rows {rphi:e}");
+    assert!(max(psi) > 1e10, "the step must charge the layers");
+    assert!(rpsi < 1e-11 && rphi < 1e-11, "psi {rpsi:e}, phi {rphi:e}");
+    // Electrode values: +V/2·A(z) at x = +h with A(L) = a_L.
+    let (_, ny, nz) = g.shape();
+    let want = 0.5 * 2.3 * p.a_l.at(2.3);
+    assert!((phi[[nx - 1, ny / 2, nz - 1]] - want).abs() < 1e-12);
+}
+
+/// Temporal order of every scheme on the stiff physical family (Table 1,
+/// K·dt = 440 … 28 at dt = T/8 … T/128), from successive differences
+/// |φ_dt − φ_dt/2| on one graded 1D grid: no order reduction.
+/// Seen: backward_euler 1.11 1.06 1.03; bdf2 1.96 2.01 2.01; tr_bdf2 2.01 2.01 2.00;
+/// crank_nicolson 2.01 2.00 2.00.
+#[test]
+fn physical_temporal_order_every_scheme() {
+    let p = Params::default();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(4.0),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [100, 3, 3], sp).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 5.0,
+        phase: 0.0,
+    };
+    let fam = BoundaryFamily::Physical {
+        input,
+        attenuate: false,
+    };
+    let t_end = 0.1;
+    for scheme in Scheme::ALL {
+        let runs: Vec<ndarray::Array3<f64>> = [8, 16, 32, 64, 128]
+            .iter()
+            .map(|&n| {
+                let o = RunOptions {
+                    scheme,
+                    dt: t_end / n as f64,
+                    output_times: vec![t_end],
+                    probes: vec![],
+                    solver: Default::default(),
+                };
+                integrate(&g, &p, fam, &o).unwrap().phi[0].clone()
+            })
+            .collect();
+        let d: Vec<f64> = runs
+            .windows(2)
+            .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
+            .collect();
+        let r: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+        println!("{}: diffs {d:?} rates {r:?}", scheme.name());
+        assert!(
+            d.windows(2).all(|w| w[1] < w[0]),
+            "{}: not monotone",
+            scheme.name()
+        );
+        let last = r[r.len() - 1];
+        assert!(
+            (last - scheme.order() as f64).abs() <= 0.1,
+            "{}: rate {last}",
+            scheme.name()
+        );
+    }
+}

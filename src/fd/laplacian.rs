@@ -8,8 +8,11 @@ use rayon::prelude::*;
 
 use super::grid::Grid;
 
-/// out = L_N u on every node of `grid` (`u`, `out` in standard layout with
-/// the grid's shape).
+/// out = L_N u on every node of `grid`.
+///
+/// # Panics
+/// If `u` or `out` does not have the grid's shape or is not in standard
+/// (row-major) layout — a caller contract, not an input error.
 ///
 /// ```
 /// use ipmc3d::fd::{laplacian, Grid};
@@ -62,6 +65,15 @@ pub fn apply(grid: &Grid, u: &Array3<f64>, out: &mut Array3<f64>) {
 }
 
 /// Volume-weighted sum Σ V_ijk u_ijk (the discrete ∫u dV).
+///
+/// ```
+/// use ipmc3d::fd::{laplacian, Grid};
+/// use ipmc3d::params::Params;
+/// let p = Params { h: 0.5, w: 2.0, l: 3.0, ..Params::default() };
+/// let g = Grid::uniform(&p, [4, 5, 6]).unwrap();
+/// let one = ndarray::Array3::from_elem(g.shape(), 1.0);
+/// assert!((laplacian::integral(&g, &one) - 6.0).abs() < 1e-12); // 1 × 2 × 3
+/// ```
 pub fn integral(grid: &Grid, u: &Array3<f64>) -> f64 {
     let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
     u.outer_iter()

@@ -13,6 +13,7 @@
 
 use ndarray::{s, Array2, Array3, ArrayView2, Axis as NdAxis, Zip};
 
+use super::eigen1d::Direction;
 use super::{AxisBc, Eigen1d, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
 use crate::fd::Grid;
@@ -32,31 +33,42 @@ pub fn prolong_into(u: &Array3<f64>, full: &mut Array3<f64>, bc: [AxisBc; 3]) {
     full.slice_mut(s![rx, ry, rz]).assign(u);
 }
 
-/// û_i = Ty · u_i · Tzᵀ for every x-plane i (parallel over planes).
-pub fn transform_yz(u: &Array3<f64>, ty: &Array2<f64>, tz: &Array2<f64>) -> Array3<f64> {
-    let (nx, _, _) = u.dim();
-    let mut out = Array3::zeros((nx, ty.nrows(), tz.nrows()));
-    let tzt = tz.t();
-    Zip::from(out.outer_iter_mut())
-        .and(u.outer_iter())
-        .par_for_each(|mut o, p| o.assign(&ty.dot(&p).dot(&tzt)));
+/// Applies S⁻¹ (Forward) or S (Inverse) of `ey` along y and of `ez` along z
+/// to one (ny, nz) plane in place.
+pub fn transform_plane(
+    p: &mut ndarray::ArrayViewMut2<f64>,
+    ey: &Eigen1d,
+    ez: &Eigen1d,
+    dir: Direction,
+) {
+    let z = ez.right_apply(dir, p.view());
+    let y = ey.right_apply(dir, z.t());
+    p.assign(&y.t());
+}
+
+/// Applies the in-plane transforms to every x-plane (parallel over planes).
+pub fn transform_yz(u: &Array3<f64>, ey: &Eigen1d, ez: &Eigen1d, dir: Direction) -> Array3<f64> {
+    let mut out = u.as_standard_layout().into_owned();
+    Zip::from(out.outer_iter_mut()).par_for_each(|mut p| transform_plane(&mut p, ey, ez, dir));
     out
 }
 
 /// û = Tx applied along x.
 pub fn transform_x(u: &Array3<f64>, tx: &Array2<f64>) -> Array3<f64> {
     let (nx, ny, nz) = u.dim();
-    let flat: ArrayView2<f64> = u
+    let std = u.as_standard_layout();
+    // A standard-layout (nx, ny, nz) array always reshapes to (nx, ny·nz).
+    let flat: ArrayView2<f64> = std
         .view()
         .into_shape_with_order((nx, ny * nz))
-        .expect("layout");
+        .expect("standard layout reshapes");
     let mut out = Array2::zeros((tx.nrows(), ny * nz));
     out.axis_chunks_iter_mut(NdAxis(1), 1024)
         .into_par_iter()
         .zip(flat.axis_chunks_iter(NdAxis(1), 1024).into_par_iter())
         .for_each(|(mut o, f)| o.assign(&tx.dot(&f)));
     out.into_shape_with_order((tx.nrows(), ny, nz))
-        .expect("layout")
+        .expect("fresh array reshapes")
 }
 
 /// The factored separable solver of (αI − βL)u = r.
@@ -65,7 +77,7 @@ pub struct Separable {
     bc: [AxisBc; 3],
     ey: Eigen1d,
     ez: Eigen1d,
-    /// Thomas coefficients per x row: −β·lo, −β·up.
+    /// Thomas sub-diagonal per x row: −β·lo.
     sub: Vec<f64>,
     /// c′ (mx × modes) and 1/pivot (mx × modes).
     cp: Array2<f64>,
@@ -153,7 +165,15 @@ impl Separable {
 
 impl LinearSolver for Separable {
     fn solve(&self, rhs: &Array3<f64>) -> Result<(Array3<f64>, SolveInfo)> {
-        let rh = transform_yz(rhs, &self.ey.forward, &self.ez.forward);
+        let want = (self.cp.nrows(), self.ey.values.len(), self.ez.values.len());
+        if rhs.dim() != want {
+            return Err(Error::invalid(
+                "separable.rhs shape",
+                format!("{:?}", rhs.dim()),
+                &format!("{want:?} (the unknowns of the factored operator)"),
+            ));
+        }
+        let rh = transform_yz(rhs, &self.ey, &self.ez, Direction::Forward);
         let (mx, my, mz) = rh.dim();
         let mut f = rh.into_shape_with_order((mx, my * mz)).expect("layout");
         // Forward elimination: d′_r = (r_r − sub_r d′_{r−1}) / pivot_r.
@@ -183,7 +203,7 @@ impl LinearSolver for Separable {
                 .par_for_each(|c, &nv, &cpv| *c -= cpv * nv);
         }
         let f = f.into_shape_with_order((mx, my, mz)).expect("layout");
-        let u = transform_yz(&f, &self.ey.inverse, &self.ez.inverse);
+        let u = transform_yz(&f, &self.ey, &self.ez, Direction::Inverse);
         if let Some(v) = u.iter().find(|v| !v.is_finite()) {
             return Err(Error::NonFinite {
                 stage: "separable solve".into(),
