@@ -1,0 +1,124 @@
+"""Merge the SciPy and FiPy results into results/peer/{results.json, README.md}."""
+
+import argparse
+import json
+import os
+
+TARGET = 20.0
+
+
+def g(v, fmt="{:.3g}"):
+    return "-" if v is None else fmt.format(v)
+
+
+def scipy_section(sc):
+    out = []
+    for c in sc["cases"]:
+        m = c["meta"]
+        t2, t1 = m["timings"]["threads_2"], m["timings"]["threads_1"]
+        out.append(f"### {c['case']}: {m['unknowns']:,} unknowns, nnz {m['nnz']:,}\n")
+        out.append(
+            f"TR-BDF2 stage θ = γΔt/2 = {m['theta_s']:.4g} s (Δt = {m['dt_s']:g} s), "
+            f"α = {m['alpha']:.6g}, β = {m['beta']:.4g}, d = {m['d_m2_per_s']:.4g} m²/s, "
+            f"K = {m['k_per_s']:.5g} 1/s, smallest x cell {m['min_cell_x_m']:.3g} m; "
+            f"tolerance ‖b − Ax‖ ≤ {m['tolerance']:g} ‖b‖; b = M r, r from seed {m['rhs_seed']}.\n"
+        )
+        out.append(
+            "| method | setup s | solve s | solve / ipmc3d separable | solve / ipmc3d PCG-line "
+            "| iterations | residual | max rel diff vs separable |"
+        )
+        out.append("|---|---|---|---|---|---|---|---|")
+        for r in c["rows"]:
+            out.append(
+                f"| {r['method']} | {g(r['setup_s'])} | {g(r['solve_s'])} "
+                f"| {g(r['ratio_vs_separable_threads_2'], '{:.1f}')} "
+                f"| {g(r['ratio_vs_pcg_line_threads_2'], '{:.2f}')} | {g(r['iterations'], '{}')} "
+                f"| {g(r['residual'], '{:.1e}')} | {g(r['max_rel_diff_vs_separable'], '{:.1e}')} |"
+            )
+        for s in c["skipped"]:
+            out.append(f"\n{s}")
+        out.append(
+            f"\nipmc3d on 1 thread: separable factor {t1['separable_factor_s']:.3g} s, "
+            f"solve {t1['separable_solve_s']:.3g} s; PCG-line {t1['pcg_line_solve_s']:.3g} s "
+            f"({t1['pcg_line_iterations']} it); PCG-Jacobi {t1['pcg_jacobi_solve_s']:.3g} s "
+            f"({t1['pcg_jacobi_iterations']} it). Ratios in the table are against 2 threads.\n"
+        )
+        out.append("| ipmc3d threads | best SciPy, one step (setup + solve) | ipmc3d separable factor + solve | ratio | best SciPy, repeated solve | ipmc3d separable solve | ratio | target ≥ 20× met |")
+        out.append("|---|---|---|---|---|---|---|---|")
+        for tk in ("threads_1", "threads_2"):
+            s = c["summary"][tk]
+            met = "yes" if min(s["ratio_one_step"], s["ratio_repeated"]) >= TARGET else "no"
+            out.append(
+                f"| {tk[-1]} | {s['best_scipy_one_step']}: {s['best_scipy_one_step_s']:.3g} s "
+                f"| {s['ipmc3d_separable_one_step_s']:.3g} s | {s['ratio_one_step']:.0f}× "
+                f"| {s['best_scipy_repeated']}: {s['best_scipy_repeated_s']:.3g} s "
+                f"| {s['ipmc3d_separable_solve_s']:.3g} s | {s['ratio_repeated']:.0f}× | {met} |"
+            )
+        out.append("")
+    return out
+
+
+def fipy_section(fp):
+    out = [
+        f"FiPy {fp['fipy']} (solver suite `{fp['fipy_solvers']}`, default solver "
+        f"{fp['fipy_default_solver']}); {fp['problem']}; d = 1, K = 1, h = 1/2, t_end = 0.1.\n",
+        f"ipmc3d: {fp['ipmc3d_method']}.\n",
+        "| target max rel error | ipmc3d TR-BDF2: nx, steps, s (error) | FiPy backward Euler: nx, steps, s (error) | FiPy / ipmc3d | target ≥ 20× met |",
+        "|---|---|---|---|---|",
+    ]
+
+    def cell(r):
+        if r is None:
+            return "not reached in the sweep"
+        return f"{r['nx']}, {r['steps']}, {r['seconds']:.3g} s ({r['rel_max_error']:.1e})"
+
+    for row in fp["comparison"]:
+        ratio = row["ratio_fipy_be"]
+        met = "-" if ratio is None else ("yes" if ratio >= TARGET else "no")
+        out.append(
+            f"| {row['target']:g} | {cell(row['ipmc3d_trbdf2'])} | {cell(row['fipy_be'])} "
+            f"| {g(ratio, '{:.0f}×')} | {met} |"
+        )
+    out.append(f"\nFiPy wall time spent in the sweep: {fp['fipy_seconds_spent']:.0f} s.\n")
+    out.append("All FiPy runs (nx, steps, error, s): " + "; ".join(
+        f"{r['nx']}/{r['steps']}: {r['rel_max_error']:.2e}, {r['seconds']:.3g}" for r in fp["methods"]["fipy_be"]
+    ) + "\n")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scipy", required=True)
+    ap.add_argument("--fipy")
+    ap.add_argument("--no-fipy", action="store_true")
+    for k in ("nproc", "lscpu", "date", "load", "commit", "out"):
+        ap.add_argument(f"--{k}", required=True)
+    a = ap.parse_args()
+    sc = json.load(open(a.scipy))
+    fp = None if a.no_fipy or not a.fipy or not os.path.exists(a.fipy) else json.load(open(a.fipy))
+    machine = {"nproc": a.nproc, "lscpu": a.lscpu, "date": a.date, "loadavg": a.load, "commit": a.commit}
+    json.dump({"machine": machine, "scipy": sc, "fipy": fp}, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    md = [
+        "# Peer, side by side: ipmc3d vs SciPy and FiPy",
+        "",
+        "Generated by `bash benches/peer/run.sh` (see `benches/peer/README.md`). Do not edit by hand.",
+        "",
+        f"- date {a.date}, commit {a.commit}, nproc {a.nproc}, load average {a.load}",
+        f"- Python {sc['python']}, numpy {sc['numpy']}, scipy {sc['scipy']}"
+        + (f", FiPy {fp['fipy']}" if fp else ""),
+        "",
+        "```text",
+        a.lscpu,
+        "```",
+        "",
+        "## Same matrix, same right-hand side, same tolerance (SciPy)",
+        "",
+    ]
+    md += scipy_section(sc)
+    md += ["## Same 1D problem at equal error against the exact solution (FiPy)", ""]
+    md += fipy_section(fp) if fp else ["FiPy not run (PEER_SKIP_FIPY)."]
+    open(os.path.join(a.out, "README.md"), "w").write("\n".join(md) + "\n")
+
+
+if __name__ == "__main__":
+    main()
