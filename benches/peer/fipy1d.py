@@ -44,7 +44,7 @@ D, K, H, T_END = 1.0, 1.0, 0.5, 0.1
 KW = np.pi / (2 * H)
 SIGMA = D * KW**2 + K
 TARGETS = [1e-2, 1e-3, 1e-4, 1e-5]
-BUDGET_S = float(os.environ.get("PEER_FIPY_BUDGET", "240"))
+BUDGET_S = float(os.environ.get("PEER_FIPY_BUDGET", "200"))
 
 
 def run(nx, steps, scheme):
@@ -80,19 +80,22 @@ def timed(nx, steps, scheme):
     return t_best, err
 
 
-def sweep(scheme, nxs, steps_list, spent):
+def sweep(scheme, pairs, spent):
     rows = []
-    for nx in nxs:
-        for steps in steps_list:
-            if spent[0] > BUDGET_S:
-                return rows
-            t, err = timed(nx, steps, scheme)
-            spent[0] += t
-            rows.append({"nx": nx, "steps": steps, "rel_max_error": err, "seconds": t})
-            print(f"  fipy_{scheme} nx {nx} steps {steps}: err {err:.3e}, {t:.3f} s", flush=True)
-            if t > 20.0:
-                break
+    for nx, steps in pairs:
+        if spent[0] > BUDGET_S:
+            print(f"  budget {BUDGET_S:.0f} s spent: skipping nx {nx} steps {steps}", flush=True)
+            continue
+        t, err = timed(nx, steps, scheme)
+        spent[0] += t
+        rows.append({"nx": nx, "steps": steps, "rel_max_error": err, "seconds": t})
+        print(f"  fipy_{scheme} nx {nx} steps {steps}: err {err:.3e}, {t:.3f} s", flush=True)
     return rows
+
+
+# Backward Euler's error here is ~0.6/steps (time) + ~0.8/nx^2 (space): the pairs
+# follow steps ~ nx^2 (balanced) with one cheaper neighbour each, cheapest first.
+BE_PAIRS = [(16, 64), (16, 256), (32, 256), (32, 1024), (64, 1024), (64, 4096), (128, 16384)]
 
 
 def cheapest(rows, target):
@@ -125,14 +128,25 @@ def main():
     spent = [0.0]
     methods = {
         "ipmc3d_trbdf2": ours["rows"],
-        "fipy_be": sweep("be", [16, 32, 64, 128, 256], [16, 64, 256, 1024, 4096, 16384], spent),
+        "fipy_be": sweep("be", BE_PAIRS, spent),
     }
     cn = []
     if args.cn:
         for nx in (16, 32, 64):
-            err = run(nx, 256, "cn")
-            cn.append({"nx": nx, "steps": 256, "rel_max_error": err})
-            print(f"  fipy_cn nx {nx} steps 256: err {err:.3e}", flush=True)
+            err = run(nx, 64, "cn")
+            cn.append({"nx": nx, "steps": 64, "rel_max_error": err})
+            print(f"  fipy_cn nx {nx} steps 64: err {err:.3e}", flush=True)
+    # Error model of the FiPy runs, err ~ a/steps + b/nx^2 (least squares), for a
+    # lower bound on targets the sweep did not reach: time error alone needs
+    # steps >= a/target, each at least the cheapest measured cost per step.
+    be = methods["fipy_be"]
+    fit = None
+    if len(be) >= 2:
+        m = np.array([[1.0 / r["steps"], 1.0 / r["nx"] ** 2] for r in be])
+        e = np.array([r["rel_max_error"] for r in be])
+        (a_t, b_x), *_ = np.linalg.lstsq(m, e, rcond=None)
+        per_step = min(r["seconds"] / r["steps"] for r in be)
+        fit = {"a_time": float(a_t), "b_space": float(b_x), "min_seconds_per_step": per_step}
     comparison = []
     for target in TARGETS:
         row = {"target": target}
@@ -141,6 +155,10 @@ def main():
         ip = row["ipmc3d_trbdf2"]
         for m in ("fipy_be",):
             row[f"ratio_{m}"] = row[m]["seconds"] / ip["seconds"] if (row[m] and ip) else None
+        if row["fipy_be"] is None and fit and ip and fit["a_time"] > 0:
+            lb = fit["a_time"] / target * fit["min_seconds_per_step"]
+            row["fipy_be_lower_bound_s"] = lb
+            row["ratio_fipy_be_lower_bound"] = lb / ip["seconds"]
         comparison.append(row)
     solver = type(fipy.solvers.DefaultSolver()).__name__ if hasattr(fipy.solvers, "DefaultSolver") else "?"
     out = {
@@ -152,6 +170,7 @@ def main():
         "methods": methods,
         "comparison": comparison,
         "cn_diagnostic": cn,
+        "fipy_be_error_model": fit,
         "fipy_seconds_spent": spent[0],
     }
     with open(args.json, "w") as f:

@@ -43,16 +43,17 @@ def scipy_section(sc):
             f"({t1['pcg_line_iterations']} it); PCG-Jacobi {t1['pcg_jacobi_solve_s']:.3g} s "
             f"({t1['pcg_jacobi_iterations']} it). Ratios in the table are against 2 threads.\n"
         )
-        out.append("| ipmc3d threads | best SciPy, one step (setup + solve) | ipmc3d separable factor + solve | ratio | best SciPy, repeated solve | ipmc3d separable solve | ratio | target ≥ 20× met |")
-        out.append("|---|---|---|---|---|---|---|---|")
+        out.append("| ipmc3d threads | best SciPy, one step (setup + solve) | ipmc3d separable factor + solve | ratio | best SciPy, repeated solve | ipmc3d separable solve | ratio | one step ≥ 20× | repeated ≥ 20× |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
         for tk in ("threads_1", "threads_2"):
             s = c["summary"][tk]
-            met = "yes" if min(s["ratio_one_step"], s["ratio_repeated"]) >= TARGET else "no"
+            met1 = "yes" if s["ratio_one_step"] >= TARGET else "no"
+            met2 = "yes" if s["ratio_repeated"] >= TARGET else "no"
             out.append(
                 f"| {tk[-1]} | {s['best_scipy_one_step']}: {s['best_scipy_one_step_s']:.3g} s "
                 f"| {s['ipmc3d_separable_one_step_s']:.3g} s | {s['ratio_one_step']:.0f}× "
                 f"| {s['best_scipy_repeated']}: {s['best_scipy_repeated_s']:.3g} s "
-                f"| {s['ipmc3d_separable_solve_s']:.3g} s | {s['ratio_repeated']:.0f}× | {met} |"
+                f"| {s['ipmc3d_separable_solve_s']:.3g} s | {s['ratio_repeated']:.0f}× | {met1} | {met2} |"
             )
         out.append("")
     return out
@@ -75,11 +76,24 @@ def fipy_section(fp):
     for row in fp["comparison"]:
         ratio = row["ratio_fipy_be"]
         met = "-" if ratio is None else ("yes" if ratio >= TARGET else "no")
+        fcell = cell(row["fipy_be"])
+        rcell = g(ratio, "{:.0f}×")
+        if ratio is None and row.get("ratio_fipy_be_lower_bound") is not None:
+            fcell += f"; lower-bound estimate ≥ {row['fipy_be_lower_bound_s']:.3g} s"
+            rcell = f"≥ {row['ratio_fipy_be_lower_bound']:.0f}× (estimate)"
+            met = "yes (estimate)" if row["ratio_fipy_be_lower_bound"] >= TARGET else "no (estimate)"
+        out.append(f"| {row['target']:g} | {cell(row['ipmc3d_trbdf2'])} | {fcell} | {rcell} | {met} |")
+    out.append(f"\nFiPy wall time spent in the sweep: {fp['fipy_seconds_spent']:.0f} s.")
+    fit = fp.get("fipy_be_error_model")
+    if fit:
         out.append(
-            f"| {row['target']:g} | {cell(row['ipmc3d_trbdf2'])} | {cell(row['fipy_be'])} "
-            f"| {g(ratio, '{:.0f}×')} | {met} |"
+            f"Error model fitted to the FiPy runs: err ≈ {fit['a_time']:.3g}/steps + {fit['b_space']:.3g}/nx²; "
+            f"cheapest measured cost {fit['min_seconds_per_step'] * 1e3:.3g} ms/step. A lower-bound estimate "
+            "for an unreached target needs steps ≥ a/target at that cost (space error ignored).\n"
         )
-    out.append(f"\nFiPy wall time spent in the sweep: {fp['fipy_seconds_spent']:.0f} s.\n")
+    if fp.get("cn_diagnostic"):
+        out.append("Crank–Nicolson (hand-built, 64 steps) diagnostic, error: " + "; ".join(
+            f"nx {r['nx']}: {r['rel_max_error']:.2e}" for r in fp["cn_diagnostic"]) + "\n")
     out.append("All FiPy runs (nx, steps, error, s): " + "; ".join(
         f"{r['nx']}/{r['steps']}: {r['rel_max_error']:.2e}, {r['seconds']:.3g}" for r in fp["methods"]["fipy_be"]
     ) + "\n")

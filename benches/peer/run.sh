@@ -26,6 +26,7 @@ mkdir -p "$DATA" "$OUT"
 LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
 cargo build --release --example peer_export
 EXP="$CARGO_TARGET_DIR/release/examples/peer_export"
+"$EXP" --out "$DATA" --grid 32 32 32       # uniform 32^3 unit box (29 791): SuperLU finishes
 "$EXP" --out "$DATA"                       # uniform 64^3 unit box (250 047 unknowns)
 "$EXP" --out "$DATA" --graded              # Table 1 box, 256x64x181 tanh (2 891 700 unknowns)
 "$EXP" --out "$DATA/sweep" --sweep1d       # 1D eigenmode, ipmc3d side
@@ -33,10 +34,10 @@ EXP="$CARGO_TARGET_DIR/release/examples/peer_export"
 # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE, where this workplace sets them, slow a
 # current numpy: unset both for the timed Python runs only.
 PYRUN=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$VENV/bin/python")
-"${PYRUN[@]}" benches/peer/solve.py "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" \
+"${PYRUN[@]}" benches/peer/solve.py "$DATA/uniform_32x32x32" "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" \
   --json "$DATA/scipy.json"
 if [ -z "${PEER_SKIP_FIPY:-}" ]; then
-  "${PYRUN[@]}" benches/peer/fipy1d.py "$DATA/sweep/sweep1d.json" --json "$DATA/fipy.json"
+  "${PYRUN[@]}" benches/peer/fipy1d.py --cn "$DATA/sweep/sweep1d.json" --json "$DATA/fipy.json"
 fi
 LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)
 

@@ -7,9 +7,11 @@ x_pcg_jacobi.f64 and meta.json written by
 `cargo run --release --example peer_export`. The SciPy routes are those a
 researcher without ipmc3d would write:
 
-- spsolve/splu   SuperLU (COLAMD), as scipy.sparse.linalg.spsolve runs it; timed as
-                 splu: setup = factor, solve = triangular solves (one step pays both,
-                 a time stepper with a fixed matrix pays the solve only)
+- SuperLU        as scipy.sparse.linalg.spsolve runs it (COLAMD), and with the
+                 symmetric ordering (MMD_AT_PLUS_A, SymmetricMode); timed as splu:
+                 setup = factor, solve = triangular solves (one step pays both, a
+                 time stepper with a fixed matrix pays the solve only); in a child
+                 process stopped after PEER_SUPERLU_TIMEOUT s
 - cg             scipy.sparse.linalg.cg, no preconditioner
 - cg_jacobi      cg with M = diag(A)^-1
 All iterative solves stop at ||b - A x|| <= tol ||b|| (rtol = tol, atol = 0), the
@@ -18,8 +20,10 @@ same criterion as ipmc3d's PCG. Timings: best of 3 (1 if a run takes > 60 s).
 
 import argparse
 import json
+import multiprocessing as mp
 import os
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -29,6 +33,41 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 SPSOLVE_MAX = int(os.environ.get("PEER_SPSOLVE_MAX", "400000"))
+SUPERLU_TIMEOUT = float(os.environ.get("PEER_SUPERLU_TIMEOUT", "150"))
+# spsolve's own defaults (COLAMD), and the ordering SuperLU recommends for a
+# symmetric, diagonally dominant matrix.
+SUPERLU_ROUTES = [
+    ("scipy spsolve (SuperLU, COLAMD)", {}),
+    ("scipy splu (MMD_AT_PLUS_A, symmetric mode)",
+     {"permc_spec": "MMD_AT_PLUS_A", "diag_pivot_thresh": 0.0, "options": {"SymmetricMode": True}}),
+]
+
+
+def _superlu_child(ac, b, kw, path, conn):
+    t0 = time.perf_counter()
+    lu = spla.splu(ac, **kw)
+    t_f = time.perf_counter() - t0
+    t_s, x = best(lambda: lu.solve(b))
+    np.save(path, x)
+    conn.send((t_f, t_s, int(lu.L.nnz + lu.U.nnz)))
+
+
+def superlu(ac, b, kw, timeout):
+    """SuperLU factor (timed once) + solve (best of 3) in a forked child, stopped
+    after `timeout` s. spsolve(A, b) runs the same factorisation and solve."""
+    ctx = mp.get_context("fork")
+    parent, child = ctx.Pipe()
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "x.npy")
+        p = ctx.Process(target=_superlu_child, args=(ac, b, kw, path, child))
+        p.start()
+        if not parent.poll(timeout):
+            p.kill()
+            p.join()
+            return None
+        t_f, t_s, fill = parent.recv()
+        p.join()
+        return t_f, t_s, fill, np.load(path)
 
 
 def best(fn, reps=3, slow=60.0):
@@ -121,17 +160,25 @@ def solve_case(d):
         )
     skipped = []
     if n <= SPSOLVE_MAX:
-        # spsolve(A, b) is SuperLU's gstrf + gstrs with the same defaults (COLAMD) as
-        # splu; the factorisation is timed once (minutes on 64^3), the solve best of 3.
         ac = a.tocsc()
-        t_f, lu = best(lambda: spla.splu(ac), reps=1)
-        t_s, x = best(lambda: lu.solve(b))
-        add("scipy spsolve/splu (SuperLU)", t_f, t_s, x, note=f"setup = factor (1 run), fill nnz(L+U) = {lu.L.nnz + lu.U.nnz}")
-        del lu
+        for label, kw in SUPERLU_ROUTES:
+            res = superlu(ac, b, kw, SUPERLU_TIMEOUT)
+            if res is None:
+                skipped.append(
+                    f"{label}: factorisation did not finish within {SUPERLU_TIMEOUT:.0f} s "
+                    f"(PEER_SUPERLU_TIMEOUT); stopped. Its time is > {SUPERLU_TIMEOUT:.0f} s."
+                )
+                rows.append({"method": label, "setup_s": None, "solve_s": None, "iterations": None,
+                             "residual": None, "max_rel_diff_vs_separable": None,
+                             "max_rel_diff_vs_pcg_line": None,
+                             "note": f"factor > {SUPERLU_TIMEOUT:.0f} s (timeout)"})
+                continue
+            t_f, t_s, fill, x = res
+            add(label, t_f, t_s, x, note=f"setup = factor (1 run), nnz(L+U) = {fill}")
     else:
         skipped.append(
-            f"spsolve/splu not run: n = {n} > PEER_SPSOLVE_MAX = {SPSOLVE_MAX} "
-            "(SuperLU fill of a 3D 7-point matrix grows much faster than n; see the 64^3 row for its cost)"
+            f"SuperLU not run: n = {n} > PEER_SPSOLVE_MAX = {SPSOLVE_MAX} "
+            "(its fill on a 3D 7-point matrix grows much faster than n; see the 64^3 case)"
         )
     t, (x, it) = best(lambda: cg_run(a, b, tol))
     add("scipy cg", 0.0, t, x, it)
@@ -140,9 +187,10 @@ def solve_case(d):
     add("scipy cg + jacobi", t_m, t, x, it)
     for r in rows:
         for tk in ("threads_1", "threads_2"):
-            r[f"ratio_vs_separable_{tk}"] = r["solve_s"] / ip[tk]["separable"]
-            r[f"ratio_vs_pcg_line_{tk}"] = r["solve_s"] / ip[tk]["pcg_line"]
-    peers = [r for r in rows if r["method"].startswith("scipy")]
+            ok = r["solve_s"] is not None
+            r[f"ratio_vs_separable_{tk}"] = r["solve_s"] / ip[tk]["separable"] if ok else None
+            r[f"ratio_vs_pcg_line_{tk}"] = r["solve_s"] / ip[tk]["pcg_line"] if ok else None
+    peers = [r for r in rows if r["method"].startswith("scipy") and r["solve_s"] is not None]
     one_step = min(peers, key=lambda r: r["setup_s"] + r["solve_s"])
     repeated = min(peers, key=lambda r: r["solve_s"])
     summary = {}
