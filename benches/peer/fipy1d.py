@@ -95,7 +95,10 @@ def sweep(scheme, pairs, spent):
 
 # Backward Euler's error here is ~0.6/steps (time) + ~0.8/nx^2 (space): the pairs
 # follow steps ~ nx^2 (balanced) with one cheaper neighbour each, cheapest first.
-BE_PAIRS = [(16, 64), (16, 256), (32, 256), (32, 1024), (64, 1024), (64, 4096), (128, 16384)]
+# The last pair (~6 min alone) reaches 1e-4; it runs with PEER_FIPY_LONG=1 only.
+BE_PAIRS = [(16, 64), (16, 256), (32, 256), (32, 1024), (64, 1024), (64, 4096)]
+if os.environ.get("PEER_FIPY_LONG"):
+    BE_PAIRS.append((128, 16384))
 
 
 def cheapest(rows, target):

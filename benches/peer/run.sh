@@ -4,6 +4,7 @@
 #
 #   bash benches/peer/run.sh            # everything (~10-15 min on 2 cores)
 #   PEER_SKIP_FIPY=1 bash benches/peer/run.sh
+#   PEER_FIPY_LONG=1 bash benches/peer/run.sh   # + the FiPy run that reaches 1e-4 (~6 min more)
 #
 # Writes results/peer/results.json and results/peer/README.md; the exported
 # matrices (up to ~0.5 GB) stay in target/peer/data.
