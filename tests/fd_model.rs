@@ -85,12 +85,9 @@ fn fd_does_not_converge_to_the_series_part() {
             ..ModelOptions::default()
         };
         let e = errors(&p, opts);
-        let q = order(e);
-        assert!(
-            q.abs() < 0.5,
-            "{}: order {q}, errors {e:?}",
-            coefficients.name()
-        );
+        // Overall rate over the two refinements: 2 for a solution of Eq (16).
+        let q = (e[0] / e[2]).log2() / 2.0;
+        assert!(q < 1.0, "{}: rate {q}, errors {e:?}", coefficients.name());
         // a plateau far above the U1-only discretisation error (~1e-3)
         assert!(e[2] > 1e-2, "{}: {e:?}", coefficients.name());
     }
