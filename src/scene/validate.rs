@@ -10,8 +10,9 @@ use crate::error::{Error, Result};
 use crate::fd::Grid;
 use crate::params::MAX_HARMONICS;
 
-/// Memory the run may plan for [bytes]: 16 GiB of the machine's 24.
-pub const MEMORY_BUDGET: f64 = 16.0 * 1024.0 * 1024.0 * 1024.0;
+mod memory;
+use memory::check_memory;
+pub use memory::{memory_estimate, MEMORY_BUDGET};
 
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 fn under(file: &Path, prefix: &str, e: Error) -> Error {
@@ -29,6 +30,92 @@ fn under(file: &Path, prefix: &str, e: Error) -> Error {
     }
 }
 
+/// Most time steps an FD run may take (a run-time guard: 1e8 steps of the
+/// smallest grid already take hours).
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Longest scene name (it names a directory; file systems allow 255 bytes).
+pub const MAX_NAME_LEN: usize = 100;
+
+/// Re-keys a grid error of level `i`: a cell count under `fd.grids[i][axis]`,
+/// a grading problem under `fd.spacing.<axis>` (naming the level).
+fn grid_error(file: &Path, i: usize, cells: [usize; 3], e: Error) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let rest = name.strip_prefix("grid.").unwrap_or(&name);
+            let (axis, what) = rest.split_once('.').unwrap_or((rest, ""));
+            let k = ["x", "y", "z"].iter().position(|a| *a == axis);
+            let key = match (k, what) {
+                (Some(k), "cells") => format!("fd.grids[{i}][{k}]"),
+                (Some(_), _) => format!("fd.spacing.{axis}"),
+                _ => format!("fd.grids[{i}]"),
+            };
+            scene_error(
+                file,
+                key,
+                format!("{what} {value} is out of range on fd.grids[{i}] = {cells:?}: allowed {allowed}"),
+            )
+        }
+        other => scene_error(file, format!("fd.grids[{i}]"), other.to_string()),
+    }
+}
+
+/// Every entry a relative tolerance in [1e-13, 0.1].
+fn tolerance_list(file: &Path, key: &str, v: &[f64]) -> Result<()> {
+    for (i, t) in v.iter().enumerate() {
+        if !(t.is_finite() && (1e-13..=0.1).contains(t)) {
+            return Err(scene_error(
+                file,
+                format!("{key}[{i}]"),
+                format!("{t:e} is out of range: allowed [1e-13, 0.1]"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `pareto` sweeps: non-empty, harmonics 1 ..= MAX_HARMONICS/2 (the
+/// reference uses twice the largest), cubic FD grids of >= 3 cells, tolerances.
+fn validate_pareto(file: &Path, s: &Scene) -> Result<()> {
+    if !s.stages.contains(&Stage::Pareto) {
+        return Ok(());
+    }
+    let pa = &s.pareto;
+    let max_n = MAX_HARMONICS / 2;
+    for (key, empty) in [
+        ("pareto.harmonics", pa.harmonics.is_empty()),
+        ("pareto.fd_cells", pa.fd_cells.is_empty()),
+        ("pareto.beam_tolerances", pa.beam_tolerances.is_empty()),
+    ] {
+        if empty {
+            return Err(scene_error(file, key, "empty: give at least one value"));
+        }
+    }
+    for (i, &n) in pa.harmonics.iter().enumerate() {
+        if n == 0 || n > max_n {
+            return Err(scene_error(
+                file,
+                format!("pareto.harmonics[{i}]"),
+                format!("{n} is out of range: allowed 1 ..= {max_n}"),
+            ));
+        }
+    }
+    for (i, &c) in pa.fd_cells.iter().enumerate() {
+        if c < 3 {
+            return Err(scene_error(
+                file,
+                format!("pareto.fd_cells[{i}]"),
+                format!("{c} is out of range: allowed >= 3"),
+            ));
+        }
+    }
+    tolerance_list(file, "pareto.beam_tolerances", &pa.beam_tolerances)
+}
+
 fn positive_list(file: &Path, key: &str, v: &[f64], max: f64) -> Result<()> {
     for (i, x) in v.iter().enumerate() {
         if !(x.is_finite() && *x > 0.0 && *x <= max) {
@@ -42,42 +129,17 @@ fn positive_list(file: &Path, key: &str, v: &[f64], max: f64) -> Result<()> {
     Ok(())
 }
 
-/// Estimated peak memory of the scene [bytes], and the stage that needs it.
-pub fn memory_estimate(s: &Scene) -> (f64, &'static str) {
-    let mut worst = (0.0, "");
-    if s.stages.contains(&Stage::Series) || s.stages.contains(&Stage::Claims) {
-        let n = s.series.reference_harmonics.max(s.params.harmonics) as f64;
-        let g = s.series.grid.iter().map(|&c| c as f64).product::<f64>();
-        // a, c, −|k|²a tensors plus the contraction temporaries and a few grids.
-        let bytes = 8.0 * (4.0 * n.powi(3) + 6.0 * g);
-        if bytes > worst.0 {
-            worst = (bytes, "series");
-        }
-    }
-    if s.stages.contains(&Stage::Fd) {
-        for g in &s.fd.grids {
-            let nodes: f64 = g.iter().map(|&c| (c + 1) as f64).product();
-            // φ, ψ, stage vectors, right-hand sides, transforms: ~24 arrays of f64.
-            let outputs = s.fd.output_times.len().max(1) as f64;
-            let bytes = 8.0 * nodes * (24.0 + 2.0 * outputs);
-            if bytes > worst.0 {
-                worst = (bytes, "fd");
-            }
-        }
-    }
-    worst
-}
-
 /// Checks every range; `check_names` are the names the scene's stages can produce.
 pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> Result<()> {
     let err = |key: &str, msg: String| scene_error(file, key, msg);
     if s.name.is_empty()
+        || s.name.len() > MAX_NAME_LEN
         || !s
             .name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
     {
-        return Err(err("name", format!("{:?}: must be non-empty, letters, digits, '-' or '_' (it names the results directory)", s.name)));
+        return Err(err("name", format!("{:?}: must be 1 ..= {MAX_NAME_LEN} letters, digits, '-' or '_' (it names the results directory)", s.name)));
     }
     if s.stages.is_empty() {
         return Err(err(
@@ -99,6 +161,7 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
     }
     s.params.validate().map_err(|e| under(file, "params.", e))?;
     s.input.validate().map_err(|e| under(file, "", e))?;
+    check_memory(file, s)?;
 
     let sc = &s.series;
     for (i, &n) in sc.harmonics.iter().enumerate() {
@@ -139,18 +202,6 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
     }
 
     let fd = &s.fd;
-    if s.stages.contains(&Stage::Fd) {
-        if fd.grids.is_empty() {
-            return Err(err(
-                "fd.grids",
-                "empty: give at least one [nx, ny, nz]".into(),
-            ));
-        }
-        for (i, g) in fd.grids.iter().enumerate() {
-            Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
-                .map_err(|e| under(file, &format!("fd.grids[{i}]."), e))?;
-        }
-    }
     if !(fd.dt.is_finite() && fd.dt > 0.0) {
         return Err(err(
             "fd.dt",
@@ -184,6 +235,30 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
             format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
         ));
     }
+    if s.stages.contains(&Stage::Fd) {
+        if fd.grids.is_empty() {
+            return Err(err(
+                "fd.grids",
+                "empty: give at least one [nx, ny, nz]".into(),
+            ));
+        }
+        for (i, g) in fd.grids.iter().enumerate() {
+            Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
+                .map_err(|e| grid_error(file, i, *g, e))?;
+        }
+        let refine = if fd.refine_dt {
+            fd.grids.iter().map(|g| g[0] as f64).fold(0.0, f64::max) / fd.grids[0][0] as f64
+        } else {
+            1.0
+        };
+        let steps = fd.t_end / fd.dt * refine.max(1.0);
+        if steps > MAX_STEPS {
+            return Err(err(
+                "fd.dt",
+                format!("t_end / dt = {steps:e} steps on the finest level: allowed <= {MAX_STEPS:e} (raise dt or lower t_end)"),
+            ));
+        }
+    }
 
     let b = &s.beam;
     if !(b.tolerance.is_finite() && (1e-13..=0.1).contains(&b.tolerance)) {
@@ -200,13 +275,7 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
             }
             BeamCase::TipLoad { alpha } => positive_list(file, &key("alpha"), alpha, 1e4)?,
             BeamCase::ToleranceSweep { tolerances } => {
-                positive_list(file, &key("tolerances"), tolerances, 0.1)?;
-                if let Some(t) = tolerances.iter().find(|&&t| t < 1e-13) {
-                    return Err(err(
-                        &key("tolerances"),
-                        format!("{t} is out of range: allowed [1e-13, 0.1]"),
-                    ));
-                }
+                tolerance_list(file, &key("tolerances"), tolerances)?
             }
             BeamCase::Trajectory { times, .. } | BeamCase::ClosedForm { times, .. } => {
                 if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
@@ -226,6 +295,13 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
         }
     }
     positive_list(file, "stability.k_dt", &s.stability.k_dt, 1e12)?;
+    if s.stages.contains(&Stage::Stability) && s.stability.k_dt.is_empty() {
+        return Err(err(
+            "stability.k_dt",
+            "empty: give at least one K·dt in (0, 1e12]".into(),
+        ));
+    }
+    validate_pareto(file, s)?;
     if s.stability.cells < 3 {
         return Err(err(
             "stability.cells",
@@ -270,13 +346,6 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
                 "give a finite \"max\" or \"min\"".into(),
             ));
         }
-    }
-    let (bytes, stage) = memory_estimate(s);
-    if bytes > MEMORY_BUDGET {
-        return Err(err(
-            stage,
-            format!("needs about {:.1} GiB, more than the {:.0} GiB budget: use fewer harmonics or cells", bytes / 1024f64.powi(3), MEMORY_BUDGET / 1024f64.powi(3)),
-        ));
     }
     Ok(())
 }
