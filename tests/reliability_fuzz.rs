@@ -37,7 +37,7 @@ fn runner(seed: u8) -> TestRunner {
 }
 
 fn temp_file(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ipmc3d-fuzz-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("ipmc3d-fuzz-{}-{tag}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(format!("{tag}.json"))
 }
@@ -206,6 +206,7 @@ fn scene_parser_no_panic_on_arbitrary_bytes() {
         })
         .unwrap();
     eprintln!("arbitrary bytes: {} cases, no panic", cases.get());
+    let _ = std::fs::remove_dir_all(file.parent().unwrap());
     assert_eq!(cases.get(), runner(3).config().cases);
 }
 
@@ -238,6 +239,7 @@ fn scene_parser_no_panic_on_mutated_scenes() {
         cases.get(),
         accepted.get()
     );
+    let _ = std::fs::remove_dir_all(file.parent().unwrap());
     // Mutations must reach the validator, not only the parser: some survive.
     assert!(accepted.get() > 0 && accepted.get() < cases.get());
 }
