@@ -36,8 +36,8 @@ fn fd_bytes(cells: [usize; 3], outputs: usize, pcg: bool) -> f64 {
 /// Estimated peak memory of the scene [bytes], and the JSON path of the
 /// setting that needs it. Stages run one after another, so the peak is the
 /// largest single need, over every stage that allocates more than a few
-/// kilobytes: series, claims, fd, stability and pareto (beam and extremes
-/// work on 1D data and the ≤ 256-harmonic model).
+/// kilobytes: series, claims, fd, stability, pareto and extremes (the beam
+/// works on 1D data).
 pub fn memory_estimate(s: &Scene) -> (f64, String) {
     let mut worst = (0.0, String::new());
     let mut consider = |bytes: f64, key: String| {
@@ -57,7 +57,23 @@ pub fn memory_estimate(s: &Scene) -> (f64, String) {
         );
     }
     if has(Stage::Claims) {
-        consider(series_bytes(model_n, [64.0; 3]), "params.harmonics".into());
+        // The ledger's Eq (27) source check: Gauss quadrature with 16 points
+        // on max(N/4, 2) panels per axis (claims/series.rs).
+        let g = 16.0 * (s.params.harmonics / 4).max(2) as f64;
+        consider(series_bytes(model_n, [g; 3]), "params.harmonics".into());
+    }
+    if has(Stage::Extremes) {
+        // Each case builds the model with its own (patched) harmonics; above
+        // MAX_HARMONICS the model refuses before allocating (a typed outcome).
+        for (i, c) in s.extremes.cases.iter().enumerate() {
+            if let Some(n) = c.params.get("harmonics").and_then(|v| v.as_u64()) {
+                let n = (n as f64).min(crate::params::MAX_HARMONICS as f64);
+                consider(
+                    series_bytes(n, [8.0; 3]),
+                    format!("extremes.cases[{i}].params.harmonics"),
+                );
+            }
+        }
     }
     if has(Stage::Fd) {
         let outputs = s.fd.output_times.len().max(s.probes.len()) + 1;
