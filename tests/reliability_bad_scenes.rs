@@ -41,8 +41,9 @@ fn cases() -> Vec<(PathBuf, Vec<String>)> {
 #[test]
 fn bad_scenes_refused_exit_2_message_names_file_key_range() {
     let cases = cases();
-    // The issue asks for at least 25; the suite holds 77 (see the report).
+    // The issue asks for at least 25; the suite holds 75.
     assert!(cases.len() >= 25, "only {} bad scenes", cases.len());
+    eprintln!("{} bad scenes, each refused", cases.len());
     let mut failures = Vec::new();
     for (scene, expect) in &cases {
         let name = scene.file_name().unwrap().to_string_lossy().to_string();

@@ -323,9 +323,14 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
             ("t", pr.t, 0.0, f64::INFINITY),
         ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
+                let allowed = if k == "t" {
+                    "finite and >= 0 s".to_string()
+                } else {
+                    format!("[{lo:e}, {hi:e}] m (inside the box)")
+                };
                 return Err(err(
                     &key(k),
-                    format!("{v} is outside the box: allowed [{lo:e}, {hi:e}]"),
+                    format!("{v} is out of range: allowed {allowed}"),
                 ));
             }
         }
