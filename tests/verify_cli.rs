@@ -185,3 +185,46 @@ fn verify_quick_default_set_passes() {
     assert!((check_value(&u1, "fd_model_order_max") - 2.0).abs() < 0.15);
     std::fs::remove_dir_all(&out_dir).unwrap();
 }
+
+#[test]
+fn verify_refuses_duplicate_scene_names_and_runs_single_level_fd() {
+    let dir = temp_dir("dup");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    let one = r#"{"name": "same", "stages": ["beam"]}"#;
+    std::fs::write(scenes.join("a.json"), one).unwrap();
+    std::fs::write(scenes.join("b.json"), one).unwrap();
+    let out_dir = dir.join("out");
+    let out = verify()
+        .arg("--scenes")
+        .arg(&scenes)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("already the name of"));
+    assert!(!out_dir.exists());
+    // One FD level, no manufactured solution: no order checks, no NaN, exit 0.
+    let single = dir.join("single.json");
+    std::fs::write(
+        &single,
+        r#"{"name": "single", "stages": ["fd"],
+            "params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3, "harmonics": 1},
+            "input": {"kind": "constant", "value": 1.0},
+            "model": {"z_factor": "corner_consistent"},
+            "fd": {"grids": [[8, 4, 4]], "dt": 1.0, "t_end": 2.0, "manufactured": false}}"#,
+    )
+    .unwrap();
+    let st = verify()
+        .arg("--scene")
+        .arg(&single)
+        .arg("--out")
+        .arg(&out_dir)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let r = report(&out_dir, "single");
+    assert!(check_value(&r, "fd_model_error_max") < 0.1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -91,6 +91,18 @@ fn main() -> ExitCode {
             }
         }
     }
+    // Two scenes with one name would write into one results directory.
+    for (i, (fa, a)) in scenes.iter().enumerate() {
+        if let Some((fb, _)) = scenes[..i].iter().find(|(_, b)| b.name == a.name) {
+            eprintln!(
+                "error: {}: at `name`: {:?} is already the name of {}; scene names must be unique (they name results/<name>/)",
+                fa.display(),
+                a.name,
+                fb.display()
+            );
+            bad = true;
+        }
+    }
     if bad {
         return ExitCode::from(2);
     }

@@ -33,8 +33,8 @@ struct Level {
     cells: [usize; 3],
     h_max: f64,
     dt: f64,
-    mms_max: f64,
-    mms_l2: f64,
+    mms_max: Option<f64>,
+    mms_l2: Option<f64>,
     model_max: f64,
     model_l2: f64,
     seconds: f64,
@@ -239,11 +239,11 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
             let sol = integrate(&grid, p, BoundaryFamily::Verification { field: &mms }, &o)?;
             let f = |q: Point| mms.phi(q);
             (
-                max_error(&grid, &sol.phi[0], t_end, &f),
-                l2_error(&grid, &sol.phi[0], t_end, &f),
+                Some(max_error(&grid, &sol.phi[0], t_end, &f)),
+                Some(l2_error(&grid, &sol.phi[0], t_end, &f)),
             )
         } else {
-            (f64::NAN, f64::NAN)
+            (None, None)
         };
         let o = run_options(ctx, i, output_times(ctx));
         let sol = integrate(&grid, p, BoundaryFamily::Verification { field: model }, &o)?;
@@ -268,21 +268,26 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
     }
     let hs: Vec<f64> = levels.iter().map(|l| l.h_max).collect();
     let col = |f: fn(&Level) -> f64| levels.iter().map(f).collect::<Vec<f64>>();
-    if fd.manufactured {
-        ctx.check("fd_mms_order_max", order(&col(|l| l.mms_max), &hs), "observed order of the FD on a manufactured solution (max norm), last pair of grids; declared 2");
+    let refined = levels.len() >= 2;
+    if fd.manufactured && refined {
+        ctx.check("fd_mms_order_max", order(&col(|l| l.mms_max.unwrap_or(f64::NAN)), &hs), "observed order of the FD on a manufactured solution (max norm), last pair of grids; declared 2");
         ctx.check(
             "fd_mms_order_l2",
-            order(&col(|l| l.mms_l2), &hs),
+            order(&col(|l| l.mms_l2.unwrap_or(f64::NAN)), &hs),
             "observed order, volume-weighted L2 norm; declared 2",
         );
+    }
+    if fd.manufactured {
         ctx.check(
             "fd_mms_error_max",
-            col(|l| l.mms_max)[levels.len() - 1],
+            col(|l| l.mms_max.unwrap_or(f64::NAN))[levels.len() - 1],
             "max |φ_FD − φ_MMS| on the finest grid [V]",
         );
     }
     let rel = model_scale(model, t_end)?;
-    ctx.check("fd_model_order_max", order(&col(|l| l.model_max), &hs), "observed order of |φ_FD − φ_model| (max); ≈ 2 iff the model solves Eq (16), ≈ 0 when its defect dominates");
+    if refined {
+        ctx.check("fd_model_order_max", order(&col(|l| l.model_max), &hs), "observed order of |φ_FD − φ_model| (max); ≈ 2 iff the model solves Eq (16), ≈ 0 when its defect dominates");
+    }
     ctx.check(
         "fd_model_error_max",
         col(|l| l.model_max)[levels.len() - 1] / rel,
@@ -293,11 +298,19 @@ fn verification(ctx: &mut Ctx, model: &Model) -> Result<()> {
         LineSeries::new("|φ_FD − φ_model| L2", hs.clone(), col(|l| l.model_l2)),
     ];
     if fd.manufactured {
-        series.push(LineSeries::new("MMS max", hs.clone(), col(|l| l.mms_max)));
-        series.push(LineSeries::new("MMS L2", hs.clone(), col(|l| l.mms_l2)));
+        series.push(LineSeries::new(
+            "MMS max",
+            hs.clone(),
+            col(|l| l.mms_max.unwrap_or(f64::NAN)),
+        ));
+        series.push(LineSeries::new(
+            "MMS L2",
+            hs.clone(),
+            col(|l| l.mms_l2.unwrap_or(f64::NAN)),
+        ));
     }
     let anchor = if fd.manufactured {
-        col(|l| l.mms_max)[0]
+        col(|l| l.mms_max.unwrap_or(f64::NAN))[0]
     } else {
         col(|l| l.model_max)[0]
     };
