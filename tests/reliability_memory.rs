@@ -9,15 +9,19 @@
 //! 1.3–1.9×.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ipmc3d::scene::validate::{memory_estimate, MEMORY_BUDGET};
 use ipmc3d::scene::{load_scene, Scene};
 use serde_json::{json, Value};
 
 fn scene(v: Value) -> Scene {
+    // One file per call: the tests of this binary run in parallel.
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
     let dir = std::env::temp_dir().join(format!("ipmc3d-rel-mem-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join(format!("{}.json", v["name"].as_str().unwrap()));
+    let k = NEXT.fetch_add(1, Ordering::Relaxed);
+    let f = dir.join(format!("{}-{k}.json", v["name"].as_str().unwrap()));
     std::fs::write(&f, serde_json::to_vec(&v).unwrap()).unwrap();
     let s = load_scene(&f, false).unwrap();
     std::fs::remove_file(&f).unwrap();
@@ -31,6 +35,9 @@ fn memory_estimate_default_scenes_within_budget() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("verify/scenes");
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap().flatten() {
+        if e.path().extension().is_none_or(|x| x != "json") {
+            continue;
+        }
         for quick in [false, true] {
             let s = load_scene(&e.path(), quick).unwrap();
             let (bytes, key) = memory_estimate(&s);
