@@ -9,6 +9,8 @@
 //! raised for a longer run:
 //! `PROPTEST_CASES=20000 cargo test --release --test reliability_finite -- --nocapture`.
 
+mod reliability_common;
+
 use std::cell::Cell;
 
 use ipmc3d::beam::{solve_arc_length, Beam, MomentCoordinate, Tolerance, Uniform};
@@ -22,25 +24,13 @@ use ipmc3d::params::{Attenuation, InertiaReading, Params};
 use ipmc3d::signal::VoltageInput;
 use ipmc3d::Error;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::TestRunner;
 
 /// Cases per property unless `PROPTEST_CASES` says otherwise.
 const DEFAULT_CASES: u32 = 1000;
 
 fn runner(seed: u8) -> TestRunner {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(DEFAULT_CASES);
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(
-        config,
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
-    )
+    reliability_common::runner(seed, DEFAULT_CASES)
 }
 
 /// 10^u for u uniform in [lo, hi]: log-uniform magnitudes.

@@ -7,6 +7,8 @@
 //! Fixed seeds, bounded case counts (the default test run); a longer run:
 //! `PROPTEST_CASES=100000 cargo test --release --test reliability_fuzz -- --nocapture`.
 
+mod reliability_common;
+
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -14,26 +16,14 @@ use std::path::{Path, PathBuf};
 use ipmc3d::scene::load_scene;
 use ipmc3d::Error;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::TestRunner;
 use serde_json::{json, Value};
 
 /// Cases per property unless `PROPTEST_CASES` says otherwise.
 const DEFAULT_CASES: u32 = 2000;
 
 fn runner(seed: u8) -> TestRunner {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(DEFAULT_CASES);
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(
-        config,
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
-    )
+    reliability_common::runner(seed, DEFAULT_CASES)
 }
 
 fn temp_file(tag: &str) -> PathBuf {
