@@ -21,7 +21,8 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, SymmetricEigen};
-use ndarray::{Array2, ArrayView2};
+use ndarray::linalg::general_mat_mul;
+use ndarray::{Array2, ArrayViewMut2};
 use rustdct::{Dct1, DctPlanner, Dst1};
 
 use super::parity::{split_eigen, Parity};
@@ -65,6 +66,12 @@ pub struct Eigen1d {
     parity: Option<Parity>,
 }
 
+/// Below this many cells a uniform axis is transformed by the even/odd half
+/// GEMMs even when a DST/DCT applies: measured on 256×64×181 (y: 64 cells),
+/// the GEMM path took 0.100 s per in-plane transform against 0.110 s with the
+/// DST; the dense cost grows as m², the DST's as m log m, crossing near 100.
+const FAST_MIN_CELLS: usize = 100;
+
 fn smooth(mut n: usize) -> bool {
     for p in [2, 3, 5, 7] {
         while n % p == 0 {
@@ -93,13 +100,24 @@ impl Eigen1d {
     /// ```
     ///
     /// Decomposes the operator of `axis` with closure `bc`: the DST/DCT fast
-    /// path when the axis is uniform and the FFT length behind the type-1
-    /// transform (2(m+1) resp. 2(N−1)) is 2·3·5·7-smooth (rustdct's prime-size
-    /// FFTs are slower than the dense product at these sizes), else dense.
+    /// path when the axis is uniform, has at least `FAST_MIN_CELLS` cells and
+    /// the FFT length behind the type-1 transform (2(m+1) resp. 2(N−1)) is
+    /// 2·3·5·7-smooth; otherwise GEMMs (batched over all lines of a plane)
+    /// with the analytic eigenvectors (uniform) or nalgebra's (graded), on
+    /// half-length vectors when the axis is mirror-symmetric. rustdct's
+    /// DST-I of prime-factor length 362 (z: 181 cells) took 0.173 s per
+    /// in-plane transform of 256×64×181 against 0.101 s by GEMM.
     pub fn new(axis: &Axis, bc: AxisBc) -> Eigen1d {
         let fft_len = 2 * axis.cells();
-        if is_uniform(axis) && smooth(fft_len) {
+        if !is_uniform(axis) {
+            Eigen1d::dense(axis, bc)
+        } else if smooth(fft_len) && axis.cells() >= FAST_MIN_CELLS {
             Eigen1d::uniform(axis, bc)
+        } else if axis.cells() >= 2 {
+            // Exact analytic eigenvectors, applied as even/odd half GEMMs.
+            let mut e = Eigen1d::uniform(axis, bc);
+            e.fast = None;
+            e.with_parity()
         } else {
             Eigen1d::dense(axis, bc)
         }
@@ -209,23 +227,35 @@ impl Eigen1d {
         }
     }
 
-    /// out = p · Tᵀ for the transform T of direction `dir` (p: rows × m),
-    /// by DST/DCT, by the even/odd half products, or densely.
-    pub(crate) fn right_apply(&self, dir: Direction, p: ArrayView2<f64>) -> Array2<f64> {
+    /// out = p · Tᵀ for the transform T of direction `dir` (p: rows × m).
+    #[cfg(test)]
+    pub(crate) fn right_apply(&self, dir: Direction, p: ndarray::ArrayView2<f64>) -> Array2<f64> {
+        let mut out = p.to_owned();
+        self.apply_axis0(dir, out.view_mut().reversed_axes());
+        out
+    }
+
+    /// Transforms every column of `q` (m × n, any strides) in place:
+    /// q ← T q for the transform T of direction `dir` — per line by DST/DCT,
+    /// or as GEMMs over all n lines at once (half-size when parity applies).
+    pub(crate) fn apply_axis0(&self, dir: Direction, mut q: ArrayViewMut2<f64>) {
         if self.fast.is_some() {
-            let mut out = p.as_standard_layout().into_owned();
+            let mut t = q.t().as_standard_layout().into_owned();
             let mut scratch = Vec::new();
-            for mut row in out.rows_mut() {
+            for mut row in t.rows_mut() {
                 if let Some(sl) = row.as_slice_mut() {
                     self.line(dir, sl, &mut scratch);
                 }
             }
-            return out;
+            q.assign(&t.t());
+            return;
         }
-        let Some(par) = &self.parity else {
-            return p.dot(&self.matrix(dir).t());
-        };
-        par.right_apply(dir, p)
+        if let Some(par) = &self.parity {
+            par.apply_axis0(dir, q);
+            return;
+        }
+        let tmp = q.to_owned();
+        general_mat_mul(1.0, self.matrix(dir), &tmp, 0.0, &mut q);
     }
 
     /// Whether lines are transformed by a DST/DCT rather than a dense product.
@@ -318,8 +348,10 @@ mod tests {
     #[test]
     fn eigen1d_fast_equals_dense_and_inverts() {
         for bc in AxisBc::ALL {
-            let a = Axis::new("grid.y", 0.0, 2.0, 9, Spacing::Uniform).unwrap();
+            // 105 cells: FFT length 210 = 2·3·5·7, above FAST_MIN_CELLS.
+            let a = Axis::new("grid.y", 0.0, 2.0, 105, Spacing::Uniform).unwrap();
             let fast = Eigen1d::new(&a, bc);
+            assert!(fast.is_fast(), "{bc:?}");
             let dense = Eigen1d::dense(&a, bc);
             let m = fast.values.len();
             let x: Vec<f64> = (0..m).map(|i| ((i * 7 + 3) % 5) as f64 - 2.0).collect();

@@ -2,7 +2,8 @@
 //! mirror-symmetric axis: exact-parity eigenvectors and half-size transforms.
 
 use nalgebra::{DMatrix, SymmetricEigen};
-use ndarray::{s, Array2, ArrayView2};
+use ndarray::linalg::general_mat_mul;
+use ndarray::{s, Array2, ArrayViewMut2, ShapeBuilder};
 
 use super::Direction;
 
@@ -107,40 +108,60 @@ impl Parity {
         Some((vals, inv, fwd, parity))
     }
 
-    /// out = p · Tᵀ on half-length vectors (p: rows × m).
-    pub(super) fn right_apply(&self, dir: Direction, p: ArrayView2<f64>) -> Array2<f64> {
-        let m = p.ncols();
+    /// Transforms every column of `q` (m × n, any strides) in place: two
+    /// half-size GEMMs (BLAS-3 over all n vectors at once) plus the even/odd
+    /// folds. Temporaries follow the memory order of `q`.
+    pub(super) fn apply_axis0(&self, dir: Direction, mut q: ArrayViewMut2<f64>) {
+        let (m, n) = q.dim();
         let (h, hc, ne) = (m / 2, m.div_ceil(2), self.ne);
-        let mut out = Array2::zeros((p.nrows(), m));
+        let f_order = q.strides()[0].unsigned_abs() < q.strides()[1].unsigned_abs();
+        let alloc = |rows: usize| {
+            if f_order {
+                Array2::<f64>::zeros((rows, n).f())
+            } else {
+                Array2::<f64>::zeros((rows, n))
+            }
+        };
         match dir {
             Direction::Forward => {
                 // u_s = u_r + u_{m−1−r} (centre once), u_a = u_r − u_{m−1−r}.
-                let mut us = Array2::zeros((p.nrows(), hc));
-                let mut ua = Array2::zeros((p.nrows(), h));
-                for r in 0..h {
-                    let (a, b) = (p.column(r), p.column(m - 1 - r));
-                    us.column_mut(r).assign(&(&a + &b));
-                    ua.column_mut(r).assign(&(&a - &b));
+                let mut us = alloc(hc);
+                let mut ua = alloc(h);
+                {
+                    let top = q.slice(s![..h, ..]);
+                    let bot = q.slice(s![m - h..;-1, ..]);
+                    ndarray::Zip::from(us.slice_mut(s![..h, ..]))
+                        .and(&mut ua)
+                        .and(top)
+                        .and(bot)
+                        .for_each(|s, a, &t, &b| {
+                            *s = t + b;
+                            *a = t - b;
+                        });
+                    if hc > h {
+                        us.row_mut(h).assign(&q.row(h));
+                    }
                 }
-                if hc > h {
-                    us.column_mut(h).assign(&p.column(h));
-                }
-                out.slice_mut(s![.., ..ne]).assign(&us.dot(&self.fe.t()));
-                out.slice_mut(s![.., ne..]).assign(&ua.dot(&self.fo.t()));
+                general_mat_mul(1.0, &self.fe, &us, 0.0, &mut q.slice_mut(s![..ne, ..]));
+                general_mat_mul(1.0, &self.fo, &ua, 0.0, &mut q.slice_mut(s![ne.., ..]));
             }
             Direction::Inverse => {
-                let e = p.slice(s![.., ..ne]).dot(&self.se.t());
-                let o = p.slice(s![.., ne..]).dot(&self.so.t());
-                for r in 0..h {
-                    let (er, or) = (e.column(r), o.column(r));
-                    out.column_mut(r).assign(&(&er + &or));
-                    out.column_mut(m - 1 - r).assign(&(&er - &or));
-                }
+                let mut e = alloc(hc);
+                let mut o = alloc(h);
+                general_mat_mul(1.0, &self.se, &q.slice(s![..ne, ..]), 0.0, &mut e);
+                general_mat_mul(1.0, &self.so, &q.slice(s![ne.., ..]), 0.0, &mut o);
+                ndarray::Zip::from(q.slice_mut(s![..h, ..]))
+                    .and(e.slice(s![..h, ..]))
+                    .and(&o)
+                    .for_each(|t, &ev, &ov| *t = ev + ov);
+                ndarray::Zip::from(q.slice_mut(s![m - h..;-1, ..]))
+                    .and(e.slice(s![..h, ..]))
+                    .and(&o)
+                    .for_each(|b, &ev, &ov| *b = ev - ov);
                 if hc > h {
-                    out.column_mut(h).assign(&e.column(h));
+                    q.row_mut(h).assign(&e.row(h));
                 }
             }
         }
-        out
     }
 }

@@ -41,9 +41,9 @@ pub fn transform_plane(
     ez: &Eigen1d,
     dir: Direction,
 ) {
-    let z = ez.right_apply(dir, p.view());
-    let y = ey.right_apply(dir, z.t());
-    p.assign(&y.t());
+    // Along z: the lines are the rows of p, i.e. the columns of pᵀ.
+    ez.apply_axis0(dir, p.view_mut().reversed_axes());
+    ey.apply_axis0(dir, p.view_mut());
 }
 
 /// Applies the in-plane transforms to every x-plane (parallel over planes).
