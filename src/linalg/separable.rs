@@ -11,13 +11,17 @@
 //! Cost per solve: two in-plane transforms (dense per plane, O(N·(ny + nz)))
 //! and one vectorised Thomas sweep over all modes at once.
 
-use ndarray::{s, Array2, Array3, ArrayView2, Axis as NdAxis, Zip};
+use ndarray::{s, Array2, Array3, ArrayView2, ArrayViewMut2, Axis as NdAxis, Zip};
 
 use super::eigen1d::Direction;
 use super::{AxisBc, Eigen1d, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
 use crate::fd::Grid;
 use rayon::prelude::*;
+
+/// Modes per Thomas task: 255 rows × 128 modes × 8 B = 261 KB per block,
+/// inside a core's L2.
+const THOMAS_BLOCK: usize = 128;
 
 /// The unknown part of a full node array for closures `bc` (a copy).
 pub fn restrict(full: &Array3<f64>, bc: [AxisBc; 3]) -> Array3<f64> {
@@ -157,6 +161,37 @@ impl Separable {
         })
     }
 
+    /// Thomas on one block of modes (columns), in place: forward
+    /// elimination d′_r = (r_r − sub_r d′_{r−1}) / pivot_r, then back
+    /// substitution u_r = d′_r − c′_r u_{r+1}.
+    fn sweep(&self, mut f: ArrayViewMut2<f64>, cp: ArrayView2<f64>, pinv: ArrayView2<f64>) {
+        let mx = f.nrows();
+        let mut prev = vec![0.0; f.ncols()];
+        for r in 0..mx {
+            let sub = if r > 0 { self.sub[r] } else { 0.0 };
+            Zip::from(f.row_mut(r))
+                .and(&mut prev)
+                .and(pinv.row(r))
+                .for_each(|c, pv, &piv| {
+                    *c = if r > 0 {
+                        (*c - sub * *pv) * piv
+                    } else {
+                        *c * piv
+                    };
+                    *pv = *c;
+                });
+        }
+        for r in (0..mx.saturating_sub(1)).rev() {
+            Zip::from(f.row_mut(r))
+                .and(&mut prev)
+                .and(cp.row(r))
+                .for_each(|c, nv, &cpv| {
+                    *c -= cpv * *nv;
+                    *nv = *c;
+                });
+        }
+    }
+
     /// Closures this solver was built for.
     pub fn bc(&self) -> [AxisBc; 3] {
         self.bc
@@ -173,37 +208,23 @@ impl LinearSolver for Separable {
                 &format!("{want:?} (the unknowns of the factored operator)"),
             ));
         }
-        let rh = transform_yz(rhs, &self.ey, &self.ez, Direction::Forward);
-        let (mx, my, mz) = rh.dim();
-        let mut f = rh.into_shape_with_order((mx, my * mz)).expect("layout");
-        // Forward elimination: d′_r = (r_r − sub_r d′_{r−1}) / pivot_r.
-        for r in 0..mx {
-            let (prev, mut cur) = f.view_mut().split_at(NdAxis(0), r);
-            let sub = if r > 0 { self.sub[r] } else { 0.0 };
-            let pi = self.pinv.row(r);
-            if r > 0 {
-                let p = prev.row(r - 1);
-                Zip::from(cur.row_mut(0))
-                    .and(p)
-                    .and(pi)
-                    .par_for_each(|c, &pv, &piv| *c = (*c - sub * pv) * piv);
-            } else {
-                Zip::from(cur.row_mut(0))
-                    .and(pi)
-                    .par_for_each(|c, &piv| *c *= piv);
-            }
+        let mut u = transform_yz(rhs, &self.ey, &self.ez, Direction::Forward);
+        let (mx, my, mz) = u.dim();
+        {
+            let mut f = u
+                .view_mut()
+                .into_shape_with_order((mx, my * mz))
+                .expect("layout");
+            // One task per block of modes, each a full forward + back sweep
+            // whose rows stay in cache (not one fork per x row).
+            f.axis_chunks_iter_mut(NdAxis(1), THOMAS_BLOCK)
+                .into_par_iter()
+                .zip(self.cp.axis_chunks_iter(NdAxis(1), THOMAS_BLOCK))
+                .zip(self.pinv.axis_chunks_iter(NdAxis(1), THOMAS_BLOCK))
+                .for_each(|((fb, cb), pb)| self.sweep(fb, cb, pb));
         }
-        // Back substitution: u_r = d′_r − c′_r u_{r+1}.
-        for r in (0..mx.saturating_sub(1)).rev() {
-            let (mut cur, next) = f.view_mut().split_at(NdAxis(0), r + 1);
-            let cp = self.cp.row(r);
-            Zip::from(cur.row_mut(r))
-                .and(next.row(0))
-                .and(cp)
-                .par_for_each(|c, &nv, &cpv| *c -= cpv * nv);
-        }
-        let f = f.into_shape_with_order((mx, my, mz)).expect("layout");
-        let u = transform_yz(&f, &self.ey, &self.ez, Direction::Inverse);
+        Zip::from(u.outer_iter_mut())
+            .par_for_each(|mut p| transform_plane(&mut p, &self.ey, &self.ez, Direction::Inverse));
         if let Some(v) = u.iter().find(|v| !v.is_finite()) {
             return Err(Error::NonFinite {
                 stage: "separable solve".into(),
