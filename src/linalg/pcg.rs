@@ -6,7 +6,7 @@
 //! (exactly, by Thomas); [`Preconditioner::Jacobi`] is the diagonal only, kept
 //! for comparison.
 
-use ndarray::Array3;
+use ndarray::{Array3, ArrayView2, ArrayViewMut2, Axis, Zip};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sprs::CsMat;
@@ -156,37 +156,62 @@ impl Pcg {
                 .zip(r.par_iter().zip(&self.pinv))
                 .for_each(|(z, (r, p))| *z = r * p),
             Preconditioner::Line => {
-                let stride = self.shape.1 * self.shape.2;
-                let rows = self.shape.0;
+                let shape = (self.shape.0, self.shape.1 * self.shape.2);
                 z.copy_from_slice(r);
-                for x in 0..rows {
-                    let (prev, cur) = z.split_at_mut(x * stride);
-                    let cur = &mut cur[..stride];
-                    let base = x * stride;
-                    let prev = if x > 0 {
-                        &prev[base - stride..]
-                    } else {
-                        &[][..]
-                    };
-                    cur.par_iter_mut().enumerate().for_each(|(m, c)| {
-                        let s = if x > 0 {
-                            self.sub[base + m] * prev[m]
-                        } else {
-                            0.0
-                        };
-                        *c = (*c - s) * self.pinv[base + m];
-                    });
-                }
-                for x in (0..rows.saturating_sub(1)).rev() {
-                    let (cur, next) = z.split_at_mut((x + 1) * stride);
-                    let base = x * stride;
-                    let cur = &mut cur[base..];
-                    cur.par_iter_mut().enumerate().for_each(|(m, c)| {
-                        *c -= self.cp[base + m] * next[m];
-                    });
-                }
+                let (sub, pinv, cp) = (
+                    view(shape, &self.sub),
+                    view(shape, &self.pinv),
+                    view(shape, &self.cp),
+                );
+                let mut zv = ArrayViewMut2::from_shape(shape, z).expect("sized in new");
+                // One task per block of lines (columns), each a whole
+                // forward + back sweep along x: no fork per x row.
+                zv.axis_chunks_iter_mut(Axis(1), LINE_BLOCK)
+                    .into_par_iter()
+                    .zip(sub.axis_chunks_iter(Axis(1), LINE_BLOCK))
+                    .zip(pinv.axis_chunks_iter(Axis(1), LINE_BLOCK))
+                    .zip(cp.axis_chunks_iter(Axis(1), LINE_BLOCK))
+                    .for_each(|(((zb, sb), pb), cb)| line_sweep(zb, sb, pb, cb));
             }
         }
+    }
+}
+
+fn view(shape: (usize, usize), v: &[f64]) -> ArrayView2<'_, f64> {
+    ArrayView2::from_shape(shape, v).expect("sized in new")
+}
+
+/// Lines per preconditioner task (rows × 128 × 8 B stays in L2).
+const LINE_BLOCK: usize = 128;
+
+/// The Thomas solve of the line preconditioner on one block of lines, in place.
+fn line_sweep(
+    mut z: ArrayViewMut2<f64>,
+    sub: ArrayView2<f64>,
+    pinv: ArrayView2<f64>,
+    cp: ArrayView2<f64>,
+) {
+    let rows = z.nrows();
+    let mut prev = vec![0.0; z.ncols()];
+    for x in 0..rows {
+        Zip::from(z.row_mut(x))
+            .and(&mut prev)
+            .and(sub.row(x))
+            .and(pinv.row(x))
+            .for_each(|c, pv, &sb, &piv| {
+                let s = if x > 0 { sb * *pv } else { 0.0 };
+                *c = (*c - s) * piv;
+                *pv = *c;
+            });
+    }
+    for x in (0..rows.saturating_sub(1)).rev() {
+        Zip::from(z.row_mut(x))
+            .and(&mut prev)
+            .and(cp.row(x))
+            .for_each(|c, nv, &cpv| {
+                *c -= cpv * *nv;
+                *nv = *c;
+            });
     }
 }
 
