@@ -5,12 +5,23 @@
 //! `cargo bench --bench fd_step` (prints the roofline fraction and wall times;
 //! criterion keeps its own statistics).
 //!
-//! Seen 2026-12-13 on the shared 2-core AMD EPYC VM (load average 4–8, so the
-//! two-thread numbers are not a scaling measurement): triad 14–15 GB/s with 1
-//! or 2 threads; Laplacian 370–516 Mcell-updates/s, 41–58 % of the triad;
-//! stage solve 128×64×64 separable 0.035 s, PCG-line 1.75 s (69 iterations,
-//! tol 1e-10); graded 256×64×181 separable 0.33–0.49 s, PCG-line 0.35–0.42 s
-//! (2 iterations at dt = 1 ms); physical TR-BDF2 step 256×64×181 1.8–2.7 s.
+//! Seen 2026-12-13 on the shared 2-core AMD EPYC VM (load average 3–5 from
+//! other builds, so most two-thread numbers are not a scaling measurement):
+//! before the perf branch: triad 14–15 GB/s with 1 or 2 threads; Laplacian
+//! 370–516 Mcell-updates/s, 41–58 % of the triad; stage solve 128×64×64
+//! separable 0.035 s, PCG-line 1.75 s (69 iterations, tol 1e-10); graded
+//! 256×64×181 separable 0.33–0.49 s, PCG-line 0.35–0.42 s (2 iterations at
+//! dt = 1 ms); physical TR-BDF2 step 256×64×181 1.8–2.7 s (load 4–8); re-run
+//! at load ~3 just before the changes: Laplacian 57 % / 64 % (1 / 2 threads),
+//! graded separable 0.164 s / 0.172 s, physical step 1.12 s / 0.99 s.
+//! After it (GEMM in-plane transforms, blocked Thomas, AVX2 stencil), load 3–4,
+//! 1 / 2 threads: triad 14.4 / 21.1 GB/s; Laplacian 546 / 869 Mcell-updates/s,
+//! 61 / 66 % of the triad (criterion medians 5.72 / 3.55 ms against the
+//! triad's 5.14 / 3.64 ms: 60 / 68 %); graded 256×64×181 separable 0.143 /
+//! 0.084 s, PCG-line 0.175 / 0.110 s; 128×64×64 separable 0.015 / 0.008 s,
+//! PCG-line 0.83 / 0.51 s; physical step 0.90 / 0.52 s. At load ~4 the two
+//! threads often get one core: then every two-thread number equals the
+//! one-thread one.
 
 use std::hint::black_box;
 use std::time::Instant;
