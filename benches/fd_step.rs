@@ -28,10 +28,7 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{
-    integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
-    Stretch,
-};
+use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice};
 use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
@@ -59,15 +56,7 @@ fn best(reps: usize, mut f: impl FnMut()) -> f64 {
 /// The graded physical grid: Table 1 box, 256×64×181 cells, 5 nm first cell at both electrodes.
 fn physical_grid() -> (Params, Grid) {
     let p = Params::default();
-    let sp = [
-        Spacing::Tanh {
-            toward: Side::Both,
-            stretch: Stretch::FirstCell(5e-9),
-        },
-        Spacing::Uniform,
-        Spacing::Uniform,
-    ];
-    let g = Grid::new(&p, [256, 64, 181], sp).unwrap();
+    let g = Grid::electrode_graded(&p, [256, 64, 181], 5e-9).unwrap();
     (p, g)
 }
 

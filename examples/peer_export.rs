@@ -29,8 +29,7 @@ use std::time::Instant;
 use clap::Parser;
 use ipmc3d::fd::manufactured::{max_error, Mms};
 use ipmc3d::fd::{
-    assemble, integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
-    Stretch, TRBDF2_GAMMA,
+    assemble, integrate, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice, TRBDF2_GAMMA,
 };
 use ipmc3d::field::{Field, Point};
 use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
@@ -72,15 +71,7 @@ fn case(cli: &Cli) -> Res<Case> {
     if cli.graded {
         let c = cli.grid.clone().unwrap_or_else(|| vec![256, 64, 181]);
         let p = Params::default();
-        let sp = [
-            Spacing::Tanh {
-                toward: Side::Both,
-                stretch: Stretch::FirstCell(5e-9),
-            },
-            Spacing::Uniform,
-            Spacing::Uniform,
-        ];
-        let grid = Grid::new(&p, [c[0], c[1], c[2]], sp)?;
+        let grid = Grid::electrode_graded(&p, [c[0], c[1], c[2]], 5e-9)?;
         Ok(Case {
             name: format!("graded_{}x{}x{}", c[0], c[1], c[2]),
             grid,

@@ -54,6 +54,28 @@ impl Rule {
         Rule { nodes, weights }
     }
 
+    /// Composite Gauss–Legendre: `panels` equal panels on [a, b], `per_panel` points each.
+    ///
+    /// ```
+    /// let r = ipmc3d::quadrature::Rule::composite(0.0, 3.0, 3, 4);
+    /// assert_eq!(r.nodes.len(), 12);
+    /// assert!((r.integrate(|x| x.sin()) - (1.0 - 3f64.cos())).abs() < 1e-8);
+    /// ```
+    pub fn composite(a: f64, b: f64, panels: usize, per_panel: usize) -> Rule {
+        let mut rule = Rule {
+            nodes: Vec::with_capacity(panels * per_panel),
+            weights: Vec::with_capacity(panels * per_panel),
+        };
+        for k in 0..panels {
+            let lo = a + (b - a) * k as f64 / panels as f64;
+            let hi = a + (b - a) * (k + 1) as f64 / panels as f64;
+            let g = Rule::gauss_legendre(per_panel, lo, hi);
+            rule.nodes.extend(g.nodes);
+            rule.weights.extend(g.weights);
+        }
+        rule
+    }
+
     /// Composite Gauss–Legendre on [a, b] with panels graded geometrically
     /// (ratio 2) toward both ends, the first panel `scale` wide, `per_panel`
     /// points each: resolves boundary layers exp(−dist/scale) at both ends.

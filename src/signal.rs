@@ -73,6 +73,16 @@ fn splitmix64(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
+/// Phase [rad] and instantaneous frequency [Hz] of the linear chirp:
+/// 2π(f0 t + rate t²/2) over [0, duration], then continuing at f1.
+fn chirp_phase(f0: f64, f1: f64, duration: f64, t: f64) -> (f64, f64) {
+    let tc = t.clamp(0.0, duration);
+    let rate = (f1 - f0) / duration;
+    let phase = 2.0 * std::f64::consts::PI * (f0 * tc + 0.5 * rate * tc * tc + f1 * (t - tc));
+    let freq = if t < duration { f0 + rate * tc } else { f1 };
+    (phase, freq)
+}
+
 fn check(name: &str, v: f64, positive: bool) -> Result<()> {
     let ok = v.is_finite() && (!positive || v > 0.0);
     if ok {
@@ -114,12 +124,8 @@ impl VoltageInput {
                 f1,
                 duration,
             } => {
-                let tc = t.clamp(0.0, duration);
-                let rate = (f1 - f0) / duration;
-                // phase = 2π(f0 t + rate t²/2) during the sweep, then f1 continues.
-                let sweep = f0 * tc + 0.5 * rate * tc * tc;
-                let hold = f1 * (t - tc);
-                amplitude * (2.0 * PI * (sweep + hold)).sin()
+                let (phase, _) = chirp_phase(f0, f1, duration, t);
+                amplitude * phase.sin()
             }
             VoltageInput::Prbs {
                 amplitude,
@@ -162,10 +168,7 @@ impl VoltageInput {
                 f1,
                 duration,
             } => {
-                let tc = t.clamp(0.0, duration);
-                let rate = (f1 - f0) / duration;
-                let phase = 2.0 * PI * (f0 * tc + 0.5 * rate * tc * tc + f1 * (t - tc));
-                let freq = if t < duration { f0 + rate * tc } else { f1 };
+                let (phase, freq) = chirp_phase(f0, f1, duration, t);
                 amplitude * 2.0 * PI * freq * phase.cos()
             }
         }

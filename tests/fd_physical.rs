@@ -153,15 +153,7 @@ fn physical_charge_conserved_every_scheme() {
 #[ignore]
 fn physical_big_grid_one_step_runs() {
     let p = Params::default();
-    let sp = [
-        Spacing::Tanh {
-            toward: Side::Both,
-            stretch: Stretch::FirstCell(5e-9),
-        },
-        Spacing::Uniform,
-        Spacing::Uniform,
-    ];
-    let g = Grid::new(&p, [256, 128, 128], sp).unwrap();
+    let g = Grid::electrode_graded(&p, [256, 128, 128], 5e-9).unwrap();
     let o = RunOptions {
         scheme: Scheme::TrBdf2,
         dt: 1e-3,

@@ -9,22 +9,6 @@ use crate::model::series::{SeriesQuantity, U2Series};
 use crate::params::Params;
 use crate::quadrature::Rule;
 
-/// Composite Gauss rule with `panels` × 16 points on [a, b].
-fn composite(a: f64, b: f64, panels: usize) -> Rule {
-    let mut r = Rule {
-        nodes: vec![],
-        weights: vec![],
-    };
-    for k in 0..panels {
-        let lo = a + (b - a) * k as f64 / panels as f64;
-        let hi = a + (b - a) * (k + 1) as f64 / panels as f64;
-        let g = Rule::gauss_legendre(16, lo, hi);
-        r.nodes.extend(g.nodes);
-        r.weights.extend(g.weights);
-    }
-    r
-}
-
 /// ‖S_N − target‖_L2 / ‖target‖_L2 over the box, S_N the truncated source
 /// of `psi` with N harmonics, by tensor Gauss quadrature.
 pub fn source_error(
@@ -38,9 +22,9 @@ pub fn source_error(
     let coef = Coefficients::from_psi(p.h, p.w, p.l, n, d.k_hat, psi, reading)?;
     let panels = (n / 4).max(2);
     let (rx, ry, rz) = (
-        composite(-p.h, p.h, panels),
-        composite(0.0, p.w, panels),
-        composite(0.0, p.l, panels),
+        Rule::composite(-p.h, p.h, panels, 16),
+        Rule::composite(0.0, p.w, panels, 16),
+        Rule::composite(0.0, p.l, panels, 16),
     );
     let s = U2Series::new(coef).grid(&rx.nodes, &ry.nodes, &rz.nodes, SeriesQuantity::Source)?;
     let (mut num, mut den) = (0.0, 0.0);

@@ -286,6 +286,17 @@ impl Grid {
         })
     }
 
+    /// The electrode-graded grid of the physical family: tanh toward both
+    /// electrodes x = ±h with first cell `first_cell` [m] (a few nm resolves
+    /// the 17 nm Debye layers of Table 1), uniform in y and z.
+    pub fn electrode_graded(p: &Params, cells: [usize; 3], first_cell: f64) -> Result<Grid> {
+        let x = Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(first_cell),
+        };
+        Grid::new(p, cells, [x, Spacing::Uniform, Spacing::Uniform])
+    }
+
     /// A uniform grid on the box of `p`.
     pub fn uniform(p: &Params, cells: [usize; 3]) -> Result<Grid> {
         Grid::new(p, cells, [Spacing::Uniform; 3])

@@ -39,19 +39,7 @@ impl Model {
         let scale = (1.0 / a1_sq.sqrt()).min(p.h);
         let rx = Rule::graded_both_ends(-p.h, p.h, scale, per_panel);
         let panels_y = (p.harmonics / 4).max(2);
-        let mut ry = Rule {
-            nodes: vec![],
-            weights: vec![],
-        };
-        for k in 0..panels_y {
-            let (lo, hi) = (
-                p.w * k as f64 / panels_y as f64,
-                p.w * (k + 1) as f64 / panels_y as f64,
-            );
-            let r = Rule::gauss_legendre(per_panel, lo, hi);
-            ry.nodes.extend(r.nodes);
-            ry.weights.extend(r.weights);
-        }
+        let ry = Rule::composite(0.0, p.w, panels_y, per_panel);
         let mut total = 0.0;
         for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
             for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
