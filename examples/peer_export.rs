@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Stage mode writes into `DIR/<case>/`:
-//! - `A.mtx`: A = M(αI − βL) [`ipmc3d::fd::assemble::assemble`], Matrix Market
+//! - `A.mtx`: A = M(αI − βL) [`ipmc3d::linalg::assemble::assemble`], Matrix Market
 //!   coordinate, real symmetric (lower triangle), every unknown node Dirichlet-closed;
 //! - `b.f64`: b = M r, r uniform in [−1, 1) from a fixed seed (raw little-endian f64);
 //! - `x_separable.f64`, `x_pcg_line.f64`, `x_pcg_jacobi.f64`: ipmc3d's solutions of A x = b;
@@ -28,11 +28,9 @@ use std::time::Instant;
 
 use clap::Parser;
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{
-    assemble, integrate, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice, TRBDF2_GAMMA,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice, TRBDF2_GAMMA};
 use ipmc3d::field::{Field, Point};
-use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
+use ipmc3d::linalg::{assemble, AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
 use ipmc3d::params::Params;
 use ndarray::Array3;
 use serde_json::{json, Value};

@@ -5,8 +5,6 @@
 //! outcomes (a solver that did not converge, a formula whose domain was left)
 //! are errors too, never NaN in a report.
 
-use std::path::PathBuf;
-
 /// Errors raised by ipmc3d.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -21,7 +19,7 @@ pub enum Error {
         allowed: String,
     },
     /// A formula of the paper cannot be evaluated at these inputs
-    /// (arcsin argument outside [−1, 1], square root of a negative, …).
+    /// (arcsin argument outside \[−1, 1\], square root of a negative, …).
     #[error("[paper Eq ({equation})] domain left: {detail} (value {value:e})")]
     Domain {
         /// The paper's equation number, e.g. "67".
@@ -74,33 +72,6 @@ pub enum Error {
         value: f64,
         /// The rule it breaks.
         allowed: String,
-    },
-    /// A scene file is malformed or out of range.
-    #[error("{}: at `{key}`: {message}", file.display())]
-    Scene {
-        /// The scene file.
-        file: PathBuf,
-        /// JSON path of the offending key ("" for the whole file).
-        key: String,
-        /// What is wrong and what is allowed.
-        message: String,
-    },
-    /// An I/O failure with the path it concerns.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file or directory.
-        path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A plot could not be drawn.
-    #[error("plot {file}: {message}")]
-    Plot {
-        /// Output file name.
-        file: String,
-        /// The backend's message.
-        message: String,
     },
 }
 

@@ -4,16 +4,16 @@
 //! manufactured solutions of the FD tests. The FD *verification* boundary
 //! family takes φ and ψ on the six faces and at t = 0 from a `Field`.
 
-/// A point of space-time: x ∈ [−h, h], y ∈ [0, W], z ∈ [0, L] [m], t [s].
+/// A point of space-time: x ∈ \[−h, h\], y ∈ \[0, W\], z ∈ \[0, L\] \[m\], t \[s\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
-    /// Across the thickness [m].
+    /// Across the thickness \[m\].
     pub x: f64,
-    /// Across the width [m].
+    /// Across the width \[m\].
     pub y: f64,
-    /// Along the length [m].
+    /// Along the length \[m\].
     pub z: f64,
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
 }
 
@@ -26,9 +26,9 @@ impl Point {
 
 /// A potential field with its Laplacian, evaluated pointwise.
 pub trait Field: Sync {
-    /// φ [V].
+    /// φ \[V\].
     fn phi(&self, p: Point) -> f64;
-    /// ψ = ∇²φ [V/m²].
+    /// ψ = ∇²φ \[V/m²\].
     fn psi(&self, p: Point) -> f64;
     /// Forcing s of ψ_t = d∇²ψ − Kψ + s [V/(m²·s)]: zero for a field that is
     /// claimed to solve Eq (16); non-zero for a manufactured solution.

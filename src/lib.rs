@@ -8,7 +8,7 @@
 //! ∂t ∇²φ = d ∇⁴φ − K ∇²φ          [paper Eq (16)]
 //! ```
 //!
-//! on the box [−h, h] × [0, W] × [0, L], then stress, bending moment and a
+//! on the box \[−h, h\] × \[0, W\] × \[0, L\], then stress, bending moment and a
 //! large-deflection tip formula. This crate implements that model as printed
 //! (and the alternative readings where the print is ambiguous) and checks it
 //! against independent numerical ground truth.
@@ -34,23 +34,15 @@
 //! - `[Steele2014]` G. Steele, D. Lea, C. Flood, *Fast splittable pseudorandom
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
-// STYLE.md writes units as `[m²/s]` and citations as `[paper Eq (25)]`; they
-// are text, not intra-doc links.
-#![allow(rustdoc::broken_intra_doc_links)]
-
-pub mod atomic;
 pub mod beam;
-pub mod claims;
 pub mod error;
 pub mod fd;
 pub mod field;
 pub mod linalg;
+pub mod mesh;
 pub mod model;
 pub mod params;
-pub mod plot;
 pub mod quadrature;
-pub mod report;
-pub mod scene;
 pub mod signal;
 pub mod units;
 

@@ -16,7 +16,7 @@ pub struct Rule {
 }
 
 impl Rule {
-    /// The n-point Gauss–Legendre rule on [a, b] (exact for degree 2n − 1).
+    /// The n-point Gauss–Legendre rule on \[a, b\] (exact for degree 2n − 1).
     ///
     /// ```
     /// let r = ipmc3d::quadrature::Rule::gauss_legendre(5, 0.0, 2.0);
@@ -54,7 +54,7 @@ impl Rule {
         Rule { nodes, weights }
     }
 
-    /// Composite Gauss–Legendre: `panels` equal panels on [a, b], `per_panel` points each.
+    /// Composite Gauss–Legendre: `panels` equal panels on \[a, b\], `per_panel` points each.
     ///
     /// ```
     /// let r = ipmc3d::quadrature::Rule::composite(0.0, 3.0, 3, 4);
@@ -76,7 +76,7 @@ impl Rule {
         rule
     }
 
-    /// Composite Gauss–Legendre on [a, b] with panels graded geometrically
+    /// Composite Gauss–Legendre on \[a, b\] with panels graded geometrically
     /// (ratio 2) toward both ends, the first panel `scale` wide, `per_panel`
     /// points each: resolves boundary layers exp(−dist/scale) at both ends.
     pub fn graded_both_ends(a: f64, b: f64, scale: f64, per_panel: usize) -> Rule {
@@ -128,7 +128,7 @@ mod tests {
         }
     }
 
-    /// A Debye layer of Table 1: ∫ x·e^{−a(h−|x|)} dx over [−h, h], a·h = 5.2e3.
+    /// A Debye layer of Table 1: ∫ x·e^{−a(h−|x|)} dx over \[−h, h\], a·h = 5.2e3.
     #[test]
     fn graded_rule_resolves_debye_layer() {
         let (a, h) = (5.85e7, 88.9e-6);

@@ -1,4 +1,4 @@
-//! Input voltages V_I(t) [V] (the paper's Figs 4–6: chirp, PRBS, sine).
+//! Input voltages V_I(t) \[V\] (the paper's Figs 4–6: chirp, PRBS, sine).
 
 use serde::{Deserialize, Serialize};
 
@@ -10,44 +10,44 @@ use crate::error::{Error, Result};
 pub enum VoltageInput {
     /// V(t) = value.
     Constant {
-        /// Voltage [V].
+        /// Voltage \[V\].
         value: f64,
     },
     /// V(t) = value for t ≥ t0, else 0.
     Step {
-        /// Voltage after the step [V].
+        /// Voltage after the step \[V\].
         value: f64,
-        /// Step time [s].
+        /// Step time \[s\].
         #[serde(default)]
         t0: f64,
     },
     /// V(t) = amplitude·sin(2π·frequency·t + phase). The paper's: 2.3 V, 0.16 Hz (Fig 6).
     Sine {
-        /// Peak voltage [V].
+        /// Peak voltage \[V\].
         amplitude: f64,
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         frequency: f64,
-        /// Phase [rad].
+        /// Phase \[rad\].
         #[serde(default)]
         phase: f64,
     },
-    /// Linear chirp from f0 to f1 over [0, duration], then held at f1 (Fig 4).
+    /// Linear chirp from f0 to f1 over \[0, duration\], then held at f1 (Fig 4).
     Chirp {
-        /// Peak voltage [V].
+        /// Peak voltage \[V\].
         amplitude: f64,
-        /// Start frequency [Hz].
+        /// Start frequency \[Hz\].
         f0: f64,
-        /// End frequency [Hz].
+        /// End frequency \[Hz\].
         f1: f64,
-        /// Sweep duration [s].
+        /// Sweep duration \[s\].
         duration: f64,
     },
     /// Pseudo-random binary sequence ±amplitude, one bit every `bit_time`
     /// seconds, bits from SplitMix64 of (seed, bit index) — deterministic (Fig 5).
     Prbs {
-        /// Level [V].
+        /// Level \[V\].
         amplitude: f64,
-        /// Bit duration [s].
+        /// Bit duration \[s\].
         bit_time: f64,
         /// Seed.
         seed: u64,
@@ -73,8 +73,8 @@ fn splitmix64(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
-/// Phase [rad] and instantaneous frequency [Hz] of the linear chirp:
-/// 2π(f0 t + rate t²/2) over [0, duration], then continuing at f1.
+/// Phase \[rad\] and instantaneous frequency \[Hz\] of the linear chirp:
+/// 2π(f0 t + rate t²/2) over \[0, duration\], then continuing at f1.
 fn chirp_phase(f0: f64, f1: f64, duration: f64, t: f64) -> (f64, f64) {
     let tc = t.clamp(0.0, duration);
     let rate = (f1 - f0) / duration;
@@ -95,7 +95,7 @@ fn check(name: &str, v: f64, positive: bool) -> Result<()> {
 }
 
 impl VoltageInput {
-    /// V_I(t) [V].
+    /// V_I(t) \[V\].
     ///
     /// ```
     /// use ipmc3d::signal::VoltageInput;
@@ -213,7 +213,7 @@ impl VoltageInput {
         }
     }
 
-    /// Largest |V_I| the signal can reach [V].
+    /// Largest |V_I| the signal can reach \[V\].
     pub fn peak(&self) -> f64 {
         match *self {
             VoltageInput::Constant { value } | VoltageInput::Step { value, .. } => value.abs(),

@@ -9,7 +9,7 @@
 //!
 //! The paper gives no units for the fitted constants of Table 2; the
 //! dimensions assigned here are the ones that make each formula consistent
-//! where that is possible (k_f as YI [N·m²] so the arcsin argument of Eq 67
+//! where that is possible (k_f as YI \[N·m²\] so the arcsin argument of Eq 67
 //! is a number; k_g as a length so "+ g" of Eq 64 adds lengths).
 
 use crate::params::{Attenuation, Params};
@@ -129,7 +129,7 @@ pub fn convert_params(p: &Params, u: &UnitSystem) -> Params {
 mod tests {
     use super::*;
 
-    /// Derived scales are physical: K [1/s] and a [1/m] convert back exactly.
+    /// Derived scales are physical: K \[1/s\] and a \[1/m\] convert back exactly.
     #[test]
     fn units_derived_scales_invariant() {
         let p = Params::default();

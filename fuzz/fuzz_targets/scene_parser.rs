@@ -1,4 +1,4 @@
-//! Feeds arbitrary bytes, as a scene file, to `ipmc3d::scene::load_scene`
+//! Feeds arbitrary bytes, as a scene file, to `ipmc3d_verify::scene::load_scene`
 //! (with and without the `--quick` patch). Any panic is a finding; every
 //! input must give `Ok` or an `Error::Scene`.
 #![no_main]
@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     for quick in [false, true] {
-        match ipmc3d::scene::load_scene(&file, quick) {
+        match ipmc3d_verify::scene::load_scene(&file, quick) {
             Ok(_) | Err(ipmc3d::Error::Scene { .. }) => {}
             Err(e) => panic!("not a scene error: {e}"),
         }

@@ -1,4 +1,4 @@
-//! The paper's closed-form deflection ω(z, t) [paper Eqs (64)–(69)], checked
+//! The paper's closed-form deflection ω(z, t) \[paper Eqs (64)–(69)\], checked
 //! against the equation it claims to solve, Eq (63), and the clamp.
 //!
 //! ```text
@@ -71,11 +71,11 @@ pub struct PaperOmega<'a> {
     yi: f64,
     /// Time t \[s\].
     pub t: f64,
-    /// f(t) of Eq (68) [N·m²].
+    /// f(t) of Eq (68) \[N·m²\].
     pub f: f64,
     /// g(t) of Eq (69) \[m\].
     pub g: f64,
-    /// S(t) of Eq (66) [N·m²].
+    /// S(t) of Eq (66) \[N·m²\].
     pub s: f64,
     /// f Ln(1/P(0)) − g S q(0): g × the denominator of Eq (64).
     denom_g: f64,
@@ -88,9 +88,9 @@ pub struct ClosedFormCheck {
     pub omega0: f64,
     /// ω′(0) (the clamp demands 0).
     pub slope0: f64,
-    /// max over the interior points of |ω″ − (M/YI)(1 + ω′²)^{3/2}| [1/m].
+    /// max over the interior points of |ω″ − (M/YI)(1 + ω′²)^{3/2}| \[1/m\].
     pub max_residual: f64,
-    /// max |M|/YI on the same points [1/m], the scale of each term.
+    /// max |M|/YI on the same points \[1/m\], the scale of each term.
     pub curvature_scale: f64,
 }
 
@@ -252,7 +252,7 @@ impl<'a> PaperOmega<'a> {
         Ok(self.g * (self.f * dlp + self.s * dq) / self.denom_g)
     }
 
-    /// ω″ − (M/YI)(1 + ω′²)^{3/2} at z [1/m] (Eq 63), ω″ by a Richardson-extrapolated
+    /// ω″ − (M/YI)(1 + ω′²)^{3/2} at z \[1/m\] (Eq 63), ω″ by a Richardson-extrapolated
     /// central difference of the analytic ω′ (4th order, step `h` \[m\]).
     pub fn residual_eq63(&self, z: f64, h: f64) -> Result<f64> {
         let d =
@@ -295,7 +295,7 @@ impl<'a> PaperOmega<'a> {
     }
 
     /// (z_L, δ_tip) \[m\] by Eqs (71)–(72): 5-point Gauss–Legendre on 400 panels of
-    /// [0, L] for the arc length of ω, bisection inside the crossing panel.
+    /// \[0, L\] for the arc length of ω, bisection inside the crossing panel.
     ///
     /// ```
     /// use ipmc3d::beam::{closed_form::{MReading, PaperOmega}, Polynomial};

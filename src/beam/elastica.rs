@@ -39,13 +39,13 @@ pub struct Shape {
     pub tip_z: f64,
     /// Tip slope θ(L) \[rad\].
     pub tip_theta: f64,
-    /// [`SAMPLES`] points evenly spaced in s ∈ [0, L], from the dense output.
+    /// [`SAMPLES`] points evenly spaced in s ∈ \[0, L\], from the dense output.
     pub samples: Vec<ShapeSample>,
     /// Integrator work.
     pub stats: Stats,
 }
 
-/// Integrates the arc-length elastica with a moment M(s, z) [N·m] given as a
+/// Integrates the arc-length elastica with a moment M(s, z) \[N·m\] given as a
 /// closure of the arc length and the deformed z (both in metres).
 pub(crate) fn integrate_with<F>(beam: &Beam, moment: F, tol: &Tolerance) -> Result<Trajectory<3>>
 where
@@ -96,7 +96,7 @@ impl Shape {
     }
 }
 
-/// Solves θ′ = M/(YI), x′ = sin θ, z′ = cos θ on s ∈ [0, L] from the clamp.
+/// Solves θ′ = M/(YI), x′ = sin θ, z′ = cos θ on s ∈ \[0, L\] from the clamp.
 ///
 /// `coordinate` chooses whether the profile is read at s or at the deformed z.
 ///

@@ -1,8 +1,8 @@
-//! The large-deflection cantilever: the curvature equation [paper Eq (63)],
-//! the paper's tip formula [paper Eqs (64)–(72)], and exact references.
+//! The large-deflection cantilever: the curvature equation \[paper Eq (63)\],
+//! the paper's tip formula \[paper Eqs (64)–(72)\], and exact references.
 //!
 //! A strip of length L, clamped at s = 0 along the z axis, bends in x under a
-//! bending moment M [N·m] with bending stiffness YI [N·m²]. Three forms of
+//! bending moment M \[N·m\] with bending stiffness YI \[N·m²\]. Three forms of
 //! the same physics:
 //!
 //! ```text
@@ -58,7 +58,7 @@ pub const MIN_REL_TOL: f64 = 1e-13;
 /// Error control of the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerance {
-    /// Relative tolerance per step, in [1e-13, 0.1].
+    /// Relative tolerance per step, in \[1e-13, 0.1\].
     pub rel: f64,
     /// Absolute tolerance per step, in units of L for positions and radians for
     /// angles (states are scaled by L internally); > 0.
@@ -103,14 +103,14 @@ impl Tolerance {
 /// A cantilever: bending stiffness and length, validated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Beam {
-    /// Bending stiffness Y·I [N·m²] (see [`crate::params::InertiaReading`]).
+    /// Bending stiffness Y·I \[N·m²\] (see [`crate::params::InertiaReading`]).
     pub yi: f64,
     /// Length L \[m\] (the arc length of the strip).
     pub length: f64,
 }
 
 impl Beam {
-    /// A beam with stiffness `yi` [N·m²] and length `length` \[m\], both finite and > 0.
+    /// A beam with stiffness `yi` \[N·m²\] and length `length` \[m\], both finite and > 0.
     ///
     /// ```
     /// let b = ipmc3d::beam::Beam::new(1.6e-6, 0.028).unwrap();

@@ -1,14 +1,14 @@
 //! The bending moment M_zy along the strip, and the coordinate it is read in.
 //!
-//! A [`MomentProfile`] gives M [N·m] at a coordinate c \[m\] ∈ [0, L], with its
+//! A [`MomentProfile`] gives M \[N·m\] at a coordinate c \[m\] ∈ \[0, L\], with its
 //! derivative and its integral from 0 (the closed form of Eq (67) needs one or
-//! the other, depending on the reading). Outside [0, L] a profile is extended
+//! the other, depending on the reading). Outside \[0, L\] a profile is extended
 //! as documented on each type (the z form's Eq (70) may ask for z up to L
 //! when the arc length L is reached earlier).
 
 use crate::error::{Error, Result};
 
-/// Where the moment is evaluated [paper Eq (63)].
+/// Where the moment is evaluated \[paper Eq (63)\].
 ///
 /// Printed reading: M_zy(z, t) with z the horizontal coordinate of the
 /// deformed beam (the independent variable of Eq 63). Alternative: the moment
@@ -48,20 +48,20 @@ impl MomentCoordinate {
     }
 }
 
-/// A bending moment M(c) [N·m] along the strip, c \[m\].
+/// A bending moment M(c) \[N·m\] along the strip, c \[m\].
 pub trait MomentProfile: Sync {
-    /// M(c) [N·m].
+    /// M(c) \[N·m\].
     fn moment(&self, c: f64) -> f64;
     /// dM/dc \[N\].
     fn derivative(&self, c: f64) -> f64;
-    /// ∫₀^c M(c′) dc′ [N·m²].
+    /// ∫₀^c M(c′) dc′ \[N·m²\].
     fn integral(&self, c: f64) -> f64;
 }
 
 /// M(c) = m for every c.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Uniform {
-    /// The moment [N·m].
+    /// The moment \[N·m\].
     pub m: f64,
 }
 
@@ -93,10 +93,10 @@ impl MomentProfile for Uniform {
     }
 }
 
-/// M(c) = Σ_k a_k c^k (extended as the same polynomial outside [0, L]).
+/// M(c) = Σ_k a_k c^k (extended as the same polynomial outside \[0, L\]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polynomial {
-    /// a_0, a_1, … [N·m/m^k].
+    /// a_0, a_1, … \[N·m/m^k\].
     coefficients: Vec<f64>,
 }
 

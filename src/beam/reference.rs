@@ -90,7 +90,7 @@ pub fn carlson_rd(x: f64, y: f64, z: f64) -> f64 {
     series / (pow4 * a * a.sqrt()) + 3.0 * sum
 }
 
-/// Incomplete elliptic integrals F(φ, k) and E(φ, k) for φ ∈ [0, π/2], k ∈ [0, 1)
+/// Incomplete elliptic integrals F(φ, k) and E(φ, k) for φ ∈ \[0, π/2\], k ∈ [0, 1)
 /// (Legendre form), from sin φ, cos²φ and 1 − k² sin²φ given separately so
 /// callers can pass them without cancellation.
 fn legendre_fe(sin_phi: f64, cos2: f64, delta2: f64, k2: f64) -> (f64, f64) {
@@ -100,7 +100,7 @@ fn legendre_fe(sin_phi: f64, cos2: f64, delta2: f64, k2: f64) -> (f64, f64) {
     (f, f - k2 / 3.0 * sin_phi.powi(3) * rd)
 }
 
-/// F(φ, k) and E(φ, k) for φ ∈ [0, π/2], 0 ≤ k < 1.
+/// F(φ, k) and E(φ, k) for φ ∈ \[0, π/2\], 0 ≤ k < 1.
 ///
 /// ```
 /// use ipmc3d::beam::reference::elliptic_fe;
@@ -113,7 +113,7 @@ pub fn elliptic_fe(phi: f64, k: f64) -> (f64, f64) {
     legendre_fe(s, c * c, 1.0 - k * k * s * s, k * k)
 }
 
-/// Tip of a uniform-curvature arc: (x, z, θ) for curvature κ [1/m] and length L \[m\].
+/// Tip of a uniform-curvature arc: (x, z, θ) for curvature κ \[1/m\] and length L \[m\].
 ///
 /// x = (1 − cos κL)/κ = 2 sin²(κL/2)/κ, z = sin κL/κ, θ = κL (κ = 0: (0, L, 0)).
 ///

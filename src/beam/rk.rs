@@ -4,7 +4,7 @@
 //! The tableau, the error weights and the dense-output coefficients are those
 //! of \[Dormand1980\] as printed in \[Hairer1993\] Table II.5.2 and the code
 //! `DOPRI5` (`contd5`); the PI controller is \[Hairer1993\] §IV.2 (β = 0.04,
-//! safety 0.9, factor bounds [0.2, 10]). The solution is advanced in the 5th-order
+//! safety 0.9, factor bounds \[0.2, 10\]). The solution is advanced in the 5th-order
 //! value (local extrapolation); the error estimate is the difference to the
 //! embedded 4th-order value.
 

@@ -2,7 +2,7 @@
 //!
 //! A dead tip load P \[N\] along +x adds the moment P (z_L − z(s)) at s, with the
 //! tip abscissa z_L unknown until the shape is known. Shooting parameter
-//! ζ = z_L/L ∈ [−1, 1]; end-condition residual r(ζ) = z(L)/L − ζ. Since
+//! ζ = z_L/L ∈ \[−1, 1\]; end-condition residual r(ζ) = z(L)/L − ζ. Since
 //! |z(L)| ≤ L, r(−1) ≥ 0 ≥ r(1): a bracket exists before any solve, so the
 //! secant iteration falls back to bisection whenever it would leave it.
 //!
@@ -19,7 +19,7 @@ use super::moment::{MomentCoordinate, MomentProfile};
 use super::rk::Stats;
 use super::{Beam, Tolerance};
 
-/// Iteration cap of each root finder (bisection on [−1, 1] alone reaches 1e-15 in ~50).
+/// Iteration cap of each root finder (bisection on \[−1, 1\] alone reaches 1e-15 in ~50).
 const MAX_ITER: usize = 200;
 
 /// A solved tip-load problem.

@@ -108,7 +108,7 @@ impl Tabulated {
         self.c.partition_point(|&ci| ci <= x).clamp(1, n - 1) - 1
     }
 
-    /// Value, derivative and integral from c_i on piece i at x ∈ [c_i, c_{i+1}].
+    /// Value, derivative and integral from c_i on piece i at x ∈ \[c_i, c_{i+1}\].
     fn piece(&self, i: usize, x: f64) -> (f64, f64, f64) {
         let h = self.c[i + 1] - self.c[i];
         let (a, b) = ((self.c[i + 1] - x) / h, (x - self.c[i]) / h);

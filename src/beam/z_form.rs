@@ -1,5 +1,5 @@
-//! The curvature equation in the paper's variable z [paper Eq (63)], with the
-//! tip by [paper Eqs (71)–(72)] and, for comparison, [paper Eq (70)].
+//! The curvature equation in the paper's variable z \[paper Eq (63)\], with the
+//! tip by \[paper Eqs (71)–(72)\] and, for comparison, \[paper Eq (70)\].
 //!
 //! ```text
 //! ω″ = (M/(YI)) (1 + ω′²)^{3/2},  ω(0) = ω′(0) = 0          Eq (63)
@@ -25,9 +25,9 @@ pub const SLOPE_LIMIT: f64 = 1e7;
 /// A solved z form.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZShape {
-    /// z_L \[m\], the abscissa where the arc length reaches L [paper Eq (72)].
+    /// z_L \[m\], the abscissa where the arc length reaches L \[paper Eq (72)\].
     pub z_tip: f64,
-    /// δ_tip = ω(z_L) \[m\] [paper Eq (71)].
+    /// δ_tip = ω(z_L) \[m\] \[paper Eq (71)\].
     pub tip_x: f64,
     /// Tip slope angle atan ω′(z_L) \[rad\].
     pub tip_theta: f64,

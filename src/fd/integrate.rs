@@ -5,15 +5,15 @@ use std::time::Instant;
 use ndarray::Array3;
 use serde::{Deserialize, Serialize};
 
+use super::interpolate::trilinear;
+use super::options::{RunOptions, SolverChoice};
 use super::physical::Physical;
-use super::probe::interpolate;
-use super::scheme::{step, Scheme};
+use super::scheme::step;
 use super::stepper::{Problem, State};
 use super::verification::Verification;
 use super::Grid;
 use crate::error::{Error, Result};
 use crate::field::Field;
-use crate::linalg::Preconditioner;
 use crate::params::Params;
 use crate::signal::VoltageInput;
 
@@ -42,53 +42,6 @@ impl BoundaryFamily<'_> {
             BoundaryFamily::Physical { .. } => "physical",
         }
     }
-}
-
-/// Which linear solver the verification family uses (the physical family
-/// always uses the monolithic separable block solver).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum SolverChoice {
-    /// Exact separable direct solver.
-    #[default]
-    Separable,
-    /// PCG on the assembled operator.
-    Pcg {
-        /// Preconditioner.
-        preconditioner: Preconditioner,
-        /// Relative residual tolerance.
-        tol: f64,
-        /// Iteration cap.
-        max_iter: usize,
-    },
-}
-
-/// A named probe point \[m\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Probe {
-    /// Name used in reports.
-    pub name: String,
-    /// Coordinates \[m\].
-    pub x: f64,
-    /// \[m\]
-    pub y: f64,
-    /// \[m\]
-    pub z: f64,
-}
-
-/// Options of a run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunOptions {
-    /// Time-stepping scheme.
-    pub scheme: Scheme,
-    /// Time step \[s\].
-    pub dt: f64,
-    /// Output times \[s\], each a multiple of dt (0 allowed), increasing.
-    pub output_times: Vec<f64>,
-    /// Probe points; evaluated at every output time.
-    pub probes: Vec<Probe>,
-    /// Linear solver (verification family).
-    pub solver: SolverChoice,
 }
 
 /// Statistics of a run.
@@ -191,7 +144,7 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
     Ok(idx)
 }
 
-/// Integrates ψ_t = d∇²ψ − Kψ + s, ∇²φ = ψ [paper Eq (16)] on `grid` with
+/// Integrates ψ_t = d∇²ψ − Kψ + s, ∇²φ = ψ \[paper Eq (16)\] on `grid` with
 /// the boundary family `family`, reporting fields and probes at the output times.
 ///
 /// ```
@@ -286,10 +239,10 @@ pub fn integrate(
             let t = n as f64 * opts.dt;
             let phi = problem.phi(t, &cur)?;
             for (pr, series) in opts.probes.iter().zip(sol.probes.iter_mut()) {
-                series.phi.push(interpolate(grid, &phi, pr.x, pr.y, pr.z)?);
+                series.phi.push(trilinear(grid, &phi, pr.x, pr.y, pr.z)?);
                 series
                     .psi
-                    .push(interpolate(grid, &cur.psi, pr.x, pr.y, pr.z)?);
+                    .push(trilinear(grid, &cur.psi, pr.x, pr.y, pr.z)?);
             }
             sol.times.push(t);
             sol.phi.push(phi);

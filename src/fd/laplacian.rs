@@ -6,7 +6,7 @@
 use ndarray::Array3;
 use rayon::prelude::*;
 
-use super::grid::Grid;
+use crate::mesh::Grid;
 
 /// out = L_N u on every node of `grid`.
 ///

@@ -28,7 +28,7 @@ pub struct Mms {
 }
 
 impl Mms {
-    /// Parameters on the box [−½, ½]×[0, 1]×[0, 1] m with diffusivity `d`
+    /// Parameters on the box \[−½, ½\]×\[0, 1\]×\[0, 1\] m with diffusivity `d`
     /// \[m²/s\] and K = `k` \[1/s\] (C⁻ chosen to give K, everything else Table 1).
     ///
     /// ```

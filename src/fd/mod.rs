@@ -1,11 +1,11 @@
-//! Finite-difference ground truth for the potential [paper Eq (16)].
+//! Finite-difference ground truth for the potential \[paper Eq (16)\].
 //!
 //! ```text
 //! ∂t ∇²φ = d ∇⁴φ − K ∇²φ            [paper Eq (16)]
 //! ⇔  ψ_t = d ∇²ψ − K ψ + s,   ∇²φ = ψ        (s = 0 except for manufactured fields)
 //! ```
 //!
-//! on x ∈ [−h, h], y ∈ [0, W], z ∈ [0, L].
+//! on x ∈ \[−h, h\], y ∈ \[0, W\], z ∈ \[0, L\].
 //!
 //! ## Discretisation
 //!
@@ -25,7 +25,7 @@
 //! is symmetric (negative semi-definite), so CG applies to M(αI − βL).
 //! At a zero-flux face the missing face term is simply absent (L_N);
 //! at a Dirichlet face the boundary node is given and lifted into the right-hand side.
-//! Matrix-free: [`laplacian::apply`]; assembled: [`assemble::assemble`].
+//! Matrix-free: [`laplacian::apply`]; assembled: [`crate::linalg::assemble::assemble`].
 //!
 //! *Time*: the closed set [`Scheme`] (backward Euler, BDF2, TR-BDF2, Crank–Nicolson);
 //! every implicit stage (I − θ(d L − K))ψ = r and the Poisson problem are solved
@@ -43,7 +43,7 @@
 //!   from 1 at z = 0 to a_L(V_I) at z = L), blocking ∂x(ψ − a²φ) = 0 there, zero
 //!   flux of φ and ψ on the four other faces, φ = ψ = 0 at t = 0. The ψ flux
 //!   through an electrode is a² times the φ flux, read off the half-cell
-//!   Poisson balance at the electrode node, ∂xφ|₀ = V₀[(L_Nφ)₀ − ψ₀]. Hence
+//!   Poisson balance at the electrode node, ∂xφ|₀ = V₀\[(L_Nφ)₀ − ψ₀\]. Hence
 //!
 //! ```text
 //! electrode nodes:  f = d L_N ψ + (d a² − K) ψ − d a² L_N φ
@@ -56,20 +56,19 @@
 //!   in (y, z)-cosine space one 2×2-block tridiagonal system per mode across x,
 //!   in the unknowns (ψ, a²φ).
 
-pub mod assemble;
 pub mod exact;
-mod grid;
+
 mod integrate;
+pub mod interpolate;
 pub mod laplacian;
 pub mod manufactured;
+mod options;
 mod physical;
-pub mod probe;
 mod scheme;
 mod stepper;
 mod verification;
 
-pub use grid::{Axis, Grid, Side, Spacing, Stretch};
-pub use integrate::{
-    integrate, BoundaryFamily, Probe, ProbeSeries, RunOptions, RunStats, Solution, SolverChoice,
-};
+pub use crate::mesh::{Axis, Grid, Side, Spacing, Stretch};
+pub use integrate::{integrate, BoundaryFamily, ProbeSeries, RunStats, Solution};
+pub use options::{ProbePoint, RunOptions, SolverChoice};
 pub use scheme::{Scheme, TRBDF2_GAMMA};

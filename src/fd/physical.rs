@@ -1,5 +1,5 @@
 //! Physical boundary family: blocking electrodes at x = ±h, insulating
-//! faces elsewhere [paper Eq (19) for the electrode voltage].
+//! faces elsewhere \[paper Eq (19) for the electrode voltage\].
 //!
 //! ```text
 //! x = ±h:   φ = ±V_I(t)/2 · A(z)        A(z) = 1 or 1 + (a_L − 1) z/L
@@ -9,7 +9,7 @@
 //!
 //! Discretely the ψ flux through an electrode is a² times the φ flux, and the
 //! φ flux is read off the half-cell Poisson balance at the electrode node,
-//! ∂xφ|₀ = V₀[(L_Nφ)₀ − ψ₀] (L_N: zero-flux-closed operator). So at the
+//! ∂xφ|₀ = V₀\[(L_Nφ)₀ − ψ₀\] (L_N: zero-flux-closed operator). So at the
 //! electrode planes
 //!
 //! ```text

@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use ndarray::{Array3, Zip};
 use rayon::prelude::*;
 
-use super::integrate::SolverChoice;
+use super::options::SolverChoice;
 use super::stepper::{tally, Problem, State};
 use super::{laplacian, Grid};
 use crate::error::Result;

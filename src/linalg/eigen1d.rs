@@ -26,8 +26,8 @@ use ndarray::{Array2, ArrayViewMut2};
 use rustdct::{Dct1, DctPlanner, Dst1};
 
 use super::parity::{split_eigen, Parity};
-use super::AxisBc;
-use crate::fd::Axis;
+use crate::mesh::Axis;
+use crate::mesh::AxisBc;
 
 /// Transform direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

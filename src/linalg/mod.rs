@@ -13,6 +13,7 @@
 //! [`Separable`] and preconditioned CG [`Pcg`] on the `sprs`-assembled,
 //! volume-weighted (hence symmetric) operator.
 
+pub mod assemble;
 mod eigen1d;
 mod parity;
 mod pcg;
@@ -26,41 +27,12 @@ pub use separable::{
 };
 pub use tridiag::{solve_block2, thomas};
 
+pub use crate::mesh::AxisBc;
+
 use ndarray::Array3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-
-/// Which nodes of an axis are unknowns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AxisBc {
-    /// Boundary values given: interior nodes only.
-    Dirichlet,
-    /// Zero normal flux: every node, half cells at the ends.
-    Neumann,
-}
-
-impl AxisBc {
-    /// Every closure.
-    pub const ALL: [AxisBc; 2] = [AxisBc::Dirichlet, AxisBc::Neumann];
-
-    /// Stable name.
-    pub fn name(self) -> &'static str {
-        match self {
-            AxisBc::Dirichlet => "dirichlet",
-            AxisBc::Neumann => "neumann",
-        }
-    }
-
-    /// Range of unknown node indices for an axis with `nodes` nodes.
-    pub fn unknowns(self, nodes: usize) -> std::ops::Range<usize> {
-        match self {
-            AxisBc::Dirichlet => 1..nodes - 1,
-            AxisBc::Neumann => 0..nodes,
-        }
-    }
-}
 
 /// What a solve cost and reached.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -11,9 +11,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sprs::CsMat;
 
+use super::assemble;
 use super::{AxisBc, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
-use crate::fd::{assemble, Grid};
+use crate::mesh::Grid;
 
 /// PCG preconditioners.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

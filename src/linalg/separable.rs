@@ -16,7 +16,7 @@ use ndarray::{s, Array2, Array3, ArrayView2, ArrayViewMut2, Axis as NdAxis, Zip}
 use super::eigen1d::Direction;
 use super::{AxisBc, Eigen1d, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
-use crate::fd::Grid;
+use crate::mesh::Grid;
 use rayon::prelude::*;
 
 /// Modes per Thomas task: 255 rows × 128 modes × 8 B = 261 KB per block,

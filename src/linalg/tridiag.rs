@@ -25,7 +25,7 @@ pub fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [f64]) {
     }
 }
 
-/// A 2×2 block [[m00, m01], [m10, m11]].
+/// A 2×2 block [\[m00, m01\], \[m10, m11\]].
 pub type Block = [f64; 4];
 
 fn mul(a: &Block, b: &Block) -> Block {

@@ -1,4 +1,4 @@
-//! The 1D sine factors of Ξ [paper Eq (22)] and their closed-form integrals.
+//! The 1D sine factors of Ξ \[paper Eq (22)\] and their closed-form integrals.
 //!
 //! Each axis carries `N` functions `sin(k_j s)`, `k_j = jπ/ℓ`, `j = 1 … N`
 //! (the paper's index `m = j − 1`), on an interval whose ends are multiples
@@ -17,7 +17,7 @@
 //! entries) are exact zeros, not rounding noise.
 //!
 //! The x family is **not orthogonal** on [−h, h]: for j, k of different
-//! parity, G_jk = h·[sinc-like terms] ≠ 0 (see [`gram_matrix`]). The y and z
+//! parity, G_jk = h·\[sinc-like terms\] ≠ 0 (see [`gram_matrix`]). The y and z
 //! families are orthogonal with G = ℓ/2·I.
 
 use std::f64::consts::PI;
@@ -28,9 +28,9 @@ use ndarray::Array2;
 /// Where the interval sits relative to its scale ℓ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {
-    /// [−ℓ/2, ℓ/2] (the x axis, ℓ = 2h).
+    /// \[−ℓ/2, ℓ/2\] (the x axis, ℓ = 2h).
     Symmetric,
-    /// [0, ℓ] (the y and z axes).
+    /// \[0, ℓ\] (the y and z axes).
     HalfRange,
 }
 
@@ -53,7 +53,7 @@ fn cos_quarter(q: i64) -> f64 {
 }
 
 impl SineBasis {
-    /// A basis of `n` functions sin(jπs/ℓ) with `scale` ℓ [m] and `layout`.
+    /// A basis of `n` functions sin(jπs/ℓ) with `scale` ℓ \[m\] and `layout`.
     /// `scale > 0` and `n ≥ 1` are the caller's contract (checked at the
     /// model boundary, [`crate::model::coefficients::Coefficients`]).
     pub fn new(scale: f64, layout: Layout, n: usize) -> Self {
@@ -61,17 +61,17 @@ impl SineBasis {
         SineBasis { scale, layout, k }
     }
 
-    /// The x factors X_m on [−h, h], `k = (m+1)π/(2h)` [paper Eq (22)].
+    /// The x factors X_m on \[−h, h\], `k = (m+1)π/(2h)` \[paper Eq (22)\].
     pub fn x(h: f64, n: usize) -> Self {
         Self::new(2.0 * h, Layout::Symmetric, n)
     }
 
-    /// The y factors Y_n on [0, W], `k = (n+1)π/W` [paper Eq (22)].
+    /// The y factors Y_n on \[0, W\], `k = (n+1)π/W` \[paper Eq (22)\].
     pub fn y(w: f64, n: usize) -> Self {
         Self::new(w, Layout::HalfRange, n)
     }
 
-    /// The z factors Z_p on [0, L], `k = (p+1)π/L` [paper Eq (22)].
+    /// The z factors Z_p on \[0, L\], `k = (p+1)π/L` \[paper Eq (22)\].
     pub fn z(l: f64, n: usize) -> Self {
         Self::new(l, Layout::HalfRange, n)
     }
@@ -86,12 +86,12 @@ impl SineBasis {
         self.k.is_empty()
     }
 
-    /// Wavenumbers k_j [1/m], index 0 … N−1 (the paper's m, n or p).
+    /// Wavenumbers k_j \[1/m\], index 0 … N−1 (the paper's m, n or p).
     pub fn wavenumbers(&self) -> &[f64] {
         &self.k
     }
 
-    /// The interval [lo, hi] [m].
+    /// The interval \[lo, hi\] \[m\].
     pub fn interval(&self) -> (f64, f64) {
         match self.layout {
             Layout::Symmetric => (-0.5 * self.scale, 0.5 * self.scale),
@@ -128,7 +128,7 @@ impl SineBasis {
         v * k.powi(order as i32)
     }
 
-    /// Table T[g, j] = d^order/ds^order sin(k_j s_g), shape (len(s), N).
+    /// Table T\[g, j\] = d^order/ds^order sin(k_j s_g), shape (len(s), N).
     ///
     /// ```
     /// use ipmc3d::model::basis::SineBasis;
@@ -196,8 +196,8 @@ impl SineBasis {
 /// G_jk = ½[(sin(d·hi) − sin(d·lo))/d − (sin(σ·hi) − sin(σ·lo))/σ],  d = k_j − k_k, σ = k_j + k_k
 /// G_jj = ½[(hi − lo) − (sin(2k_j hi) − sin(2k_j lo))/(2k_j)]
 /// ```
-/// For the x basis (ℓ = 2h, [−h, h]): G_jj = h; G_jk = 0 when j − k is even;
-/// when j − k is odd, G_jk = (2h/π)·[sin((j−k)π/2)/(j−k) − sin((j+k)π/2)/(j+k)] ≠ 0.
+/// For the x basis (ℓ = 2h, \[−h, h\]): G_jj = h; G_jk = 0 when j − k is even;
+/// when j − k is odd, G_jk = (2h/π)·\[sin((j−k)π/2)/(j−k) − sin((j+k)π/2)/(j+k)\] ≠ 0.
 /// ```
 /// use ipmc3d::model::basis::{gram_matrix, SineBasis};
 /// let g = gram_matrix(&SineBasis::x(1.0, 2));

@@ -1,4 +1,4 @@
-//! The coefficients a_mnp of U2 [paper Eq (27)–(28)], in closed form.
+//! The coefficients a_mnp of U2 \[paper Eq (27)–(28)\], in closed form.
 //!
 //! ```text
 //! a_mnp = (8K̂/(2hWL)) ∫∫∫ Ψ·Ξ dx dy dz / (kx_m² + ky_n² + kz_p² + K̂)    [paper Eq (27)]
@@ -7,7 +7,7 @@
 //! Written as a_mnp = K̂·c_mnp/(k² + K̂), U2 solves ∇²U2 − K̂U2 = −K̂·S_N
 //! exactly, with S_N = Σ c_mnp Ξ. Eq (27) takes c_mnp = (8/(2hWL))∫ΨΞ, which
 //! is the L² projection of Ψ only if the basis is orthogonal. The y and z
-//! factors are; the x factors sin((m+1)πx/(2h)) on [−h, h] are not
+//! factors are; the x factors sin((m+1)πx/(2h)) on \[−h, h\] are not
 //! ([`crate::model::basis::gram_matrix`]). Printed reading:
 //! [`CoefficientReading::Eq27`]. Alternative: the true L² projection in x,
 //! G·c = b per (n, p) ([`CoefficientReading::GramProjection`]) — the tests in
@@ -21,7 +21,7 @@
 //!
 //! - `[Adcock2014]` B. Adcock, D. Huybrechs, J. Martín-Vaquero, *On the
 //!   numerical stability of Fourier extensions*, Found. Comput. Math. 14
-//!   (2014) 635–687: sin(jπx/(2h)) on [−h, h] is a Fourier-extension frame,
+//!   (2014) 635–687: sin(jπx/(2h)) on \[−h, h\] is a Fourier-extension frame,
 //!   its Gram matrix is exponentially ill-conditioned, and a truncated
 //!   eigen/SVD solve still gives accurate approximations.
 
@@ -76,7 +76,7 @@ pub enum GramSolve {
     /// Cholesky factorisation (condition ≤ [`CHOLESKY_MAX_CONDITION`]).
     Cholesky,
     /// Truncated symmetric eigen solve keeping `kept` of the N modes
-    /// (eigenvalue > [`EIGEN_CUTOFF`]·λmax) [Adcock2014].
+    /// (eigenvalue > [`EIGEN_CUTOFF`]·λmax) \[Adcock2014\].
     TruncatedEigen {
         /// Modes kept.
         kept: usize,
@@ -142,8 +142,8 @@ impl Coefficients {
         Self::from_psi(p.h, p.w, p.l, p.harmonics, d.k_hat, &psi, reading)
     }
 
-    /// Coefficients for any Ψ on the box [−h, h]×[0, W]×[0, L] with N
-    /// harmonics per axis and separation constant K̂ [1/m²].
+    /// Coefficients for any Ψ on the box \[−h, h\]×\[0, W\]×\[0, L\] with N
+    /// harmonics per axis and separation constant K̂ \[1/m²\].
     ///
     /// ```
     /// use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
@@ -232,12 +232,12 @@ impl Coefficients {
         })
     }
 
-    /// a_mnp, shape (N, N, N) [V] [paper Eq (27)].
+    /// a_mnp, shape (N, N, N) \[V\] \[paper Eq (27)\].
     pub fn a(&self) -> &Array3<f64> {
         &self.a
     }
 
-    /// c_mnp of the projected source S_N = Σ c_mnp Ξ [V].
+    /// c_mnp of the projected source S_N = Σ c_mnp Ξ \[V\].
     pub fn c(&self) -> &Array3<f64> {
         &self.c
     }
@@ -247,7 +247,7 @@ impl Coefficients {
         self.bx.len()
     }
 
-    /// K̂ [1/m²].
+    /// K̂ \[1/m²\].
     pub fn k_hat(&self) -> f64 {
         self.k_hat
     }
@@ -263,7 +263,7 @@ impl Coefficients {
     }
 
     /// The x coefficients of the monomial x^power (power ≤ 2) under this
-    /// reading: S^x = Σ_m x_projection[m]·X_m approximates x^power.
+    /// reading: S^x = Σ_m x_projection\[m\]·X_m approximates x^power.
     pub fn x_projection(&self, power: u8) -> Option<&[f64]> {
         self.x_proj.get(power as usize).map(|v| v.as_slice())
     }
@@ -280,7 +280,7 @@ impl Coefficients {
 }
 
 /// G·c = b for each x-moment vector: Cholesky when well conditioned, else a
-/// truncated eigen solve [Adcock2014].
+/// truncated eigen solve \[Adcock2014\].
 fn solve_gram(
     gram: &DMatrix<f64>,
     eig: &SymmetricEigen<f64, nalgebra::Dyn>,

@@ -1,7 +1,7 @@
 //! Separable 1D modes sinh/cosh — and their continuation sin/cos — in
 //! overflow-safe ratio form.
 //!
-//! U1 of [paper Eq (21)] is a product of 1D factors s(αx)/s(αh), built from
+//! U1 of \[paper Eq (21)\] is a product of 1D factors s(αx)/s(αh), built from
 //! sinh and cosh. For Table 1, α̂1·h ≈ 5.2e3: sinh(α̂1 h) overflows f64 (limit
 //! ≈ 710), so every factor is evaluated as a *ratio*
 //!
@@ -12,7 +12,7 @@
 //!
 //! which is exact in exact arithmetic, has no overflow for any v, and keeps
 //! full relative precision for small arguments (expm1). When the separation
-//! constant is negative (α̂3² < 0 of [paper Eq (25)] for a_L > 4W/L) the
+//! constant is negative (α̂3² < 0 of \[paper Eq (25)\] for a_L > 4W/L) the
 //! mode continues to sin/cos; at zero it is linear.
 
 use crate::error::{Error, Result};

@@ -1,6 +1,6 @@
-//! The paper's closed-form model [paper Eqs (13)–(58)].
+//! The paper's closed-form model \[paper Eqs (13)–(58)\].
 //!
-//! φ = k1·e^{−λt}·[U1 + U2] (Eq 20): U1 ([`u1`], Eq 21) is a product of
+//! φ = k1·e^{−λt}·\[U1 + U2\] (Eq 20): U1 ([`u1`], Eq 21) is a product of
 //! hyperbolic modes evaluated in overflow-safe ratio form ([`hyperbolic`]);
 //! U2 (Eq 22) is a triple sine series — the 1D sine bases and their
 //! closed-form integrals ([`basis`]), the polynomial Ψ ([`psi`]), the

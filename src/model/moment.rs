@@ -1,4 +1,4 @@
-//! The bending moment from the stress, [paper Eq (51)], by two independent routes.
+//! The bending moment from the stress, \[paper Eq (51)\], by two independent routes.
 //!
 //! ```text
 //! M_zy(z, t) = ∫_0^W ∫_{−h}^{+h} x·σ_zz(x, y, z, t) dx dy      (51)

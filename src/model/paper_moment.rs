@@ -1,4 +1,4 @@
-//! The bending moment as printed [paper Eqs (52)–(58)].
+//! The bending moment as printed \[paper Eqs (52)–(58)\].
 //!
 //! ```text
 //! M_zy(z,t) = −(κe σ0 / (F r̂)) · (M1zy(z,t) + M2zy(z))                      (52)
@@ -76,7 +76,7 @@ impl PaperMoment {
     }
 
     /// Everything of Eq (53) but the leading minus, cosh(α̂3z) and V_I:
-    /// (2K̂ α̂3 r_el/(α̂1² α̂2)) (1 − α̂1[h] coth α̂1h) tanh(α̂2W/2)(a_L csch α̂3L − coth α̂3L).
+    /// (2K̂ α̂3 r_el/(α̂1² α̂2)) (1 − α̂1\[h\] coth α̂1h) tanh(α̂2W/2)(a_L csch α̂3L − coth α̂3L).
     fn m1_amplitude(&self, w: &Wavenumbers, a_l: f64) -> Result<f64> {
         let p = &self.p;
         let (mx, mz) = (w.x, w.z);
@@ -114,7 +114,7 @@ impl PaperMoment {
             * (p.upsilon_hat_2 + p.upsilon_hat_5 * p.w / 2.0 + p.upsilon_hat_6 * p.w * z)
     }
 
-    /// M_zy(z) of Eq (52) at input voltage `v` [N·m].
+    /// M_zy(z) of Eq (52) at input voltage `v` \[N·m\].
     ///
     /// ```
     /// use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};

@@ -1,4 +1,4 @@
-//! The closed-form model assembled: φ, ψ = ∇²φ, ρ, C⁺ [paper Eqs (15), (20), (40)].
+//! The closed-form model assembled: φ, ψ = ∇²φ, ρ, C⁺ \[paper Eqs (15), (20), (40)\].
 //!
 //! ```text
 //! φ  = k1·e^{−λt}·[U1(x,y,z,t) + U2(x,y,z)]        (20)
@@ -42,24 +42,24 @@ pub struct ModelOptions {
 /// The model's fields at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelValue {
-    /// φ [V] (Eq 20).
+    /// φ \[V\] (Eq 20).
     pub phi: f64,
-    /// ∇φ [V/m].
+    /// ∇φ \[V/m\].
     pub grad_phi: [f64; 3],
-    /// ψ = ∇²φ [V/m²].
+    /// ψ = ∇²φ \[V/m²\].
     pub psi: f64,
-    /// ∇ψ [V/m³].
+    /// ∇ψ \[V/m³\].
     pub grad_psi: [f64; 3],
-    /// ρ = −κe ψ [C/m³] (Eq 15).
+    /// ρ = −κe ψ \[C/m³\] (Eq 15).
     pub rho: f64,
-    /// C⁺ = C⁻ − (κe/F)ψ [mol/m³] (Eq 40).
+    /// C⁺ = C⁻ − (κe/F)ψ \[mol/m³\] (Eq 40).
     pub c_plus: f64,
 }
 
 /// The residual of Eq (16) at a point, with the size of its terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Eq16Residual {
-    /// ∂tψ − d∇²ψ + Kψ [V/(m²·s)].
+    /// ∂tψ − d∇²ψ + Kψ \[V/(m²·s)\].
     pub residual: f64,
     /// |∂tψ| + d|∇²ψ| + K|ψ|: the residual is small when ≪ this.
     pub scale: f64,

@@ -1,4 +1,4 @@
-//! Ψ(x, y, z) of [paper Eq (29)], the polynomial the series U2 projects.
+//! Ψ(x, y, z) of \[paper Eq (29)\], the polynomial the series U2 projects.
 //!
 //! ```text
 //! Ψ = Υ1x + Υ2y + Υ3z + Υ4xy + Υ5xz + Υ6yz + Υ7xyz + Υ8
@@ -42,7 +42,7 @@ impl PsiReading {
 /// One separable term c·x^px·y^py·z^pz.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Monomial {
-    /// Coefficient c [V/m^(px+py+pz)].
+    /// Coefficient c \[V/m^(px+py+pz)\].
     pub coef: f64,
     /// Power of x (≤ 2).
     pub px: u8,
@@ -134,7 +134,7 @@ impl Psi {
         &self.terms
     }
 
-    /// Ψ(x, y, z) [V].
+    /// Ψ(x, y, z) \[V\].
     pub fn value(&self, x: f64, y: f64, z: f64) -> f64 {
         self.terms.iter().map(|t| t.value(x, y, z)).sum()
     }

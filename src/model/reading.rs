@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The z-factor of U1 [paper Eq (21)], with c3 = (a_L − cosh α̂3L)/sinh α̂3L.
+/// The z-factor of U1 \[paper Eq (21)\], with c3 = (a_L − cosh α̂3L)/sinh α̂3L.
 ///
 /// Printed reading: `c3·(sinh α̂3z + cosh α̂3z)`. Alternative:
 /// `c3·sinh α̂3z + cosh α̂3z` — check `eq19_corners` shows which one meets
@@ -17,7 +17,7 @@ pub enum ZFactorReading {
     /// c3·(sinh α̂3z + cosh α̂3z) = c3·e^{α̂3 z}, as printed.
     #[default]
     Printed,
-    /// c3·sinh α̂3z + cosh α̂3z = [a_L sinh α̂3z + sinh α̂3(L − z)]/sinh α̂3L.
+    /// c3·sinh α̂3z + cosh α̂3z = \[a_L sinh α̂3z + sinh α̂3(L − z)\]/sinh α̂3L.
     CornerConsistent,
     /// c3·sinh α̂3z, the reading behind Eq (53).
     Eq53Consistent,
@@ -41,7 +41,7 @@ impl ZFactorReading {
     }
 }
 
-/// The factor k1·e^{−λt} in the stress [paper Eq (41)].
+/// The factor k1·e^{−λt} in the stress \[paper Eq (41)\].
 ///
 /// Printed reading: Eq (41) writes A1 = K̂(r·∇)U1 and A2..A4 = (r·∇)∇²U2
 /// without the k1·e^{−λt} of Eq (20). Alternative: σ = σ0·∇_A C⁺ from

@@ -1,4 +1,4 @@
-//! Evaluation of the triple sine series U2 [paper Eq (22)] and its analytic
+//! Evaluation of the triple sine series U2 \[paper Eq (22)\] and its analytic
 //! derivatives, at a point and on tensor grids.
 //!
 //! ```text
@@ -24,15 +24,15 @@ use crate::model::coefficients::Coefficients;
 /// Everything the later equations need from U2 at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeriesValue {
-    /// U2 [V].
+    /// U2 \[V\].
     pub value: f64,
-    /// ∇U2 = (∂x, ∂y, ∂z) U2 [V/m].
+    /// ∇U2 = (∂x, ∂y, ∂z) U2 \[V/m\].
     pub grad: [f64; 3],
-    /// ∇²U2 = U_xx + U_yy + U_zz [V/m²].
+    /// ∇²U2 = U_xx + U_yy + U_zz \[V/m²\].
     pub laplacian: f64,
-    /// ∇(∇²U2): (U_xxx + U_xyy + U_xzz, …) [V/m³] [paper Eqs (43)–(45)].
+    /// ∇(∇²U2): (U_xxx + U_xyy + U_xzz, …) \[V/m³\] \[paper Eqs (43)–(45)\].
     pub grad_laplacian: [f64; 3],
-    /// The projected source S_N = Σ c_mnp Ξ [V]; ∇²U2 − K̂U2 = −K̂·S_N.
+    /// The projected source S_N = Σ c_mnp Ξ \[V\]; ∇²U2 − K̂U2 = −K̂·S_N.
     pub source: f64,
 }
 
@@ -49,11 +49,11 @@ pub enum SeriesQuantity {
     Dz,
     /// ∇²U2.
     Laplacian,
-    /// ∂x∇²U2 [paper Eq (43)].
+    /// ∂x∇²U2 \[paper Eq (43)\].
     DxLaplacian,
-    /// ∂y∇²U2 [paper Eq (44)].
+    /// ∂y∇²U2 \[paper Eq (44)\].
     DyLaplacian,
-    /// ∂z∇²U2 [paper Eq (45)].
+    /// ∂z∇²U2 \[paper Eq (45)\].
     DzLaplacian,
     /// S_N = Σ c_mnp Ξ.
     Source,
@@ -338,7 +338,7 @@ fn par_mat_mul(
         .for_each(|(mut o, r)| general_mat_mul(1.0, lhs, &r, 0.0, &mut o));
 }
 
-/// U[i,j,l] = Σ_m X[i,m] Σ_n Y[j,n] Σ_p Z[l,p] w[m,n,p], axis by axis.
+/// U\[i,j,l\] = Σ_m X\[i,m\] Σ_n Y\[j,n\] Σ_p Z\[l,p\] w\[m,n,p\], axis by axis.
 fn contract(
     tx: &Array2<f64>,
     ty: &Array2<f64>,

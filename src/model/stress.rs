@@ -1,4 +1,4 @@
-//! The stress σ_zz [paper Eqs (37)–(45)].
+//! The stress σ_zz \[paper Eqs (37)–(45)\].
 //!
 //! ```text
 //! σ = σ0 ∇_A C⁺ = (σ0/r̂)(r_M ∂x + r_ew ∂y + r_el ∂z) C⁺                (37), (39)
@@ -17,7 +17,7 @@ use crate::error::{finite, Result};
 use crate::field::Point;
 
 impl Model {
-    /// σ(x, y, z, t) [Pa·(σ0 units)] per the model's stress reading.
+    /// σ(x, y, z, t) \[Pa·(σ0 units)\] per the model's stress reading.
     ///
     /// ```
     /// use ipmc3d::field::Point;

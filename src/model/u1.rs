@@ -1,4 +1,4 @@
-//! U1, the hyperbolic part of the potential [paper Eq (21)].
+//! U1, the hyperbolic part of the potential \[paper Eq (21)\].
 //!
 //! ```text
 //! U1 = (V_I/2) · sinh(α̂1x)/sinh(α̂1h)
@@ -7,8 +7,8 @@
 //! ```
 //!
 //! with Z(z) per [`ZFactorReading`]. Every factor is evaluated in ratio form
-//! ([`Mode::ratios`]): the y-factor is [sinh α̂2(W − y) + sinh α̂2y]/sinh α̂2W, the
-//! corner-consistent z-factor [a_L sinh α̂3z + sinh α̂3(L − z)]/sinh α̂3L.
+//! ([`Mode::ratios`]): the y-factor is \[sinh α̂2(W − y) + sinh α̂2y\]/sinh α̂2W, the
+//! corner-consistent z-factor \[a_L sinh α̂3z + sinh α̂3(L − z)\]/sinh α̂3L.
 //! Each factor f obeys f″ = α²·f, so ∇²U1 = (α̂1² + α̂2² + α̂3²)·U1 = K̂·U1
 //! exactly by Eq (26) — the derivatives here are analytic.
 
@@ -34,7 +34,7 @@ pub struct U1 {
 }
 
 impl U1 {
-    /// U1 for input voltage `v` [V]; `p` validated.
+    /// U1 for input voltage `v` \[V\]; `p` validated.
     ///
     /// Fails with [`Error::Domain`] (Eq 21) when the reading has no real
     /// value: the printed z-factor c3·e^{α̂3z} is complex for α̂3² < 0 and
@@ -98,7 +98,7 @@ impl U1 {
         Ok((s, self.waves.x.slope().0 * c))
     }
 
-    /// Y(y) = [s(α̂2(W − y)) + s(α̂2y)]/s(α̂2W) and Y′(y).
+    /// Y(y) = \[s(α̂2(W − y)) + s(α̂2y)\]/s(α̂2W) and Y′(y).
     pub(crate) fn y_factor(&self, y: f64) -> Result<(f64, f64)> {
         let m = self.waves.y;
         let (s1, c1) = m.ratios(self.w - y, self.w, "21")?;
@@ -153,7 +153,7 @@ impl U1 {
     }
 
     /// ∫_{−h}^{h} x·X(x) dx, exact and overflow-safe:
-    /// 2[h·coth(α̂1h)/α̂1 − 1/α̂1²] (hyperbolic), 2[−h·cot(βh)/β + 1/β²]
+    /// 2\[h·coth(α̂1h)/α̂1 − 1/α̂1²\] (hyperbolic), 2\[−h·cot(βh)/β + 1/β²\]
     /// (continued), 2h²/3 (linear). Needed by M_zy of Eq (51).
     pub fn x_moment_integral(&self) -> Result<f64> {
         let m = self.waves.x;

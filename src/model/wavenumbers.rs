@@ -1,4 +1,4 @@
-//! The separation constants α̂1, α̂2, α̂3 [paper Eqs (23)–(26)].
+//! The separation constants α̂1, α̂2, α̂3 \[paper Eqs (23)–(26)\].
 //!
 //! ```text
 //! α̂2   = (μ/W)·ln(1 − 1/μ²)                                   (24)
@@ -17,11 +17,11 @@ use crate::params::{Derived, Params};
 /// The three modes of U1 at one value of a_L.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wavenumbers {
-    /// α̂1² [1/m²] (Eq 23).
+    /// α̂1² \[1/m²\] (Eq 23).
     pub alpha1_sq: f64,
-    /// α̂2 [1/m] (Eq 24); negative for every μ > 1.
+    /// α̂2 \[1/m\] (Eq 24); negative for every μ > 1.
     pub alpha2: f64,
-    /// α̂3² [1/m²] (Eq 25).
+    /// α̂3² \[1/m²\] (Eq 25).
     pub alpha3_sq: f64,
     /// The x-mode: sinh(α̂1 x) or its continuation.
     pub x: Mode,

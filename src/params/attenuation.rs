@@ -1,4 +1,4 @@
-//! The longitudinal surface-voltage attenuation a_L(V_I) [paper Eq (19)].
+//! The longitudinal surface-voltage attenuation a_L(V_I) \[paper Eq (19)\].
 //!
 //! The paper defines a_L only as "a continuous function of V_I(t) with values
 //! in (0, 1]" and never gives it. ipmc3d offers a constant (the default) and a
@@ -24,7 +24,7 @@ pub enum Attenuation {
         a0: f64,
         /// a_L as |V| → ∞ (in (0, 1]).
         a_inf: f64,
-        /// Voltage scale of the transition [V] (> 0).
+        /// Voltage scale of the transition \[V\] (> 0).
         v_ref: f64,
     },
 }
@@ -42,7 +42,7 @@ fn in_unit_interval(v: f64) -> bool {
 }
 
 impl Attenuation {
-    /// a_L at input voltage `v` [V].
+    /// a_L at input voltage `v` \[V\].
     pub fn at(&self, v: f64) -> f64 {
         match *self {
             Attenuation::Constant(a) => a,

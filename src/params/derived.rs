@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Params;
 
-/// Which moment of inertia to use in YI [paper Eq (60)].
+/// Which moment of inertia to use in YI \[paper Eq (60)\].
 ///
 /// Printed reading: I = ∫∫∫(x² + z²) dx dy dz ⇒ I = (2/3)h³WL. The stated
 /// result drops the z² term of its own integral and has units m⁵, not m⁴.
@@ -54,19 +54,19 @@ impl InertiaReading {
 /// Constants derived from validated parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Derived {
-    /// K̃ = (1 − C⁻ΔV)/(RT) [mol/J] [paper Eq (11)].
+    /// K̃ = (1 − C⁻ΔV)/(RT) \[mol/J\] \[paper Eq (11)\].
     pub k_tilde: f64,
-    /// K = F²C⁻d(1 − C⁻ΔV)/(RTκe) [1/s] [paper Eq (14)].
+    /// K = F²C⁻d(1 − C⁻ΔV)/(RTκe) \[1/s\] \[paper Eq (14)\].
     pub k: f64,
-    /// a = √(F²C⁻(1 − C⁻ΔV)/(RTκe)) [1/m] [paper Eq (18)].
+    /// a = √(F²C⁻(1 − C⁻ΔV)/(RTκe)) \[1/m\] \[paper Eq (18)\].
     pub a: f64,
-    /// θ = 1/W [1/m] (below Eq 25).
+    /// θ = 1/W \[1/m\] (below Eq 25).
     pub theta: f64,
     /// K̂ [1/m²]: the given value, or a² by default.
     pub k_hat: f64,
     /// λ [1/s]: the given value, or K − d·K̂ by default.
     pub lambda: f64,
-    /// r̂ = √(r_M² + r_ew² + r_el²) [paper Eq (38)].
+    /// r̂ = √(r_M² + r_ew² + r_el²) \[paper Eq (38)\].
     pub r_hat: f64,
 }
 
@@ -89,7 +89,7 @@ impl Derived {
         }
     }
 
-    /// Debye length 1/a [m].
+    /// Debye length 1/a \[m\].
     pub fn debye_length(&self) -> f64 {
         1.0 / self.a
     }

@@ -36,49 +36,49 @@ pub const MAX_HARMONICS: usize = 256;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
-    /// Faraday constant F [C/mol] (Table 1).
+    /// Faraday constant F \[C/mol\] (Table 1).
     #[serde(rename = "F")]
     pub faraday: f64,
-    /// Gas constant R [J/(mol·K)] (Table 1).
+    /// Gas constant R \[J/(mol·K)\] (Table 1).
     #[serde(rename = "R")]
     pub gas_constant: f64,
-    /// Absolute temperature T [K] (Table 1).
+    /// Absolute temperature T \[K\] (Table 1).
     #[serde(rename = "T")]
     pub temperature: f64,
-    /// Effective dielectric constant κe [F/m] (Table 1).
+    /// Effective dielectric constant κe \[F/m\] (Table 1).
     pub kappa_e: f64,
-    /// Anion concentration C⁻ [mol/m³] (Table 1).
+    /// Anion concentration C⁻ \[mol/m³\] (Table 1).
     #[serde(rename = "C_minus")]
     pub c_minus: f64,
-    /// Ionic diffusivity d [m²/s] (Table 1).
+    /// Ionic diffusivity d \[m²/s\] (Table 1).
     pub d: f64,
-    /// Volumetric change ΔV [m³/mol] (Eq 6; 0 for the Table 1 scales).
+    /// Volumetric change ΔV \[m³/mol\] (Eq 6; 0 for the Table 1 scales).
     #[serde(rename = "delta_V")]
     pub delta_v: f64,
-    /// Young's modulus Y [Pa] (Table 1).
+    /// Young's modulus Y \[Pa\] (Table 1).
     #[serde(rename = "Y")]
     pub young: f64,
-    /// Half-thickness h [m] (Table 1: 0.0889 mm).
+    /// Half-thickness h \[m\] (Table 1: 0.0889 mm).
     pub h: f64,
-    /// Width W [m] (Table 1).
+    /// Width W \[m\] (Table 1).
     #[serde(rename = "W")]
     pub w: f64,
-    /// Length L [m] (Table 1).
+    /// Length L \[m\] (Table 1).
     #[serde(rename = "L")]
     pub l: f64,
     /// μ of Eqs (23)–(24), must exceed 1 (Table 2).
     pub mu: f64,
-    /// Separation constant K̂ [1/m²] of Eqs (23), (26), (27); `null` = a².
+    /// Separation constant K̂ \[1/m²\] of Eqs (23), (26), (27); `null` = a².
     #[serde(rename = "K_hat")]
     pub k_hat: Option<f64>,
-    /// Amplitude k1 of Eq (20) [dimensionless].
+    /// Amplitude k1 of Eq (20) \[dimensionless\].
     pub k1: f64,
-    /// Decay rate λ [1/s] of Eq (20); `null` = K − d·K̂.
+    /// Decay rate λ \[1/s\] of Eq (20); `null` = K − d·K̂.
     pub lambda: Option<f64>,
     /// Attenuation a_L(V_I) of Eq (19).
     #[serde(rename = "a_L")]
     pub a_l: Attenuation,
-    /// Υ1 … Υ8 of Eq (29) (units make each term of Ψ a potential [V]).
+    /// Υ1 … Υ8 of Eq (29) (units make each term of Ψ a potential \[V\]).
     #[serde(rename = "Upsilon")]
     pub upsilon: [f64; 8],
     /// γ1 … γ3 of Eq (29).
@@ -107,11 +107,11 @@ pub struct Params {
     pub upsilon_hat_6: f64,
     /// k_f of Eq (68) (Table 2).
     pub k_f: f64,
-    /// τ_f [s] of Eq (68) (Table 2).
+    /// τ_f \[s\] of Eq (68) (Table 2).
     pub tau_f: f64,
     /// k_g of Eq (69) (Table 2).
     pub k_g: f64,
-    /// τ_g [s] of Eq (69) (Table 2).
+    /// τ_g \[s\] of Eq (69) (Table 2).
     pub tau_g: f64,
 }
 

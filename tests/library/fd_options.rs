@@ -1,0 +1,153 @@
+//! Input checks of the FD driver (typed errors naming the key and the rule)
+//! and the probe output.
+
+use ipmc3d::fd::manufactured::Mms;
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, ProbePoint, RunOptions, Scheme, SolverChoice};
+use ipmc3d::field::{Field, Point};
+use ipmc3d::linalg::Preconditioner;
+use ipmc3d::params::Params;
+use ipmc3d::signal::VoltageInput;
+
+fn base() -> RunOptions {
+    RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt: 0.01,
+        output_times: vec![0.0, 0.05],
+        probes: vec![],
+        solver: SolverChoice::Separable,
+    }
+}
+
+#[test]
+fn integrate_rejects_bad_options_with_key() {
+    let p = Mms::unit_params(1.0, 1.0);
+    let f = Mms::new(&p, [1.0, 1.0, 1.0], [0.1, 0.2, 0.3], 0.0);
+    let g = Grid::uniform(&p, [6, 6, 6]).unwrap();
+    let fam = BoundaryFamily::Verification { field: &f };
+    let cases: Vec<(RunOptions, &str)> = vec![
+        (RunOptions { dt: -1.0, ..base() }, "`dt`"),
+        (
+            RunOptions {
+                dt: f64::NAN,
+                ..base()
+            },
+            "`dt`",
+        ),
+        (
+            RunOptions {
+                output_times: vec![0.015],
+                ..base()
+            },
+            "output_times[0]",
+        ),
+        (
+            RunOptions {
+                output_times: vec![0.05, 0.02],
+                ..base()
+            },
+            "increasing",
+        ),
+        (
+            RunOptions {
+                output_times: vec![],
+                ..base()
+            },
+            "output_times",
+        ),
+        (
+            RunOptions {
+                probes: vec![ProbePoint {
+                    name: "out".into(),
+                    x: 0.7,
+                    y: 0.5,
+                    z: 0.5,
+                }],
+                ..base()
+            },
+            "probes[0] (out)",
+        ),
+        (
+            RunOptions {
+                solver: SolverChoice::Pcg {
+                    preconditioner: Preconditioner::Line,
+                    tol: 0.0,
+                    max_iter: 10,
+                },
+                ..base()
+            },
+            "solver.tol",
+        ),
+    ];
+    for (o, key) in cases {
+        let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();
+        assert!(e.contains(key), "expected {key} in: {e}");
+    }
+    // A grid on another box is refused.
+    let other = Params {
+        h: 0.25,
+        ..p.clone()
+    };
+    let g2 = Grid::uniform(&other, [6, 6, 6]).unwrap();
+    let e = integrate(&g2, &p, fam, &base()).unwrap_err().to_string();
+    assert!(e.contains("grid.x"), "{e}");
+    // A bad input signal of the physical family is refused.
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Sine {
+            amplitude: 1.0,
+            frequency: -1.0,
+            phase: 0.0,
+        },
+        attenuate: false,
+    };
+    let e = integrate(&g, &p, fam, &base()).unwrap_err().to_string();
+    assert!(e.contains("input.frequency"), "{e}");
+    // PCG is not offered for the coupled physical stage.
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: 1.0 },
+        attenuate: false,
+    };
+    let o = RunOptions {
+        solver: SolverChoice::Pcg {
+            preconditioner: Preconditioner::Line,
+            tol: 1e-10,
+            max_iter: 10,
+        },
+        ..base()
+    };
+    let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();
+    assert!(
+        e.contains("physical family") && e.contains("separable"),
+        "{e}"
+    );
+}
+
+#[test]
+fn integrate_probes_track_the_field() {
+    let p = Mms::unit_params(1.0, 1.0);
+    let f = Mms::new(&p, [1.0, 1.5, 2.0], [0.1, 0.2, 0.3], 3.0);
+    let g = Grid::uniform(&p, [24, 24, 24]).unwrap();
+    let o = RunOptions {
+        probes: vec![ProbePoint {
+            name: "a".into(),
+            x: 0.123,
+            y: 0.456,
+            z: 0.789,
+        }],
+        ..base()
+    };
+    let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
+    assert_eq!(s.times, vec![0.0, 0.05]);
+    assert_eq!(s.stats.steps, 5);
+    let pr = &s.probes[0];
+    for (n, &t) in s.times.iter().enumerate() {
+        let want = f.phi(Point::new(0.123, 0.456, 0.789, t));
+        // Trilinear interpolation error ≈ Δ²|∇²φ|/8 ≈ (1/24)²·7.5·0.3/8 ≈ 5e-4, plus O(Δ²) FD error.
+        assert!(
+            (pr.phi[n] - want).abs() < 2e-3,
+            "t = {t}: {} vs {want}",
+            pr.phi[n]
+        );
+    }
+    let json = serde_json::to_string(&s.stats).unwrap();
+    assert!(json.contains("\"steps\":5"), "{json}");
+}

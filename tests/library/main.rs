@@ -1,0 +1,21 @@
+//! The library's integration tests: one test binary (convergence, cross-engine
+//! and exactness checks of the numerics in `src/`).
+
+mod beam_closed_form;
+mod beam_integrator;
+mod beam_moment;
+mod beam_reference;
+mod beam_z_form;
+mod fd_axes;
+mod fd_mms;
+mod fd_model;
+mod fd_options;
+mod fd_physical;
+mod fd_solvers;
+mod fd_stiffness;
+mod fd_time;
+mod series_common;
+mod series_derivatives;
+mod series_identities;
+mod series_integrals;
+mod series_projection;

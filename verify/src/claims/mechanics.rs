@@ -1,0 +1,117 @@
+//! Claims about stress, moment and inertia \[paper Eqs (39)–(60)\].
+
+use super::{Claim, LedgerInputs, IDENTITY_TOL};
+use crate::error::Result;
+use ipmc3d::field::Point;
+use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
+use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::reading::{StressReading, ZFactorReading};
+use ipmc3d::params::{InertiaReading, Params};
+use ipmc3d::signal::VoltageInput;
+
+/// max relative difference of −(κeσ0/F r̂)·M1zy (Eq 52–53) from Eq (51) over z.
+fn eq53_error(p: &Params, v: f64, z_factor: ZFactorReading, reading: Eq53Reading) -> Result<f64> {
+    let m = Model::new(
+        p,
+        VoltageInput::Constant { value: v },
+        ModelOptions {
+            z_factor,
+            ..ModelOptions::default()
+        },
+    )?;
+    let pm = PaperMoment::new(p, m.derived(), reading);
+    let mut worst: f64 = 0.0;
+    for z in [0.05 * p.l, 0.3 * p.l, 0.6 * p.l, 0.95 * p.l] {
+        let exact = m.moment_separable(z, 0.0)?;
+        let printed = -pm.prefactor() * pm.m1(z, v)?;
+        worst = worst.max((printed - exact).abs() / exact.abs());
+    }
+    Ok(worst)
+}
+
+pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
+    let p = &inp.params;
+    let v = inp.input.peak().max(1e-3);
+    let mut out = Vec::new();
+
+    // Eq (41) vs Eqs (39)–(40), at k1 = 2, λ = 1/s so the factor k1·e^{−λt} shows.
+    let q = Params {
+        k1: 2.0,
+        lambda: Some(1.0),
+        ..p.clone()
+    };
+    let m = Model::new(&q, VoltageInput::Constant { value: v }, inp.options)?;
+    let pt = Point::new(0.5 * p.h, 0.4 * p.w, 0.5 * p.l, 0.5);
+    let printed = m.sigma_with(pt, StressReading::Printed)?;
+    let from39 = m.sigma_with(pt, StressReading::FromEq39)?;
+    out.push(Claim::measured(
+        "eq41_vs_eq39",
+        "39, 40, 41",
+        "σ of Eq (41) is σ0·∇_A C⁺ of Eqs (39)–(40) with φ of Eq (20)",
+        (printed - from39).abs() / from39.abs(),
+        IDENTITY_TOL,
+        format!(
+            "at k1 = 2, λ = 1/s, t = 0.5 s: Eq (41) omits k1·e^{{−λt}} = {:.4}; the two agree only when k1·e^{{−λt}} = 1",
+            m.time_factor(0.5)
+        ),
+    ));
+
+    // Eq (53) vs Eq (51): U1 part only (Ψ = 0).
+    let no_psi = Params {
+        upsilon: [0.0; 8],
+        gamma: [0.0; 3],
+        ..p.clone()
+    };
+    for (z_factor, reading) in [
+        (ZFactorReading::Eq53Consistent, Eq53Reading::Printed),
+        (ZFactorReading::Eq53Consistent, Eq53Reading::WithH),
+        (ZFactorReading::Printed, Eq53Reading::WithH),
+        (ZFactorReading::CornerConsistent, Eq53Reading::WithH),
+    ] {
+        out.push(Claim::measured(
+            &format!("eq53_vs_eq51_{}_zfactor_{}", reading.name(), z_factor.name()),
+            "21, 51, 52, 53",
+            "M1zy of Eq (53) is Eq (51) integrated with σ of Eq (41)",
+            eq53_error(&no_psi, v, z_factor, reading)?,
+            1e-9,
+            format!(
+                "max relative difference over 4 z of Eq (52)'s M1 term ({} x-factor) from the exact Eq (51) for the {} z-factor of Eq (21), V = {v} V",
+                reading.name(),
+                z_factor.name()
+            ),
+        ));
+    }
+
+    // Eq (55)–(58) vs Eq (52).
+    let pm = PaperMoment::new(p, &p.derived()?, Eq53Reading::Printed);
+    let t = 2.0;
+    let (a, b) = (pm.eq55(0.5 * p.l, t, v)?, pm.eq52(0.5 * p.l, v)?);
+    out.push(Claim::measured(
+        "eq55_vs_eq52",
+        "52, 55, 56, 57, 58",
+        "Eq (55) with Eqs (56)–(58) restates M_zy of Eq (52)",
+        (a - b).abs() / b.abs(),
+        IDENTITY_TOL,
+        format!(
+            "at t = {t} s: Eq (55)/Eq (52) = {:.6}; Eqs (56)–(58) carry an extra factor t",
+            a / b
+        ),
+    ));
+
+    // Eq (60).
+    let printed = InertiaReading::Eq60Printed.inertia(p.h, p.w, p.l);
+    let integral = InertiaReading::Eq60Integral.inertia(p.h, p.w, p.l);
+    let standard = InertiaReading::Standard.inertia(p.h, p.w, p.l);
+    out.push(Claim::measured(
+        "eq60_integral_vs_result",
+        "60",
+        "∫∫∫(x² + z²) dx dy dz = (2/3)h³WL",
+        (integral - printed).abs() / printed,
+        IDENTITY_TOL,
+        format!(
+            "the z² term contributes (2/3)hWL³ = (L/h)² ≈ {:.3e} times the stated result; the stated result (units m⁵) is L × the section's W(2h)³/12 = {standard:.4e} m⁴",
+            (p.l / p.h).powi(2)
+        ),
+    ));
+    Ok(out)
+}

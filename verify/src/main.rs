@@ -1,0 +1,199 @@
+//! `verify`: runs the ipmc3d verification scenes and writes
+//! `results/<scene>/report.json` with PNG plots beside it.
+//!
+//! Exit status: 0 when every check of every scene passes, 1 when a check
+//! failed or a stage errored, 2 for bad input (a scene file that does not
+//! parse or is out of range — nothing is written for it).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
+
+/// Verification harness for the closed-form 3D IPMC model of Annabestani et al.
+///
+/// Without arguments, runs every scene in verify/scenes/ (see
+/// verify/scenes/README.md for the schema) and writes results/SCENE/.
+#[derive(Parser, Debug)]
+#[command(name = "verify", version, about, long_about = None)]
+struct Cli {
+    /// Run only this scene file (JSON).
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
+    /// Output directory; each scene writes DIR/SCENE/ (report.json and PNGs).
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+    /// List the scenes (name, stages, file) and exit.
+    #[arg(long)]
+    list: bool,
+    /// Worker threads for the parallel kernels (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Smoke run: apply each scene's "quick" patch (coarser grids, fewer harmonics).
+    #[arg(long)]
+    quick: bool,
+    /// Directory of scene files used when --scene is not given.
+    #[arg(long, value_name = "DIR", default_value = "verify/scenes")]
+    scenes: PathBuf,
+}
+
+fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let rd = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: cannot list scenes: {e}", dir.display()))?;
+    let mut files: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(format!("{}: no *.json scene files", dir.display()));
+    }
+    Ok(files)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads 0: allowed 1 or more");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            eprintln!("error: --threads {n}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    let files = match &cli.scene {
+        Some(f) => vec![f.clone()],
+        None => match scene_files(&cli.scenes) {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    // Load and validate every scene before running any: bad input writes nothing.
+    let mut scenes: Vec<(PathBuf, Scene)> = Vec::new();
+    let mut bad = false;
+    for f in &files {
+        match load_scene(f, cli.quick) {
+            Ok(s) => scenes.push((f.clone(), s)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                bad = true;
+            }
+        }
+    }
+    // Two scenes with one name would write into one results directory.
+    for (i, (fa, a)) in scenes.iter().enumerate() {
+        if let Some((fb, _)) = scenes[..i].iter().find(|(_, b)| b.name == a.name) {
+            eprintln!(
+                "error: {}: at `name`: {:?} is already the name of {}; scene names must be unique (they name results/<name>/)",
+                fa.display(),
+                a.name,
+                fb.display()
+            );
+            bad = true;
+        }
+    }
+    if bad {
+        return ExitCode::from(2);
+    }
+    if cli.list {
+        for (f, s) in &scenes {
+            let stages: Vec<&str> = s.stages.iter().map(|st| st.name()).collect();
+            println!("{:<20} {:<40} {}", s.name, stages.join(","), f.display());
+        }
+        return ExitCode::SUCCESS;
+    }
+    let mut rows: Vec<(String, ipmc3d_verify::report::Check)> = Vec::new();
+    let mut failed = false;
+    let mut totals = Vec::new();
+    for (_, scene) in &scenes {
+        let bar = ProgressBar::with_draw_target(
+            Some(scene.stages.len() as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>16} [{bar:20}] {pos}/{len} {msg} ({elapsed})")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_prefix(scene.name.clone());
+        bar.enable_steady_tick(Duration::from_millis(200));
+        let t0 = Instant::now();
+        let outcome = run_scene(scene, &cli.out, &|stage| {
+            bar.set_message(stage.to_string());
+            bar.inc(if bar.message().is_empty() { 0 } else { 1 });
+        });
+        bar.finish_and_clear();
+        match outcome {
+            Ok(o) => {
+                if !o.report.all_pass() {
+                    failed = true;
+                }
+                for e in &o.report.errors {
+                    eprintln!("{}: stage {} failed: {}", scene.name, e.stage, e.message);
+                }
+                totals.push((
+                    scene.name.clone(),
+                    t0.elapsed().as_secs_f64(),
+                    o.report_file.display().to_string(),
+                ));
+                for c in o.report.checks {
+                    rows.push((scene.name.clone(), c));
+                }
+            }
+            Err(e) => {
+                eprintln!("{}: {e}", scene.name);
+                failed = true;
+            }
+        }
+    }
+    println!(
+        "{:<18} {:<52} {:>12} {:>12} {:>5}",
+        "scene", "check", "value", "limit", "pass"
+    );
+    for (scene, c) in &rows {
+        let v = c.value.map_or("-".to_string(), |v| format!("{v:.4e}"));
+        let l = c.limit.map_or("-".to_string(), |v| format!("{v:.1e}"));
+        println!(
+            "{:<18} {:<52} {:>12} {:>12} {:>5}",
+            scene,
+            truncate(&c.name, 52),
+            v,
+            l,
+            if c.pass { "ok" } else { "FAIL" }
+        );
+    }
+    println!();
+    for (name, secs, file) in &totals {
+        println!("{name:<18} {secs:>8.2} s  {file}");
+    }
+    let fails = rows.iter().filter(|(_, c)| !c.pass).count();
+    println!(
+        "{} checks, {} passed, {} failed",
+        rows.len(),
+        rows.len() - fails,
+        fails
+    );
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        s.to_string()
+    } else {
+        s.chars().take(n - 1).collect::<String>() + "…"
+    }
+}

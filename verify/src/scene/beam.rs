@@ -1,0 +1,320 @@
+//! The `beam` stage: the elastica against exact references, the tolerance
+//! sweep, the paper's closed form against Eq (63), and tip trajectories
+//! driven by the model's moment.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::ctx::Ctx;
+use super::schema::BeamCase;
+use crate::error::Result;
+use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use ipmc3d::beam::closed_form::PaperOmega;
+use ipmc3d::beam::reference::{circular_arc_tip, tip_load_elastica};
+use ipmc3d::beam::{
+    shoot_tip_load, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate,
+    Tabulated, Tolerance, Uniform,
+};
+use ipmc3d::model::paper_moment::PaperMoment;
+use ipmc3d::model::potential::Model;
+use ipmc3d::signal::VoltageInput;
+
+/// Check names this stage produces.
+pub const CHECKS: &[&str] = &[
+    "beam_arc_*",
+    "beam_tip_load_*",
+    "beam_tolerance_*",
+    "beam_closed_form_*",
+    "beam_trajectory_*",
+    "beam_yi_*",
+];
+
+#[derive(Serialize)]
+struct TrajRow {
+    input: String,
+    t: f64,
+    v: f64,
+    tip_eq51: Option<f64>,
+    tip_eq52: Option<f64>,
+    tip_eq71: Option<f64>,
+    refusal_eq71: Option<String>,
+}
+
+/// Runs the stage.
+pub fn run(ctx: &mut Ctx) -> Result<()> {
+    let s = ctx.scene;
+    let p = &s.params;
+    let beam = Beam::from_params(p, s.beam.inertia)?;
+    for r in ipmc3d::params::InertiaReading::ALL {
+        ctx.check(
+            &format!("beam_yi_{}", r.name()),
+            p.young * r.inertia(p.h, p.w, p.l),
+            format!(
+                "YI with I of Eq (60) read as {} [N·m² for the standard reading]",
+                r.name()
+            ),
+        );
+    }
+    let tol = Tolerance::new(s.beam.tolerance)?;
+    for case in &s.beam.cases {
+        match case {
+            BeamCase::UniformMoment { kappa_l } => uniform(ctx, &beam, kappa_l, &tol)?,
+            BeamCase::TipLoad { alpha } => tip_load(ctx, alpha, &tol)?,
+            BeamCase::ToleranceSweep { tolerances } => sweep(ctx, tolerances)?,
+            BeamCase::ClosedForm { times, moment } => closed_form(ctx, &beam, times, *moment)?,
+            BeamCase::Trajectory { times, inputs } => trajectory(ctx, &beam, times, inputs)?,
+        }
+    }
+    Ok(())
+}
+
+fn uniform(ctx: &mut Ctx, beam: &Beam, kappa_l: &[f64], tol: &Tolerance) -> Result<()> {
+    let mut worst: f64 = 0.0;
+    let mut worst_z: f64 = 0.0;
+    for &kl in kappa_l {
+        let kappa = kl / beam.length;
+        let m = Uniform::new(kappa * beam.yi)?;
+        let shape = solve_arc_length(beam, &m, MomentCoordinate::MaterialArcLength, tol)?;
+        let (x, z, _) = circular_arc_tip(kappa, beam.length);
+        let scale = beam.length;
+        worst = worst.max(((shape.tip_x - x).abs() + (shape.tip_z - z).abs()) / scale);
+        if kl < std::f64::consts::FRAC_PI_2 * 0.99 {
+            let zf = solve_z_form(beam, &m, MomentCoordinate::DeformedZ, tol)?;
+            worst_z = worst_z.max((zf.tip_x - x).abs() / scale);
+        }
+    }
+    ctx.check(
+        "beam_arc_error",
+        worst,
+        format!(
+            "max (|Δx| + |Δz|)/L of the arc-length tip against the exact arc over κL = {kappa_l:?}"
+        ),
+    );
+    ctx.check(
+        "beam_arc_z_form_error",
+        worst_z,
+        "max |Δx|/L of the z form (Eqs 63, 71–72) against the exact arc, κL < π/2",
+    );
+    Ok(())
+}
+
+fn tip_load(ctx: &mut Ctx, alpha: &[f64], tol: &Tolerance) -> Result<()> {
+    let beam = Beam::new(1.0, 1.0)?;
+    let mut rows = Vec::new();
+    let mut worst: f64 = 0.0;
+    for &a in alpha {
+        let sol = shoot_tip_load(&beam, None, a, tol)?;
+        let exact = tip_load_elastica(a)?;
+        let e = (sol.shape.tip_x - exact.x_over_l)
+            .abs()
+            .max((sol.shape.tip_z - exact.z_over_l).abs());
+        worst = worst.max(e);
+        rows.push(serde_json::json!({"alpha": a, "x_over_l": sol.shape.tip_x, "exact_x_over_l": exact.x_over_l, "z_over_l": sol.shape.tip_z, "exact_z_over_l": exact.z_over_l, "iterations": sol.iterations, "residual": sol.residual}));
+    }
+    ctx.check(
+        "beam_tip_load_error",
+        worst,
+        "max |Δ|/L of the shooting tip against the elliptic-integral elastica [Bisshopp1945]",
+    );
+    ctx.series("beam", "tip_load", &rows)
+}
+
+fn sweep(ctx: &mut Ctx, tolerances: &[f64]) -> Result<()> {
+    let beam = Beam::new(1.0, 1.0)?;
+    let m = Uniform::new(2.0)?; // κL = 2
+    let (x, _, _) = circular_arc_tip(2.0, 1.0);
+    let mut errs = Vec::new();
+    let mut secs = Vec::new();
+    for &t in tolerances {
+        let tol = Tolerance::new(t)?;
+        let t0 = Instant::now();
+        let shape = solve_arc_length(&beam, &m, MomentCoordinate::MaterialArcLength, &tol)?;
+        secs.push(t0.elapsed().as_secs_f64());
+        errs.push((shape.tip_x - x).abs().max(1e-17));
+    }
+    let monotone = errs.windows(2).all(|w| w[1] <= w[0] * 1.5);
+    ctx.check_holds(
+        "beam_tolerance_monotone",
+        monotone,
+        format!("tip error vs requested tolerance {tolerances:?}: {errs:?}"),
+    );
+    ctx.series(
+        "beam",
+        "tolerance_sweep",
+        &serde_json::json!({"tolerance": tolerances, "error": errs, "seconds": secs}),
+    )?;
+    let spec = LinesSpec {
+        title: "Elastica tip error vs requested tolerance (κL = 2)".into(),
+        x_label: "relative tolerance".into(),
+        y_label: "|x_tip − exact| / L".into(),
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series: vec![LineSeries::new(
+            "Dormand–Prince 5(4), arc length",
+            tolerances.to_vec(),
+            errs,
+        )],
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("beam_tolerance.png");
+    lines(&path, &spec)
+}
+
+fn closed_form(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result<()> {
+    let s = ctx.scene;
+    let m = Uniform::new(moment)?;
+    let mut rows = Vec::new();
+    for &t in times {
+        match PaperOmega::new(&s.params, beam.yi, &m, s.beam.m_reading, t)
+            .and_then(|w| w.check(beam.length, 32))
+        {
+            Ok(c) => {
+                let rel = c.max_residual / c.curvature_scale.max(f64::MIN_POSITIVE);
+                rows.push(serde_json::json!({"t": t, "eq63_relative_residual": rel, "omega0": c.omega0, "slope0": c.slope0}));
+                ctx.check(&format!("beam_closed_form_eq63_t{t}"), rel, format!("max |ω″ − (M/YI)(1 + ω′²)^{{3/2}}|/(M/YI) of Eq (64) ({} reading of m); clamp ω(0) = {:.3e}, ω′(0) = {:.3e}", s.beam.m_reading.name(), c.omega0, c.slope0));
+            }
+            Err(e) => {
+                rows.push(serde_json::json!({"t": t, "refused": e.to_string()}));
+                ctx.check_holds(
+                    &format!("beam_closed_form_refused_t{t}"),
+                    true,
+                    format!("typed refusal: {e}"),
+                );
+            }
+        }
+    }
+    ctx.series("beam", "closed_form", &rows)
+}
+
+fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]) -> Result<()> {
+    let s = ctx.scene;
+    let p = &s.params;
+    let inputs: Vec<VoltageInput> = if inputs.is_empty() {
+        vec![s.input]
+    } else {
+        inputs.to_vec()
+    };
+    let tol = Tolerance::new(s.beam.tolerance)?;
+    let zs: Vec<f64> = (0..=32).map(|i| p.l * i as f64 / 32.0).collect();
+    let mut rows = Vec::new();
+    let mut lines_out = Vec::new();
+    for input in &inputs {
+        let name = input_name(input);
+        let model = Model::new(p, *input, s.model)?;
+        let printed = PaperMoment::new(p, model.derived(), s.model.eq53);
+        for &t in times {
+            let v = input.at(t);
+            let eq51: Vec<f64> = zs
+                .iter()
+                .map(|&z| model.moment_separable(z, t))
+                .collect::<ipmc3d::Result<_>>()?;
+            let tip51 = Tabulated::new(zs.clone(), eq51, Interpolation::CubicNatural)
+                .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
+                .map(|sh| sh.tip_x)
+                .ok();
+            let eq52: ipmc3d::Result<Vec<f64>> = zs.iter().map(|&z| printed.eq52(z, v)).collect();
+            let tip52 = eq52
+                .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural))
+                .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
+                .map(|sh| sh.tip_x)
+                .ok();
+            let eq52_table = zs
+                .iter()
+                .map(|&z| printed.eq52(z, v))
+                .collect::<ipmc3d::Result<Vec<f64>>>()
+                .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural));
+            let (tip71, refusal) = match eq52_table.and_then(|m| {
+                PaperOmega::new(p, beam.yi, &m, s.beam.m_reading, t)
+                    .and_then(|w| w.tip_eq71(beam.length))
+            }) {
+                Ok((_, d)) => (Some(d), None),
+                Err(e) => (None, Some(e.to_string())),
+            };
+            rows.push(TrajRow {
+                input: name.clone(),
+                t,
+                v,
+                tip_eq51: tip51,
+                tip_eq52: tip52,
+                tip_eq71: tip71,
+                refusal_eq71: refusal,
+            });
+        }
+        let r: Vec<&TrajRow> = rows.iter().filter(|r| r.input == name).collect();
+        let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
+        let pick = |f: fn(&TrajRow) -> Option<f64>| {
+            r.iter()
+                .map(|x| f(x).unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>()
+        };
+        let mut a = LineSeries::new(
+            format!("{name}: shooting, M of Eq 51"),
+            tt.clone(),
+            pick(|x| x.tip_eq51),
+        );
+        a.markers = false;
+        let mut b = LineSeries::new(
+            format!("{name}: shooting, M of Eq 52 (printed)"),
+            tt.clone(),
+            pick(|x| x.tip_eq52),
+        );
+        b.markers = false;
+        b.dashed = true;
+        let c = LineSeries::new(
+            format!("{name}: closed form Eqs 64–72"),
+            tt,
+            pick(|x| x.tip_eq71),
+        );
+        lines_out.extend([a, b, c]);
+        let refused = r.iter().filter(|x| x.refusal_eq71.is_some()).count();
+        ctx.check(
+            &format!("beam_trajectory_{name}_closed_form_refused"),
+            refused as f64,
+            format!(
+                "times (of {}) at which Eqs 64–72 have no real value; first reason: {}",
+                r.len(),
+                r.iter()
+                    .find_map(|x| x.refusal_eq71.clone())
+                    .unwrap_or_default()
+            ),
+        );
+        let peak = r
+            .iter()
+            .filter_map(|x| x.tip_eq51)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        ctx.check(
+            &format!("beam_trajectory_{name}_peak_tip_eq51"),
+            peak,
+            "peak |tip deflection| [m] driven by the model's moment (Eq 51)",
+        );
+    }
+    let spec = LinesSpec {
+        title: format!(
+            "Tip trajectories ({}; YI = {:.3e})",
+            s.beam.coordinate.name(),
+            beam.yi
+        ),
+        x_label: "t [s]".into(),
+        y_label: "tip deflection [m]".into(),
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series: lines_out,
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("tip_trajectories.png");
+    lines(&path, &spec)?;
+    ctx.series("beam", "tip_trajectories", &rows)
+}
+
+/// Short name of an input kind, for check names and legends.
+pub fn input_name(v: &VoltageInput) -> String {
+    match v {
+        VoltageInput::Constant { .. } => "constant",
+        VoltageInput::Step { .. } => "step",
+        VoltageInput::Sine { .. } => "sine",
+        VoltageInput::Chirp { .. } => "chirp",
+        VoltageInput::Prbs { .. } => "prbs",
+    }
+    .to_string()
+}

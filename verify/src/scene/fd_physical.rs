@@ -1,0 +1,231 @@
+//! The physical family of the `fd` stage: blocking electrodes at ±V_I(t)/2
+//! on the paper's (stiff) parameters, compared with the model, and the
+//! FD field's bending moment driving the elastica.
+
+use ndarray::Array3;
+use serde::Serialize;
+
+use super::ctx::Ctx;
+use super::fd::error_maps as fd_error_maps;
+use crate::error::{finite, Result};
+use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::model::potential::Model;
+
+#[derive(Serialize)]
+struct TipRow {
+    input: String,
+    t: f64,
+    v: f64,
+    charge: f64,
+    tip_fd: Option<f64>,
+    tip_model: Option<f64>,
+}
+
+/// ∂u/∂c along axis `axis` on nonuniform nodes (2nd-order central inside,
+/// one-sided at the ends).
+fn derivative(u: &Array3<f64>, c: &[f64], axis: usize, idx: [usize; 3]) -> f64 {
+    let n = c.len();
+    let at = |m: usize| {
+        let mut q = idx;
+        q[axis] = m;
+        u[q]
+    };
+    let i = idx[axis];
+    if i == 0 {
+        (at(1) - at(0)) / (c[1] - c[0])
+    } else if i == n - 1 {
+        (at(n - 1) - at(n - 2)) / (c[n - 1] - c[n - 2])
+    } else {
+        let (hm, hp) = (c[i] - c[i - 1], c[i + 1] - c[i]);
+        (hm * hm * (at(i + 1) - at(i)) + hp * hp * (at(i) - at(i - 1))) / (hm * hp * (hm + hp))
+    }
+}
+
+/// M_zy(z_k) \[N·m\] of the FD field: Eq (51) with σ of Eqs (37), (39), (40)
+/// from ψ_FD (∇ψ by differences, the section integral by the dual-cell volumes).
+pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f64>> {
+    let p = model.params();
+    let pre = -p.kappa_e * p.sigma_0 / (p.faraday * model.derived().r_hat);
+    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+    let (vx, vy) = (grid.x.volumes(), grid.y.volumes());
+    let mut out = Vec::with_capacity(zs.len());
+    for k in 0..zs.len() {
+        let mut m = 0.0;
+        for (j, wy) in vy.iter().enumerate() {
+            for (i, (wx, x)) in vx.iter().zip(xs).enumerate() {
+                let q = [i, j, k];
+                let dot = p.r_m * derivative(psi, xs, 0, q)
+                    + p.r_ew * derivative(psi, ys, 1, q)
+                    + p.r_el * derivative(psi, zs, 2, q);
+                m += wx * wy * x * pre * dot;
+            }
+        }
+        out.push(finite("fd", "M_zy of the FD field", m)?);
+    }
+    Ok(out)
+}
+
+/// The elastica tip for a tabulated moment, or `None` (with the reason recorded) if refused.
+fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) -> Option<f64> {
+    let tol = Tolerance::new(ctx.scene.beam.tolerance).ok()?;
+    let r = Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural)
+        .and_then(|table| solve_arc_length(beam, &table, ctx.scene.beam.coordinate, &tol));
+    match r {
+        Ok(shape) => Some(shape.tip_x),
+        Err(e) => {
+            ctx.report
+                .push_error(&format!("fd.tip_{what} at t = {t} s"), &e.into());
+            None
+        }
+    }
+}
+
+/// Σ V ψ and Σ V |ψ| over the grid.
+fn charge(grid: &Grid, u: &Array3<f64>) -> (f64, f64) {
+    let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
+    let (mut q, mut a) = (0.0, 0.0);
+    for ((i, j, k), v) in u.indexed_iter() {
+        let w = vx[i] * vy[j] * vz[k];
+        q += w * v;
+        a += w * v.abs();
+    }
+    (q, a)
+}
+
+/// Runs the physical family, once per input (`fd.inputs`, default the scene's).
+pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
+    let s = ctx.scene;
+    let p = &s.params;
+    let fd = &s.fd;
+    let cells = fd.grids[fd.grids.len() - 1];
+    let grid = Grid::new(p, cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
+    let mut times: Vec<f64> = fd.output_times.clone();
+    times.push(fd.t_end);
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let o = RunOptions {
+        scheme: fd.scheme,
+        dt: fd.dt,
+        output_times: times,
+        probes: vec![],
+        solver: fd.solver,
+    };
+    let inputs = if fd.inputs.is_empty() {
+        vec![s.input]
+    } else {
+        fd.inputs.clone()
+    };
+    let beam = Beam::from_params(p, s.beam.inertia)?;
+    let zs = grid.z.nodes().to_vec();
+    let mut rows = Vec::new();
+    let mut drift: f64 = 0.0;
+    let mut series = Vec::new();
+    for (which, input) in inputs.iter().enumerate() {
+        let model = if which == 0 && *input == s.input {
+            scene_model.clone()
+        } else {
+            Model::new(p, *input, s.model)?
+        };
+        let sol = integrate(
+            &grid,
+            p,
+            BoundaryFamily::Physical {
+                input: *input,
+                attenuate: fd.attenuate,
+            },
+            &o,
+        )?;
+        let name = super::beam::input_name(input);
+        if which == 0 {
+            // Compare at the output time of largest |V_I| (the field vanishes with V_I).
+            let peak = (0..sol.times.len())
+                .max_by(|&a, &b| {
+                    input
+                        .at(sol.times[a])
+                        .abs()
+                        .total_cmp(&input.at(sol.times[b]).abs())
+                })
+                .unwrap_or(0);
+            let t_peak = sol.times[peak];
+            let reference = model.grid(grid.x.nodes(), grid.y.nodes(), &zs, t_peak, false)?;
+            let scale = (0.5 * input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
+            let err = sol.phi[peak]
+                .iter()
+                .zip(reference.iter())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            ctx.check(
+                "fd_model_error_max",
+                err / scale,
+                format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]),
+            );
+            fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
+        }
+        let first = rows.len();
+        for (n, &t) in sol.times.iter().enumerate() {
+            let (q, a) = charge(&grid, &sol.psi[n]);
+            if a > 0.0 {
+                drift = drift.max(q.abs() / a);
+            }
+            let m_fd = fd_moment(&model, &grid, &sol.psi[n])?;
+            let m_model: Vec<f64> = zs
+                .iter()
+                .map(|&z| model.moment_separable(z, t))
+                .collect::<ipmc3d::Result<_>>()?;
+            let tip_fd = tip(ctx, &beam, &zs, m_fd, "fd", t);
+            let tip_model = tip(ctx, &beam, &zs, m_model, "model", t);
+            rows.push(TipRow {
+                input: name.clone(),
+                t,
+                v: input.at(t),
+                charge: q,
+                tip_fd,
+                tip_model,
+            });
+        }
+        let r = &rows[first..];
+        let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
+        series.push(LineSeries::new(
+            format!("{name}: FD moment (Eq 51 on ψ_FD)"),
+            tt.clone(),
+            r.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
+        ));
+        let mut m = LineSeries::new(
+            format!("{name}: model moment (Eq 51)"),
+            tt,
+            r.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect(),
+        );
+        m.dashed = true;
+        series.push(m);
+        let gap = r
+            .iter()
+            .filter_map(|r| Some((r.tip_fd? - r.tip_model?).abs()))
+            .fold(0.0f64, f64::max);
+        let peak = r
+            .iter()
+            .filter_map(|r| r.tip_model)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        ctx.check(
+            &format!("fd_tip_gap_{name}"),
+            gap / peak.max(f64::MIN_POSITIVE),
+            "max over time of |tip(FD moment) − tip(model moment)| / peak |tip(model moment)|",
+        );
+    }
+    ctx.check("fd_charge_drift", drift, "max over inputs and output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
+    let spec = LinesSpec {
+        title: format!(
+            "Tip deflection from the physical FD field vs the model ({})",
+            s.beam.coordinate.name()
+        ),
+        x_label: "t [s]".into(),
+        y_label: "tip deflection x(L) [m]".into(),
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series,
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("tip_fd_vs_model.png");
+    lines(&path, &spec)?;
+    ctx.series("fd", "tip_fd_vs_model", &rows)
+}

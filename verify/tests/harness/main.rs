@@ -1,0 +1,15 @@
+//! The harness's integration tests: one test binary (scenes, the ledger, reports,
+//! plots, the `verify` binary and its reliability).
+
+mod claims_ledger;
+mod plot_deps;
+mod plot_render;
+mod reliability_bad_scenes;
+mod reliability_common;
+mod reliability_finite;
+mod reliability_fuzz;
+mod reliability_memory;
+mod reliability_runs;
+mod report_atomic;
+mod report_json;
+mod verify_cli;

@@ -1,0 +1,360 @@
+//! Whole runs of the `verify` binary (issue 7): a failing stage is reported,
+//! not hidden; the numbers do not depend on the thread count; an interrupted
+//! run loses nothing that was finished and leaves no partial result.
+
+use crate::reliability_common;
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use reliability_common::{files_under, fresh_dir, report, root, run, verify};
+use serde_json::Value;
+
+/// A resolvable parameter set (a·h ≈ 5) shared by the FD scenes below.
+const PARAMS: &str = r#""params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3,
+    "harmonics": 4, "Upsilon": [2000.0, 0, 0, 0, 5e6, 0, 0, 0]},
+  "input": {"kind": "constant", "value": 1.0}, "model": {"z_factor": "corner_consistent"}"#;
+
+/// An FD stage whose PCG is capped at 2 iterations (it cannot reach 1e-14),
+/// then a beam stage that must still run and pass.
+fn failing_scene() -> String {
+    format!(
+        r#"{{"name": "a-fd-pcg-fails", "stages": ["fd", "beam"], {PARAMS},
+  "fd": {{"grids": [[8, 4, 4], [16, 8, 8]], "dt": 1.0, "t_end": 2.0, "manufactured": false,
+         "solver": {{"pcg": {{"preconditioner": "jacobi", "tol": 1e-14, "max_iter": 2}}}}}},
+  "beam": {{"cases": [{{"kind": "uniform_moment", "kappa_l": [1.0, 2.0]}}]}},
+  "checks": {{"fd_model_order_max": {{"min": 1.9}}, "beam_arc_error": {{"max": 1e-9}}}}}}"#
+    )
+}
+
+/// A small verification-family FD scene (three levels, MMS, a probe).
+fn small_fd_scene(name: &str) -> String {
+    format!(
+        r#"{{"name": "{name}", "stages": ["fd"], {PARAMS},
+  "fd": {{"grids": [[8, 4, 4], [16, 8, 8], [32, 16, 16]], "dt": 1.0, "t_end": 4.0}},
+  "probes": [{{"name": "centre", "x": 5e-5, "y": 1e-4, "z": 2e-4, "t": 4.0}}],
+  "checks": {{"fd_mms_order_max": {{"min": 1.9}}}}}}"#
+    )
+}
+
+fn beam_scene(name: &str, description: &str) -> String {
+    format!(
+        r#"{{"name": "{name}", "description": "{description}", "stages": ["beam"],
+  "beam": {{"cases": [{{"kind": "uniform_moment", "kappa_l": [0.5, 1.0, 3.0]}},
+                      {{"kind": "tolerance_sweep", "tolerances": [1e-4, 1e-8]}}]}},
+  "checks": {{"beam_arc_error": {{"max": 1e-9}}}}}}"#
+    )
+}
+
+/// Runs 25 s without `--quick` (≈ 0.03 s with it).
+const SLOW_SCENE: &str = r#"{"name": "c-slow", "stages": ["fd"],
+  "params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3, "harmonics": 1},
+  "input": {"kind": "constant", "value": 1.0}, "model": {"z_factor": "corner_consistent"},
+  "fd": {"grids": [[64, 32, 32]], "dt": 1.0, "t_end": 400.0},
+  "quick": {"fd": {"grids": [[8, 4, 4], [16, 8, 8]], "t_end": 2.0}}}"#;
+
+fn write_scenes(dir: &Path, scenes: &[(&str, String)]) {
+    std::fs::create_dir_all(dir).unwrap();
+    for (file, text) in scenes {
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+}
+
+fn args<'a>(a: &'a [&'a str], out: &'a Path) -> Vec<&'a std::ffi::OsStr> {
+    let mut v: Vec<&std::ffi::OsStr> = a.iter().map(|s| s.as_ref()).collect();
+    v.push("--out".as_ref());
+    v.push(out.as_os_str());
+    v
+}
+
+fn check<'a>(r: &'a Value, name: &str) -> &'a Value {
+    r["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no check {name}"))
+}
+
+#[test]
+fn stage_failure_reported_exit_1_other_stages_and_scenes_run() {
+    let scenes = fresh_dir("fail-scenes");
+    let out = fresh_dir("fail-out");
+    write_scenes(
+        &scenes,
+        &[
+            ("a.json", failing_scene()),
+            ("b.json", beam_scene("b-beam", "runs after a failing scene")),
+        ],
+    );
+    let o = run(&args(&["--scenes", scenes.to_str().unwrap()], &out));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(
+            "a-fd-pcg-fails: stage fd failed: pcg (jacobi) did not converge: 2 iterations"
+        ),
+        "{stderr}"
+    );
+    let a = report(&out, "a-fd-pcg-fails");
+    // The typed error is carried into the report with iterations and residual.
+    let errors = a["errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0]["stage"], "fd");
+    let msg = errors[0]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("2 iterations, residual") && msg.contains("> tolerance 1e-14"),
+        "{msg}"
+    );
+    let fd = check(&a, "fd_completed");
+    assert_eq!(fd["pass"], false);
+    assert_eq!(fd["note"].as_str().unwrap(), msg);
+    // Its tolerance cannot silently pass: not computed = failing.
+    assert_eq!(check(&a, "fd_model_order_max")["pass"], false);
+    // The beam stage after it ran and passed.
+    assert_eq!(check(&a, "beam_completed")["pass"], true);
+    assert_eq!(check(&a, "beam_arc_error")["pass"], true);
+    assert!(a["seconds"]["fd"].is_number() && a["seconds"]["beam"].is_number());
+    // The next scene ran and wrote its report.
+    let b = report(&out, "b-beam");
+    assert!(b["errors"].as_array().unwrap().is_empty());
+    assert!(b["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["pass"] == true));
+}
+
+/// The report with every `seconds*` key removed (wall times differ by run).
+fn without_seconds(v: &Value) -> Value {
+    match v {
+        Value::Object(m) => Value::Object(
+            m.iter()
+                .filter(|(k, _)| !k.starts_with("seconds"))
+                .map(|(k, x)| (k.clone(), without_seconds(x)))
+                .collect(),
+        ),
+        Value::Array(a) => Value::Array(a.iter().map(without_seconds).collect()),
+        x => x.clone(),
+    }
+}
+
+#[test]
+fn report_numbers_bitwise_equal_threads_1_and_2() {
+    // Tolerance: none. The kernels reduce in a fixed order, so the checks,
+    // series and probes must agree bit for bit (serde_json prints the
+    // shortest round-trip decimal, so equal text is equal f64s). Observed:
+    // identical for both scenes.
+    let scenes = fresh_dir("det-scenes");
+    write_scenes(&scenes, &[("fd.json", small_fd_scene("det-fd"))]);
+    let series_vs_fd = root().join("verify/scenes/series-vs-fd.json");
+    let mut reports = Vec::new();
+    let mut dirs = vec![scenes.clone()];
+    for threads in ["1", "2"] {
+        let out = fresh_dir(&format!("det-out-{threads}"));
+        dirs.push(out.clone());
+        for scene in [scenes.join("fd.json"), series_vs_fd.clone()] {
+            let o = run(&args(
+                &[
+                    "--threads",
+                    threads,
+                    "--quick",
+                    "--scene",
+                    scene.to_str().unwrap(),
+                ],
+                &out,
+            ));
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        reports.push((report(&out, "det-fd"), report(&out, "series-vs-fd")));
+    }
+    for (one, two) in [
+        (&reports[0].0, &reports[1].0),
+        (&reports[0].1, &reports[1].1),
+    ] {
+        let (a, b) = (without_seconds(one), without_seconds(two));
+        assert!(!a["checks"].as_array().unwrap().is_empty());
+        assert!(!a["series"].as_object().unwrap().is_empty());
+        for key in ["checks", "series", "probes", "errors", "params"] {
+            assert_eq!(a[key], b[key], "{} differs in `{key}`", a["scene"]);
+        }
+        assert_eq!(a, b);
+    }
+    // The series scene exercises both the series and the FD stage.
+    let s = &reports[0].1;
+    assert!(s["series"]["truncation"].is_array() && s["series"]["levels"].is_array());
+    for d in dirs {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// Every temporary name [`ipmc3d_verify::atomic`] can leave under `dir`.
+fn temps_under(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir)
+        .into_iter()
+        .filter(|p| p.file_name().unwrap().to_string_lossy().contains("tmp"))
+        .collect()
+}
+
+/// A PNG is complete: signature first, IEND chunk last.
+fn png_complete(p: &Path) -> bool {
+    let b = std::fs::read(p).unwrap();
+    b.starts_with(b"\x89PNG\r\n\x1a\n") && b.len() > 20 && &b[b.len() - 8..b.len() - 4] == b"IEND"
+}
+
+#[test]
+fn interrupted_run_keeps_finished_scenes_and_rerun_overwrites_cleanly() {
+    let scenes = fresh_dir("kill-scenes");
+    let out = fresh_dir("kill-out");
+    write_scenes(
+        &scenes,
+        &[
+            ("a.json", beam_scene("a-beam", "first run")),
+            ("b.json", small_fd_scene("b-fd")),
+            ("c.json", SLOW_SCENE.to_string()),
+        ],
+    );
+    // Scenes run in file order; kill during c (25 s) once b's report exists.
+    let mut child = verify()
+        .args(args(&["--scenes", scenes.to_str().unwrap()], &out))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !out.join("b-fd/report.json").exists() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "b never finished");
+        assert!(child.try_wait().unwrap().is_none(), "verify exited early");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(200)); // well inside c
+    child.kill().unwrap(); // SIGKILL: no chance to clean up
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+
+    // Finished scenes are intact: reports parse and are complete, PNGs end in IEND.
+    let a = report(&out, "a-beam");
+    let b = report(&out, "b-fd");
+    assert_eq!(a["description"], "first run");
+    assert!(b["checks"].as_array().unwrap().len() >= 3);
+    for r in [&a, &b] {
+        for plot in r["plots"].as_array().unwrap() {
+            let p = out
+                .join(r["scene"].as_str().unwrap())
+                .join(plot.as_str().unwrap());
+            assert!(png_complete(&p), "{p:?}");
+        }
+    }
+    // The killed scene left no report, and nothing partial under a result name.
+    assert!(!out.join("c-slow/report.json").exists());
+    for f in files_under(&out) {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        if name.ends_with(".json") && !name.starts_with('.') {
+            serde_json::from_slice::<Value>(&std::fs::read(&f).unwrap()).unwrap();
+        } else if name.ends_with(".png") && !name.starts_with('.') {
+            assert!(png_complete(&f), "{f:?}");
+        }
+    }
+    let left = temps_under(&out);
+    // Killed between its stages' writes, c has no temporary file; a kill
+    // inside a write could leave one hidden, marked name (never a result
+    // name), which the next run of that scene removes (checked below).
+    assert!(left.is_empty(), "temporary files left: {left:?}");
+
+    // A stale temporary from an earlier killed run, planted in a's directory.
+    let stale = out.join("a-beam/.report.json.ipmc-tmp-999999-0.json");
+    std::fs::write(&stale, b"{\"half\": ").unwrap();
+    // Re-run (c fast under --quick, a with a new description): everything
+    // completes, overwrites, and no temporary remains anywhere.
+    write_scenes(&scenes, &[("a.json", beam_scene("a-beam", "second run"))]);
+    let o = run(&args(
+        &["--quick", "--scenes", scenes.to_str().unwrap()],
+        &out,
+    ));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(report(&out, "a-beam")["description"], "second run");
+    let c = report(&out, "c-slow");
+    assert!(c["errors"].as_array().unwrap().is_empty());
+    assert_eq!(
+        without_seconds(&report(&out, "b-fd"))["checks"],
+        without_seconds(&b)["checks"]
+    );
+    assert!(temps_under(&out).is_empty(), "{:?}", temps_under(&out));
+    for d in [scenes, out] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn killed_inside_a_write_leaves_only_a_marked_temp_that_rerun_removes() {
+    // Kill the moment a temporary file appears (mid-write of a PNG or the
+    // report), up to 4 attempts. Whatever the timing: no file under a result
+    // name is partial, a leftover is hidden and carries the atomic marker, and
+    // the next run of the scene removes it.
+    let scenes = fresh_dir("killw-scenes");
+    write_scenes(&scenes, &[("b.json", small_fd_scene("b-fd"))]);
+    let scene = scenes.join("b.json");
+    let mut caught = 0;
+    for attempt in 0..4 {
+        let out = fresh_dir(&format!("killw-out-{attempt}"));
+        let mut child = verify()
+            .args(args(&["--scene", scene.to_str().unwrap()], &out))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let dir = out.join("b-fd");
+        let mut seen = false;
+        while child.try_wait().unwrap().is_none() {
+            if std::fs::read_dir(&dir)
+                .map(|rd| {
+                    rd.flatten()
+                        .any(|e| e.file_name().to_string_lossy().contains(".ipmc-tmp-"))
+                })
+                .unwrap_or(false)
+            {
+                let _ = child.kill();
+                seen = true;
+                break;
+            }
+        }
+        let _ = child.wait();
+        for f in files_under(&out) {
+            let name = f.file_name().unwrap().to_string_lossy().to_string();
+            if name.contains("tmp") {
+                assert!(
+                    name.starts_with('.') && name.contains(".ipmc-tmp-"),
+                    "{f:?}"
+                );
+            } else if name.ends_with(".png") {
+                assert!(png_complete(&f), "partial {f:?}");
+            } else if name.ends_with(".json") {
+                serde_json::from_slice::<Value>(&std::fs::read(&f).unwrap()).unwrap();
+            }
+        }
+        eprintln!(
+            "attempt {attempt}: killed mid-write: {seen}, temporaries left: {:?}",
+            temps_under(&out)
+        );
+        let o = run(&args(&["--scene", scene.to_str().unwrap()], &out));
+        assert_eq!(o.status.code(), Some(0));
+        assert!(temps_under(&out).is_empty(), "{:?}", temps_under(&out));
+        let _ = std::fs::remove_dir_all(&out);
+        if seen {
+            caught += 1;
+            break;
+        }
+    }
+    eprintln!("killed inside a write in {caught} of the attempts");
+    let _ = std::fs::remove_dir_all(scenes);
+}
