@@ -14,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
     }
     for quick in [false, true] {
         match ipmc3d_verify::scene::load_scene(&file, quick) {
-            Ok(_) | Err(ipmc3d::Error::Scene { .. }) => {}
+            Ok(_) | Err(ipmc3d_verify::Error::Scene { .. }) => {}
             Err(e) => panic!("not a scene error: {e}"),
         }
     }
