@@ -95,6 +95,23 @@ fn check(name: &str, v: f64, positive: bool) -> Result<()> {
 }
 
 impl VoltageInput {
+    /// Stable short name of the input's kind (`constant`, `step`, `sine`,
+    /// `chirp`, `prbs`), for check names and legends.
+    ///
+    /// ```
+    /// use ipmc3d::signal::VoltageInput;
+    /// assert_eq!(VoltageInput::Constant { value: 1.0 }.kind_name(), "constant");
+    /// ```
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            VoltageInput::Constant { .. } => "constant",
+            VoltageInput::Step { .. } => "step",
+            VoltageInput::Sine { .. } => "sine",
+            VoltageInput::Chirp { .. } => "chirp",
+            VoltageInput::Prbs { .. } => "prbs",
+        }
+    }
+
     /// V_I(t) \[V\].
     ///
     /// ```

@@ -200,7 +200,7 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     let mut rows = Vec::new();
     let mut lines_out = Vec::new();
     for input in &inputs {
-        let name = input_name(input);
+        let name = input.kind_name().to_string();
         let model = Model::new(p, *input, s.model)?;
         let printed = PaperMoment::new(p, model.derived(), s.model.eq53);
         for &t in times {
@@ -305,16 +305,4 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     let path = ctx.plot("tip_trajectories.png");
     lines(&path, &spec)?;
     ctx.series("beam", "tip_trajectories", &rows)
-}
-
-/// Short name of an input kind, for check names and legends.
-pub fn input_name(v: &VoltageInput) -> String {
-    match v {
-        VoltageInput::Constant { .. } => "constant",
-        VoltageInput::Step { .. } => "step",
-        VoltageInput::Sine { .. } => "sine",
-        VoltageInput::Chirp { .. } => "chirp",
-        VoltageInput::Prbs { .. } => "prbs",
-    }
-    .to_string()
 }

@@ -55,6 +55,6 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         ),
     );
     let model = Model::new(&s.params, s.input, s.model)?;
-    super::fd::model_probes(ctx, &model)?;
+    super::probes::model_probes(ctx, &model)?;
     ctx.series("claims", "claims", &claims)
 }

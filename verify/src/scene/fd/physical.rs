@@ -5,10 +5,10 @@
 use ndarray::Array3;
 use serde::Serialize;
 
-use super::ctx::Ctx;
-use super::fd::error_maps as fd_error_maps;
+use super::common::error_maps as fd_error_maps;
 use crate::error::{finite, Result};
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use crate::scene::ctx::Ctx;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
 use ipmc3d::model::potential::Model;
@@ -95,7 +95,7 @@ fn charge(grid: &Grid, u: &Array3<f64>) -> (f64, f64) {
 }
 
 /// Runs the physical family, once per input (`fd.inputs`, default the scene's).
-pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
+pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
     let fd = &s.fd;
@@ -137,7 +137,7 @@ pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             },
             &o,
         )?;
-        let name = super::beam::input_name(input);
+        let name = input.kind_name().to_string();
         if which == 0 {
             // Compare at the output time of largest |V_I| (the field vanishes with V_I).
             let peak = (0..sol.times.len())

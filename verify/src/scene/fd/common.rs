@@ -1,0 +1,169 @@
+//! What both boundary families of the `fd` stage share: run options per
+//! level, output times, grid spacing, relative-error scale, FD probes and the
+//! error maps.
+
+use ndarray::Array3;
+
+use crate::error::Result;
+use crate::plot::{heatmap, HeatmapSpec};
+use crate::scene::ctx::Ctx;
+use ipmc3d::fd::{interpolate, Grid, RunOptions, Solution};
+use ipmc3d::model::potential::Model;
+
+pub(super) fn h_max(g: &Grid) -> f64 {
+    g.axes()
+        .iter()
+        .map(|a| {
+            a.nodes()
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Observed order from the last pair of levels.
+pub(super) fn order(e: &[f64], h: &[f64]) -> f64 {
+    let n = e.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    (e[n - 2] / e[n - 1]).ln() / (h[n - 2] / h[n - 1]).ln()
+}
+
+pub(super) fn run_options(ctx: &Ctx, level: usize, t_out: Vec<f64>) -> RunOptions {
+    let fd = &ctx.scene.fd;
+    let refine = if fd.refine_dt {
+        (fd.grids[level][0] as f64 / fd.grids[0][0] as f64).max(1.0)
+    } else {
+        1.0
+    };
+    RunOptions {
+        scheme: fd.scheme,
+        dt: fd.dt / refine,
+        output_times: t_out,
+        probes: vec![],
+        solver: fd.solver,
+    }
+}
+
+pub(super) fn output_times(ctx: &Ctx) -> Vec<f64> {
+    let t_end = ctx.scene.fd.t_end;
+    let mut t: Vec<f64> = ctx
+        .scene
+        .probes
+        .iter()
+        .map(|p| p.t)
+        .filter(|&t| t <= t_end)
+        .collect();
+    t.push(t_end);
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
+
+/// max |φ_model| over a coarse sample, the scale of relative errors.
+pub(super) fn model_scale(model: &Model, t: f64) -> Result<f64> {
+    let p = model.params();
+    let xs: Vec<f64> = (0..=16)
+        .map(|i| -p.h + 2.0 * p.h * i as f64 / 16.0)
+        .collect();
+    let ys: Vec<f64> = (0..=8).map(|i| p.w * i as f64 / 8.0).collect();
+    let zs: Vec<f64> = (0..=8).map(|i| p.l * i as f64 / 8.0).collect();
+    let g = model.grid(&xs, &ys, &zs, t, false)?;
+    Ok(g.iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE))
+}
+
+pub(super) fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Model) -> Result<()> {
+    for pr in ctx.scene.probes.clone() {
+        if let Some(n) = sol
+            .times
+            .iter()
+            .position(|t| (t - pr.t).abs() <= 1e-12 * (1.0 + pr.t))
+        {
+            let phi = interpolate::trilinear(grid, &sol.phi[n], pr.x, pr.y, pr.z)?;
+            let psi = interpolate::trilinear(grid, &sol.psi[n], pr.x, pr.y, pr.z)?;
+            let p = model.params();
+            ctx.probe_value(&pr.name, "phi_fd", phi);
+            ctx.probe_value(&pr.name, "psi_fd", psi);
+            ctx.probe_value(&pr.name, "rho_fd", -p.kappa_e * psi);
+            ctx.probe_value(
+                &pr.name,
+                "c_plus_fd",
+                p.c_minus - p.kappa_e / p.faraday * psi,
+            );
+        }
+    }
+    Ok(())
+}
+
+/// |a − b| on the x–z slice through the node nearest y, and the y–z slice nearest x.
+pub(super) fn error_maps(
+    ctx: &mut Ctx,
+    grid: &Grid,
+    fd: &Array3<f64>,
+    model: &Array3<f64>,
+    tag: &str,
+) -> Result<()> {
+    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+    let jy = ys.len() / 2;
+    let ix = xs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - 0.5 * xs[xs.len() - 1])
+                .abs()
+                .total_cmp(&(b.1 - 0.5 * xs[xs.len() - 1]).abs())
+        })
+        .map_or(0, |v| v.0);
+    let mut xz = Vec::with_capacity(xs.len() * zs.len());
+    for k in 0..zs.len() {
+        for i in 0..xs.len() {
+            xz.push((fd[[i, jy, k]] - model[[i, jy, k]]).abs());
+        }
+    }
+    let mut yz = Vec::with_capacity(ys.len() * zs.len());
+    for k in 0..zs.len() {
+        for j in 0..ys.len() {
+            yz.push((fd[[ix, j, k]] - model[[ix, j, k]]).abs());
+        }
+    }
+    let xz_spec = HeatmapSpec {
+        title: format!(
+            "|φ_model − φ_FD| on the x–z slice y = {:.3} mm ({tag})",
+            ys[jy] * 1e3
+        ),
+        x_label: "x [µm]".into(),
+        y_label: "z [mm]".into(),
+        value_label: "|φ_model − φ_FD| [V]".into(),
+        x_unit: 1e6,
+        y_unit: 1e3,
+        x: xs.to_vec(),
+        y: zs.to_vec(),
+        values: xz,
+        ..HeatmapSpec::default()
+    };
+    let yz_spec = HeatmapSpec {
+        title: format!(
+            "|φ_model − φ_FD| on the y–z slice x = {:.2} µm ({tag})",
+            xs[ix] * 1e6
+        ),
+        x_label: "y [mm]".into(),
+        y_label: "z [mm]".into(),
+        value_label: "|φ_model − φ_FD| [V]".into(),
+        x_unit: 1e3,
+        y_unit: 1e3,
+        x: ys.to_vec(),
+        y: zs.to_vec(),
+        values: yz,
+        ..HeatmapSpec::default()
+    };
+    let p1 = ctx.plot(&format!("error_map_xz_{tag}.png"));
+    heatmap(&p1, &xz_spec)?;
+    let p2 = ctx.plot(&format!("error_map_yz_{tag}.png"));
+    heatmap(&p2, &yz_spec)?;
+    ctx.series("fd", &format!("error_map_xz_{tag}"), &xz_spec)?;
+    ctx.series("fd", &format!("error_map_yz_{tag}"), &yz_spec)
+}
