@@ -40,8 +40,8 @@ pub fn load_scene(file: &Path, quick: bool) -> Result<Scene> {
             merge_patch(&mut value, &patch);
         }
     }
-    let scene: Scene = typed(file, value)?;
-    validate(file, &scene, &|n| produces_check(&scene.stages, n))?;
+    let mut scene: Scene = typed(file, value)?;
+    scene.fd_levels = validate(file, &scene, &|n| produces_check(&scene.stages, n))?;
     Ok(scene)
 }
 

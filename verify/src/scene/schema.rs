@@ -11,6 +11,8 @@ use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::signal::VoltageInput;
 
+use super::validate::FdLevel;
+
 /// A stage of a scene. Only the listed stages run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -365,6 +367,9 @@ pub struct Scene {
     /// Probe points.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
+    /// What the `fd` stage runs, built by the validation at load (not a key).
+    #[serde(skip)]
+    pub fd_levels: Vec<FdLevel>,
     /// A JSON merge patch applied under `--quick` (coarser grids, fewer harmonics).
     #[serde(default)]
     pub quick: Option<serde_json::Value>,

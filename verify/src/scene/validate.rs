@@ -7,16 +7,17 @@ use std::path::Path;
 use super::load::scene_error;
 use super::schema::{BeamCase, Scene, Stage};
 use crate::error::{Error, Result};
-use ipmc3d::fd::Grid;
 use ipmc3d::params::MAX_HARMONICS;
 use ipmc3d::Error as LibError;
 
+mod fd;
 mod memory;
+pub(crate) use fd::{fd_plan, FdLevel};
 use memory::check_memory;
 pub use memory::{memory_estimate, MEMORY_BUDGET};
 
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
-fn under(file: &Path, prefix: &str, e: LibError) -> Error {
+pub(super) fn under(file: &Path, prefix: &str, e: LibError) -> Error {
     match e {
         LibError::InvalidParameter {
             name,
@@ -40,7 +41,7 @@ pub const MAX_NAME_LEN: usize = 100;
 
 /// Re-keys a grid error of level `i`: a cell count under `fd.grids[i][axis]`,
 /// a grading problem under `fd.spacing.<axis>` (naming the level).
-fn grid_error(file: &Path, i: usize, cells: [usize; 3], e: LibError) -> Error {
+pub(super) fn grid_error(file: &Path, i: usize, cells: [usize; 3], e: LibError) -> Error {
     match e {
         LibError::InvalidParameter {
             name,
@@ -130,8 +131,13 @@ fn positive_list(file: &Path, key: &str, v: &[f64], max: f64) -> Result<()> {
     Ok(())
 }
 
-/// Checks every range; `check_names` are the names the scene's stages can produce.
-pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> Result<()> {
+/// Checks every range and returns the `fd` stage's plan (empty without an
+/// `fd` stage); `check_names` are the names the scene's stages can produce.
+pub fn validate(
+    file: &Path,
+    s: &Scene,
+    check_names: &dyn Fn(&str) -> bool,
+) -> Result<Vec<FdLevel>> {
     let err = |key: &str, msg: String| scene_error(file, key, msg);
     if s.name.is_empty()
         || s.name.len() > MAX_NAME_LEN
@@ -202,69 +208,7 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
         }
     }
 
-    let fd = &s.fd;
-    if !(fd.dt.is_finite() && fd.dt > 0.0) {
-        return Err(err(
-            "fd.dt",
-            format!("{} is out of range: allowed finite and > 0 s", fd.dt),
-        ));
-    }
-    if !(fd.t_end.is_finite() && fd.t_end >= 0.0) {
-        return Err(err(
-            "fd.t_end",
-            format!("{} is out of range: allowed finite and >= 0 s", fd.t_end),
-        ));
-    }
-    let on_step = |t: f64| {
-        let k = t / fd.dt;
-        (k - k.round()).abs() <= 1e-9 * k.max(1.0)
-    };
-    for (i, &t) in fd.output_times.iter().enumerate() {
-        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t) && on_step(t)) {
-            return Err(err(
-                &format!("fd.output_times[{i}]"),
-                format!(
-                    "{t} is out of range: allowed multiples of dt = {} s in [0, t_end = {}] s",
-                    fd.dt, fd.t_end
-                ),
-            ));
-        }
-    }
-    if s.stages.contains(&Stage::Fd) && !on_step(fd.t_end) {
-        return Err(err(
-            "fd.t_end",
-            format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
-        ));
-    }
-    if s.stages.contains(&Stage::Fd) {
-        if fd.grids.is_empty() {
-            return Err(err(
-                "fd.grids",
-                "empty: give at least one [nx, ny, nz]".into(),
-            ));
-        }
-        for (i, g) in fd.grids.iter().enumerate() {
-            Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
-                .map_err(|e| grid_error(file, i, *g, e))?;
-        }
-        let refine = if fd.refine_dt {
-            fd.grids.iter().map(|g| g[0] as f64).fold(0.0, f64::max) / fd.grids[0][0] as f64
-        } else {
-            1.0
-        };
-        let steps = fd.t_end / fd.dt * refine.max(1.0);
-        if steps > MAX_STEPS {
-            return Err(err(
-                "fd.dt",
-                format!("t_end / dt = {steps:e} steps on the finest level: allowed <= {MAX_STEPS:e} (raise dt or lower t_end)"),
-            ));
-        }
-    }
-
-    for (i, inp) in fd.inputs.iter().enumerate() {
-        inp.validate()
-            .map_err(|e| under(file, &format!("fd.inputs[{i}]."), e))?;
-    }
+    let fd_levels = fd_plan(file, s)?;
 
     let b = &s.beam;
     if !(b.tolerance.is_finite() && (1e-13..=0.1).contains(&b.tolerance)) {
@@ -358,5 +302,5 @@ pub fn validate(file: &Path, s: &Scene, check_names: &dyn Fn(&str) -> bool) -> R
             ));
         }
     }
-    Ok(())
+    Ok(fd_levels)
 }

@@ -104,9 +104,15 @@ fn memory_estimate_fd_counts_snapshots_and_pcg() {
     // 100 more snapshots of φ and ψ: 200 arrays of 65³ f64 ≈ 419 MiB more.
     let per_array = 8.0 * 65f64.powi(3);
     assert!(((snap - plain) / per_array - 200.0).abs() < 1e-9);
-    let mut pcg = base;
+    // PCG serves the verification family only (the physical family with a
+    // PCG solver is refused at load, see bad_scenes/physical_with_pcg).
+    let mut direct = base;
+    direct["fd"]["boundary"] = json!("verification");
+    direct["fd"]["manufactured"] = json!(false);
+    let (separable, _) = memory_estimate(&scene(direct.clone()));
+    let mut pcg = direct;
     pcg["fd"]["solver"] = json!({"pcg": {"preconditioner": "line", "tol": 1e-10, "max_iter": 100}});
     let (with_pcg, _) = memory_estimate(&scene(pcg));
     // The assembled 7-point matrix (value + index) and 4 PCG vectors.
-    assert!(((with_pcg - plain) / per_array - 18.0).abs() < 1e-9);
+    assert!(((with_pcg - separable) / per_array - 18.0).abs() < 1e-9);
 }

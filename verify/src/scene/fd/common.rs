@@ -1,5 +1,5 @@
-//! What both boundary families of the `fd` stage share: run options per
-//! level, output times, grid spacing, relative-error scale, FD probes and the
+//! What both boundary families of the `fd` stage share (their run options
+//! come from the plan built at load, `Scene::fd_levels`): grid spacing, relative-error scale, FD probes and the
 //! error maps.
 
 use ndarray::Array3;
@@ -7,7 +7,7 @@ use ndarray::Array3;
 use crate::error::Result;
 use crate::plot::{heatmap, HeatmapSpec};
 use crate::scene::ctx::Ctx;
-use ipmc3d::fd::{interpolate, Grid, RunOptions, Solution};
+use ipmc3d::fd::{interpolate, Grid, Solution};
 use ipmc3d::model::potential::Model;
 
 pub(super) fn h_max(g: &Grid) -> f64 {
@@ -29,37 +29,6 @@ pub(super) fn order(e: &[f64], h: &[f64]) -> f64 {
         return f64::NAN;
     }
     (e[n - 2] / e[n - 1]).ln() / (h[n - 2] / h[n - 1]).ln()
-}
-
-pub(super) fn run_options(ctx: &Ctx, level: usize, t_out: Vec<f64>) -> RunOptions {
-    let fd = &ctx.scene.fd;
-    let refine = if fd.refine_dt {
-        (fd.grids[level][0] as f64 / fd.grids[0][0] as f64).max(1.0)
-    } else {
-        1.0
-    };
-    RunOptions {
-        scheme: fd.scheme,
-        dt: fd.dt / refine,
-        output_times: t_out,
-        probes: vec![],
-        solver: fd.solver,
-    }
-}
-
-pub(super) fn output_times(ctx: &Ctx) -> Vec<f64> {
-    let t_end = ctx.scene.fd.t_end;
-    let mut t: Vec<f64> = ctx
-        .scene
-        .probes
-        .iter()
-        .map(|p| p.t)
-        .filter(|&t| t <= t_end)
-        .collect();
-    t.push(t_end);
-    t.sort_by(f64::total_cmp);
-    t.dedup();
-    t
 }
 
 /// max |φ_model| over a coarse sample, the scale of relative errors.

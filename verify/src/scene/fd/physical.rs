@@ -10,7 +10,7 @@ use crate::error::{finite, Result};
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid};
 use ipmc3d::model::potential::Model;
 
 #[derive(Serialize)]
@@ -99,19 +99,13 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
     let fd = &s.fd;
-    let cells = fd.grids[fd.grids.len() - 1];
-    let grid = Grid::new(p, cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
-    let mut times: Vec<f64> = fd.output_times.clone();
-    times.push(fd.t_end);
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    let o = RunOptions {
-        scheme: fd.scheme,
-        dt: fd.dt,
-        output_times: times,
-        probes: vec![],
-        solver: fd.solver,
+    // The plan built at load: the finest level only.
+    let Some(level) = s.fd_levels.last() else {
+        return Ok(());
     };
+    let grid = Grid::new(p, level.cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
+    let o = &level.options;
+    let cells = level.cells;
     let inputs = if fd.inputs.is_empty() {
         vec![s.input]
     } else {
@@ -135,7 +129,7 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
                 input: *input,
                 attenuate: fd.attenuate,
             },
-            &o,
+            o,
         )?;
         let name = input.kind_name().to_string();
         if which == 0 {

@@ -5,12 +5,12 @@
 
 use serde::Serialize;
 
-use super::common::{error_maps, fd_probes, h_max, model_scale, order, output_times, run_options};
+use super::common::{error_maps, fd_probes, h_max, model_scale, order};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
 use crate::scene::ctx::Ctx;
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid};
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::model::potential::Model;
 
@@ -46,10 +46,14 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     );
     let mut levels = Vec::new();
     let mut finest = None;
-    for (i, cells) in fd.grids.iter().enumerate() {
+    for (i, level) in s.fd_levels.iter().enumerate() {
+        let cells = &level.cells;
         let grid = Grid::new(p, *cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
         let (mms_max, mms_l2) = if fd.manufactured {
-            let o = run_options(ctx, i, vec![t_end]);
+            let o = RunOptions {
+                output_times: vec![t_end],
+                ..level.options.clone()
+            };
             let sol = integrate(&grid, p, BoundaryFamily::Verification { field: &mms }, &o)?;
             let f = |q: Point| mms.phi(q);
             (
@@ -59,8 +63,8 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         } else {
             (None, None)
         };
-        let o = run_options(ctx, i, output_times(ctx));
-        let sol = integrate(&grid, p, BoundaryFamily::Verification { field: model }, &o)?;
+        let o = &level.options;
+        let sol = integrate(&grid, p, BoundaryFamily::Verification { field: model }, o)?;
         let last = sol.phi.len() - 1;
         let reference = model.grid(grid.x.nodes(), grid.y.nodes(), grid.z.nodes(), t_end, false)?;
         let f = |q: Point| model.phi(q);

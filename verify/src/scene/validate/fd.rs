@@ -1,0 +1,181 @@
+//! The `fd` section: checked once, at load, by building what the stage runs
+//! with — the cells and [`RunOptions`] of every level. The plan is kept in
+//! the loaded [`Scene`] and the stage runs exactly it; nothing is checked twice.
+
+use std::path::Path;
+
+use super::{grid_error, under, MAX_STEPS};
+use crate::error::Result;
+use crate::scene::load::scene_error;
+use crate::scene::schema::{FdBoundary, Scene, Stage};
+use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+
+/// One refinement level as the stage runs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FdLevel {
+    /// Cells per axis.
+    pub cells: [usize; 3],
+    /// Scheme, step, output times and solver of this level.
+    pub options: RunOptions,
+}
+
+/// The dt refinement factor of level `i`: the level's x cells over the
+/// coarsest level's (≥ 1), when `refine_dt`.
+fn refinement(s: &Scene, i: usize) -> f64 {
+    let fd = &s.fd;
+    if fd.refine_dt {
+        (fd.grids[i][0] as f64 / fd.grids[0][0] as f64).max(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// Output times of the stage: the verification family outputs at the probe
+/// times up to t_end and t_end; the physical family at `fd.output_times` and t_end.
+fn output_times(s: &Scene) -> Vec<f64> {
+    let fd = &s.fd;
+    let mut t: Vec<f64> = match fd.boundary {
+        FdBoundary::Verification => s
+            .probes
+            .iter()
+            .map(|p| p.t)
+            .filter(|&t| t <= fd.t_end)
+            .collect(),
+        FdBoundary::Physical => fd.output_times.clone(),
+    };
+    t.push(fd.t_end);
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
+
+/// Is `t` a whole number of steps `dt`?
+fn on_step(t: f64, dt: f64) -> bool {
+    let k = t / dt;
+    (k - k.round()).abs() <= 1e-9 * k.max(1.0)
+}
+
+/// The levels the `fd` stage runs (the physical family runs the finest
+/// only), each with the options it runs with; every range checked here.
+pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if !(fd.dt.is_finite() && fd.dt > 0.0) {
+        return Err(err(
+            "fd.dt",
+            format!("{} is out of range: allowed finite and > 0 s", fd.dt),
+        ));
+    }
+    if !(fd.t_end.is_finite() && fd.t_end >= 0.0) {
+        return Err(err(
+            "fd.t_end",
+            format!("{} is out of range: allowed finite and >= 0 s", fd.t_end),
+        ));
+    }
+    for (i, &t) in fd.output_times.iter().enumerate() {
+        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t) && on_step(t, fd.dt)) {
+            return Err(err(
+                &format!("fd.output_times[{i}]"),
+                format!(
+                    "{t} is out of range: allowed multiples of dt = {} s in [0, t_end = {}] s",
+                    fd.dt, fd.t_end
+                ),
+            ));
+        }
+    }
+    for (i, inp) in fd.inputs.iter().enumerate() {
+        inp.validate()
+            .map_err(|e| under(file, &format!("fd.inputs[{i}]."), e))?;
+    }
+    if let SolverChoice::Pcg { tol, max_iter, .. } = fd.solver {
+        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+            return Err(err(
+                "fd.solver.pcg.tol",
+                format!("{tol} is out of range: allowed (0, 1)"),
+            ));
+        }
+        if max_iter == 0 {
+            return Err(err(
+                "fd.solver.pcg.max_iter",
+                format!("{max_iter} is out of range: allowed >= 1"),
+            ));
+        }
+    }
+    if !s.stages.contains(&Stage::Fd) {
+        return Ok(Vec::new());
+    }
+    if !on_step(fd.t_end, fd.dt) {
+        return Err(err(
+            "fd.t_end",
+            format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
+        ));
+    }
+    if fd.grids.is_empty() {
+        return Err(err(
+            "fd.grids",
+            "empty: give at least one [nx, ny, nz]".into(),
+        ));
+    }
+    if fd.boundary == FdBoundary::Physical && fd.solver != SolverChoice::Separable {
+        return Err(err(
+            "fd.solver",
+            "the physical family solves each stage with the monolithic separable block solver: allowed \"separable\"".into(),
+        ));
+    }
+    for (i, g) in fd.grids.iter().enumerate() {
+        Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
+            .map_err(|e| grid_error(file, i, *g, e))?;
+    }
+    let finest_refinement = match fd.boundary {
+        FdBoundary::Verification => (0..fd.grids.len())
+            .map(|i| refinement(s, i))
+            .fold(1.0, f64::max),
+        FdBoundary::Physical => 1.0,
+    };
+    let steps = fd.t_end / fd.dt * finest_refinement;
+    if steps > MAX_STEPS {
+        return Err(err(
+            "fd.dt",
+            format!("t_end / dt = {steps:e} steps on the finest level: allowed <= {MAX_STEPS:e} (raise dt or lower t_end)"),
+        ));
+    }
+    let times = output_times(s);
+    let levels: Vec<usize> = match fd.boundary {
+        FdBoundary::Verification => (0..fd.grids.len()).collect(),
+        FdBoundary::Physical => vec![fd.grids.len() - 1],
+    };
+    let mut plan = Vec::with_capacity(levels.len());
+    for i in levels {
+        let dt = match fd.boundary {
+            FdBoundary::Verification => fd.dt / refinement(s, i),
+            FdBoundary::Physical => fd.dt,
+        };
+        // Every output time must be a whole number of this level's steps.
+        if let Some(&t) = times.iter().find(|&&t| !on_step(t, dt)) {
+            let key = if s.probes.iter().any(|p| p.t == t) {
+                let k = s.probes.iter().position(|p| p.t == t).unwrap_or(0);
+                format!("probes[{k}].t")
+            } else {
+                "fd.dt".to_string()
+            };
+            return Err(err(
+                &key,
+                format!(
+                    "output time {t} s is not a multiple of level {i}'s dt = {dt:e} s (fd.dt / refinement {}): allowed multiples of every level's dt",
+                    refinement(s, i)
+                ),
+            ));
+        }
+        plan.push(FdLevel {
+            cells: fd.grids[i],
+            options: RunOptions {
+                scheme: fd.scheme,
+                dt,
+                output_times: times.clone(),
+                probes: vec![],
+                solver: fd.solver,
+            },
+        });
+    }
+    Ok(plan)
+}
