@@ -4,7 +4,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::schema::Scene;
+use super::run::stage_emits;
+use super::schema::{Scene, Stage};
 use crate::error::Result;
 use crate::report::{Check, Report};
 
@@ -18,6 +19,8 @@ pub struct Ctx<'a> {
     pub report: Report,
     /// Probe values by probe name, then `<quantity>_<source>`.
     pub probes: BTreeMap<String, BTreeMap<String, f64>>,
+    /// The stage now running (its check list is enforced), if any.
+    pub stage: Option<Stage>,
 }
 
 impl<'a> Ctx<'a> {
@@ -28,6 +31,7 @@ impl<'a> Ctx<'a> {
             dir: dir.to_path_buf(),
             report: Report::new(scene.name.clone(), scene.description.clone()),
             probes: BTreeMap::new(),
+            stage: None,
         }
     }
 
@@ -47,12 +51,31 @@ impl<'a> Ctx<'a> {
             },
             None => Check::info(name, value),
         };
-        self.report.push_check(c.with_note(note));
+        self.push(c.with_note(note));
+    }
+
+    /// Adds `c` to the report; a name outside the running stage's check list
+    /// (the list scenes' limits are validated against) is an internal error
+    /// and fails the check instead of passing unnoticed.
+    fn push(&mut self, c: Check) {
+        match self.stage {
+            Some(stage) if !stage_emits(stage, &c.name) => {
+                let note = format!(
+                    "internal error: `{}` is not in the {} stage's check list",
+                    c.name,
+                    stage.name()
+                );
+                let mut c = c.with_note(note);
+                c.pass = false;
+                self.report.push_check(c);
+            }
+            _ => self.report.push_check(c),
+        }
     }
 
     /// Records a yes/no outcome.
     pub fn check_holds(&mut self, name: &str, pass: bool, note: impl Into<String>) {
-        self.report.push_check(Check::holds(name, pass, note));
+        self.push(Check::holds(name, pass, note));
     }
 
     /// The path of plot `file` in the scene directory; registers it in the report.
@@ -77,5 +100,26 @@ impl<'a> Ctx<'a> {
         data: &T,
     ) -> Result<()> {
         self.report.add_series(stage, name, data)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ctx_check_outside_stage_list_fails() {
+        let scene: Scene = serde_json::from_str(r#"{"name": "t", "stages": ["fd"]}"#).unwrap();
+        let dir = std::env::temp_dir();
+        let mut ctx = Ctx::new(&scene, &dir);
+        ctx.stage = Some(Stage::Fd);
+        ctx.check("fd_charge_drift", 1e-16, "listed");
+        ctx.check("fd_tip_gap_sine", 0.5, "listed by prefix");
+        ctx.check("series_error_max", 1.0, "another stage's name");
+        let pass: Vec<bool> = ctx.report.checks.iter().map(|c| c.pass).collect();
+        assert_eq!(pass, [true, true, false]);
+        assert!(ctx.report.checks[2]
+            .note
+            .contains("not in the fd stage's check list"));
     }
 }

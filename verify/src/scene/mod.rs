@@ -16,5 +16,5 @@ mod series;
 mod stability;
 pub mod validate;
 
-pub use run::{load_scene, produces_check, run_scene, SceneOutcome};
+pub use run::{load_scene, produces_check, run_scene, stage_checks, stage_emits, SceneOutcome};
 pub use schema::{Scene, Stage};

@@ -13,23 +13,35 @@ use crate::atomic::remove_stale_temps;
 use crate::error::{Error, Result};
 use crate::report::{ProbeResult, Report};
 
-/// Can a stage of `scene` produce a check called `name`?
-pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
-    scene_stages.iter().any(|s| {
-        let patterns: &[&str] = match s {
-            Stage::Claims => claims::CHECKS,
-            Stage::Series => series::CHECKS,
-            Stage::Fd => fd::CHECKS,
-            Stage::Beam => beam::CHECKS,
-            Stage::Stability => stability::CHECKS,
-            Stage::Extremes => extremes::CHECKS,
-            Stage::Pareto => pareto::CHECKS,
-        };
-        patterns.iter().any(|p| match p.strip_suffix('*') {
+/// The check names (a trailing `*` is a prefix pattern) `stage` emits: the
+/// one list that the emitting sites are held to (`Ctx::check`) and that a
+/// scene's limits are validated against.
+pub fn stage_checks(stage: Stage) -> &'static [&'static str] {
+    match stage {
+        Stage::Claims => claims::CHECKS,
+        Stage::Series => series::CHECKS,
+        Stage::Fd => fd::CHECKS,
+        Stage::Beam => beam::CHECKS,
+        Stage::Stability => stability::CHECKS,
+        Stage::Extremes => extremes::CHECKS,
+        Stage::Pareto => pareto::CHECKS,
+    }
+}
+
+/// Does `stage` emit a check called `name`?
+pub fn stage_emits(stage: Stage, name: &str) -> bool {
+    stage_checks(stage)
+        .iter()
+        .any(|p| match p.strip_suffix('*') {
             Some(prefix) => name.starts_with(prefix),
             None => name == *p,
-        }) || name == format!("{}_completed", s.name())
-    })
+        })
+        || name == format!("{}_completed", stage.name())
+}
+
+/// Can a stage of `scene` produce a check called `name`?
+pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
+    scene_stages.iter().any(|&s| stage_emits(s, name))
 }
 
 /// Reads, patches (`quick`) and validates a scene file.
@@ -69,6 +81,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
     let total = Instant::now();
     for &stage in &scene.stages {
         progress(stage.name());
+        ctx.stage = Some(stage);
         let t0 = Instant::now();
         let outcome = match stage {
             Stage::Claims => claims::run(&mut ctx),
@@ -90,6 +103,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
         ctx.report
             .set_seconds(stage.name(), t0.elapsed().as_secs_f64())?;
     }
+    ctx.stage = None;
     ctx.report
         .set_seconds("total", total.elapsed().as_secs_f64())?;
     // A tolerance given for a check no stage produced is a failure, not silence.

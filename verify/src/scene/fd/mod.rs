@@ -24,6 +24,7 @@ pub const CHECKS: &[&str] = &[
     "fd_model_order_*",
     "fd_model_error_*",
     "fd_charge_drift",
+    "fd_tip_gap_*",
 ];
 
 /// Runs the stage.
