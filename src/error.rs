@@ -102,6 +102,18 @@ pub enum Error {
         /// The backend's message.
         message: String,
     },
+    /// Newton's method failed on an implicit stage; carries the residual history.
+    #[error("{solver}: Newton failed at t = {time:e} s (step {step:e} s) after {} iterations; residual history {residuals:?}", residuals.len())]
+    NewtonFailed {
+        /// Which solver and stage.
+        solver: String,
+        /// Start time of the failed step [s].
+        time: f64,
+        /// The step size that failed [s].
+        step: f64,
+        /// Scaled residual norm after each Newton iteration (first = initial).
+        residuals: Vec<f64>,
+    },
 }
 
 /// Crate-wide result alias.

@@ -48,6 +48,7 @@ pub mod linalg;
 pub mod model;
 pub mod params;
 pub mod plot;
+pub mod pnp;
 pub mod quadrature;
 pub mod report;
 pub mod scene;

@@ -1,0 +1,88 @@
+//! Nonlinear Poisson–Nernst–Planck ground truth, cations mobile, anions fixed
+//! (issue 12), in 1D across the thickness.
+//!
+//! ```text
+//! ∂tC⁺ = −∂xJ,   J = −d(∂xC⁺ + (F/RT) C⁺ ∂xφ)          [paper Eqs (5)–(9), ΔV = 0]
+//! −κe ∂x²φ = F(C⁺ − C⁻)                                  [paper Eqs (1)–(4)]
+//! φ(±h) = ±V_I(t)/2,   J(±h) = 0,   C⁺(x, 0) = C⁻
+//! ```
+//!
+//! # Scaling
+//!
+//! c = C⁺/C⁻, ϕ = φF/(RT), ξ = a·x, τ = K·t with a (Debye) and K = d a² from
+//! [paper Eqs (14), (18)] — see [`mesh`]. Then ∂τc = ∂ξ(∂ξc + c∂ξϕ),
+//! −∂ξ²ϕ = c − 1 on [−a h, a h] (a h ≈ 5.2e3 for Table 1). Charge per area
+//! q = q₀ q̃ with q₀ = κe a RT/F.
+//!
+//! # Discretisation
+//!
+//! Vertex-centred finite volumes on the graded axis ([`crate::fd::Axis`]):
+//! nodes ξᵢ, dual cells of volume Vᵢ (half cells at the electrodes),
+//! Scharfetter–Gummel fluxes at the cell faces ([`operator`]), lumped mass.
+//! Poisson: the conservative three-point operator with Dirichlet ϕ at the
+//! electrode nodes. Unknowns (cᵢ, ϕᵢ) per node: every implicit stage is one
+//! 2×2-block tridiagonal Newton system ([`newton`]).
+//!
+//! **Conservation.** The electrode faces carry zero flux, so Σᵢ Vᵢ ċᵢ = 0
+//! telescopes exactly, and because the Newton Jacobian's c-rows sum to the
+//! mass term, every full Newton update preserves Σ Vᵢ cᵢ (= the trapezoid
+//! integral of C⁺) to rounding, converged or not.
+//!
+//! **Positivity.** For frozen ϕ the c-block of a backward-Euler stage,
+//! Vᵢ + k[B(δᵢ)/Δᵢ + B(−δᵢ₋₁)/Δᵢ₋₁] on the diagonal and −kB(·)/Δ ≤ 0 off it
+//! (B > 0), has column sums Vᵢ > 0: it is a strictly column-diagonally
+//! dominant M-matrix, its inverse is ≥ 0 and c_new = A⁻¹(V c_old) > 0 (the
+//! Gummel map of an implicit step preserves positivity for any k). TR-BDF2
+//! stages have right-hand sides that are not sign-definite, so for them
+//! positivity is enforced, not proven: Newton never lets cᵢ drop below a
+//! tenth of its value per iteration, and a step with any cᵢ ≤ 0 is rejected
+//! and retried smaller. The tests check min C⁺ > 0 at 3 V on Table 1.
+//!
+//! # Time stepping
+//!
+//! Adaptive TR-BDF2 ([`stepper`]); the response spans 1/K ≈ 28 µs to the
+//! charging time and beyond.
+//!
+//! # Electrode charge
+//!
+//! q = κe ∂xφ(h) (the charge on the electrode at x = +h, positive for V > 0),
+//! read discretely from the half-cell Poisson balance at the electrode node,
+//! q̃₊ = (ϕₙ − ϕₙ₋₁)/Δₙ₋₁ − Vₙ(cₙ − 1). Summing the Poisson rows gives
+//! q̃₊ + q̃₋ = −Σ Vᵢ(cᵢ − 1), which is 0 by conservation: the two electrode
+//! charges are opposite exactly, and at steady state (no bulk field) q equals
+//! minus the ionic charge of the upper half (both tested).
+//!
+//! # Small-voltage limit
+//!
+//! Under V ↦ −V, x ↦ −x the problem maps to itself with c(x) ↦ c(−x), so
+//! q(V) is odd: q = q_lin·(1 + O(V²)), and the relative difference to the
+//! linear (Eq 12) charge vanishes at rate 2 in V (tested).
+//!
+//! # References
+//!
+//! - `[ScharfetterGummel1969]` D. L. Scharfetter, H. K. Gummel, *Large-signal
+//!   analysis of a silicon Read diode oscillator*, IEEE Trans. Electron Devices
+//!   16 (1969) 64–77.
+//! - `[Bank1985]` R. E. Bank, W. M. Coughran, W. Fichtner, E. H. Grosse,
+//!   D. J. Rose, R. K. Smith, *Transient simulation of silicon devices and
+//!   circuits*, IEEE Trans. CAD 4 (1985) 436–451.
+//! - `[Deuflhard2004]` P. Deuflhard, *Newton Methods for Nonlinear Problems*,
+//!   Springer (2004), §3.3 (natural monotonicity test).
+//! - `[HoseaShampine1996]` M. E. Hosea, L. F. Shampine, *Analysis and
+//!   implementation of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37.
+
+pub mod bernoulli;
+pub mod driver;
+pub mod mesh;
+pub mod newton;
+pub(crate) mod operator;
+pub mod stepper;
+
+pub use bernoulli::{bernoulli, bernoulli_derivative};
+pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
+pub use mesh::{Mesh, Scales};
+pub use newton::NewtonOptions;
+pub use stepper::StepStats;
+
+#[cfg(test)]
+mod tests;

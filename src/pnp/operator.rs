@@ -1,0 +1,166 @@
+//! The discrete operator: Scharfetter–Gummel fluxes, the Poisson rows, the
+//! residual of one implicit stage and its exact block-tridiagonal Jacobian.
+//!
+//! ```text
+//! F_{i+½} = −[B(−δᵢ) c_{i+1} − B(δᵢ) cᵢ]/Δᵢ,   δᵢ = ϕ_{i+1} − ϕᵢ   [ScharfetterGummel1969]
+//! Rᶜᵢ = m·Vᵢ(cᵢ − rᵢ) + θk (F_{i+½} − F_{i−½} − sᶜᵢ),    F_{−½} = F_{n+½} = 0 (blocking)
+//! Rᵠᵢ = −(ϕ_{i+1} − ϕᵢ)/Δᵢ + (ϕᵢ − ϕ_{i−1})/Δ_{i−1} − Vᵢ(cᵢ − 1) − sᵠᵢ   (interior)
+//! Rᵠ₀ = ϕ₀ + v/2,   Rᵠₙ = ϕₙ − v/2                                       (electrodes)
+//! ```
+//!
+//! F is exact for a constant flux through a cell with linear ϕ; F = 0 ⇔
+//! c_{i+1}/cᵢ = e^{−δᵢ}, so the discrete equilibrium is exactly Boltzmann.
+
+use super::bernoulli::{bernoulli, bernoulli_derivative};
+use super::mesh::Mesh;
+/// A 2×2 block [[∂Rᶜ/∂c, ∂Rᶜ/∂ϕ], [∂Rᵠ/∂c, ∂Rᵠ/∂ϕ]] (layout of [`crate::linalg::solve_block2`]).
+pub(crate) type Block = [f64; 4];
+
+/// One implicit stage m·V(c − r) = θk·(rate) with Poisson at voltage v.
+pub(crate) struct Stage<'a> {
+    pub mesh: &'a Mesh,
+    /// Mass coefficient m (1 for a time stage).
+    pub mass: f64,
+    /// θ·k (nondimensional).
+    pub theta_k: f64,
+    /// Right-hand side r of the c rows.
+    pub rhs: &'a [f64],
+    /// Nondimensional voltage v: ϕ(±a h) = ±v/2.
+    pub v: f64,
+    /// Cell-integrated sources (c rows, ϕ rows), if any.
+    pub source: Option<&'a (Vec<f64>, Vec<f64>)>,
+}
+
+/// Face fluxes F_{i+½}, i = 0 … n−1.
+pub(crate) fn fluxes(mesh: &Mesh, c: &[f64], phi: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend((0..mesh.dx.len()).map(|i| {
+        let d = phi[i + 1] - phi[i];
+        -(bernoulli(-d) * c[i + 1] - bernoulli(d) * c[i]) / mesh.dx[i]
+    }));
+}
+
+/// dc/dτ at every node: (−(F_{i+½} − F_{i−½}) + sᶜᵢ)/Vᵢ.
+pub(crate) fn rate(
+    mesh: &Mesh,
+    c: &[f64],
+    phi: &[f64],
+    src: Option<&(Vec<f64>, Vec<f64>)>,
+) -> Vec<f64> {
+    let mut f = Vec::new();
+    fluxes(mesh, c, phi, &mut f);
+    let n = mesh.dx.len();
+    (0..=n)
+        .map(|i| {
+            let up = if i < n { f[i] } else { 0.0 };
+            let lo = if i > 0 { f[i - 1] } else { 0.0 };
+            let s = src.map_or(0.0, |s| s.0[i]);
+            (lo - up + s) / mesh.vol[i]
+        })
+        .collect()
+}
+
+impl Stage<'_> {
+    /// The residual (Rᶜ, Rᵠ) per node.
+    pub fn residual(&self, c: &[f64], phi: &[f64], out: &mut Vec<[f64; 2]>) {
+        let m = self.mesh;
+        let n = m.dx.len();
+        let mut f = Vec::with_capacity(n);
+        fluxes(m, c, phi, &mut f);
+        out.clear();
+        for i in 0..=n {
+            let up = if i < n { f[i] } else { 0.0 };
+            let lo = if i > 0 { f[i - 1] } else { 0.0 };
+            let (sc, sp) = self.source.map_or((0.0, 0.0), |s| (s.0[i], s.1[i]));
+            let rc = self.mass * m.vol[i] * (c[i] - self.rhs[i]) + self.theta_k * (up - lo - sc);
+            let rp = if i == 0 {
+                phi[0] + 0.5 * self.v
+            } else if i == n {
+                phi[n] - 0.5 * self.v
+            } else {
+                -(phi[i + 1] - phi[i]) / m.dx[i] + (phi[i] - phi[i - 1]) / m.dx[i - 1]
+                    - m.vol[i] * (c[i] - 1.0)
+                    - sp
+            };
+            out.push([rc, rp]);
+        }
+    }
+
+    /// The exact Jacobian as 2×2 blocks (sub, diag, sup) over unknowns (cᵢ, ϕᵢ).
+    pub fn jacobian(
+        &self,
+        c: &[f64],
+        phi: &[f64],
+        a: &mut Vec<Block>,
+        b: &mut Vec<Block>,
+        cc: &mut Vec<Block>,
+    ) {
+        let m = self.mesh;
+        let n = m.dx.len();
+        let tk = self.theta_k;
+        a.clear();
+        b.clear();
+        cc.clear();
+        a.resize(n + 1, [0.0; 4]);
+        cc.resize(n + 1, [0.0; 4]);
+        b.extend((0..=n).map(|i| [self.mass * m.vol[i], 0.0, 0.0, 0.0]));
+        for j in 0..n {
+            let d = phi[j + 1] - phi[j];
+            let inv = 1.0 / m.dx[j];
+            let dfdc_l = bernoulli(d) * inv;
+            let dfdc_r = -bernoulli(-d) * inv;
+            let g = (bernoulli_derivative(-d) * c[j + 1] + bernoulli_derivative(d) * c[j]) * inv;
+            // Row j gets +θk·dF, row j+1 gets −θk·dF.
+            b[j][0] += tk * dfdc_l;
+            b[j][1] += -tk * g;
+            cc[j][0] += tk * dfdc_r;
+            cc[j][1] += tk * g;
+            a[j + 1][0] -= tk * dfdc_l;
+            a[j + 1][1] -= -tk * g;
+            b[j + 1][0] -= tk * dfdc_r;
+            b[j + 1][1] -= tk * g;
+        }
+        for i in 0..=n {
+            if i == 0 || i == n {
+                b[i][3] = 1.0;
+            } else {
+                b[i][2] = -m.vol[i];
+                b[i][3] = 1.0 / m.dx[i] + 1.0 / m.dx[i - 1];
+                a[i][3] = -1.0 / m.dx[i - 1];
+                cc[i][3] = -1.0 / m.dx[i];
+            }
+        }
+    }
+}
+
+/// Solves the Poisson rows for ϕ at fixed c (consistent initial/after-jump state).
+pub(crate) fn poisson(mesh: &Mesh, c: &[f64], v: f64, src_phi: Option<&[f64]>) -> Vec<f64> {
+    let n = mesh.dx.len();
+    let mut sub = vec![0.0; n + 1];
+    let mut diag = vec![1.0; n + 1];
+    let mut sup = vec![0.0; n + 1];
+    let mut r = vec![0.0; n + 1];
+    r[0] = -0.5 * v;
+    r[n] = 0.5 * v;
+    for i in 1..n {
+        sub[i] = -1.0 / mesh.dx[i - 1];
+        sup[i] = -1.0 / mesh.dx[i];
+        diag[i] = 1.0 / mesh.dx[i] + 1.0 / mesh.dx[i - 1];
+        r[i] = mesh.vol[i] * (c[i] - 1.0) + src_phi.map_or(0.0, |s| s[i]);
+    }
+    crate::linalg::thomas(&sub, &diag, &sup, &mut r);
+    r
+}
+
+/// Nondimensional charge per area on the electrode at ξ = +a h, from the
+/// half-cell Poisson balance: q̃₊ = (ϕₙ − ϕₙ₋₁)/Δₙ₋₁ − Vₙ(cₙ − 1) (= ∂ξϕ at the face).
+pub(crate) fn charge_upper(mesh: &Mesh, c: &[f64], phi: &[f64]) -> f64 {
+    let n = mesh.dx.len();
+    (phi[n] - phi[n - 1]) / mesh.dx[n - 1] - mesh.vol[n] * (c[n] - 1.0)
+}
+
+/// Nondimensional charge per area on the electrode at ξ = −a h:
+/// q̃₋ = −∂ξϕ(−a h) = −(ϕ₁ − ϕ₀)/Δ₀ − V₀(c₀ − 1).
+pub(crate) fn charge_lower(mesh: &Mesh, c: &[f64], phi: &[f64]) -> f64 {
+    -(phi[1] - phi[0]) / mesh.dx[0] - mesh.vol[0] * (c[0] - 1.0)
+}
