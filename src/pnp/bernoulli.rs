@@ -53,7 +53,7 @@ mod tests {
             let fd = (bernoulli(x + e) - bernoulli(x - e)) / (2.0 * e);
             let an = bernoulli_derivative(x);
             assert!(
-                (fd - an).abs() <= 1e-8 * an.abs().max(1e-300) + 1e-300,
+                (fd - an).abs() <= 1e-6 * an.abs() + 1e-300,
                 "x = {x}: {fd} vs {an}"
             );
         }

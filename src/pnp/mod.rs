@@ -72,17 +72,28 @@
 //!   implementation of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37.
 
 pub mod bernoulli;
+pub mod coupling;
 pub mod driver;
+pub mod equilibrium;
+pub mod linear;
 pub mod mesh;
 pub mod newton;
 pub(crate) mod operator;
+pub mod steady;
 pub mod stepper;
+pub mod sweep;
 
 pub use bernoulli::{bernoulli, bernoulli_derivative};
+pub use coupling::tip_small_deflection;
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
+pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
+pub use linear::{
+    linear_c_plus_extremes, linear_charge, linear_dipole, linear_layer_thickness, linear_phi,
+};
 pub use mesh::{Mesh, Scales};
 pub use newton::NewtonOptions;
 pub use stepper::StepStats;
+pub use sweep::{linearisation_sweep, sweep_axis, sweep_voltages, LinearisationRow, SweepPoint};
 
 #[cfg(test)]
 mod tests;

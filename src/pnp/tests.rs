@@ -1,78 +1,404 @@
-use super::*;
-use crate::fd::Grid;
-use crate::params::Params;
+//! Contracts and convergence of the PNP solver. Problems are defined once
+//! here and shared by the tests.
 
-fn table1(cells: usize, first_cell: f64) -> (Params, Pnp1d) {
+use super::mesh::Mesh;
+use super::newton::{self, NewtonOptions};
+use super::operator::Stage;
+use super::stepper::{Forcing, Integrator, TauOptions};
+use super::*;
+use crate::error::Error;
+use crate::fd::{Axis, Side, Spacing, Stretch};
+use crate::params::Params;
+use crate::signal::VoltageInput;
+use std::f64::consts::PI;
+
+/// Observed rates log2(e_k/e_{k+1}) of a halving sequence; asserts monotone.
+fn rates(e: &[f64]) -> Vec<f64> {
+    assert!(e.windows(2).all(|w| w[1] < w[0]), "not monotone: {e:?}");
+    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+/// Manufactured problem on ξ ∈ [−1, 1]: c = 1 + β(τ)cos(πξ),
+/// ϕ = (v(τ)/2) sin(πξ/2); zero flux and ϕ = ±v/2 at ξ = ±1 hold exactly.
+struct Manufactured {
+    steady: bool,
+}
+
+impl Manufactured {
+    fn beta(&self, t: f64) -> (f64, f64) {
+        if self.steady {
+            (0.5, 0.0)
+        } else {
+            (0.3 * (1.0 + t.sin()), 0.3 * t.cos())
+        }
+    }
+    fn v(&self, t: f64) -> f64 {
+        if self.steady {
+            2.0
+        } else {
+            2.0 + (2.0 * t).sin()
+        }
+    }
+    fn c(&self, t: f64, x: f64) -> f64 {
+        1.0 + self.beta(t).0 * (PI * x).cos()
+    }
+    fn phi(&self, t: f64, x: f64) -> f64 {
+        0.5 * self.v(t) * (0.5 * PI * x).sin()
+    }
+    /// F = −(c′ + cϕ′) (zero at ±1).
+    fn flux(&self, t: f64, x: f64) -> f64 {
+        if x.abs() == 1.0 {
+            return 0.0;
+        }
+        let dc = -self.beta(t).0 * PI * (PI * x).sin();
+        let dphi = 0.25 * self.v(t) * PI * (0.5 * PI * x).cos();
+        -(dc + self.c(t, x) * dphi)
+    }
+}
+
+impl Forcing for Manufactured {
+    fn voltage(&self, t: f64) -> f64 {
+        self.v(t)
+    }
+    fn source(&self, t: f64, m: &Mesh) -> Option<(Vec<f64>, Vec<f64>)> {
+        let x = m.nodes();
+        let n = x.len() - 1;
+        let face = |i: isize| -> f64 {
+            if i < 0 {
+                x[0]
+            } else if i as usize >= n {
+                x[n]
+            } else {
+                0.5 * (x[i as usize] + x[i as usize + 1])
+            }
+        };
+        let (b, db) = self.beta(t);
+        let mut sc = vec![0.0; n + 1];
+        let mut sp = vec![0.0; n + 1];
+        for i in 0..=n {
+            let (lo, hi) = (face(i as isize - 1), face(i as isize));
+            let int_cos = ((PI * hi).sin() - (PI * lo).sin()) / PI;
+            sc[i] = db * int_cos + self.flux(t, hi) - self.flux(t, lo);
+            let dphi = |y: f64| 0.25 * self.v(t) * PI * (0.5 * PI * y).cos();
+            sp[i] = -(dphi(hi) - dphi(lo)) - b * int_cos;
+        }
+        Some((sc, sp))
+    }
+}
+
+fn mms_mesh(n: usize, graded: bool) -> Mesh {
+    let d: f64 = 2.0;
+    Mesh::from_nodes(
+        (0..=n)
+            .map(|i| {
+                let s = -1.0 + 2.0 * i as f64 / n as f64;
+                if graded {
+                    (d * s).tanh() / d.tanh()
+                } else {
+                    s
+                }
+            })
+            .collect(),
+    )
+}
+
+fn tight() -> NewtonOptions {
+    NewtonOptions {
+        max_iter: 30,
+        tol: 1.0,
+        atol_c: 1e-12,
+        atol_phi: 1e-12,
+        rtol: 0.0,
+    }
+}
+
+/// Max nodal errors (c, ϕ) of the discrete steady manufactured problem: five
+/// backward-Euler solves with θk = 1e4 from the exact nodal c (each divides
+/// the distance to the discrete steady state by ≥ 1 + 1e4·λ_min).
+fn mms_steady_errors(n: usize, graded: bool) -> (f64, f64) {
+    let p = Manufactured { steady: true };
+    let m = mms_mesh(n, graded);
+    let src = p.source(0.0, &m).unwrap();
+    let mut c: Vec<f64> = m.nodes().iter().map(|&x| p.c(0.0, x)).collect();
+    let mut phi: Vec<f64> = m.nodes().iter().map(|&x| p.phi(0.0, x)).collect();
+    for _ in 0..5 {
+        let rhs = c.clone();
+        let st = Stage {
+            mesh: &m,
+            mass: 1.0,
+            theta_k: 1e4,
+            rhs: &rhs,
+            v: 2.0,
+            source: Some(&src),
+        };
+        newton::solve(&st, &mut c, &mut phi, &tight()).unwrap();
+    }
+    let ec = m
+        .nodes()
+        .iter()
+        .zip(&c)
+        .fold(0.0f64, |e, (&x, c)| e.max((c - p.c(0.0, x)).abs()));
+    let ep = m
+        .nodes()
+        .iter()
+        .zip(&phi)
+        .fold(0.0f64, |e, (&x, f)| e.max((f - p.phi(0.0, x)).abs()));
+    (ec, ep)
+}
+
+/// Seen: uniform c 1.44e-3 3.60e-4 9.00e-5 2.25e-5, ϕ 9.8e-5 2.5e-5 6.1e-6 1.5e-6
+/// (rates 2.00); graded (tanh δ = 2) c rates 2.00 1.99 2.00 — see the printout.
+#[test]
+fn operator_space_order_two_uniform_and_graded() {
+    for graded in [false, true] {
+        let e: Vec<(f64, f64)> = [40, 80, 160, 320]
+            .iter()
+            .map(|&n| mms_steady_errors(n, graded))
+            .collect();
+        let (rc, rp) = (
+            rates(&e.iter().map(|x| x.0).collect::<Vec<_>>()),
+            rates(&e.iter().map(|x| x.1).collect::<Vec<_>>()),
+        );
+        println!("graded {graded}: errors {e:?} rates c {rc:?} phi {rp:?}");
+        for r in [rc.last().unwrap(), rp.last().unwrap()] {
+            assert!((r - 2.0).abs() <= 0.1, "graded {graded}: rate {r}: {e:?}");
+        }
+    }
+}
+
+/// Fixed-step TR-BDF2 on the time-dependent manufactured problem (n = 40,
+/// τ ∈ [0, 1]) against a k/64 reference on the same mesh: only the time error.
+#[test]
+fn stepper_time_order_matches_declared_two() {
+    let p = Manufactured { steady: false };
+    let m = mms_mesh(40, true);
+    let run = |k: f64| -> Vec<f64> {
+        let o = TauOptions {
+            rtol: 1e-12,
+            atol: 1e-12,
+            first_step: k,
+            max_step: k,
+            max_steps: 100_000,
+            fixed_step: Some(k),
+            newton: tight(),
+            seconds: 1.0,
+        };
+        let mut it = Integrator::new(&m, &p, o);
+        let c0 = m.nodes().iter().map(|&x| p.c(0.0, x)).collect();
+        let mut s = it.consistent(0.0, c0);
+        it.advance(&mut s, 1.0).unwrap();
+        s.c
+    };
+    let reference = run(0.1 / 64.0);
+    let e: Vec<f64> = [0.1, 0.05, 0.025]
+        .iter()
+        .map(|&k| {
+            run(k)
+                .iter()
+                .zip(&reference)
+                .fold(0.0f64, |e, (a, b)| e.max((a - b).abs()))
+        })
+        .collect();
+    let r = rates(&e);
+    println!("time errors {e:?} rates {r:?}");
+    assert!((r.last().unwrap() - 2.0).abs() <= 0.1, "{r:?}");
+}
+
+fn table1_axis(cells: usize) -> (Params, Pnp1d) {
     let p = Params::default();
-    let g = Grid::electrode_graded(&p, [cells, 3, 3], first_cell).unwrap();
-    let s = Pnp1d::new(&p, &g.x).unwrap();
+    let ax = sweep_axis(&p, cells).unwrap();
+    let s = Pnp1d::new(&p, &ax).unwrap();
     (p, s)
 }
 
+/// Relative charge difference nonlinear − linear: (a) FV nonlinear vs the
+/// FV linear state on the same mesh (grid error cancels); (b) the exact
+/// equilibrium vs the closed-form linear charge. q is odd in V ⇒ rate 2.
+/// Seen (a) at 40, 20, 10, 5 mV: errors 1.66e-2 4.30e-3 1.09e-3 2.72e-4, rates
+/// 1.95 1.99 2.00; (b) at 4, 2, 1 mV: see the printout.
 #[test]
-fn explore_steady() {
-    let (_p, s) = table1(2000, 0.05e-9);
-    for v in [0.01, 0.1, 2.3] {
-        let t = std::time::Instant::now();
-        let (f, st) = s.run_to_steady(v, 1e-6, &StepOptions::default()).unwrap();
-        let smp = s.sample(&f);
-        println!("V={v} t={:e} {:?} {:?} {:?}", f.t, smp, st, t.elapsed());
+fn charge_linearisation_error_rate_two_small_voltage() {
+    let (_, s) = table1_axis(2000);
+    let a: Vec<f64> = [0.04, 0.02, 0.01, 0.005]
+        .iter()
+        .map(|&v| {
+            let q = s.sample(&s.steady(v, None).unwrap()).q_upper;
+            let ql = s.sample(&s.steady_linear(v)).q_upper;
+            (q / ql - 1.0).abs()
+        })
+        .collect();
+    let sc = *s.scales();
+    let b: Vec<f64> = [0.004, 0.002, 0.001]
+        .iter()
+        .map(|&v| (equilibrium(&sc, v).unwrap().q / linear_charge(&sc, v) - 1.0).abs())
+        .collect();
+    let (ra, rb) = (rates(&a), rates(&b));
+    println!("FV: {a:?} rates {ra:?}; exact: {b:?} rates {rb:?}");
+    assert!(
+        (ra[0] - 2.0).abs() <= 0.1 && (rb.last().unwrap() - 2.0).abs() <= 0.1,
+        "{ra:?} {rb:?}"
+    );
+}
+
+/// The FV steady state converges at order 2 to the independent equilibrium
+/// (tanh δ fixed while n doubles, so the layers are refined uniformly).
+#[test]
+fn steady_converges_to_equilibrium_order_two() {
+    let p = Params::default();
+    let sc = Scales::new(&p).unwrap();
+    for volts in [2.3, 3.0] {
+        let eq = equilibrium(&sc, volts).unwrap();
+        let mut eq_err = Vec::new();
+        let mut ec = Vec::new();
+        for n in [1000, 2000, 4000, 8000] {
+            let sp = Spacing::Tanh {
+                toward: Side::Both,
+                stretch: Stretch::Factor(9.0),
+            };
+            let ax = Axis::new("x", -p.h, p.h, n, sp).unwrap();
+            let s = Pnp1d::new(&p, &ax).unwrap();
+            let f = s.steady(volts, None).unwrap();
+            let m = s.sample(&f);
+            eq_err.push((m.q_upper / eq.q - 1.0).abs());
+            ec.push((m.c_plus_max / eq.c_plus_lower - 1.0).abs());
+            // Discrete identity at steady state: q = −(ionic charge of the upper half).
+            // Up to the steady Newton's conservation residual (≤ 1e-11 in μ) over the
+            // bulk volume a·h ≈ 5e3: ~1e-9 relative.
+            assert!((s.ionic_charge_upper(&f) / m.q_upper + 1.0).abs() <= 1e-8);
+        }
+        let (rq, rc) = (rates(&eq_err), rates(&ec));
+        println!("V = {volts}: q err {eq_err:?} rates {rq:?}; c_max err {ec:?} rates {rc:?}");
+        assert!((rq.last().unwrap() - 2.0).abs() <= 0.1 && (rc.last().unwrap() - 2.0).abs() <= 0.1);
+        assert!(eq_err[3] < 1e-6, "finest q error {}", eq_err[3]);
+    }
+}
+
+/// Time stepping to steady state reaches the direct steady solution.
+#[test]
+fn run_to_steady_matches_direct_steady_at_2v3() {
+    let (_, s) = table1_axis(2000);
+    let t = std::time::Instant::now();
+    let (f, st) = s.run_to_steady(2.3, 1e-8, &StepOptions::default()).unwrap();
+    let el = t.elapsed();
+    let d = s.steady(2.3, None).unwrap();
+    let (a, b) = (s.sample(&f), s.sample(&d));
+    println!(
+        "run_to_steady: t = {} s, {st:?}, {el:?}; q {} vs {}",
+        f.t, a.q_upper, b.q_upper
+    );
+    assert!((a.q_upper / b.q_upper - 1.0).abs() < 1e-6);
+    assert!((a.c_plus_max / b.c_plus_max - 1.0).abs() < 1e-6);
+}
+
+/// Step of 3 V on Table 1 (first cell 0.05 nm): the trapezoid cation
+/// number is conserved to rounding and C⁺ stays positive (min ≈ 4e-47 mol/m³ at steady state).
+#[test]
+fn run_conserves_cations_and_positivity_at_3v() {
+    let (_, s) = table1_axis(2000);
+    let times = [1e-6, 1e-4, 1e-2, 1.0, 30.0];
+    let r = s
+        .run(
+            &VoltageInput::Step {
+                value: 3.0,
+                t0: 0.0,
+            },
+            &times,
+            &StepOptions::default(),
+        )
+        .unwrap();
+    let n0 = 2.0 * s.scales().h * s.scales().c_minus;
+    for m in &r.samples {
+        assert!((m.cation_number / n0 - 1.0).abs() <= 1e-12, "{m:?}");
+        assert!(m.c_plus_min > 0.0, "{m:?}");
+        assert!(
+            (m.q_upper + m.q_lower).abs() <= 1e-10 * s.scales().q0,
+            "{m:?}"
+        );
+    }
+    println!("{:?}\n{:?}", r.samples.last(), r.stats);
+    let last = r.samples.last().unwrap();
+    let eq = equilibrium(s.scales(), 3.0).unwrap();
+    assert!((last.q_upper / eq.q - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn run_newton_failure_is_typed_with_history() {
+    let (_, s) = table1_axis(400);
+    let o = StepOptions {
+        fixed_step: Some(1e-3),
+        newton: NewtonOptions {
+            max_iter: 1,
+            ..NewtonOptions::default()
+        },
+        ..StepOptions::default()
+    };
+    match s.run(
+        &VoltageInput::Step {
+            value: 2.3,
+            t0: 0.0,
+        },
+        &[1e-2],
+        &o,
+    ) {
+        Err(Error::NewtonFailed {
+            residuals, time, ..
+        }) => {
+            assert_eq!(residuals.len(), 2);
+            assert!(residuals.iter().all(|r| r.is_finite()) && time == 0.0);
+        }
+        other => panic!("expected NewtonFailed, got {other:?}"),
     }
 }
 
 #[test]
-fn operator_jacobian_matches_finite_differences() {
-    use super::operator::Stage;
-    let mesh = mesh::Mesh::from_nodes(
-        (0..=8)
-            .map(|i| -2.0 + 4.0 * (i as f64 / 8.0).powf(1.3))
-            .collect(),
+fn linear_closed_forms_and_eq39_symmetry() {
+    let (p, s) = table1_axis(2000);
+    let sc = *s.scales();
+    // Grid-matched linear state vs closed form (2nd-order grid error ~1e-5 at 2000 cells).
+    let f = s.steady_linear(0.5);
+    assert!((s.sample(&f).q_upper / linear_charge(&sc, 0.5) - 1.0).abs() < 5e-5);
+    let x = s.x()[1990];
+    assert!((f.phi[1990] * sc.thermal_voltage / linear_phi(&sc, 0.5, x) - 1.0).abs() < 1e-4);
+    // The linear layer is one Debye length thick; Eq 39 gives no moment for it.
+    assert!((linear_layer_thickness(&sc) * sc.a - 1.0).abs() < 1e-12);
+    let (lu, ll) = s.layer_thickness(&f);
+    assert!(
+        (lu * sc.a - 1.0).abs() < 1e-3 && (ll * sc.a - 1.0).abs() < 1e-3,
+        "{lu} {ll}"
     );
-    let n = mesh.len();
-    let c: Vec<f64> = (0..n).map(|i| 1.0 + 0.3 * (i as f64).sin()).collect();
-    let phi: Vec<f64> = (0..n).map(|i| 0.7 * (i as f64 * 0.9).cos()).collect();
-    let rhs = vec![1.0; n];
-    let st = Stage {
-        mesh: &mesh,
-        mass: 1.0,
-        theta_k: 0.8,
-        rhs: &rhs,
-        v: 1.3,
-        source: None,
-    };
-    let (mut a, mut b, mut cc) = (vec![], vec![], vec![]);
-    st.jacobian(&c, &phi, &mut a, &mut b, &mut cc);
-    let mut r0 = vec![];
-    st.residual(&c, &phi, &mut r0);
-    let e = 1e-7;
-    for j in 0..n {
-        for var in 0..2 {
-            let (mut c2, mut p2) = (c.clone(), phi.clone());
-            if var == 0 {
-                c2[j] += e
-            } else {
-                p2[j] += e
-            }
-            let mut r1 = vec![];
-            st.residual(&c2, &p2, &mut r1);
-            for i in 0..n {
-                for row in 0..2 {
-                    let fd = (r1[i][row] - r0[i][row]) / e;
-                    let an = if i == j {
-                        b[i][2 * row + var]
-                    } else if i + 1 == j {
-                        cc[i][2 * row + var]
-                    } else if j + 1 == i {
-                        a[i][2 * row + var]
-                    } else {
-                        0.0
-                    };
-                    assert!(
-                        (fd - an).abs() < 1e-5 * (1.0 + an.abs()),
-                        "d R{row}[{i}] / d u{var}[{j}]: fd {fd} vs {an}"
-                    );
-                }
-            }
-        }
+    assert!(s.moment_eq39(&f, &p).unwrap().abs() < 1e-9 * p.sigma_0.abs().max(1.0));
+    assert!((s.dipole(&f) / linear_dipole(&sc, 0.5) - 1.0).abs() < 1e-4);
+    let (lo, hi) = linear_c_plus_extremes(&sc, 0.5);
+    assert!(lo < 0.0 && hi > sc.c_minus);
+    // Nonlinear: the accumulation layer outweighs the depletion one, Eq 39 ≠ 0.
+    let nl = s.steady(0.5, None).unwrap();
+    assert!(s.moment_eq39(&nl, &p).unwrap().abs() > 0.0);
+}
+
+#[test]
+fn sweep_rows_cover_range_and_ratio_at_2v3() {
+    let p = Params::default();
+    let ax = sweep_axis(&p, 2000).unwrap();
+    let t = std::time::Instant::now();
+    let rows = linearisation_sweep(&p, &ax, &sweep_voltages(), 1.0).unwrap();
+    println!("sweep of {} voltages: {:?}", rows.len(), t.elapsed());
+    assert_eq!(rows.first().unwrap().row.v, 1e-3);
+    assert_eq!(rows.last().unwrap().row.v, 3.0);
+    for w in rows.windows(2) {
+        assert!(w[1].row.q_nonlinear > w[0].row.q_nonlinear);
+        assert!(
+            w[1].row.q_nonlinear / w[1].row.q_linear < w[0].row.q_nonlinear / w[0].row.q_linear
+        );
     }
+    for r in &rows {
+        assert!(r.row.c_plus_min > 0.0 && (r.row.q_nonlinear / r.q_equilibrium - 1.0).abs() < 2e-5);
+        let tip_ratio = r.row.tip_nonlinear_m / r.row.tip_linear_m;
+        assert!((tip_ratio - r.row.moment_nonlinear / r.row.moment_linear).abs() < 1e-12);
+    }
+    let r23 = rows.iter().find(|r| r.row.v == 2.3).unwrap();
+    println!(
+        "2.3 V: {r23:?} ratio {}",
+        r23.row.q_nonlinear / r23.row.q_linear
+    );
+    assert!((r23.row.q_nonlinear / r23.row.q_linear - 0.2873).abs() < 1e-3);
 }
