@@ -62,7 +62,7 @@ impl StepOptions {
                 return Err(Error::invalid(k, v, "finite and > 0"));
             }
         }
-        if !(self.max_step > 0.0) {
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
             return Err(Error::invalid("step.max_step", self.max_step, "> 0"));
         }
         if let Some(k) = self.fixed_step {

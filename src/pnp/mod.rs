@@ -18,7 +18,7 @@
 //!
 //! Vertex-centred finite volumes on the graded axis ([`crate::fd::Axis`]):
 //! nodes ξᵢ, dual cells of volume Vᵢ (half cells at the electrodes),
-//! Scharfetter–Gummel fluxes at the cell faces ([`operator`]), lumped mass.
+//! Scharfetter–Gummel fluxes at the cell faces (`operator.rs`), lumped mass.
 //! Poisson: the conservative three-point operator with Dirichlet ϕ at the
 //! electrode nodes. Unknowns (cᵢ, ϕᵢ) per node: every implicit stage is one
 //! 2×2-block tridiagonal Newton system ([`newton`]).
