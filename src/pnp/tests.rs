@@ -146,8 +146,10 @@ fn mms_steady_errors(n: usize, graded: bool) -> (f64, f64) {
     (ec, ep)
 }
 
-/// Seen: uniform c 1.44e-3 3.60e-4 9.00e-5 2.25e-5, ϕ 9.8e-5 2.5e-5 6.1e-6 1.5e-6
-/// (rates 2.00); graded (tanh δ = 2) c rates 2.00 1.99 2.00 — see the printout.
+/// Seen (n = 40, 80, 160, 320): uniform c 1.07e-3 2.67e-4 6.69e-5 1.67e-5,
+/// rates 2.000 2.000 2.000; ϕ 2.53e-4 … 3.95e-6, rates 2.000 2.000 2.000.
+/// Graded (tanh δ = 2): c 4.21e-3 1.05e-3 2.64e-4 6.59e-5, rates 1.996 1.999
+/// 2.000; ϕ rates 2.001 2.000 2.000.
 #[test]
 fn operator_space_order_two_uniform_and_graded() {
     for graded in [false, true] {
@@ -168,6 +170,7 @@ fn operator_space_order_two_uniform_and_graded() {
 
 /// Fixed-step TR-BDF2 on the time-dependent manufactured problem (n = 40,
 /// τ ∈ [0, 1]) against a k/64 reference on the same mesh: only the time error.
+/// Seen (k = 0.1, 0.05, 0.025): 8.75e-6 2.13e-6 5.23e-7, rates 2.04 2.02.
 #[test]
 fn stepper_time_order_matches_declared_two() {
     let p = Manufactured { steady: false };
@@ -242,6 +245,9 @@ fn charge_linearisation_error_rate_two_small_voltage() {
 
 /// The FV steady state converges at order 2 to the independent equilibrium
 /// (tanh δ fixed while n doubles, so the layers are refined uniformly).
+/// Seen (n = 1000 … 8000): 2.3 V q 6.01e-5 1.50e-5 3.75e-6 9.39e-7, rates
+/// 2.000 2.000 2.000; c_max rates 2.000; 3 V q 5.93e-5 … 9.26e-7, rates 2.000.
+/// The 1e-6 bound on the finest level is what order 2 from 6e-5 at n = 1000 gives.
 #[test]
 fn steady_converges_to_equilibrium_order_two() {
     let p = Params::default();
