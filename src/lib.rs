@@ -42,6 +42,7 @@ pub mod linalg;
 pub mod mesh;
 pub mod model;
 pub mod params;
+pub mod pnp;
 pub mod quadrature;
 pub mod signal;
 pub mod units;
