@@ -74,7 +74,7 @@ impl Pnp1d {
         self.scales().q0 * sum
     }
 
-    /// Double-layer thickness at (x = +h, x = −h) [m]: the distance of the
+    /// Double-layer thickness at (x = +h, x = −h) \[m\]: the distance of the
     /// charge centroid of that half from its electrode, ∫(h − |x|)|ρ| / ∫|ρ|
     /// (1/a for the linear layer, [`super::linear::linear_layer_thickness`]).
     pub fn layer_thickness(&self, f: &Field) -> (f64, f64) {

@@ -41,7 +41,7 @@ pub fn linear_dipole(s: &Scales, volts: f64) -> f64 {
     -s.kappa_e * volts * (ah / ah.tanh() - 1.0)
 }
 
-/// Charge-centroid distance of the linear layer from its electrode [m]:
+/// Charge-centroid distance of the linear layer from its electrode \[m\]:
 /// ∫₀ʰ(h − x)ρ dx / ∫₀ʰρ dx = (tanh(ah)/a − h·sech(ah))/(1 − sech(ah)) → 1/a.
 pub fn linear_layer_thickness(s: &Scales) -> f64 {
     let ah = s.half_width();
