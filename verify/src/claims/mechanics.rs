@@ -7,7 +7,26 @@ use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::{StressReading, ZFactorReading};
 use ipmc3d::params::{InertiaReading, Params};
+use ipmc3d::quadrature::Rule;
 use ipmc3d::signal::VoltageInput;
+
+/// M_zx (Eq 48) and M_zy (Eq 49 over the strip, = Eq 51) at (z, t) by the
+/// same graded Gauss rule over the cross section (16 points per panel).
+fn mzx_mzy(m: &Model, z: f64, t: f64) -> Result<(f64, f64)> {
+    let p = m.params();
+    let a1 = m.u1(t)?.wavenumbers().alpha1_sq.abs().sqrt();
+    let rx = Rule::graded_both_ends(-p.h, p.h, (1.0 / a1).min(p.h), 16);
+    let ry = Rule::composite(0.0, p.w, (p.harmonics / 4).max(2), 16);
+    let (mut mzx, mut mzy) = (0.0, 0.0);
+    for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
+        for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
+            let s = m.sigma(Point::new(x, y, z, t))?;
+            mzx += wx * wy * y * s; // Eq (48)
+            mzy += wx * wy * x * s; // Eq (49), (51)
+        }
+    }
+    Ok((mzx, mzy))
+}
 
 /// max relative difference of −(κeσ0/F r̂)·M1zy (Eq 52–53) from Eq (51) over z.
 fn eq53_error(p: &Params, v: f64, z_factor: ZFactorReading, reading: Eq53Reading) -> Result<f64> {
@@ -53,6 +72,42 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
         format!(
             "at k1 = 2, λ = 1/s, t = 0.5 s: Eq (41) omits k1·e^{{−λt}} = {:.4}; the two agree only when k1·e^{{−λt}} = 1",
             m.time_factor(0.5)
+        ),
+    ));
+
+    // The same at the constants Eqs (16) and (19) force: k1 = 1, λ = K − dK̂.
+    let forced = Params {
+        k1: 1.0,
+        lambda: None,
+        ..p.clone()
+    };
+    let m1 = Model::new(&forced, VoltageInput::Constant { value: v }, inp.options)?;
+    let printed = m1.sigma_with(pt, StressReading::Printed)?;
+    let from39 = m1.sigma_with(pt, StressReading::FromEq39)?;
+    out.push(Claim::measured(
+        "eq41_vs_eq39_forced_constants",
+        "16, 19, 20, 39, 40, 41",
+        "σ of Eq (41) is σ0·∇_A C⁺ of Eqs (39)–(40) with φ of Eq (20)",
+        (printed - from39).abs() / from39.abs(),
+        IDENTITY_TOL,
+        format!(
+            "k1 = 1, λ = K − dK̂ = {:.4e} 1/s, t = 0.5 s: k1·e^{{−λt}} = {:.4}",
+            m1.derived().lambda,
+            m1.time_factor(0.5)
+        ),
+    ));
+
+    // Eq (48): "M_zx is absolute zero" (Fig 3a), σ of Eq (41) as printed.
+    let m48 = Model::new(p, VoltageInput::Constant { value: v }, inp.options)?;
+    let (mzx, mzy) = mzx_mzy(&m48, 0.5 * p.l, 0.0)?;
+    out.push(Claim::measured(
+        "eq48_mzx_is_zero",
+        "41, 48, 49, 51",
+        "M_zx = ∫∫ y·σ_zz dx dy of Eq (48) vanishes (only M_zy bends the strip)",
+        (mzx / mzy).abs(),
+        1e-9,
+        format!(
+            "|M_zx/M_zy| at z = L/2, t = 0, V = {v} V over the strip [−h, h] × [0, W] (graded Gauss, 16/panel, ≲ 1e-12): M_zx = {mzx:.4e}, M_zy = {mzy:.4e} N·m; y runs over [0, W], not a symmetric interval, and the r_M·∂xU1 term of σ is even in x"
         ),
     ));
 

@@ -1,19 +1,25 @@
 //! The paper-claims ledger: every checkable statement of the paper,
 //! recomputed independently, with its residual and a verdict.
 //!
-//! A claim that fails is a *result*, not a harness failure: the verify
-//! scene passes when every residual was computed reliably (finite, and
-//! within its own accuracy), whatever the verdicts are.
+//! A claim that fails is a *result*, not a harness failure. Each claim is
+//! judged in the regime the paper states ([`scope`]): beyond it the result is
+//! `out_of_scope` information, never a fail. The scene pins every claim's
+//! verdict and residual ([`pin`]); the run fails when one changes.
 
 mod beam;
+mod derivation;
 mod evidence2;
 mod mechanics;
+pub mod pin;
 mod potential;
+pub mod scope;
 mod series;
 mod transport;
 mod unit_invariance;
 
-use serde::Serialize;
+pub use pin::ClaimPin;
+
+use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use ipmc3d::model::potential::ModelOptions;
@@ -21,15 +27,96 @@ use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
 /// What the recomputation says about a claim.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
-    /// The residual is within the threshold.
+    /// The residual is within the threshold, as the paper states it.
     Holds,
-    /// The residual exceeds the threshold.
+    /// The residual is within the threshold under a condition the paper does
+    /// not state (a reading of an ambiguous formula, a value of a free
+    /// constant); the condition is in [`Claim::condition`].
+    HoldsIf,
+    /// The residual exceeds the threshold, in the regime the paper claims.
     Fails,
     /// The formula has no real value at these inputs (a typed domain error).
     Undefined,
+    /// A test beyond what the paper claims (outside its regime, or of a
+    /// truncation the claim is not about): information, never a fail.
+    OutOfScope,
+}
+
+impl Verdict {
+    /// Every verdict, in report order.
+    pub const ALL: [Verdict; 5] = [
+        Verdict::Holds,
+        Verdict::HoldsIf,
+        Verdict::Fails,
+        Verdict::Undefined,
+        Verdict::OutOfScope,
+    ];
+
+    /// The JSON spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::HoldsIf => "holds_if",
+            Verdict::Fails => "fails",
+            Verdict::Undefined => "undefined",
+            Verdict::OutOfScope => "out_of_scope",
+        }
+    }
+}
+
+/// How many claims reached each verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct VerdictCounts {
+    /// `holds`.
+    pub holds: usize,
+    /// `holds_if`.
+    pub holds_if: usize,
+    /// `fails` (never an out-of-scope claim).
+    pub fails: usize,
+    /// `undefined`.
+    pub undefined: usize,
+    /// `out_of_scope`.
+    pub out_of_scope: usize,
+}
+
+impl VerdictCounts {
+    /// Counts `claims` by verdict.
+    pub fn of(claims: &[Claim]) -> VerdictCounts {
+        let mut n = VerdictCounts::default();
+        for c in claims {
+            *match c.verdict {
+                Verdict::Holds => &mut n.holds,
+                Verdict::HoldsIf => &mut n.holds_if,
+                Verdict::Fails => &mut n.fails,
+                Verdict::Undefined => &mut n.undefined,
+                Verdict::OutOfScope => &mut n.out_of_scope,
+            } += 1;
+        }
+        n
+    }
+
+    /// All claims counted.
+    pub fn total(&self) -> usize {
+        self.holds + self.holds_if + self.fails + self.undefined + self.out_of_scope
+    }
+}
+
+impl std::fmt::Display for VerdictCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} claims: {} holds, {} holds_if, {} fails, {} undefined, {} out_of_scope",
+            self.total(),
+            self.holds,
+            self.holds_if,
+            self.fails,
+            self.undefined,
+            self.out_of_scope
+        )
+    }
 }
 
 /// One line of the ledger.
@@ -39,8 +126,16 @@ pub struct Claim {
     pub id: String,
     /// The paper's equation(s), e.g. "19, 21".
     pub equation: String,
-    /// What the paper states, in one sentence.
+    /// What is tested, in one sentence.
     pub statement: String,
+    /// The paper's statement, quoted or closely paraphrased, with where it is
+    /// in the paper ([`scope`]).
+    pub paper: String,
+    /// The regime the paper claims it in (e.g. "small deflection", "N → ∞").
+    pub regime: String,
+    /// For `holds_if`, the condition; for `out_of_scope`, why the test is
+    /// beyond the claim.
+    pub condition: Option<String>,
     /// The measured residual (relative unless the detail says otherwise);
     /// `None` when the formula is undefined.
     pub residual: Option<f64>,
@@ -74,6 +169,9 @@ impl Claim {
                 Verdict::Fails
             },
             detail: detail.into(),
+            paper: String::new(),
+            regime: String::new(),
+            condition: None,
         }
     }
 
@@ -87,6 +185,9 @@ impl Claim {
             threshold: 0.0,
             verdict: Verdict::Undefined,
             detail: why.into(),
+            paper: String::new(),
+            regime: String::new(),
+            condition: None,
         }
     }
 }
@@ -106,17 +207,19 @@ pub struct LedgerInputs {
     pub options: ModelOptions,
 }
 
-/// Every claim of the ledger.
+/// Every claim of the ledger, each judged in the paper's regime
+/// ([`scope::judge`]).
 pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
     let mut out = Vec::new();
     out.extend(transport::claims(inputs)?);
+    out.extend(derivation::claims(inputs)?);
     out.extend(potential::claims(inputs)?);
     out.extend(series::claims(inputs)?);
     out.extend(evidence2::claims(inputs)?);
     out.extend(mechanics::claims(inputs)?);
     out.extend(unit_invariance::claims(inputs)?);
     out.extend(beam::claims(inputs)?);
-    Ok(out)
+    out.into_iter().map(scope::judge).collect()
 }
 
 /// Sample points inside the box for residual maxima: a fixed 5×3×3 set,

@@ -102,6 +102,31 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
                 p.harmonics
             ),
         ));
+        // The claim is about the series (N → ∞): does the residual fall with N?
+        let n = p.harmonics;
+        let r_at = |n: usize| -> Result<f64> {
+            let q = Params {
+                harmonics: n,
+                ..p.clone()
+            };
+            let m = Model::new(&q, constant, opts)?;
+            let mut worst: f64 = 0.0;
+            for (x, y, z) in sample_points(&q, m.derived().debye_length()) {
+                worst = worst.max(m.eq16_residual(Point::new(x, y, z, 0.0))?.residual.abs());
+            }
+            Ok(worst)
+        };
+        let (r1, r2) = (r_at(n)?, r_at(2 * n)?);
+        out.push(Claim::measured(
+            "eq16_by_eq20_with_u2_n_to_inf",
+            "16, 20, 22, 27",
+            "φ of Eq (20) with the series U2 (N → ∞) solves Eq (16)",
+            r2 / r1,
+            0.9,
+            format!(
+                "convergence factor max|R_2N| / max|R_N| of the absolute Eq (16) residual over 45 interior points, N = {n}: {r1:.3e} → {r2:.3e}; the residual dK̂·∇²S_N must fall towards 0 for the limit to solve Eq (16)"
+            ),
+        ));
     }
 
     // Eq (19): corner values, per reading of Eq (21).

@@ -1,13 +1,17 @@
 //! The `claims` stage: the paper-claims ledger ([`crate::claims`]).
 //!
-//! Each claim becomes a check `claim_<id>` whose value is the residual; it
-//! passes when the residual was computed (finite, or a typed refusal where the
-//! formula has no real value) — the verdict is in the note and in the
-//! `claims` series, not in the pass/fail.
+//! Each claim becomes a check `claim_<id>` whose value is the residual and
+//! whose limit is the pinned residual (`claims_expected` in the scene): it
+//! passes when the verdict and the residual are as pinned, and fails naming
+//! what changed ("verdict changed: expected fails, got holds"). A claim
+//! without a pin fails ("no pin"), as does a pin naming no claim. The
+//! `claims` series is the ledger table; `claims_by_verdict` counts it.
 
 use super::ctx::Ctx;
-use crate::claims::{ledger, LedgerInputs, Verdict};
+use crate::claims::pin::compare;
+use crate::claims::{ledger, LedgerInputs, VerdictCounts};
 use crate::error::Result;
+use crate::report::{Check, Comparison};
 use ipmc3d::model::potential::Model;
 
 /// Check names this stage produces.
@@ -21,40 +25,47 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         input: s.input,
         options: s.model,
     })?;
-    let (mut holds, mut fails, mut undefined) = (0, 0, 0);
     for c in &claims {
-        let verdict = match c.verdict {
-            Verdict::Holds => {
-                holds += 1;
-                "HOLDS"
-            }
-            Verdict::Fails => {
-                fails += 1;
-                "FAILS"
-            }
-            Verdict::Undefined => {
-                undefined += 1;
-                "UNDEFINED"
-            }
+        let pin = s.claims_expected.get(&c.id);
+        let (pass, outcome) = match compare(c, pin) {
+            Ok(n) => (true, n),
+            Err(n) => (false, n),
         };
+        let condition = c
+            .condition
+            .as_deref()
+            .map(|w| format!(" ({w})"))
+            .unwrap_or_default();
         let note = format!(
-            "{verdict} [Eq {}] {} — {}",
-            c.equation, c.statement, c.detail
+            "{outcome} — {}{condition} [Eq {}] {} — {}",
+            c.verdict.name().to_uppercase(),
+            c.equation,
+            c.statement,
+            c.detail
         );
-        match c.residual {
-            Some(r) => ctx.check(&format!("claim_{}", c.id), r, note),
-            None => ctx.check_holds(&format!("claim_{}", c.id), true, note),
+        let value = c.residual.filter(|r| r.is_finite());
+        ctx.report.push_check(Check {
+            name: format!("claim_{}", c.id),
+            value,
+            limit: pin.and_then(|p| p.residual),
+            comparison: Comparison::Info,
+            pass: pass && (c.residual.is_none() || value.is_some()),
+            note,
+        });
+    }
+    for id in s.claims_expected.keys() {
+        if !claims.iter().any(|c| &c.id == id) {
+            ctx.check_holds(
+                &format!("claim_{id}"),
+                false,
+                "pinned in claims_expected, but the ledger produced no such claim",
+            );
         }
     }
-    ctx.check_holds(
-        "claims_counted",
-        true,
-        format!(
-            "{} claims: {holds} hold, {fails} fail, {undefined} undefined",
-            claims.len()
-        ),
-    );
+    let counts = VerdictCounts::of(&claims);
+    ctx.check_holds("claims_counted", true, counts.to_string());
     let model = Model::new(&s.params, s.input, s.model)?;
     super::fd::model_probes(ctx, &model)?;
+    ctx.series("claims", "claims_by_verdict", &counts)?;
     ctx.series("claims", "claims", &claims)
 }

@@ -365,6 +365,10 @@ pub struct Scene {
     /// Probe points.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
+    /// `claims` stage: the expected verdict (and residual) per claim id; a
+    /// claim without one, or a change, fails the run.
+    #[serde(default)]
+    pub claims_expected: BTreeMap<String, crate::claims::ClaimPin>,
     /// A JSON merge patch applied under `--quick` (coarser grids, fewer harmonics).
     #[serde(default)]
     pub quick: Option<serde_json::Value>,

@@ -1,27 +1,40 @@
-//! The paper-claims ledger at Table 1 values: the verdicts it reaches, with
-//! the residuals that decide them. Numbers seen (N = 8, V = 2.3 V):
-//! eq10 term ratio 1.10e-2 (= RT/FV); Eq 16 with λ = 1/s 1.4e-5 (= λ/2K);
-//! sine input 3.9e-6; with U2 1.0; printed Eq 19 corners 18.2; Gram
-//! off-diagonal 0.85; Eq 27 source error 0.94 → 0.97 (N → 2N), Gram 0.31 →
-//! 0.22; Eq 53 printed vs Eq 51 1.1e4, with h 2.6e-16; Eq 55/52 = t;
-//! Eq 60 integral/result − 1 = 9.9e4; units: Eq 53 printed and Eq 60 change.
+//! The paper-claims ledger at the scene's values (Table 1/2, V = 2.3 V,
+//! Ψ = 1e3·x + 1 V, N = 8): every verdict and residual as pinned in
+//! `verify/scenes/paper-claims.json`, the scope rules, and the `verify` run
+//! failing when a pin changes. Numbers seen: eq10 term ratio 1.10e-2
+//! (= RT/FV); Eq 16 with λ = 1/s 1.4e-5 (= λ/(λ + 2K)); sine input 3.9e-6;
+//! with U2 (N = 8) 1.0, N → 2N factor 1.32; printed Eq 19 corners 18.2;
+//! Gram off-diagonal 0.85; Eq 27 factors 1.03 (printed), 0.71 (projection);
+//! Eq 53 printed vs Eq 51 1.1e4, with h 2.6e-16; Eq 55/52 = t; Eq 60
+//! 9.9e4; M_zx/M_zy 3.4e7.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
-use ipmc3d_verify::claims::{ledger, Claim, LedgerInputs, Verdict};
+use ipmc3d_verify::claims::pin::compare;
+use ipmc3d_verify::claims::scope::{judge, SCOPES};
+use ipmc3d_verify::claims::{ledger, Claim, LedgerInputs, Verdict, VerdictCounts};
+use ipmc3d_verify::scene::load_scene;
 
-fn table1_ledger() -> Vec<Claim> {
-    let mut params = Params {
-        harmonics: 8,
-        ..Params::default()
-    };
-    params.upsilon[0] = 1e3; // Ψ = 1e3 V/m·x + 1 V: an odd and an even part
-    params.upsilon[7] = 1.0;
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn scene_file() -> PathBuf {
+    root().join("verify/scenes/paper-claims.json")
+}
+
+/// The ledger with exactly the scene's inputs.
+fn scene_ledger() -> Vec<Claim> {
+    let s = load_scene(&scene_file(), false).unwrap();
     ledger(&LedgerInputs {
-        params,
-        input: VoltageInput::default(),
-        options: ModelOptions::default(),
+        params: s.params.clone(),
+        input: s.input,
+        options: s.model,
     })
     .unwrap()
 }
@@ -36,67 +49,124 @@ fn residual(l: &[Claim], id: &str) -> f64 {
     find(l, id).residual.unwrap_or(f64::NAN)
 }
 
+fn within(x: f64, want: f64, rel: f64) -> bool {
+    (x - want).abs() <= rel * want.abs()
+}
+
 #[test]
-fn ledger_residuals_are_finite_and_verdicts_consistent() {
-    let l = table1_ledger();
-    assert!(l.len() >= 30, "{} claims", l.len());
+fn ledger_every_claim_matches_its_pin() {
+    let s = load_scene(&scene_file(), false).unwrap();
+    let l = scene_ledger();
+    assert!(l.len() >= 55, "{} claims", l.len());
+    let ids: BTreeSet<&str> = l.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids.len(), l.len(), "duplicate claim ids");
+    let pinned: BTreeSet<&str> = s.claims_expected.keys().map(String::as_str).collect();
+    assert_eq!(ids, pinned, "claims and pins differ");
     for c in &l {
+        let pin = &s.claims_expected[&c.id];
+        // Every pin with a residual: two-sided, 1 % or the floor.
+        assert!(
+            pin.residual.is_some() == c.residual.is_some(),
+            "{}: residual pinned {:?}, measured {:?}",
+            c.id,
+            pin.residual,
+            c.residual
+        );
+        if let Err(e) = compare(c, Some(pin)) {
+            panic!("{}: {e}", c.id);
+        }
+    }
+}
+
+#[test]
+fn ledger_verdicts_follow_threshold_and_scope() {
+    for c in scene_ledger() {
+        assert!(!c.paper.is_empty() && !c.regime.is_empty(), "{}", c.id);
         match c.verdict {
             Verdict::Undefined => assert!(c.residual.is_none(), "{}", c.id),
+            Verdict::OutOfScope | Verdict::HoldsIf => {
+                assert!(c.condition.is_some(), "{}", c.id)
+            }
             v => {
                 let r = c.residual.unwrap();
                 assert!(r.is_finite(), "{}", c.id);
                 assert_eq!(v == Verdict::Holds, r <= c.threshold, "{}", c.id);
             }
         }
+        if c.verdict == Verdict::HoldsIf {
+            assert!(c.residual.unwrap() <= c.threshold, "{}", c.id);
+        }
     }
 }
 
 #[test]
-fn ledger_identities_hold_to_rounding() {
-    let l = table1_ledger();
+fn ledger_scope_table_has_exactly_the_claims() {
+    let ids: BTreeSet<String> = scene_ledger().into_iter().map(|c| c.id).collect();
+    let scoped: BTreeSet<String> = SCOPES.iter().map(|s| s.id.to_string()).collect();
+    assert_eq!(ids, scoped);
+    let unknown = Claim::measured("no_such_claim", "1", "s", 0.0, 1.0, "d");
+    let e = judge(unknown).unwrap_err().to_string();
+    assert!(e.contains("no_such_claim"), "{e}");
+}
+
+#[test]
+fn ledger_out_of_scope_never_counts_as_a_fail() {
+    // A measurement far over its threshold, judged beyond the claim.
+    let c = judge(Claim::measured(
+        "evidence3_linear_limit_kl_1",
+        "59, 63",
+        "s",
+        0.5,
+        1e-3,
+        "d",
+    ))
+    .unwrap();
+    assert_eq!(c.verdict, Verdict::OutOfScope);
+    assert!(c.detail.contains("would be `fails`"), "{}", c.detail);
+    let n = VerdictCounts::of(std::slice::from_ref(&c));
+    assert_eq!((n.fails, n.out_of_scope, n.total()), (0, 1, 1));
+    // In the ledger: fails counts only in-scope fails; each out-of-scope
+    // claim would have failed its threshold or is a control.
+    let l = scene_ledger();
+    let n = VerdictCounts::of(&l);
+    let fails = l.iter().filter(|c| c.verdict == Verdict::Fails).count();
+    assert_eq!(n.fails, fails);
+    assert_eq!(n.total(), l.len());
+    assert_eq!(
+        (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
+        (17, 7, 20, 4, 7)
+    );
     for id in [
-        "eq14_from_eq12",
-        "evidence1_eq17",
-        "eq16_by_eq20_u1_lambda_model",
-        "eq19_corners_corner_consistent",
-        "eq26_identity",
-        "eq53_vs_eq51_with_h_zfactor_eq53_consistent",
-        "units_k_eq14",
-        "units_phi_eq20",
-        "units_m_eq52_with_h",
-        "units_m_eq51",
-        "units_i_standard",
+        "evidence3_linear_limit_kl_1",
+        "eq16_by_eq20_with_u2",
+        "evidence2_eq30_form",
+        "eq41_vs_eq39",
     ] {
-        assert!(residual(&l, id) < 1e-13, "{id}: {}", residual(&l, id));
+        assert_eq!(find(&l, id).verdict, Verdict::OutOfScope, "{id}");
+        assert!(residual(&l, id) > find(&l, id).threshold, "{id}");
     }
 }
 
 #[test]
 fn ledger_measures_the_papers_inconsistencies() {
-    let l = table1_ledger();
+    let l = scene_ledger();
     let rt_over_fv = 8.3143 * 293.0 / (96458.0 * 2.3);
-    assert!((residual(&l, "eq10_term2_over_term1") / rt_over_fv - 1.0).abs() < 1e-3);
+    assert!(within(residual(&l, "eq10_term2_over_term1"), rt_over_fv, 1e-3));
     // λ ≠ K − dK̂ leaves a residual λ/(λ + 2K) (ψ_t = −λψ, d∇²ψ = Kψ).
     let k = Params::default().derived().unwrap().k;
-    assert!(
-        (residual(&l, "eq16_by_eq20_u1_lambda_one_per_s") / (1.0 / (1.0 + 2.0 * k)) - 1.0).abs()
-            < 1e-6
-    );
-    assert!(residual(&l, "eq16_by_eq20_time_varying_input") > 1e-7);
-    assert!(residual(&l, "eq16_by_eq20_with_u2") > 0.1);
-    assert!(residual(&l, "eq19_corners_printed") > 1.0);
-    assert!(residual(&l, "eq22_x_basis_orthogonal") > 0.1);
-    assert!((residual(&l, "eq22_even_part_of_psi") - 1.0).abs() < 1e-12);
-    // Printed Eq 27: S_N → 2Ψ_odd, so the error does not fall with N.
-    assert!(residual(&l, "eq27_source_converges_eq27") > 0.95);
-    assert!(residual(&l, "eq27_source_converges_gram_projection") < 0.9);
+    let r = residual(&l, "eq16_by_eq20_u1_lambda_one_per_s");
+    assert!(within(r, 1.0 / (1.0 + 2.0 * k), 1e-6), "{r}");
+    assert!(within(residual(&l, "eq16_by_eq20_u1_lambda_k"), 1.0 / 3.0, 1e-9));
+    assert!(within(residual(&l, "eq22_even_part_of_psi"), 1.0, 1e-12));
     let h = Params::default().h;
-    assert!((residual(&l, "eq53_vs_eq51_printed_zfactor_eq53_consistent") * h - 1.0).abs() < 1e-2);
-    assert!((residual(&l, "eq55_vs_eq52") - 1.0).abs() < 1e-12); // t − 1 at t = 2 s
-    assert!((residual(&l, "units_i_eq60_printed") - 999.0).abs() < 1e-9); // m⁵ vs m⁴: 1e3
-    assert!(residual(&l, "units_m_eq52_printed") > 0.5);
-    assert_eq!(find(&l, "eq41_vs_eq39").verdict, Verdict::Fails);
+    let r = residual(&l, "eq53_vs_eq51_printed_zfactor_eq53_consistent");
+    assert!(within(r * h, 1.0, 1e-2), "{r}");
+    assert!(within(residual(&l, "eq55_vs_eq52"), 1.0, 1e-12)); // t − 1 at t = 2 s
+    assert!(within(residual(&l, "units_i_eq60_printed"), 999.0, 1e-12)); // m⁵ vs m⁴
+    let lh = (Params::default().l / h).powi(2);
+    assert!(within(residual(&l, "eq60_integral_vs_result"), lh, 1e-9));
+    // Evidence 3 at κL = 1e-3: the gap is (κL)²/12 to leading order.
+    assert!(within(residual(&l, "evidence3_linear_limit_kl_0.001"), 1e-6 / 12.0, 1e-3));
 }
 
 /// Evidence 2: the 1D limit of Eq (20) has Eq (30)'s form only at V = 0, and
@@ -115,7 +185,131 @@ fn ledger_evidence2_holds_only_for_zero_voltage() {
     };
     let driven = run(2.3);
     let shorted = run(0.0);
-    assert!(residual(&driven, "evidence2_eq30_form") > 0.5);
+    assert!(within(residual(&driven, "evidence2_eq30_form"), 0.8465, 1e-3));
     assert!(residual(&shorted, "evidence2_eq30_form") < 1e-12);
-    assert!((residual(&driven, "eq30_rho0_is_boundary_value") - 2.0).abs() < 1e-12);
+    assert!(within(residual(&driven, "eq30_rho0_is_boundary_value"), 2.0, 1e-12));
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ipmc3d-pins-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `verify` on a copy of paper-claims.json edited by `edit`; returns the
+/// exit code and the report.
+fn run_edited(tag: &str, edit: impl Fn(&mut serde_json::Value)) -> (i32, serde_json::Value) {
+    let dir = temp_dir(tag);
+    let mut scene: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(scene_file()).unwrap()).unwrap();
+    edit(&mut scene);
+    let file = dir.join("paper-claims.json");
+    std::fs::write(&file, serde_json::to_string_pretty(&scene).unwrap()).unwrap();
+    let st = Command::new(env!("CARGO_BIN_EXE_verify"))
+        .current_dir(root())
+        .arg("--scene")
+        .arg(&file)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(dir.join("paper-claims/report.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    (st.status.code().unwrap(), serde_json::from_str(&text).unwrap())
+}
+
+fn check<'a>(r: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    r["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no check {name}"))
+}
+
+#[test]
+fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
+    let (code, r) = run_edited("asis", |_| {});
+    assert_eq!(code, 0);
+    let n = &r["series"]["claims_by_verdict"];
+    assert_eq!(n["fails"], 20);
+    assert_eq!(n["out_of_scope"], 7);
+    let c = check(&r, "claim_evidence3_linear_limit_kl_1");
+    assert_eq!(c["pass"], true);
+    assert!(c["note"].as_str().unwrap().contains("OUT_OF_SCOPE"));
+    let note = check(&r, "claims_counted")["note"].as_str().unwrap().to_string();
+    assert!(note.contains("20 fails") && note.contains("7 out_of_scope"), "{note}");
+}
+
+#[test]
+fn verify_paper_claims_fails_on_a_flipped_pin() {
+    let (code, r) = run_edited("flip", |s| {
+        s["claims_expected"]["evidence3_linear_limit_kl_1"]["verdict"] = "fails".into();
+        s["claims_expected"]["eq19_corners_printed"]["residual"] = 18.7.into();
+    });
+    assert_eq!(code, 1);
+    let c = check(&r, "claim_evidence3_linear_limit_kl_1");
+    assert_eq!(c["pass"], false);
+    let note = c["note"].as_str().unwrap();
+    assert!(
+        note.starts_with("verdict changed: expected fails, got out_of_scope"),
+        "{note}"
+    );
+    let c = check(&r, "claim_eq19_corners_printed");
+    assert_eq!(c["pass"], false);
+    assert!(c["note"].as_str().unwrap().starts_with("residual changed"));
+    // Only the two edited pins fail.
+    let failed = r["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .count();
+    assert_eq!(failed, 2);
+}
+
+#[test]
+fn verify_paper_claims_fails_on_a_missing_or_stale_pin() {
+    let (code, r) = run_edited("missing", |s| {
+        let pins = s["claims_expected"].as_object_mut().unwrap();
+        pins.remove("eq26_identity");
+        pins.insert(
+            "no_such_claim".into(),
+            serde_json::json!({"verdict": "holds", "residual": 0.0}),
+        );
+    });
+    assert_eq!(code, 1);
+    let c = check(&r, "claim_eq26_identity");
+    assert_eq!(c["pass"], false);
+    assert!(c["note"].as_str().unwrap().starts_with("no pin"));
+    assert_eq!(check(&r, "claim_no_such_claim")["pass"], false);
+}
+
+#[test]
+fn ledger_doc_lists_every_claim_and_equation() {
+    let doc = std::fs::read_to_string(root().join("docs/ledger.md")).unwrap();
+    for c in scene_ledger() {
+        let row = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", c.id)))
+            .unwrap_or_else(|| panic!("docs/ledger.md has no row for {}", c.id));
+        assert!(row.contains(c.verdict.name()), "{row}");
+    }
+    // The equation map: one row per equation 1–72.
+    for eq in 1..=72 {
+        assert!(
+            doc.lines().any(|l| l.starts_with(&format!("| {eq} |"))),
+            "docs/ledger.md has no equation-map row for Eq {eq}"
+        );
+    }
+    // And it agrees with the run's report, if one is there.
+    let report = root().join("results/paper-claims/report.json");
+    if let Ok(text) = std::fs::read_to_string(report) {
+        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for c in r["series"]["claims"].as_array().unwrap() {
+            let id = c["id"].as_str().unwrap();
+            assert!(doc.contains(&format!("| `{id}` |")), "{id}");
+        }
+    }
 }
