@@ -151,12 +151,20 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
 fn ledger_measures_the_papers_inconsistencies() {
     let l = scene_ledger();
     let rt_over_fv = 8.3143 * 293.0 / (96458.0 * 2.3);
-    assert!(within(residual(&l, "eq10_term2_over_term1"), rt_over_fv, 1e-3));
+    assert!(within(
+        residual(&l, "eq10_term2_over_term1"),
+        rt_over_fv,
+        1e-3
+    ));
     // λ ≠ K − dK̂ leaves a residual λ/(λ + 2K) (ψ_t = −λψ, d∇²ψ = Kψ).
     let k = Params::default().derived().unwrap().k;
     let r = residual(&l, "eq16_by_eq20_u1_lambda_one_per_s");
     assert!(within(r, 1.0 / (1.0 + 2.0 * k), 1e-6), "{r}");
-    assert!(within(residual(&l, "eq16_by_eq20_u1_lambda_k"), 1.0 / 3.0, 1e-9));
+    assert!(within(
+        residual(&l, "eq16_by_eq20_u1_lambda_k"),
+        1.0 / 3.0,
+        1e-9
+    ));
     assert!(within(residual(&l, "eq22_even_part_of_psi"), 1.0, 1e-12));
     let h = Params::default().h;
     let r = residual(&l, "eq53_vs_eq51_printed_zfactor_eq53_consistent");
@@ -166,7 +174,11 @@ fn ledger_measures_the_papers_inconsistencies() {
     let lh = (Params::default().l / h).powi(2);
     assert!(within(residual(&l, "eq60_integral_vs_result"), lh, 1e-9));
     // Evidence 3 at κL = 1e-3: the gap is (κL)²/12 to leading order.
-    assert!(within(residual(&l, "evidence3_linear_limit_kl_0.001"), 1e-6 / 12.0, 1e-3));
+    assert!(within(
+        residual(&l, "evidence3_linear_limit_kl_0.001"),
+        1e-6 / 12.0,
+        1e-3
+    ));
 }
 
 /// Evidence 2: the 1D limit of Eq (20) has Eq (30)'s form only at V = 0, and
@@ -185,9 +197,17 @@ fn ledger_evidence2_holds_only_for_zero_voltage() {
     };
     let driven = run(2.3);
     let shorted = run(0.0);
-    assert!(within(residual(&driven, "evidence2_eq30_form"), 0.8465, 1e-3));
+    assert!(within(
+        residual(&driven, "evidence2_eq30_form"),
+        0.8465,
+        1e-3
+    ));
     assert!(residual(&shorted, "evidence2_eq30_form") < 1e-12);
-    assert!(within(residual(&driven, "eq30_rho0_is_boundary_value"), 2.0, 1e-12));
+    assert!(within(
+        residual(&driven, "eq30_rho0_is_boundary_value"),
+        2.0,
+        1e-12
+    ));
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
@@ -216,7 +236,10 @@ fn run_edited(tag: &str, edit: impl Fn(&mut serde_json::Value)) -> (i32, serde_j
         .unwrap();
     let text = std::fs::read_to_string(dir.join("paper-claims/report.json")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    (st.status.code().unwrap(), serde_json::from_str(&text).unwrap())
+    (
+        st.status.code().unwrap(),
+        serde_json::from_str(&text).unwrap(),
+    )
 }
 
 fn check<'a>(r: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
@@ -238,8 +261,14 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
     let c = check(&r, "claim_evidence3_linear_limit_kl_1");
     assert_eq!(c["pass"], true);
     assert!(c["note"].as_str().unwrap().contains("OUT_OF_SCOPE"));
-    let note = check(&r, "claims_counted")["note"].as_str().unwrap().to_string();
-    assert!(note.contains("20 fails") && note.contains("7 out_of_scope"), "{note}");
+    let note = check(&r, "claims_counted")["note"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        note.contains("20 fails") && note.contains("7 out_of_scope"),
+        "{note}"
+    );
 }
 
 #[test]
