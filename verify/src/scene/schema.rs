@@ -370,6 +370,10 @@ pub struct Scene {
     /// What the `fd` stage runs, built by the validation at load (not a key).
     #[serde(skip)]
     pub fd_levels: Vec<FdLevel>,
+    /// `claims` stage: the expected verdict (and residual) per claim id; a
+    /// claim without one, or a change, fails the run.
+    #[serde(default)]
+    pub claims_expected: BTreeMap<String, crate::claims::ClaimPin>,
     /// A JSON merge patch applied under `--quick` (coarser grids, fewer harmonics).
     #[serde(default)]
     pub quick: Option<serde_json::Value>,
