@@ -3,15 +3,39 @@
 //!
 //! Exit status: 0 when every check of every scene passes, 1 when a check
 //! failed or a stage errored, 2 for bad input (a scene file that does not
-//! parse or is out of range — nothing is written for it).
+//! parse or is out of range, or over the memory or work budget — nothing is
+//! written for it), 130 when interrupted by SIGINT (Ctrl-C): the run stops
+//! at the next safe point, after the scene that is running (whose report is
+//! written whole, atomically); every finished scene's report is kept and
+//! listed, and no later scene starts.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ipmc3d_verify::scene::resources::check_work;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
+
+/// Set by the SIGINT handler; polled between scenes.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn on_sigint(_: libc::c_int) {
+    // Only an atomic store: async-signal-safe.
+    INTERRUPTED.store(true, Ordering::SeqCst);
+}
+
+/// Routes SIGINT to [`INTERRUPTED`] instead of killing the process.
+fn install_sigint() {
+    let handler: extern "C" fn(libc::c_int) = on_sigint;
+    // SAFETY: the handler only stores to an atomic, which is
+    // async-signal-safe; `signal` is given a valid function pointer.
+    unsafe {
+        libc::signal(libc::SIGINT, handler as libc::sighandler_t);
+    }
+}
 
 /// Verification harness for the closed-form 3D IPMC model of Annabestani et al.
 ///
@@ -35,6 +59,10 @@ struct Cli {
     /// Smoke run: apply each scene's "quick" patch (coarser grids, fewer harmonics).
     #[arg(long)]
     quick: bool,
+    /// Lift the work budget (scenes predicted to take over an hour); the
+    /// memory budget always applies.
+    #[arg(long)]
+    allow_long: bool,
     /// Directory of scene files used when --scene is not given.
     #[arg(long, value_name = "DIR", default_value = "verify/scenes")]
     scenes: PathBuf,
@@ -83,7 +111,13 @@ fn main() -> ExitCode {
     let mut scenes: Vec<(PathBuf, Scene)> = Vec::new();
     let mut bad = false;
     for f in &files {
-        match load_scene(f, cli.quick) {
+        match load_scene(f, cli.quick).and_then(|s| {
+            if cli.allow_long {
+                Ok(s)
+            } else {
+                check_work(f, &s).map(|()| s)
+            }
+        }) {
             Ok(s) => scenes.push((f.clone(), s)),
             Err(e) => {
                 eprintln!("error: {e}");
@@ -116,7 +150,13 @@ fn main() -> ExitCode {
     let mut rows: Vec<(String, ipmc3d_verify::report::Check)> = Vec::new();
     let mut failed = false;
     let mut totals = Vec::new();
+    install_sigint();
+    let mut interrupted = false;
     for (_, scene) in &scenes {
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            interrupted = true;
+            break;
+        }
         let bar = ProgressBar::with_draw_target(
             Some(scene.stages.len() as u64),
             ProgressDrawTarget::stderr(),
@@ -133,6 +173,11 @@ fn main() -> ExitCode {
             bar.inc(if bar.message().is_empty() { 0 } else { 1 });
         });
         bar.finish_and_clear();
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            // Interrupted inside this scene: its report may be complete, but
+            // the run stops here; what finished is kept.
+            interrupted = true;
+        }
         match outcome {
             Ok(o) => {
                 if !o.report.all_pass() {
@@ -183,6 +228,17 @@ fn main() -> ExitCode {
         rows.len() - fails,
         fails
     );
+    if interrupted {
+        eprintln!(
+            "interrupted (SIGINT): kept {} finished scene report(s){}",
+            totals.len(),
+            totals
+                .iter()
+                .map(|(_, _, f)| format!("\n  {f}"))
+                .collect::<String>()
+        );
+        return ExitCode::from(130);
+    }
     if failed {
         ExitCode::from(1)
     } else {

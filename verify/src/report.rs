@@ -242,6 +242,10 @@ pub struct Report {
     pub errors: Vec<StageError>,
     /// The parameters the scene ran with.
     pub params: serde_json::Value,
+    /// Per stage: estimated memory and work, wall time, measured peak RSS
+    /// ([`crate::scene::resources`]).
+    #[serde(default)]
+    pub resources: BTreeMap<String, crate::scene::resources::StageResources>,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.
@@ -284,6 +288,26 @@ impl Report {
             return Err(Error::invalid(&format!("seconds.{stage}"), s, "≥ 0"));
         }
         self.seconds.insert(stage.to_string(), s);
+        Ok(())
+    }
+
+    /// Records the cost of `stage` (every number must be finite and ≥ 0).
+    pub fn set_resources(
+        &mut self,
+        stage: &str,
+        r: crate::scene::resources::StageResources,
+    ) -> Result<()> {
+        for (k, v) in [
+            ("memory_estimate_bytes", r.memory_estimate_bytes),
+            ("work_estimate", r.work_estimate),
+            ("seconds", r.seconds),
+            ("peak_rss_bytes", r.peak_rss_bytes),
+        ] {
+            if finite(stage, &format!("resources.{k}"), v)? < 0.0 {
+                return Err(Error::invalid(&format!("resources.{stage}.{k}"), v, "≥ 0"));
+            }
+        }
+        self.resources.insert(stage.to_string(), r);
         Ok(())
     }
 

@@ -10,6 +10,7 @@ mod fd;
 mod fd_physical;
 pub mod load;
 mod pareto;
+pub mod resources;
 mod run;
 pub mod schema;
 mod series;

@@ -67,8 +67,10 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
     let mut ctx = Ctx::new(scene, &dir);
     ctx.report.set_params(&scene.params)?;
     let total = Instant::now();
-    for &stage in &scene.stages {
+    let estimates = super::resources::estimates(scene);
+    for (&stage, est) in scene.stages.iter().zip(&estimates) {
         progress(stage.name());
+        let rss = super::resources::PeakRss::start();
         let t0 = Instant::now();
         let outcome = match stage {
             Stage::Claims => claims::run(&mut ctx),
@@ -87,8 +89,17 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
                 ctx.check_holds(&name, false, e.to_string());
             }
         }
-        ctx.report
-            .set_seconds(stage.name(), t0.elapsed().as_secs_f64())?;
+        let seconds = t0.elapsed().as_secs_f64();
+        ctx.report.set_seconds(stage.name(), seconds)?;
+        ctx.report.set_resources(
+            stage.name(),
+            super::resources::StageResources {
+                memory_estimate_bytes: est.memory_bytes,
+                work_estimate: est.work,
+                seconds,
+                peak_rss_bytes: rss.peak_bytes(),
+            },
+        )?;
     }
     ctx.report
         .set_seconds("total", total.elapsed().as_secs_f64())?;

@@ -13,7 +13,7 @@ use ipmc3d::Error as LibError;
 
 mod memory;
 use memory::check_memory;
-pub use memory::{memory_estimate, MEMORY_BUDGET};
+pub use memory::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
 
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 fn under(file: &Path, prefix: &str, e: LibError) -> Error {

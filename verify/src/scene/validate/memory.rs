@@ -33,76 +33,126 @@ fn fd_bytes(cells: [usize; 3], outputs: usize, pcg: bool) -> f64 {
     8.0 * nodes * arrays
 }
 
-/// Estimated peak memory of the scene \[bytes\], and the JSON path of the
-/// setting that needs it. Stages run one after another, so the peak is the
-/// largest single need, over every stage that allocates more than a few
-/// kilobytes: series, claims, fd, stability, pareto and extremes (the beam
-/// works on 1D data).
-pub fn memory_estimate(s: &Scene) -> (f64, String) {
+/// Resident memory of the `verify` process before any stage allocates
+/// \[bytes\]: code, the bundled font, the rayon pool, the scene. Measured
+/// as VmHWM of a beam-only scene (the beam works on 1D data): 6–9 MiB on
+/// this machine; 12 MiB leaves room for the plot bitmaps (1024×768 RGB).
+pub const BASELINE_BYTES: f64 = 12.0 * 1024.0 * 1024.0;
+
+/// Does Ψ of these parameters have a part odd (`true`) or even (`false`) in x?
+fn psi_parts(s: &Scene) -> (bool, bool) {
+    let psi =
+        ipmc3d::model::psi::Psi::from_constants(&s.params.upsilon, &s.params.gamma, s.model.psi);
+    let nonzero = |q: &ipmc3d::model::psi::Psi| q.terms().iter().any(|t| t.coef != 0.0);
+    (nonzero(&psi.odd_in_x()), nonzero(&psi.even_in_x()))
+}
+
+/// Estimated peak memory of one stage of `s` above [`BASELINE_BYTES`]
+/// \[bytes\], and the JSON path of the setting that needs it (empty for a
+/// stage that works on 1D data: the beam).
+pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
     let mut worst = (0.0, String::new());
     let mut consider = |bytes: f64, key: String| {
         if bytes > worst.0 {
             worst = (bytes, key);
         }
     };
-    let has = |st: Stage| s.stages.contains(&st);
     let model_n = s.params.harmonics as f64;
-    if has(Stage::Series) {
-        let n = s.series.reference_harmonics.max(s.params.harmonics) as f64;
-        let g = s.series.grid.map(|c| c as f64);
-        // The reference, the truncation, its source and the odd part of Ψ.
-        consider(
-            series_bytes(n, g) + 3.0 * 8.0 * g.iter().product::<f64>(),
-            "series".into(),
-        );
-    }
-    if has(Stage::Claims) {
-        // The ledger's Eq (27) source check: Gauss quadrature with 16 points
-        // on max(N/4, 2) panels per axis (claims/series.rs).
-        let g = 16.0 * (s.params.harmonics / 4).max(2) as f64;
-        consider(series_bytes(model_n, [g; 3]), "params.harmonics".into());
-    }
-    if has(Stage::Extremes) {
-        // Each case builds the model with its own (patched) harmonics; above
-        // MAX_HARMONICS the model refuses before allocating (a typed outcome).
-        for (i, c) in s.extremes.cases.iter().enumerate() {
-            if let Some(n) = c.params.get("harmonics").and_then(|v| v.as_u64()) {
-                let n = (n as f64).min(ipmc3d::params::MAX_HARMONICS as f64);
-                consider(
-                    series_bytes(n, [8.0; 3]),
-                    format!("extremes.cases[{i}].params.harmonics"),
-                );
+    match stage {
+        Stage::Series => {
+            let n = s.series.reference_harmonics.max(s.params.harmonics) as f64;
+            let g = s.series.grid.map(|c| c as f64);
+            // The reference, the truncation, its source and the odd part of Ψ.
+            consider(
+                series_bytes(n, g) + 3.0 * 8.0 * g.iter().product::<f64>(),
+                "series".into(),
+            );
+        }
+        Stage::Claims => {
+            // The model (a, c, −|k|²a: 3 N³ arrays, plus one from_psi
+            // temporary); the Eq (27) source check at 2N when Ψ has an odd
+            // part (claims/series.rs: c, a, and two contraction temporaries
+            // of (2N)³, plus one in flight), at N for the even part only.
+            let (odd, even) = psi_parts(s);
+            let n_src = if odd {
+                2.0 * model_n
+            } else if even {
+                model_n
+            } else {
+                0.0
+            };
+            let bytes = (4.0 * model_n.powi(3)).max(5.0 * n_src.powi(3));
+            consider(8.0 * bytes, "params.harmonics".into());
+        }
+        Stage::Extremes => {
+            // Each case builds the model with its own (patched) harmonics; above
+            // MAX_HARMONICS the model refuses before allocating (a typed outcome).
+            for (i, c) in s.extremes.cases.iter().enumerate() {
+                if let Some(n) = c.params.get("harmonics").and_then(|v| v.as_u64()) {
+                    let n = (n as f64).min(ipmc3d::params::MAX_HARMONICS as f64);
+                    consider(
+                        series_bytes(n, [8.0; 3]),
+                        format!("extremes.cases[{i}].params.harmonics"),
+                    );
+                }
             }
         }
-    }
-    if has(Stage::Fd) {
-        let outputs = s.fd.output_times.len().max(s.probes.len()) + 1;
-        let pcg = matches!(s.fd.solver, ipmc3d::fd::SolverChoice::Pcg { .. });
-        for (i, g) in s.fd.grids.iter().enumerate() {
-            let model = series_bytes(model_n, g.map(|c| c as f64 + 1.0));
-            consider(fd_bytes(*g, outputs, pcg) + model, format!("fd.grids[{i}]"));
+        Stage::Fd => {
+            let outputs = s.fd.output_times.len().max(s.probes.len()) + 1;
+            let pcg = matches!(s.fd.solver, ipmc3d::fd::SolverChoice::Pcg { .. });
+            for (i, g) in s.fd.grids.iter().enumerate() {
+                let model = series_bytes(model_n, g.map(|c| c as f64 + 1.0));
+                consider(fd_bytes(*g, outputs, pcg) + model, format!("fd.grids[{i}]"));
+            }
         }
-    }
-    if has(Stage::Stability) {
-        consider(
+        Stage::Stability => consider(
             fd_bytes([s.stability.cells, 4, 4], 1, false),
             "stability.cells".into(),
-        );
-    }
-    if has(Stage::Pareto) {
-        let pa = &s.pareto;
-        for (i, &c) in pa.fd_cells.iter().enumerate() {
-            consider(fd_bytes([c; 3], 1, false), format!("pareto.fd_cells[{i}]"));
+        ),
+        Stage::Pareto => {
+            let pa = &s.pareto;
+            for (i, &c) in pa.fd_cells.iter().enumerate() {
+                consider(fd_bytes([c; 3], 1, false), format!("pareto.fd_cells[{i}]"));
+            }
+            let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
+            consider(series_bytes(n_ref, [32.0; 3]), "pareto.harmonics".into());
         }
-        let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
-        consider(series_bytes(n_ref, [32.0; 3]), "pareto.harmonics".into());
+        Stage::Beam => {}
     }
     worst
 }
 
+/// Estimated peak memory of the scene \[bytes\], and the JSON path of the
+/// setting that needs it. Stages run one after another, so the peak is the
+/// baseline plus the largest single need over the listed stages.
+pub fn memory_estimate(s: &Scene) -> (f64, String) {
+    let mut worst = (0.0, String::new());
+    for &st in &s.stages {
+        let (b, k) = stage_memory(s, st);
+        if b > worst.0 || worst.1.is_empty() && !k.is_empty() {
+            worst = (b, k);
+        }
+    }
+    (BASELINE_BYTES + worst.0, worst.1)
+}
+
 /// Refuses a scene whose [`memory_estimate`] exceeds [`MEMORY_BUDGET`],
 /// before anything (even a grid's node list) is allocated.
+/// Also refuses a `claims` scene whose Ψ has an odd part at more than
+/// MAX_HARMONICS / 2 harmonics: the Eq (27) convergence claim evaluates the
+/// source at 2N, which the model refuses above MAX_HARMONICS.
 pub(super) fn check_memory(file: &Path, s: &Scene) -> Result<()> {
+    let max_n = ipmc3d::params::MAX_HARMONICS / 2;
+    if s.stages.contains(&Stage::Claims) && psi_parts(s).0 && s.params.harmonics > max_n {
+        return Err(scene_error(
+            file,
+            "params.harmonics",
+            format!(
+                "{} is out of range for the claims stage with an x-odd Ψ: allowed 1 ..= {max_n} (the Eq (27) convergence claim doubles N)",
+                s.params.harmonics
+            ),
+        ));
+    }
     let (bytes, key) = memory_estimate(s);
     if bytes > MEMORY_BUDGET {
         let gib = 1024f64.powi(3);
