@@ -9,6 +9,7 @@ mod reliability_common;
 mod reliability_finite;
 mod reliability_fuzz;
 mod reliability_memory;
+mod reliability_resources;
 mod reliability_runs;
 mod report_atomic;
 mod report_json;

@@ -1,0 +1,231 @@
+//! Issue 15: estimates bound the measured cost, budgets refuse at load, and
+//! SIGINT stops at a safe point keeping what finished.
+//!
+//! Each size runs in its own `verify --scene` child, so the peak RSS in
+//! `resources.<stage>.peak_rss_bytes` (VmHWM after a clear_refs reset) is that
+//! of one process. The estimate includes the process baseline
+//! (`BASELINE_BYTES`), so for stages whose working set is tiny the bound is
+//! dominated by the baseline.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use super::reliability_common::{files_under, report, run};
+use serde_json::{json, Value};
+
+fn write(dir: &Path, v: &Value) -> std::path::PathBuf {
+    let f = dir.join(format!("{}.json", v["name"].as_str().unwrap()));
+    std::fs::write(&f, serde_json::to_vec(v).unwrap()).unwrap();
+    f
+}
+
+/// Runs `scene` in a child and returns `resources.<stage>` (memory estimate, peak).
+fn measured(scene: &Value, stage: &str) -> (f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(dir.path(), scene);
+    let out = dir.path().join("out");
+    let o = run(&[
+        "--scene".as_ref(),
+        f.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{o:?}");
+    let r = report(&out, scene["name"].as_str().unwrap());
+    let res = &r["resources"][stage];
+    for k in [
+        "memory_estimate_bytes",
+        "work_estimate",
+        "seconds",
+        "peak_rss_bytes",
+    ] {
+        assert!(
+            res[k].as_f64().is_some(),
+            "resources.{stage}.{k} missing: {res}"
+        );
+    }
+    (
+        res["memory_estimate_bytes"].as_f64().unwrap(),
+        res["peak_rss_bytes"].as_f64().unwrap(),
+    )
+}
+
+fn assert_bounds(tag: &str, est: f64, peak: f64) {
+    let mib = 1024.0 * 1024.0;
+    eprintln!(
+        "{tag}: estimate {:.1} MiB, peak {:.1} MiB, ratio {:.2}",
+        est / mib,
+        peak / mib,
+        est / peak
+    );
+    assert!(peak > 0.0, "{tag}: no peak measured");
+    assert!(
+        peak <= est && est <= 2.0 * peak,
+        "{tag}: estimate {est} vs peak {peak}"
+    );
+}
+
+fn claims_scene(n: usize) -> Value {
+    json!({"name": format!("claims{n}"), "stages": ["claims"],
+        "params": {"harmonics": n, "Upsilon": [1000.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 1.0],
+                   "gamma": [1e4, 2e3, 3e3]}})
+}
+
+// Measured: N = 32 estimate 22.0 MiB, peak 16.1 MiB (1.37); N = 48 45.8 / 36.8 MiB (1.24).
+#[test]
+fn resources_claims_peak_within_estimate_and_twice_measured() {
+    for n in [32, 48] {
+        let (est, peak) = measured(&claims_scene(n), "claims");
+        assert_bounds(&format!("claims N = {n}"), est, peak);
+    }
+}
+
+/// Every stage at several sizes (minutes): `cargo test --release -p
+/// ipmc3d-verify --test harness reliability_resources -- --ignored`.
+#[test]
+#[ignore]
+fn resources_every_stage_peak_within_estimate_and_twice_measured() {
+    let mut cases: Vec<(Value, &str)> = Vec::new();
+    for n in [64, 96, 128] {
+        cases.push((claims_scene(n), "claims"));
+    }
+    for g in [32, 64, 96] {
+        cases.push((
+            json!({"name": format!("fd{g}"), "stages": ["fd"],
+            "fd": {"grids": [[g, g, g]], "manufactured": false}}),
+            "fd",
+        ));
+    }
+    for g in [64, 128] {
+        cases.push((
+            json!({"name": format!("series{g}"), "stages": ["series"],
+            "params": {"Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]},
+            "series": {"grid": [g, g, g], "harmonics": [8, 16], "reference_harmonics": 64}}),
+            "series",
+        ));
+    }
+    cases.push((
+        json!({"name": "stab", "stages": ["stability"]}),
+        "stability",
+    ));
+    for (scene, stage) in cases {
+        let (est, peak) = measured(&scene, stage);
+        assert_bounds(scene["name"].as_str().unwrap(), est, peak);
+    }
+}
+
+fn refused(scene: &Value, extra: &[&str]) -> (Option<i32>, String, usize) {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(dir.path(), scene);
+    let out = dir.path().join("out");
+    let mut args: Vec<&std::ffi::OsStr> = vec![
+        "--scene".as_ref(),
+        f.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ];
+    args.extend(extra.iter().map(|s| std::ffi::OsStr::new(*s)));
+    let o = run(&args);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        files_under(&out).len(),
+    )
+}
+
+#[test]
+fn resources_work_budget_refuses_long_fd_unless_allow_long() {
+    // 1e7 steps on 256×64×180: ~0.6 s per step.
+    let s = json!({"name": "longfd", "stages": ["fd"], "fd": {"boundary": "physical",
+        "grids": [[256, 64, 180]], "dt": 1e-3, "t_end": 1e4, "refine_dt": false}});
+    let (code, err, files) = refused(&s, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert_eq!(files, 0);
+    assert!(
+        err.contains("work budget") && err.contains("cell-steps") && err.contains("--allow-long"),
+        "{err}"
+    );
+    // --allow-long lifts the work budget: --list then accepts the scene (exit 0, nothing run).
+    let (code, err, files) = refused(&s, &["--allow-long", "--list"]);
+    assert_eq!((code, files), (Some(0), 0), "{err}");
+}
+
+#[test]
+fn resources_memory_budget_not_lifted_by_allow_long() {
+    let s = json!({"name": "bigfd", "stages": ["fd"], "fd": {"grids": [[1024, 1024, 1024]]}});
+    for extra in [&[][..], &["--allow-long"][..]] {
+        let (code, err, files) = refused(&s, extra);
+        assert_eq!((code, files), (Some(2), 0), "{err}");
+        assert!(err.contains("GiB budget"), "{err}");
+    }
+}
+
+#[test]
+fn resources_claims_odd_psi_over_half_max_harmonics_refused() {
+    let s = json!({"name": "c256", "stages": ["claims"],
+        "params": {"harmonics": 256, "Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]}});
+    let (code, err, files) = refused(&s, &[]);
+    assert_eq!((code, files), (Some(2), 0), "{err}");
+    assert!(
+        err.contains("params.harmonics") && err.contains("1 ..= 128"),
+        "{err}"
+    );
+}
+
+fn beam_scene(name: &str) -> Value {
+    json!({"name": name, "stages": ["beam"],
+        "beam": {"cases": [{"kind": "uniform_moment", "kappa_l": [0.5, 1.0]}]}})
+}
+
+#[test]
+fn sigint_stops_between_scenes_keeps_finished_exit_130() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = dir.path().join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    write(&scenes, &beam_scene("a-first"));
+    // A scene of a few seconds, then one that must never start.
+    write(
+        &scenes,
+        &json!({"name": "b-slow", "stages": ["claims"],
+        "params": {"harmonics": 48, "Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]}}),
+    );
+    write(&scenes, &beam_scene("c-never"));
+    let out = dir.path().join("out");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_verify"))
+        .args([
+            "--scenes".as_ref(),
+            scenes.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait (sleep-polling, no busy loop) until b-slow's directory exists: a is done, b runs.
+    let t0 = Instant::now();
+    while !out.join("b-slow").exists() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "b-slow never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: sending a signal to our own child by its pid.
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted (SIGINT): kept 2"), "{err}");
+    // a and the running b are whole; c never started; no temporaries.
+    for s in ["a-first", "b-slow"] {
+        assert_eq!(report(&out, s)["scene"], s);
+    }
+    assert!(!out.join("c-never").exists());
+    assert!(files_under(&out)
+        .iter()
+        .all(|p| !p.to_string_lossy().contains(".ipmc-tmp-")));
+}
