@@ -125,12 +125,13 @@ fn stage_failure_reported_exit_1_other_stages_and_scenes_run() {
         .all(|c| c["pass"] == true));
 }
 
-/// The report with every `seconds*` key removed (wall times differ by run).
+/// The report with every `seconds*` key and the measured `resources`
+/// removed (wall times and peak RSS differ by run).
 fn without_seconds(v: &Value) -> Value {
     match v {
         Value::Object(m) => Value::Object(
             m.iter()
-                .filter(|(k, _)| !k.starts_with("seconds"))
+                .filter(|(k, _)| !k.starts_with("seconds") && *k != "resources")
                 .map(|(k, x)| (k.clone(), without_seconds(x)))
                 .collect(),
         ),
