@@ -229,9 +229,11 @@ mod tests {
 
     #[test]
     fn source_error_separable_matches_pointwise_full_psi() {
-        let mut p = Params::default();
-        p.upsilon = [1e3, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 1.0];
-        p.gamma = [1e4, 2e3, 3e3];
+        let p = Params {
+            upsilon: [1e3, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 1.0],
+            gamma: [1e4, 2e3, 3e3],
+            ..Params::default()
+        };
         let psi = Psi::from_constants(
             &p.upsilon,
             &p.gamma,
