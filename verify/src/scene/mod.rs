@@ -10,6 +10,7 @@ mod fd;
 pub mod load;
 mod pareto;
 mod probes;
+pub mod resources;
 mod run;
 pub mod schema;
 mod series;

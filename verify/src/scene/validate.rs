@@ -14,7 +14,7 @@ mod fd;
 mod memory;
 pub(crate) use fd::{fd_plan, FdLevel};
 use memory::check_memory;
-pub use memory::{memory_estimate, MEMORY_BUDGET};
+pub use memory::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
 
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 pub(super) fn under(file: &Path, prefix: &str, e: LibError) -> Error {
