@@ -42,6 +42,7 @@ pub mod atomic;
 pub mod beam;
 pub mod claims;
 pub mod error;
+pub mod exact;
 pub mod fd;
 pub mod field;
 pub mod linalg;
