@@ -140,12 +140,13 @@ mod tests {
             // φ(h) = 1 (g = 1); ∂x(ψ − a²φ) = 0 at h (one-sided 2nd order).
             let h = ph.h;
             assert!((f(h).0 - 1.0).norm() < 1e-13);
+            let e = 1e-5;
             let dd = |i: usize| {
                 let g = |x: f64| if i == 0 { f(x).0 } else { f(x).1 };
-                (g(h) * 3.0 - g(h - dx) * 4.0 + g(h - 2.0 * dx)) / (2.0 * dx)
+                (g(h) * 3.0 - g(h - e) * 4.0 + g(h - 2.0 * e)) / (2.0 * e)
             };
             let flux = dd(1) - dd(0) * ph.a2;
-            assert!(flux.norm() < 1e-5 * (dd(1)).norm(), "flux {flux}");
+            assert!(flux.norm() < 1e-6 * (dd(1)).norm(), "flux {flux}");
             assert!((dd(0) - kr.slope_h).norm() < 1e-6 * kr.slope_h.norm());
         }
     }

@@ -103,3 +103,7 @@ pub use profile::ElectrodeProfile;
 pub use ratios::C64;
 pub use solution::{Coupling, ExactSolution, FieldHat, FrequencyPoint, ModeCounts};
 pub use time::Quantity;
+#[cfg(test)]
+mod tests_fd;
+#[cfg(test)]
+mod tests_modes;

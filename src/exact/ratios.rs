@@ -94,8 +94,13 @@ mod tests {
             }
             let naive = beta / (beta * h).tanh();
             assert!((beta_coth(beta, h) - naive).norm() <= 1e-10 * naive.norm());
-            let naive_m = (naive * h - 1.0) / (beta * beta);
-            assert!((moment_factor(beta, h) - naive_m).norm() <= 1e-8 * naive_m.norm());
+            // The naive form cancels for small βh; there the series must give h²/3.
+            if (beta * h).norm() > 0.1 {
+                let naive_m = (naive * h - 1.0) / (beta * beta);
+                assert!((moment_factor(beta, h) - naive_m).norm() <= 1e-12 * naive_m.norm());
+            } else {
+                assert!((moment_factor(beta, h) - h * h / 3.0).norm() <= 1e-10 * h * h);
+            }
             let naive_t = (beta * h).tanh();
             assert!((tanhc(beta * h) - naive_t).norm() <= 1e-12 * naive_t.norm());
             let naive_c = (beta * (h - 0.5)).cosh() / (beta * h).cosh();
