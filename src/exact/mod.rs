@@ -84,6 +84,7 @@
 //!   Comput. 3 (1982) 357–366.
 
 pub mod charging;
+pub mod elastica;
 pub mod grid;
 pub mod inversion;
 pub mod kernel;

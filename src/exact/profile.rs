@@ -97,7 +97,7 @@ pub(crate) struct ModeSet {
 /// Cosine coefficients of f on [0, len] by composite Gauss–Legendre:
 /// c_0 = (1/len)∫f, c_n = (2/len)∫f cos(nπu/len). The rule resolves
 /// cos(nπu/len) for n < count with ≥ 16 points per half wave.
-fn cosine_coefficients(f: impl Fn(f64) -> Result<f64>, len: f64, count: usize) -> Result<Vec<f64>> {
+pub(crate) fn cosine_coefficients(f: impl Fn(f64) -> Result<f64>, len: f64, count: usize) -> Result<Vec<f64>> {
     let panels = (count + 8).max(16);
     let rule = Rule::composite(0.0, len, panels, 16);
     let vals: Vec<f64> = rule.nodes.iter().map(|&u| f(u)).collect::<Result<_>>()?;
