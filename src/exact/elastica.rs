@@ -5,7 +5,9 @@
 use super::inversion::Inversion;
 use super::solution::{Coupling, ExactSolution};
 use super::time::Quantity;
-use crate::beam::{solve_arc_length, Beam, Interpolation, MomentCoordinate, Shape, Tabulated, Tolerance};
+use crate::beam::{
+    solve_arc_length, Beam, Interpolation, MomentCoordinate, Shape, Tabulated, Tolerance,
+};
 use crate::error::{Error, Result};
 use crate::signal::VoltageInput;
 
@@ -28,12 +30,19 @@ impl ExactSolution {
             return Err(Error::invalid("samples", samples, ">= 3"));
         }
         let l = self.ph.l;
-        let zs: Vec<f64> = (0..samples).map(|i| l * i as f64 / (samples - 1) as f64).collect();
+        let zs: Vec<f64> = (0..samples)
+            .map(|i| l * i as f64 / (samples - 1) as f64)
+            .collect();
         let ms: Vec<f64> = zs
             .iter()
             .map(|&z| self.response(&Quantity::Moment { z, coupling }, input, t, method))
             .collect::<Result<_>>()?;
         let table = Tabulated::new(zs, ms, Interpolation::CubicNatural)?;
-        solve_arc_length(beam, &table, MomentCoordinate::MaterialArcLength, &Tolerance::new(rel)?)
+        solve_arc_length(
+            beam,
+            &table,
+            MomentCoordinate::MaterialArcLength,
+            &Tolerance::new(rel)?,
+        )
     }
 }

@@ -37,9 +37,21 @@ impl ExactSolution {
     /// assert!((g.phi[[0, 0, 0]] + g.phi[[2, 0, 0]]).abs() < 1e-12);
     /// assert!((g.phi[[2, 1, 0]] - 0.375).abs() < 1e-2);
     /// ```
-    pub fn fields_on_nodes(&self, xs: &[f64], ys: &[f64], zs: &[f64], input: &VoltageInput, t: f64, nodes: usize) -> Result<GridField> {
+    pub fn fields_on_nodes(
+        &self,
+        xs: &[f64],
+        ys: &[f64],
+        zs: &[f64],
+        input: &VoltageInput,
+        t: f64,
+        nodes: usize,
+    ) -> Result<GridField> {
         if xs.is_empty() || ys.is_empty() || zs.is_empty() {
-            return Err(Error::invalid("grid", "empty axis", "at least one node per axis"));
+            return Err(Error::invalid(
+                "grid",
+                "empty axis",
+                "at least one node per axis",
+            ));
         }
         for &x in xs {
             self.check_point(x, ys[0], zs[0])?;
@@ -82,8 +94,12 @@ impl ExactSolution {
         let jmax = self.modes.j.iter().copied().max().unwrap_or(0) + 1;
         let kmax = self.modes.k.iter().copied().max().unwrap_or(0) + 1;
         let (w, l) = (self.ph.w, self.ph.l);
-        let cy = Array2::from_shape_fn((ys.len(), jmax), |(i, j)| (j as f64 * std::f64::consts::PI * ys[i] / w).cos());
-        let cz = Array2::from_shape_fn((kmax, zs.len()), |(k, i)| (k as f64 * std::f64::consts::PI * zs[i] / l).cos());
+        let cy = Array2::from_shape_fn((ys.len(), jmax), |(i, j)| {
+            (j as f64 * std::f64::consts::PI * ys[i] / w).cos()
+        });
+        let cz = Array2::from_shape_fn((kmax, zs.len()), |(k, i)| {
+            (k as f64 * std::f64::consts::PI * zs[i] / l).cos()
+        });
         let shape = (nx, ys.len(), zs.len());
         let mut phi = Array3::zeros(shape);
         let mut psi = Array3::zeros(shape);
@@ -113,7 +129,20 @@ impl ExactSolution {
 
     /// [`ExactSolution::fields_on_nodes`] on the nodes of an FD grid (same
     /// array layout as `fd::Solution::phi`).
-    pub fn fields_on_grid(&self, grid: &Grid, input: &VoltageInput, t: f64, nodes: usize) -> Result<GridField> {
-        self.fields_on_nodes(grid.x.nodes(), grid.y.nodes(), grid.z.nodes(), input, t, nodes)
+    pub fn fields_on_grid(
+        &self,
+        grid: &Grid,
+        input: &VoltageInput,
+        t: f64,
+        nodes: usize,
+    ) -> Result<GridField> {
+        self.fields_on_nodes(
+            grid.x.nodes(),
+            grid.y.nodes(),
+            grid.z.nodes(),
+            input,
+            t,
+            nodes,
+        )
     }
 }

@@ -46,7 +46,10 @@ impl Inversion {
     /// The two methods at the settings the tests verify.
     pub const ALL: [Inversion; 2] = [
         Inversion::Talbot { nodes: 24 },
-        Inversion::DeHoog { terms: 24, tol: 1e-15 },
+        Inversion::DeHoog {
+            terms: 24,
+            tol: 1e-15,
+        },
     ];
 
     /// Stable name.
@@ -79,7 +82,10 @@ pub fn talbot_nodes(t: f64, m: usize) -> Vec<(C64, C64)> {
     use std::f64::consts::PI;
     let r = 2.0 * m as f64 / (5.0 * t);
     let mut out = Vec::with_capacity(m);
-    out.push((C64::new(r, 0.0), C64::new(0.5 * (r * t).exp() * r / m as f64, 0.0)));
+    out.push((
+        C64::new(r, 0.0),
+        C64::new(0.5 * (r * t).exp() * r / m as f64, 0.0),
+    ));
     for k in 1..m {
         let th = k as f64 * PI / m as f64;
         let cot = 1.0 / th.tan();
@@ -159,7 +165,10 @@ mod tests {
     fn inversion_known_pairs_accurate() {
         for &t in &[0.01, 0.3, 1.0, 7.0] {
             let tal = |f: &dyn Fn(C64) -> C64| {
-                talbot_nodes(t, 24).iter().map(|(s, w)| (w * f(*s)).re).sum::<f64>()
+                talbot_nodes(t, 24)
+                    .iter()
+                    .map(|(s, w)| (w * f(*s)).re)
+                    .sum::<f64>()
             };
             let e1 = (tal(&|s| 1.0 / (s + 1.0)) - (-t).exp()).abs();
             let e2 = (tal(&|s| 1.0 / s) - 1.0).abs();
@@ -168,7 +177,10 @@ mod tests {
             let e3 = (dh(&|s| 1.0 / (s + 1.0)) - (-t).exp()).abs();
             let e4 = (dh(&|s| 1.0 / s) - 1.0).abs();
             let e5 = (dh(&|s| 2.0 / (s * s + 4.0)) - (2.0 * t).sin()).abs();
-            assert!(e3 < 1e-10 && e4 < 1e-10 && e5 < 1e-9, "de Hoog t = {t}: {e3:e} {e4:e} {e5:e}");
+            assert!(
+                e3 < 1e-10 && e4 < 1e-10 && e5 < 1e-9,
+                "de Hoog t = {t}: {e3:e} {e4:e} {e5:e}"
+            );
         }
     }
 }

@@ -136,7 +136,9 @@ mod tests {
             let (phi, psi) = f(x);
             // φ'' − q²φ = ψ̂;  d(ψ'' − q²ψ) = (s + K)ψ
             assert!((d2(0) - phi * q2 - psi).norm() < 1e-6 * psi.norm().max(1.0));
-            assert!(((d2(1) - psi * q2) * ph.d - psi * (s + ph.k)).norm() < 1e-6 * (psi * ph.k).norm());
+            assert!(
+                ((d2(1) - psi * q2) * ph.d - psi * (s + ph.k)).norm() < 1e-6 * (psi * ph.k).norm()
+            );
             // φ(h) = 1 (g = 1); ∂x(ψ − a²φ) = 0 at h (one-sided 2nd order).
             let h = ph.h;
             assert!((f(h).0 - 1.0).norm() < 1e-13);

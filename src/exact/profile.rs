@@ -97,7 +97,11 @@ pub(crate) struct ModeSet {
 /// Cosine coefficients of f on [0, len] by composite Gauss–Legendre:
 /// c_0 = (1/len)∫f, c_n = (2/len)∫f cos(nπu/len). The rule resolves
 /// cos(nπu/len) for n < count with ≥ 16 points per half wave.
-pub(crate) fn cosine_coefficients(f: impl Fn(f64) -> Result<f64>, len: f64, count: usize) -> Result<Vec<f64>> {
+pub(crate) fn cosine_coefficients(
+    f: impl Fn(f64) -> Result<f64>,
+    len: f64,
+    count: usize,
+) -> Result<Vec<f64>> {
     let panels = (count + 8).max(16);
     let rule = Rule::composite(0.0, len, panels, 16);
     let vals: Vec<f64> = rule.nodes.iter().map(|&u| f(u)).collect::<Result<_>>()?;
@@ -117,9 +121,16 @@ pub(crate) fn cosine_coefficients(f: impl Fn(f64) -> Result<f64>, len: f64, coun
 }
 
 impl ModeSet {
-    pub fn new(p: &Params, ph: &Physics, profile: ElectrodeProfile, ny: usize, nz: usize) -> Result<ModeSet> {
+    pub fn new(
+        p: &Params,
+        ph: &Physics,
+        profile: ElectrodeProfile,
+        ny: usize,
+        nz: usize,
+    ) -> Result<ModeSet> {
         use std::f64::consts::PI;
-        let q2 = |j: usize, k: usize| (j as f64 * PI / ph.w).powi(2) + (k as f64 * PI / ph.l).powi(2);
+        let q2 =
+            |j: usize, k: usize| (j as f64 * PI / ph.w).powi(2) + (k as f64 * PI / ph.l).powi(2);
         let (mut js, mut ks, mut cs) = (vec![], vec![], vec![]);
         let coef = match profile {
             ElectrodeProfile::Uniform => {
@@ -164,17 +175,28 @@ impl ModeSet {
             }
             ElectrodeProfile::SheetResistance { ohm_per_square } => {
                 if !(ohm_per_square.is_finite() && ohm_per_square > 0.0) {
-                    return Err(Error::invalid("profile.ohm_per_square", ohm_per_square, "finite and > 0 Ω/□"));
+                    return Err(Error::invalid(
+                        "profile.ohm_per_square",
+                        ohm_per_square,
+                        "finite and > 0 Ω/□",
+                    ));
                 }
                 for k in 0..nz {
                     js.push(0);
                     ks.push(k);
                 }
-                Coefficients::Line { r_s: ohm_per_square }
+                Coefficients::Line {
+                    r_s: ohm_per_square,
+                }
             }
         };
         let q2v = js.iter().zip(&ks).map(|(&j, &k)| q2(j, k)).collect();
-        Ok(ModeSet { j: js, k: ks, q2: q2v, coef })
+        Ok(ModeSet {
+            j: js,
+            k: ks,
+            q2: q2v,
+            coef,
+        })
     }
 
     /// γ(s) of the sheet-resistance line (None for static profiles).

@@ -59,8 +59,8 @@ pub(crate) fn moment_factor(beta: C64, h: f64) -> C64 {
     let z = beta * h;
     if z.norm() < 1e-2 {
         let z2 = z * z;
-        let series = C64::new(1.0 / 3.0, 0.0) - z2 / 45.0 + z2 * z2 * (2.0 / 945.0)
-            - z2 * z2 * z2 / 4725.0;
+        let series =
+            C64::new(1.0 / 3.0, 0.0) - z2 / 45.0 + z2 * z2 * (2.0 / 945.0) - z2 * z2 * z2 / 4725.0;
         return series * (h * h);
     }
     (beta_coth(beta, h) * h - 1.0) / (beta * beta)
@@ -76,7 +76,8 @@ pub(crate) fn tanhc(z: C64) -> C64 {
 
 /// cosh(γ(L − z))/cosh(γL) for 0 ≤ z ≤ L, Re γ ≥ 0.
 pub(crate) fn cosh_ratio(gamma: C64, z: f64, l: f64) -> C64 {
-    (gamma * -z).exp() * ((gamma * (-2.0 * (l - z))).exp() + 1.0) / ((gamma * (-2.0 * l)).exp() + 1.0)
+    (gamma * -z).exp() * ((gamma * (-2.0 * (l - z))).exp() + 1.0)
+        / ((gamma * (-2.0 * l)).exp() + 1.0)
 }
 
 #[cfg(test)]
@@ -87,10 +88,19 @@ mod tests {
     #[test]
     fn ratios_match_naive_moderate_arguments() {
         let h = 1.3;
-        for beta in [C64::new(0.7, 0.2), C64::new(3.0, -5.0), C64::new(1e-6, 2e-6), C64::new(0.0, 1.1)] {
+        for beta in [
+            C64::new(0.7, 0.2),
+            C64::new(3.0, -5.0),
+            C64::new(1e-6, 2e-6),
+            C64::new(0.0, 1.1),
+        ] {
             for x in [-1.3, -0.4, 0.0, 0.9, 1.3] {
                 let naive = (beta * x).sinh() / (beta * h).sinh();
-                assert!((sinh_ratio(beta, x, h) - naive).norm() <= 1e-12 * naive.norm().max(1e-300) + 1e-15, "{beta} {x}");
+                assert!(
+                    (sinh_ratio(beta, x, h) - naive).norm()
+                        <= 1e-12 * naive.norm().max(1e-300) + 1e-15,
+                    "{beta} {x}"
+                );
             }
             let naive = beta / (beta * h).tanh();
             assert!((beta_coth(beta, h) - naive).norm() <= 1e-10 * naive.norm());

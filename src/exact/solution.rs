@@ -135,13 +135,25 @@ impl ExactSolution {
         let ph = &self.ph;
         let inside = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
         if !inside(x, -ph.h, ph.h) {
-            return Err(Error::invalid("x", x, &format!("[−h, h] = [{:e}, {:e}] m", -ph.h, ph.h)));
+            return Err(Error::invalid(
+                "x",
+                x,
+                &format!("[−h, h] = [{:e}, {:e}] m", -ph.h, ph.h),
+            ));
         }
         if !inside(y, 0.0, ph.w) {
-            return Err(Error::invalid("y", y, &format!("[0, W] = [0, {:e}] m", ph.w)));
+            return Err(Error::invalid(
+                "y",
+                y,
+                &format!("[0, W] = [0, {:e}] m", ph.w),
+            ));
         }
         if !inside(z, 0.0, ph.l) {
-            return Err(Error::invalid("z", z, &format!("[0, L] = [0, {:e}] m", ph.l)));
+            return Err(Error::invalid(
+                "z",
+                z,
+                &format!("[0, L] = [0, {:e}] m", ph.l),
+            ));
         }
         Ok(())
     }
@@ -156,7 +168,12 @@ impl ExactSolution {
 
     /// Kernels and E_m(s) of every mode.
     pub(crate) fn kernels(&self, s: C64) -> (Vec<Kernel>, Vec<C64>) {
-        let kr = self.modes.q2.iter().map(|&q2| Kernel::new(&self.ph, q2, s)).collect();
+        let kr = self
+            .modes
+            .q2
+            .iter()
+            .map(|&q2| Kernel::new(&self.ph, q2, s))
+            .collect();
         (kr, self.modes.coefficients(&self.ph, s))
     }
 
@@ -249,7 +266,11 @@ impl ExactSolution {
                 Coupling::PaperEq39 => {
                     let p = &self.params;
                     let ry = p.r_ew * (if j % 2 == 1 { -2.0 } else { 0.0 }) * (kp * z).cos();
-                    let rz = if j == 0 { -p.r_el * w * kp * (kp * z).sin() } else { 0.0 };
+                    let rz = if j == 0 {
+                        -p.r_el * w * kp * (kp * z).sin()
+                    } else {
+                        0.0
+                    };
                     ry + rz
                 }
                 Coupling::ChargeEigenstress { .. } => {
@@ -320,7 +341,12 @@ impl ExactSolution {
     }
 
     /// The frequency response at `f_hz` \[Hz\] (s = 2πi f).
-    pub fn frequency_point(&self, f_hz: f64, coupling: Coupling, beam: &Beam) -> Result<FrequencyPoint> {
+    pub fn frequency_point(
+        &self,
+        f_hz: f64,
+        coupling: Coupling,
+        beam: &Beam,
+    ) -> Result<FrequencyPoint> {
         if !(f_hz.is_finite() && f_hz > 0.0) {
             return Err(Error::invalid("f_hz", f_hz, "finite and > 0 Hz"));
         }
@@ -336,16 +362,33 @@ impl ExactSolution {
             tip_abs_m: tip.norm(),
             tip_phase_deg: tip.arg().to_degrees(),
         };
-        for v in [row.z_abs_ohm, row.q_abs, row.tip_abs_m, row.z_phase_deg, row.tip_phase_deg] {
+        for v in [
+            row.z_abs_ohm,
+            row.q_abs,
+            row.tip_abs_m,
+            row.z_phase_deg,
+            row.tip_phase_deg,
+        ] {
             crate::error::finite("exact.frequency_response", "frequency point", v)?;
         }
         Ok(row)
     }
 
     /// The response at `n` log-spaced frequencies from `f_lo` to `f_hi` \[Hz\].
-    pub fn frequency_sweep(&self, f_lo: f64, f_hi: f64, n: usize, coupling: Coupling, beam: &Beam) -> Result<Vec<FrequencyPoint>> {
+    pub fn frequency_sweep(
+        &self,
+        f_lo: f64,
+        f_hi: f64,
+        n: usize,
+        coupling: Coupling,
+        beam: &Beam,
+    ) -> Result<Vec<FrequencyPoint>> {
         if !(f_lo > 0.0 && f_hi > f_lo && f_hi.is_finite()) || n < 2 {
-            return Err(Error::invalid("sweep", format!("{f_lo} .. {f_hi}, n = {n}"), "0 < f_lo < f_hi finite, n ≥ 2"));
+            return Err(Error::invalid(
+                "sweep",
+                format!("{f_lo} .. {f_hi}, n = {n}"),
+                "0 < f_lo < f_hi finite, n ≥ 2",
+            ));
         }
         (0..n)
             .map(|i| {

@@ -36,11 +36,17 @@ fn inversion_talbot_vs_de_hoog_step_table1() {
     for &t in &[1e-4, 1e-2, 0.05, 0.15, 0.5, 1.0] {
         for &x in &[0.5 * p.h, 0.99 * p.h, p.h - 2.0 / a] {
             let q = Quantity::Phi { x, y: 0.0, z: 0.0 };
-            let (f1, f2) = (ex.response(&q, &v, t, TALBOT).unwrap(), ex.response(&q, &v, t, DEHOOG).unwrap());
+            let (f1, f2) = (
+                ex.response(&q, &v, t, TALBOT).unwrap(),
+                ex.response(&q, &v, t, DEHOOG).unwrap(),
+            );
             ephi = ephi.max((f1 - f2).abs() / 0.5);
         }
         let q = Quantity::ElectrodeCharge { y: 0.0, z: 0.0 };
-        let (f1, f2) = (ex.response(&q, &v, t, TALBOT).unwrap(), ex.response(&q, &v, t, DEHOOG).unwrap());
+        let (f1, f2) = (
+            ex.response(&q, &v, t, TALBOT).unwrap(),
+            ex.response(&q, &v, t, DEHOOG).unwrap(),
+        );
         eq = eq.max((f1 - f2).abs() / f1.abs());
     }
     println!("talbot vs de Hoog: phi {ephi:e}, charge {eq:e}");
@@ -53,18 +59,26 @@ fn inversion_talbot_vs_de_hoog_step_table1() {
 #[test]
 fn exact_dielectric_limit_early_time() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
-    let v = VoltageInput::Step { value: 2.0, t0: 0.0 };
+    let v = VoltageInput::Step {
+        value: 2.0,
+        t0: 0.0,
+    };
     let t = 1e-7;
     let bound = ex.physics().k * t / (ex.physics().a() * p.h);
     let mut worst = 0.0f64;
     for &x in &[-0.9 * p.h, -0.3 * p.h, 0.0, 0.4 * p.h, 0.95 * p.h] {
-        let phi = ex.response(&Quantity::Phi { x, y: 0.0, z: 0.0 }, &v, t, TALBOT).unwrap();
+        let phi = ex
+            .response(&Quantity::Phi { x, y: 0.0, z: 0.0 }, &v, t, TALBOT)
+            .unwrap();
         worst = worst.max((phi - x / p.h).abs());
     }
     println!("dielectric limit: {worst:e} (bound {bound:e})");
     assert!(worst <= bound, "{worst:e} > {bound:e}");
     // The Laplace-domain limit itself: s φ̂ → V S_q = V x/h... per volt x/(2h)·2g.
-    let big = ex.field_hat(0.4 * p.h, 0.0, 0.0, C64::new(1e30, 0.0)).unwrap().phi;
+    let big = ex
+        .field_hat(0.4 * p.h, 0.0, 0.0, C64::new(1e30, 0.0))
+        .unwrap()
+        .phi;
     assert!((big.re - 0.2).abs() < 1e-12, "{big}");
 }
 
@@ -77,9 +91,21 @@ fn exact_debye_steady_state_late_time() {
     let tau = ex.charging_time(0.0).unwrap().tau;
     let v = VoltageInput::Constant { value: 1.5 };
     let (mut e1, mut e2) = (0.0f64, 0.0f64);
-    for &x in &[0.0, 0.3 * p.h, p.h - 5.0 / a, p.h - 1.0 / a, p.h - 0.1 / a, p.h, -p.h + 0.5 / a] {
-        let phi = ex.response(&Quantity::Phi { x, y: 0.0, z: 0.0 }, &v, 40.0 * tau, TALBOT).unwrap();
-        let rho = ex.response(&Quantity::Rho { x, y: 0.0, z: 0.0 }, &v, 40.0 * tau, TALBOT).unwrap();
+    for &x in &[
+        0.0,
+        0.3 * p.h,
+        p.h - 5.0 / a,
+        p.h - 1.0 / a,
+        p.h - 0.1 / a,
+        p.h,
+        -p.h + 0.5 / a,
+    ] {
+        let phi = ex
+            .response(&Quantity::Phi { x, y: 0.0, z: 0.0 }, &v, 40.0 * tau, TALBOT)
+            .unwrap();
+        let rho = ex
+            .response(&Quantity::Rho { x, y: 0.0, z: 0.0 }, &v, 40.0 * tau, TALBOT)
+            .unwrap();
         let psi = -rho / p.kappa_e;
         let want = debye(1.5, a, p.h, x);
         e1 = e1.max((phi - want).abs() / 0.75);
@@ -103,7 +129,10 @@ fn impedance_low_frequency_rc_limit() {
     let rel = (z - model).norm() / z.norm();
     let rel_re = (z.re / lf.r0 - 1.0).abs();
     let r0_rel = lf.r0 / lf.r_bulk - 1.0 + 1.5 / ah;
-    println!("R_bulk {:e} R0 {:e} C {:e} tau_rc {:e}: rel {rel:e}, Re {rel_re:e}, R0 {r0_rel:e}", lf.r_bulk, lf.r0, lf.c, lf.tau_rc);
+    println!(
+        "R_bulk {:e} R0 {:e} C {:e} tau_rc {:e}: rel {rel:e}, Re {rel_re:e}, R0 {r0_rel:e}",
+        lf.r_bulk, lf.r0, lf.c, lf.tau_rc
+    );
     assert!(rel <= 1e-6 && rel_re <= 1e-6, "{rel:e} {rel_re:e}");
     assert!(r0_rel.abs() <= 2.0 / (ah * ah), "{r0_rel:e}");
     // C is κe·a·coth(ah)/2 per area: two Debye capacitors κe·a in series.
@@ -164,9 +193,25 @@ fn exact_finite_table1_extreme_modes_and_frequencies() {
     let p = Params::default();
     let ph = Physics::new(&p).unwrap();
     let mut n = 0;
-    for &(j, k) in &[(0usize, 0usize), (1, 0), (0, 1), (100, 3), (10_000, 0), (0, 10_000), (10_000, 10_000)] {
-        let q2 = (j as f64 * std::f64::consts::PI / p.w).powi(2) + (k as f64 * std::f64::consts::PI / p.l).powi(2);
-        let mut ss: Vec<C64> = (0..=14).map(|e| C64::new(0.0, 2.0 * std::f64::consts::PI * 10f64.powf(-3.0 + 0.5 * e as f64))).collect();
+    for &(j, k) in &[
+        (0usize, 0usize),
+        (1, 0),
+        (0, 1),
+        (100, 3),
+        (10_000, 0),
+        (0, 10_000),
+        (10_000, 10_000),
+    ] {
+        let q2 = (j as f64 * std::f64::consts::PI / p.w).powi(2)
+            + (k as f64 * std::f64::consts::PI / p.l).powi(2);
+        let mut ss: Vec<C64> = (0..=14)
+            .map(|e| {
+                C64::new(
+                    0.0,
+                    2.0 * std::f64::consts::PI * 10f64.powf(-3.0 + 0.5 * e as f64),
+                )
+            })
+            .collect();
         for &t in &[1e-3, 1.0, 1e3] {
             ss.extend(inversion::talbot_nodes(t, 24).into_iter().map(|(s, _)| s));
         }
@@ -181,9 +226,16 @@ fn exact_finite_table1_extreme_modes_and_frequencies() {
             }
         }
     }
-    let ex = ExactSolution::new(&p, ElectrodeProfile::Linear { a_l: 0.5 }, ModeCounts { ny: 1, nz: 2001 }).unwrap();
+    let ex = ExactSolution::new(
+        &p,
+        ElectrodeProfile::Linear { a_l: 0.5 },
+        ModeCounts { ny: 1, nz: 2001 },
+    )
+    .unwrap();
     let beam = Beam::from_params(&p, InertiaReading::Standard).unwrap();
-    let rows = ex.frequency_sweep(1e-3, 1e4, 15, Coupling::PaperEq39, &beam).unwrap();
+    let rows = ex
+        .frequency_sweep(1e-3, 1e4, 15, Coupling::PaperEq39, &beam)
+        .unwrap();
     assert_eq!(rows.len(), 15);
     assert!(n > 1000);
 }
@@ -194,11 +246,25 @@ fn exact_finite_table1_extreme_modes_and_frequencies() {
 #[test]
 fn time_sine_chirp_routes_agree() {
     let p = Mms::unit_params(1.0, 400.0); // a·h = 10, τ ≈ 0.025 s
-    let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
-    let q = Quantity::Phi { x: 0.45, y: 0.0, z: 0.0 };
+    let ex =
+        ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
+    let q = Quantity::Phi {
+        x: 0.45,
+        y: 0.0,
+        z: 0.0,
+    };
     let (a, f) = (2.0, 7.0);
-    let sine = VoltageInput::Sine { amplitude: a, frequency: f, phase: 0.0 };
-    let chirp = VoltageInput::Chirp { amplitude: a, f0: f, f1: f, duration: 10.0 };
+    let sine = VoltageInput::Sine {
+        amplitude: a,
+        frequency: f,
+        phase: 0.0,
+    };
+    let chirp = VoltageInput::Chirp {
+        amplitude: a,
+        f0: f,
+        f1: f,
+        duration: 10.0,
+    };
     let (mut e1, mut e2) = (0.0f64, 0.0f64);
     for &t in &[0.003, 0.02, 0.1, 0.31] {
         let s1 = ex.response(&q, &sine, t, TALBOT).unwrap();
@@ -208,7 +274,9 @@ fn time_sine_chirp_routes_agree() {
         e2 = e2.max((s1 - c1).abs() / a);
     }
     let t = 2.0; // 80 τ: the transient is e^{−80}
-    let h = ex.transfer(&q, C64::new(0.0, 2.0 * std::f64::consts::PI * f)).unwrap();
+    let h = ex
+        .transfer(&q, C64::new(0.0, 2.0 * std::f64::consts::PI * f))
+        .unwrap();
     let ss = (C64::from_polar(a, 2.0 * std::f64::consts::PI * f * t) * h).im;
     let e3 = (ex.response(&q, &sine, t, TALBOT).unwrap() - ss).abs() / a;
     println!("sine talbot/de Hoog {e1:e}, chirp/sine {e2:e}, steady {e3:e}");
@@ -220,15 +288,23 @@ fn time_sine_chirp_routes_agree() {
 #[test]
 fn time_prbs_superposition_consistent() {
     let p = Mms::unit_params(1.0, 400.0);
-    let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
+    let ex =
+        ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
     let q = Quantity::TotalCharge;
-    let prbs = VoltageInput::Prbs { amplitude: 1.0, bit_time: 0.01, seed: 7 };
+    let prbs = VoltageInput::Prbs {
+        amplitude: 1.0,
+        bit_time: 0.01,
+        seed: 7,
+    };
     let t = 0.0837;
     let mut want = 0.0;
     let mut prev = 0.0;
     for n in 0..9 {
         let v = prbs.at(n as f64 * 0.01 + 0.005);
-        let step = VoltageInput::Step { value: v - prev, t0: n as f64 * 0.01 };
+        let step = VoltageInput::Step {
+            value: v - prev,
+            t0: n as f64 * 0.01,
+        };
         want += ex.response(&q, &step, t, TALBOT).unwrap();
         prev = v;
     }
@@ -237,8 +313,17 @@ fn time_prbs_superposition_consistent() {
     println!("prbs talbot {got:e} de Hoog {dh:e} sum {want:e}");
     assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-30));
     assert!((got - dh).abs() <= 1e-8 * got.abs());
-    let one_bit = VoltageInput::Prbs { amplitude: 1.0, bit_time: 1.0, seed: 7 };
-    let c = VoltageInput::Constant { value: one_bit.at(0.5) };
-    let (x, y) = (ex.response(&q, &one_bit, 0.03, TALBOT).unwrap(), ex.response(&q, &c, 0.03, TALBOT).unwrap());
+    let one_bit = VoltageInput::Prbs {
+        amplitude: 1.0,
+        bit_time: 1.0,
+        seed: 7,
+    };
+    let c = VoltageInput::Constant {
+        value: one_bit.at(0.5),
+    };
+    let (x, y) = (
+        ex.response(&q, &one_bit, 0.03, TALBOT).unwrap(),
+        ex.response(&q, &c, 0.03, TALBOT).unwrap(),
+    );
     assert!((x - y).abs() <= 1e-14 * y.abs());
 }

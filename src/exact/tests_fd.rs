@@ -72,7 +72,8 @@ fn rate(e: &[f64]) -> f64 {
 fn fd_vs_exact_1d_steady_order2() {
     for ah in [10.0, 50.0] {
         let p = unit(ah);
-        let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
+        let ex =
+            ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
         let v = VoltageInput::Constant { value: 1.0 };
         let errs: Vec<f64> = [32, 64, 128, 256]
             .iter()
@@ -99,7 +100,8 @@ fn fd_vs_exact_1d_steady_order2() {
 #[test]
 fn fd_vs_exact_1d_transient_converges() {
     let p = unit(10.0);
-    let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
+    let ex =
+        ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
     let tau = ex.charging_time(0.0).unwrap().tau;
     let g = graded(&p, [2048, 3, 3], 3.0);
     let v = VoltageInput::Sine {
@@ -108,7 +110,10 @@ fn fd_vs_exact_1d_transient_converges() {
         phase: 0.0,
     };
     let times = [tau, 2.0 * tau];
-    let exact: Vec<_> = times.iter().map(|&t| ex.fields_on_grid(&g, &v, t, 24).unwrap().phi).collect();
+    let exact: Vec<_> = times
+        .iter()
+        .map(|&t| ex.fields_on_grid(&g, &v, t, 24).unwrap().phi)
+        .collect();
     let errs: Vec<f64> = [12usize, 25, 50]
         .iter()
         .map(|&n| {
@@ -119,9 +124,16 @@ fn fd_vs_exact_1d_transient_converges() {
                 probes: vec![],
                 solver: Default::default(),
             };
-            let fam = BoundaryFamily::Physical { input: v, attenuate: false };
+            let fam = BoundaryFamily::Physical {
+                input: v,
+                attenuate: false,
+            };
             let s = integrate(&g, &p, fam, &o).unwrap();
-            s.phi.iter().zip(&exact).map(|(a, b)| max_err(a, b)).fold(0.0, f64::max)
+            s.phi
+                .iter()
+                .zip(&exact)
+                .map(|(a, b)| max_err(a, b))
+                .fold(0.0, f64::max)
         })
         .collect();
     println!("transient errors {errs:?}, rate {}", rate(&errs));
@@ -166,7 +178,12 @@ fn fd_vs_exact_3d_linear_attenuation_order2() {
     let p = unit(10.0);
     let a_l = p.a_l.at(1.0);
     // 2001 odd z-modes: the tail e^{−kπδ/L} at the nodes nearest the electrodes is < 1e-20.
-    let ex = ExactSolution::new(&p, ElectrodeProfile::Linear { a_l }, ModeCounts { ny: 1, nz: 4001 }).unwrap();
+    let ex = ExactSolution::new(
+        &p,
+        ElectrodeProfile::Linear { a_l },
+        ModeCounts { ny: 1, nz: 4001 },
+    )
+    .unwrap();
     let v = VoltageInput::Constant { value: 1.0 };
     let rows: Vec<[f64; 3]> = [16, 32, 64, 128]
         .iter()

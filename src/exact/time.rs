@@ -164,7 +164,12 @@ impl ExactSolution {
     }
 
     /// The linear functional y(t) = Σ Re(c_n H(s_n)) of the fixed-Talbot route.
-    pub fn talbot_functional(&self, input: &VoltageInput, t: f64, nodes: usize) -> Result<Vec<(C64, C64)>> {
+    pub fn talbot_functional(
+        &self,
+        input: &VoltageInput,
+        t: f64,
+        nodes: usize,
+    ) -> Result<Vec<(C64, C64)>> {
         input.validate()?;
         Inversion::Talbot { nodes }.validate()?;
         if !(t.is_finite() && t >= 0.0) {
@@ -174,11 +179,17 @@ impl ExactSolution {
             return Ok(vec![]);
         }
         let mut out = vec![];
-        if let VoltageInput::Sine { amplitude, frequency, phase } = *input {
+        if let VoltageInput::Sine {
+            amplitude,
+            frequency,
+            phase,
+        } = *input
+        {
             let om = 2.0 * PI * frequency;
             let iw = C64::new(0.0, om);
             let ae = C64::from_polar(amplitude, phase);
-            let vhat = |s: C64| (s * phase.sin() + om * phase.cos()) * amplitude / (s * s + om * om);
+            let vhat =
+                |s: C64| (s * phase.sin() + om * phase.cos()) * amplitude / (s * s + om * om);
             let mut c_iw = C64::new(0.0, -1.0) * C64::from_polar(amplitude, om * t + phase);
             let two_i = C64::new(0.0, 2.0);
             for (s, w) in talbot_nodes(t, nodes) {
@@ -191,7 +202,11 @@ impl ExactSolution {
         }
         for (wt, u) in self.step_pieces(input, t) {
             if u > 0.0 {
-                out.extend(talbot_nodes(u, nodes).into_iter().map(|(s, w)| (s, w * wt / s)));
+                out.extend(
+                    talbot_nodes(u, nodes)
+                        .into_iter()
+                        .map(|(s, w)| (s, w * wt / s)),
+                );
             }
         }
         Ok(out)
@@ -211,7 +226,13 @@ impl ExactSolution {
     /// let phi = ex.response(&q, &v, 1e-6, Inversion::Talbot { nodes: 24 }).unwrap();
     /// assert!((phi - 0.25).abs() < 1e-6);
     /// ```
-    pub fn response(&self, quantity: &Quantity, input: &VoltageInput, t: f64, method: Inversion) -> Result<f64> {
+    pub fn response(
+        &self,
+        quantity: &Quantity,
+        input: &VoltageInput,
+        t: f64,
+        method: Inversion,
+    ) -> Result<f64> {
         method.validate()?;
         let v = match method {
             Inversion::Talbot { nodes } => {
@@ -229,10 +250,16 @@ impl ExactSolution {
                 if t == 0.0 {
                     return Ok(0.0);
                 }
-                if let VoltageInput::Sine { amplitude, frequency, phase } = *input {
+                if let VoltageInput::Sine {
+                    amplitude,
+                    frequency,
+                    phase,
+                } = *input
+                {
                     let om = 2.0 * PI * frequency;
                     let f = |s: C64| -> Result<C64> {
-                        let vh = (s * phase.sin() + om * phase.cos()) * amplitude / (s * s + om * om);
+                        let vh =
+                            (s * phase.sin() + om * phase.cos()) * amplitude / (s * s + om * om);
                         Ok(self.transfer(quantity, s)? * vh)
                     };
                     de_hoog(&f, t, terms, tol)?
