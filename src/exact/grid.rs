@@ -81,8 +81,9 @@ impl ExactSolution {
                 xs.iter()
                     .map(|&x| {
                         let (mut a, mut b) = (0.0, 0.0);
+                        let sq = per_node.first().map_or(0.0, |(k, _)| k[m].dielectric(x));
                         for (k, w) in &per_node {
-                            let (p, q) = k[m].profile(x);
+                            let (p, q) = k[m].profile_with(x, sq);
                             a += (w[m] * p).re;
                             b += (w[m] * q).re;
                         }

@@ -107,8 +107,17 @@ impl Kernel {
 
     /// (φ̂, ψ̂) per g at x.
     pub fn profile(&self, x: f64) -> (C64, C64) {
+        self.profile_with(x, self.dielectric(x))
+    }
+
+    /// S_q(x) = sinh(qx)/sinh(qh): real and independent of s.
+    pub fn dielectric(&self, x: f64) -> f64 {
+        sinh_ratio(C64::new(self.q, 0.0), x, self.h).re
+    }
+
+    /// (φ̂, ψ̂) per g at x, given S_q(x) (hoisted out of loops over s).
+    pub fn profile_with(&self, x: f64, sq: f64) -> (C64, C64) {
         let sb = sinh_ratio(self.beta, x, self.h);
-        let sq = sinh_ratio(C64::new(self.q, 0.0), x, self.h);
         (self.c_beta * sb + self.c_q * sq, self.c_psi * sb)
     }
 }

@@ -35,6 +35,10 @@ pub(crate) fn sinh_ratio(beta: C64, x: f64, h: f64) -> C64 {
         return (b2 * ((x * x - h * h) / 6.0) + 1.0) * (x / h);
     }
     let ax = x.abs();
+    if beta.re * (ax - h) < -746.0 {
+        // e^{β(|x|−h)} underflows: the ratio is 0 in f64 (the Debye layers at Table 1).
+        return C64::default();
+    }
     let r = (beta * (ax - h)).exp() * expm1c(beta * (-2.0 * ax)) / expm1c(bh * -2.0);
     if x < 0.0 {
         -r
