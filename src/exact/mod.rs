@@ -70,10 +70,24 @@
 //!
 //! # Accuracy (tested in `tests.rs`)
 //!
-//! Talbot (M = 24) and de Hoog (M = 24, tol 1e-15) agree on step responses
-//! to ≤ 1e-8 relative; both reproduce known transform pairs to ≤ 1e-10.
-//! Spatial modes are exact per mode; the truncation of a profile's cosine
-//! series (Linear: E_0k ∝ 1/k²) is the caller's choice of [`ModeCounts`].
+//! - Talbot (M = 24) and de Hoog (M = 24, tol 1e-15) agree on the Table 1
+//!   step response from 1e-4 s to 1 s to 1.0e-12 of V/2 (φ) and 2.1e-13
+//!   relative (electrode charge); the tests require ≤ 1e-8. Both reproduce
+//!   known transform pairs to ≤ 1e-10; sine by both routes agree to 1e-13.
+//! - Limits: dielectric at t = 1e-7 s to 2.9e-8 of V/2, Debye state at 40τ to
+//!   1.7e-13; Z(iω) = R0 + 1/(iωC) to 1.9e-10 at ω = 1e-3/τ.
+//! - Charging time (Table 1): pole 0.1475683 s, late-time decay agrees to
+//!   2.6e-10, R_bulk·C = 0.1475824 s (−1/(2ah) apart).
+//! - Against the physical FD: order 2 in space (a·h = 10, 50, 1D; 3D linear
+//!   attenuation in L2 and away from the z-face corners, where the
+//!   Dirichlet–Neumann corner singularity limits the max norm to order 1),
+//!   order 2 in time (TR-BDF2, sine input).
+//! - Spatial modes are exact per mode; the truncation of a profile's cosine
+//!   series (Linear: E_0k ∝ 1/k²) is the caller's choice of [`ModeCounts`].
+//!
+//! Not provided: a time-domain current (its step response has a δ at t = 0,
+//! the displacement current; use [`ExactSolution::admittance_per_area`] in
+//! the frequency domain or differentiate the charge).
 //!
 //! # References
 //!

@@ -209,6 +209,11 @@ impl ExactSolution {
         Ok(q)
     }
 
+    /// î/V̂ = s q̂_e/V̂: current density into the x = +h electrode at (y, z) \[A/(m²·V)\].
+    pub fn current_density_hat(&self, y: f64, z: f64, s: C64) -> Result<C64> {
+        Ok(self.electrode_charge_hat(y, z, s)? * s)
+    }
+
     /// Q̂/V̂ = ∬ q̂_e dA over the W×L electrode (only mode (0, 0) contributes) \[C/V\].
     pub fn total_charge_hat(&self, s: C64) -> C64 {
         let e00 = self.modes.coefficients(&self.ph, s)[0];

@@ -26,7 +26,7 @@ fn debye(v: f64, a: f64, h: f64, x: f64) -> f64 {
 
 /// Talbot vs de Hoog on the Table 1 step response: φ inside and at the edge of
 /// the Debye layer, and the electrode charge, from 1e-4 s to 1 s (τ ≈ 0.148 s).
-/// Seen: max |Δφ|/(V/2) = 3.1e-11, max |Δq|/|q| = 2.6e-11.
+/// Seen: max |Δφ|/(V/2) = 1.0e-12, max |Δq|/|q| = 2.1e-13.
 #[test]
 fn inversion_talbot_vs_de_hoog_step_table1() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
@@ -55,7 +55,7 @@ fn inversion_talbot_vs_de_hoog_step_table1() {
 
 /// t → 0⁺: the pure dielectric φ = V x/(2h). At t = 1e-7 s (K t = 3.5e-3) the
 /// layers hold a charge of order σ E t, whose potential is ≲ K t/(a h) ≈ 1e-6 of V/2.
-/// Seen: max relative deviation 1.3e-9 (x outside the layers).
+/// Seen: max deviation 2.9e-8 of V/2 (bound 6.8e-7; x outside the layers).
 #[test]
 fn exact_dielectric_limit_early_time() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
@@ -83,7 +83,7 @@ fn exact_dielectric_limit_early_time() {
 }
 
 /// t → ∞: the Debye state φ = (V/2) sinh(ax)/sinh(ah), ψ = a²φ, at t = 40τ.
-/// Seen: max |φ − φ_D|/(V/2) = 2.2e-14, max |ψ − a²φ_D|/(a²V/2) = 3.0e-14.
+/// Seen: max |φ − φ_D|/(V/2) = 1.7e-13, max |ψ − a²φ_D|/(a²V/2) = 7.7e-14.
 #[test]
 fn exact_debye_steady_state_late_time() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
@@ -116,8 +116,9 @@ fn exact_debye_steady_state_late_time() {
 }
 
 /// Z(iω) = 1/(iωC) + R0 + O(ω) at ω ≪ 1/τ; R0 = R_bulk(1 − 3/(2ah) + O((ah)⁻²)).
-/// Seen (Table 1): R_bulk = 3.5196e-2 Ω… see the report; |Z − (R0 + 1/(iωC))|/|Z|
-/// = 1.5e-9 at ω = 1e-3/τ; R0/R_bulk − 1 + 3/(2ah) = 4e-8 (≈ (ah)⁻²).
+/// Seen (Table 1): R_bulk = 22.4192 Ω, R0 = 22.4128 Ω, C = 6.5828e-3 F,
+/// τ_RC = 0.147582 s; |Z − (R0 + 1/(iωC))|/|Z| = 1.9e-10 and |Re Z/R0 − 1| =
+/// 3.7e-14 at ω = 1e-3/τ_RC; R0/R_bulk − 1 + 3/(2ah) = −1.7e-16 (coth(ah) = 1 in f64).
 #[test]
 fn impedance_low_frequency_rc_limit() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
@@ -164,8 +165,8 @@ fn impedance_high_frequency_bulk_resistance() {
 
 /// The slowest pole vs R_bulk·C (agree to O(1/(ah))) and vs the late-time
 /// decay rate of the step response's electrode charge (Talbot).
-/// Seen (Table 1): τ_pole = 0.147748 s, τ_RC = 0.147734 s (rel 9.6e-5),
-/// τ_decay = τ_pole to 2e-10.
+/// Seen (Table 1): τ_pole = 0.1475683 s (52 bisections), τ_RC = 0.1475824 s
+/// (rel −9.6e-5 ≈ −1/(2ah)), τ_decay (6τ → 7τ) = τ_pole to −2.6e-10.
 #[test]
 fn charging_time_pole_matches_decay_and_rc() {
     let (p, ex) = table1(ElectrodeProfile::Uniform, 1);
@@ -242,7 +243,7 @@ fn exact_finite_table1_extreme_modes_and_frequencies() {
 
 /// Sine input: Talbot (residues + transient) vs de Hoog (direct); a chirp with
 /// f0 = f1 (Duhamel route) equals the sine; after many periods the response is
-/// the steady state Im(A H(iω) e^{iωt}). Seen: 3e-11, 2e-9, 4e-12 of V/2.
+/// the steady state Im(A H(iω) e^{iωt}). Seen: 9.4e-14, 2.9e-13, 5.6e-15 of A.
 #[test]
 fn time_sine_chirp_routes_agree() {
     let p = Mms::unit_params(1.0, 400.0); // a·h = 10, τ ≈ 0.025 s

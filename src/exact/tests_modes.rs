@@ -367,3 +367,29 @@ fn frequency_response_table1_shape() {
     let t1 = ex.charging_time((PI / p.l).powi(2)).unwrap().tau;
     assert!(t1 < t0, "{t1} vs {t0}");
 }
+
+/// ∬ î dA over the electrode (quadrature in z) = s·Q̂ (only mode (0, 0) carries net current).
+#[test]
+fn current_density_integrates_to_total_current() {
+    let p = unit10();
+    let ex = ExactSolution::new(
+        &p,
+        ElectrodeProfile::Linear { a_l: 0.4 },
+        ModeCounts { ny: 1, nz: 9 },
+    )
+    .unwrap();
+    let s = C64::new(0.0, 2.0);
+    let r = Rule::composite(0.0, p.l, 16, 16);
+    let total = r
+        .nodes
+        .iter()
+        .zip(&r.weights)
+        .fold(C64::default(), |a, (&z, &w)| {
+            a + ex.current_density_hat(0.3, z, s).unwrap() * (w * p.w)
+        });
+    let want = ex.total_charge_hat(s) * s;
+    assert!(
+        (total - want).norm() < 1e-12 * want.norm(),
+        "{total} vs {want}"
+    );
+}
