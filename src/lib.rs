@@ -36,6 +36,7 @@
 
 pub mod beam;
 pub mod error;
+pub mod exact;
 pub mod fd;
 pub mod field;
 pub mod linalg;
