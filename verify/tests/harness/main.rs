@@ -14,3 +14,4 @@ mod reliability_runs;
 mod report_atomic;
 mod report_json;
 mod verify_cli;
+mod fd_nothing_needed;

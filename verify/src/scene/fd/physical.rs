@@ -103,6 +103,10 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     let Some(level) = s.fd_levels.last() else {
         return Ok(());
     };
+    if fd.t_end == 0.0 {
+        // Nothing to integrate: the field at t = 0 is the start state.
+        return Ok(());
+    }
     let grid = Grid::new(p, level.cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
     let o = &level.options;
     let cells = level.cells;

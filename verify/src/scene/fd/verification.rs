@@ -32,6 +32,12 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let p = &s.params;
     let fd = &s.fd;
     let t_end = fd.t_end;
+    if t_end == 0.0 {
+        // At t = 0 the FD field *is* the model's initial data: there is
+        // nothing to integrate or compare, so nothing is evaluated (the model
+        // probes were filled by the caller).
+        return Ok(());
+    }
     // A manufactured field with one to two wavelengths per axis, decaying on 1/K.
     let k = model.derived().k;
     let mms = Mms::new(
