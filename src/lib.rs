@@ -35,6 +35,7 @@
 //!   number generators*, OOPSLA 2014 (SplitMix64).
 
 pub mod beam;
+pub mod convergence;
 pub mod error;
 pub mod fd;
 pub mod field;

@@ -4,6 +4,7 @@
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::rk::{integrate, integrate_fixed, Control, ORDER};
 use ipmc3d::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::Error;
 
 /// The rotation y″ = −y as (y₁, y₂)′ = (y₂, −y₁) on [0, 10], n = 25 … 400
@@ -20,10 +21,12 @@ fn dopri_fixed_step_observed_order_five() {
             ((y[0] - 10f64.cos()).powi(2) + (y[1] + 10f64.sin()).powi(2)).sqrt()
         })
         .collect();
-    let rates: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    eprintln!("errors {errs:?}, rates {rates:.3?}");
-    assert!(errs.windows(2).all(|w| w[1] < w[0]), "{errs:?}");
-    let last = rates[rates.len() - 1];
+    let steps = [25.0, 50.0, 100.0, 200.0, 400.0];
+    let t =
+        ConvergenceTable::from_column("steps", "error", RateFormula::Log2, &steps, &errs).unwrap();
+    eprintln!("{t}");
+    assert!(t.is_monotone_decreasing(0), "{errs:?}");
+    let last = t.last_order(0).unwrap();
     assert!((last - ORDER as f64).abs() <= 0.1, "observed {last}");
 }
 

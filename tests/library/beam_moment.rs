@@ -5,6 +5,7 @@ use ipmc3d::beam::{
     blocking_force, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate,
     MomentProfile, Polynomial, Tabulated, Tolerance, Uniform,
 };
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::Error;
 
@@ -35,7 +36,12 @@ fn moment_coordinate_gap_grows_cubically() {
         gaps.push(gap);
     }
     assert!(gaps.windows(2).all(|w| w[1] > w[0]), "{gaps:?}");
-    let rates: Vec<f64> = gaps[..4].windows(2).map(|w| (w[1] / w[0]).log2()).collect();
+    // The gap grows as load³: the order of the reciprocal gap per doubling of the load.
+    let inv: Vec<f64> = gaps[..4].iter().map(|g| 1.0 / g).collect();
+    let rates =
+        ConvergenceTable::from_column("load", "1/gap", RateFormula::Log2, &loads[..4], &inv)
+            .unwrap()
+            .orders(0);
     eprintln!("small-load rates {rates:?}");
     assert!((rates[2] - 3.0).abs() <= 0.1, "{rates:?}");
     // Uniform moment: no difference at all.
@@ -65,10 +71,12 @@ fn tabulated_linear_moment_tip_converges_order_two() {
             (sh.tip_x - exact.tip_x).abs()
         })
         .collect();
-    let rates: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    eprintln!("tabulated linear: errors {errs:?}, rates {rates:?}");
-    assert!(errs.windows(2).all(|w| w[1] < w[0]));
-    assert!((rates[rates.len() - 1] - 2.0).abs() <= 0.1, "{rates:?}");
+    let n = [8.0, 16.0, 32.0, 64.0];
+    let t = ConvergenceTable::from_column("n", "tip error", RateFormula::Log2, &n, &errs).unwrap();
+    eprintln!("tabulated linear:\n{t}");
+    assert!(t.is_monotone_decreasing(0));
+    let last = t.last_order(0).unwrap();
+    assert!((last - 2.0).abs() <= 0.1, "{:?}", t.orders(0));
 }
 
 /// Blocking force of a uniform moment: linear theory F_b = 3M/(2L) at small

@@ -4,6 +4,7 @@
 //! (T·(K + d·3π²) ≈ 30 e-folds of the slowest mode) that the solution at T is
 //! the discrete steady state: the error measured is spatial only.
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
 use ipmc3d::field::Field;
@@ -54,19 +55,17 @@ fn check_order(graded: bool) -> Vec<[f64; 4]> {
     let errs: Vec<[f64; 4]> = levels.iter().map(|&n| run(n, graded)).collect();
     let names = ["phi L2", "phi Linf", "psi L2", "psi Linf"];
     for q in 0..4 {
-        let rates: Vec<f64> = errs
-            .windows(2)
-            .map(|w| (w[0][q] / w[1][q]).log2())
-            .collect();
+        let n: Vec<f64> = levels.iter().map(|&n| n as f64).collect();
+        let e: Vec<f64> = errs.iter().map(|e| e[q]).collect();
+        let t = ConvergenceTable::from_column("n", names[q], RateFormula::Log2, &n, &e).unwrap();
+        let rates = t.orders(0);
         println!(
             "graded={graded} {}: errors {:?} rates {:?}",
             names[q],
             errs.iter().map(|e| e[q]).collect::<Vec<_>>(),
             rates
         );
-        for w in errs.windows(2) {
-            assert!(w[1][q] < w[0][q], "{}: not monotone", names[q]);
-        }
+        assert!(t.is_monotone_decreasing(0), "{}: not monotone", names[q]);
         let last = rates[rates.len() - 1];
         assert!((last - 2.0).abs() <= 0.1, "{}: last rate {last}", names[q]);
     }

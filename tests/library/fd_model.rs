@@ -9,6 +9,7 @@
 //! plateaus, the Gram projection 0.036 → 0.0086 → 0.016 (overall rate 0.6):
 //! the series part does not solve Eq (16).
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::max_error;
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
@@ -48,8 +49,12 @@ fn errors(p: &Params, opts: ModelOptions) -> [f64; 3] {
     out
 }
 
+fn table(e: [f64; 3]) -> ConvergenceTable {
+    ConvergenceTable::from_column("level", "max", RateFormula::Log2, &[0.0, 1.0, 2.0], &e).unwrap()
+}
+
 fn order(e: [f64; 3]) -> f64 {
-    (e[1] / e[2]).log2()
+    table(e).order_between(0, 1, 2)
 }
 
 #[test]
@@ -86,7 +91,7 @@ fn fd_does_not_converge_to_the_series_part() {
         };
         let e = errors(&p, opts);
         // Overall rate over the two refinements: 2 for a solution of Eq (16).
-        let q = (e[0] / e[2]).log2() / 2.0;
+        let q = table(e).order_between(0, 0, 2);
         assert!(q < 1.0, "{}: rate {q}, errors {e:?}", coefficients.name());
         // a plateau far above the U1-only discretisation error (~1e-3)
         assert!(e[2] > 1e-2, "{}: {e:?}", coefficients.name());

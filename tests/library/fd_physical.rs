@@ -1,6 +1,7 @@
 //! Physical boundary family at Table 1 values: the 1D Debye steady state
 //! and discrete charge conservation.
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::laplacian::integral;
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
@@ -71,8 +72,10 @@ fn physical_debye_steady_state_order() {
             .iter()
             .map(|r| if q == 0 { r.0 } else { r.1 })
             .collect();
-        assert!(e.windows(2).all(|w| w[1] < w[0]), "not monotone: {e:?}");
-        let rate = (e[e.len() - 2] / e[e.len() - 1]).log2();
+        let nx: Vec<f64> = levels.iter().map(|&n| n as f64).collect();
+        let t = ConvergenceTable::from_column("nx", "error", RateFormula::Log2, &nx, &e).unwrap();
+        assert!(t.is_monotone_decreasing(0), "not monotone: {e:?}");
+        let rate = t.last_order(0).unwrap();
         assert!((rate - 2.0).abs() <= 0.1, "rate {rate}: {e:?}");
     }
     // At the resolution of the graded physical grid (a few hundred cells)
@@ -280,14 +283,16 @@ fn physical_temporal_order_every_scheme() {
             .windows(2)
             .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
             .collect();
-        let r: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-        println!("{}: diffs {d:?} rates {r:?}", scheme.name());
+        let level: Vec<f64> = (0..d.len()).map(|i| i as f64).collect();
+        let t =
+            ConvergenceTable::from_column("level", "diff", RateFormula::Log2, &level, &d).unwrap();
+        println!("{}:\n{t}", scheme.name());
         assert!(
-            d.windows(2).all(|w| w[1] < w[0]),
+            t.is_monotone_decreasing(0),
             "{}: not monotone",
             scheme.name()
         );
-        let last = r[r.len() - 1];
+        let last = t.last_order(0).unwrap();
         assert!(
             (last - scheme.order() as f64).abs() <= 0.1,
             "{}: rate {last}",

@@ -3,6 +3,7 @@
 //! solution e^{σt}); (2) from a non-eigenmode initial state on a graded grid,
 //! against the exact-in-time propagator [`ipmc3d::fd::exact::propagate`].
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{max_error, Mms, SineMode};
 use ipmc3d::fd::{
     exact, integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
@@ -20,15 +21,20 @@ fn opts(scheme: Scheme, dt: f64, t: f64) -> RunOptions {
     }
 }
 
+fn table(errs: &[f64]) -> ConvergenceTable {
+    let level: Vec<f64> = (0..errs.len()).map(|i| i as f64).collect();
+    ConvergenceTable::from_column("level", "error", RateFormula::Log2, &level, errs).unwrap()
+}
+
 fn rates(errs: &[f64]) -> Vec<f64> {
-    errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    table(errs).orders(0)
 }
 
 fn assert_order(name: &str, errs: &[f64], order: u32) {
     let r = rates(errs);
     println!("{name}: errors {errs:?} rates {r:?}");
     assert!(
-        errs.windows(2).all(|w| w[1] < w[0]),
+        table(errs).is_monotone_decreasing(0),
         "{name}: not monotone {errs:?}"
     );
     let last = r[r.len() - 1];

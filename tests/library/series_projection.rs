@@ -14,6 +14,7 @@
 
 use crate::series_common;
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::model::basis::SineBasis;
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
 use ipmc3d::model::psi::{Psi, PsiReading};
@@ -81,10 +82,10 @@ fn error_3d(c: &Coefficients, psi: &Psi, t: f64) -> f64 {
 }
 
 fn rate(e: &[f64], n: &[usize]) -> Vec<f64> {
-    e.windows(2)
-        .zip(n.windows(2))
-        .map(|(e, n)| (e[0] / e[1]).ln() / (n[1] as f64 / n[0] as f64).ln())
-        .collect()
+    let n: Vec<f64> = n.iter().map(|&n| n as f64).collect();
+    ConvergenceTable::from_column("n", "error", RateFormula::CountRatio, &n, e)
+        .unwrap()
+        .orders(0)
 }
 
 /// Exact zeros (the even moments are exact zeros, see series_integrals).

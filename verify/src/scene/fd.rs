@@ -14,6 +14,7 @@ use super::ctx::Ctx;
 use super::schema::FdBoundary;
 use crate::error::Result;
 use crate::plot::{heatmap, lines, HeatmapSpec, LineSeries, LinesSpec, ReferenceSlope, Scale};
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
 use ipmc3d::fd::{integrate, interpolate, BoundaryFamily, Grid, RunOptions, Solution};
 use ipmc3d::field::{Field, Point};
@@ -55,11 +56,10 @@ fn h_max(g: &Grid) -> f64 {
 
 /// Observed order from the last pair of levels.
 fn order(e: &[f64], h: &[f64]) -> f64 {
-    let n = e.len();
-    if n < 2 {
-        return f64::NAN;
-    }
-    (e[n - 2] / e[n - 1]).ln() / (h[n - 2] / h[n - 1]).ln()
+    ConvergenceTable::from_column("h", "error", RateFormula::SpacingRatio, h, e)
+        .ok()
+        .and_then(|t| t.last_order(0))
+        .unwrap_or(f64::NAN)
 }
 
 fn run_options(ctx: &Ctx, level: usize, t_out: Vec<f64>) -> RunOptions {
