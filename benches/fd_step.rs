@@ -29,7 +29,7 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
 use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice};
-use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
+use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 use ndarray::Array3;
@@ -132,7 +132,7 @@ fn stage_solves(c: &mut Criterion) {
                 let t_sep = best(3, || {
                     black_box(sep.solve(&r).unwrap());
                 });
-                let pcg = Pcg::new(grid, bc, a, b, Preconditioner::Line, 1e-10, 10_000).unwrap();
+                let pcg = Pcg::new(grid, bc, a, b, PcgParams { preconditioner: Preconditioner::Line, tol: 1e-10, max_iter: 10_000 }).unwrap();
                 let mut iters = 0;
                 let t_pcg = best(2, || {
                     let (u, info) = pcg.solve(&r).unwrap();

@@ -30,7 +30,7 @@ use clap::Parser;
 use ipmc3d::fd::manufactured::{max_error, Mms};
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice, TRBDF2_GAMMA};
 use ipmc3d::field::{Field, Point};
-use ipmc3d::linalg::{assemble, AxisBc, LinearSolver, Pcg, Preconditioner, Separable};
+use ipmc3d::linalg::{assemble, AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
 use ipmc3d::params::Params;
 use ndarray::Array3;
 use serde_json::{json, Value};
@@ -198,7 +198,17 @@ fn export(cli: &Cli) -> Res<()> {
             });
             for pc in Preconditioner::ALL {
                 let (t_set, pcg) = best(5, || {
-                    Ok(Pcg::new(&c.grid, bc, alpha, beta, pc, TOL, 100_000)?)
+                    Ok(Pcg::new(
+                        &c.grid,
+                        bc,
+                        alpha,
+                        beta,
+                        PcgParams {
+                            preconditioner: pc,
+                            tol: TOL,
+                            max_iter: 100_000,
+                        },
+                    )?)
                 })?;
                 let (t_pcg, (x, info)) = best(5, || Ok(pcg.solve(&r3)?))?;
                 row[format!("pcg_{}_setup_s", pc.name())] = json!(t_set);

@@ -133,13 +133,8 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
             ));
         }
     }
-    if let SolverChoice::Pcg { tol, max_iter, .. } = o.solver {
-        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-            return Err(Error::invalid("solver.tol", tol, "(0, 1)"));
-        }
-        if max_iter == 0 {
-            return Err(Error::invalid("solver.max_iter", max_iter, ">= 1"));
-        }
+    if let SolverChoice::Pcg(params) = o.solver {
+        params.validate()?;
     }
     Ok(idx)
 }
@@ -170,10 +165,10 @@ pub fn integrate(
     let out_steps = validate(grid, params, opts)?;
     if let BoundaryFamily::Physical { input, .. } = family {
         input.validate()?;
-        if let SolverChoice::Pcg { tol, .. } = opts.solver {
+        if let SolverChoice::Pcg(params) = opts.solver {
             return Err(Error::Unsupported {
                 what: "solver = pcg with the physical family (tol)".into(),
-                value: tol,
+                value: params.tol,
                 allowed: "solver = separable: the coupled ψ–φ blocking-electrode stage is solved by the monolithic block solver only".into(),
             });
         }

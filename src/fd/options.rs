@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::scheme::Scheme;
-use crate::linalg::Preconditioner;
+use crate::linalg::PcgParams;
 
 /// Which linear solver the verification family uses (the physical family
 /// always uses the monolithic separable block solver).
@@ -16,14 +16,7 @@ pub enum SolverChoice {
     #[default]
     Separable,
     /// PCG on the assembled operator.
-    Pcg {
-        /// Preconditioner.
-        preconditioner: Preconditioner,
-        /// Relative residual tolerance.
-        tol: f64,
-        /// Iteration cap.
-        max_iter: usize,
-    },
+    Pcg(PcgParams),
 }
 
 /// A named probe point \[m\].

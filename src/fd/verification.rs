@@ -66,19 +66,7 @@ pub(crate) fn make_solver(
 ) -> Result<Box<dyn LinearSolver>> {
     Ok(match choice {
         SolverChoice::Separable => Box::new(Separable::new(grid, bc, alpha, beta)?),
-        SolverChoice::Pcg {
-            preconditioner,
-            tol,
-            max_iter,
-        } => Box::new(Pcg::new(
-            grid,
-            bc,
-            alpha,
-            beta,
-            preconditioner,
-            tol,
-            max_iter,
-        )?),
+        SolverChoice::Pcg(params) => Box::new(Pcg::new(grid, bc, alpha, beta, params)?),
     })
 }
 

@@ -21,7 +21,7 @@ mod separable;
 mod tridiag;
 
 pub use eigen1d::{Direction, Eigen1d};
-pub use pcg::{Pcg, Preconditioner};
+pub use pcg::{Pcg, PcgParams, Preconditioner};
 pub use separable::{
     prolong_into, restrict, transform_plane, transform_x, transform_yz, Separable,
 };

@@ -39,7 +39,47 @@ impl Preconditioner {
     }
 }
 
+/// The settings of [`Pcg`], validated once by [`PcgParams::validate`].
+///
+/// JSON (under a scene's `fd.solver`): `{"pcg": {"preconditioner": "line",
+/// "tol": 1e-10, "max_iter": 1000}}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PcgParams {
+    /// Preconditioner.
+    pub preconditioner: Preconditioner,
+    /// Relative residual ‖r − Au‖/‖r‖ to reach, in (0, 1).
+    pub tol: f64,
+    /// Iteration cap, ≥ 1.
+    pub max_iter: usize,
+}
+
+impl PcgParams {
+    /// Checks `tol` ∈ (0, 1) and `max_iter` ≥ 1; the error names the key
+    /// (`solver.pcg.tol`, `solver.pcg.max_iter`) and the allowed range.
+    ///
+    /// ```
+    /// use ipmc3d::linalg::{PcgParams, Preconditioner};
+    /// let p = PcgParams { preconditioner: Preconditioner::Line, tol: 0.0, max_iter: 10 };
+    /// assert!(p.validate().unwrap_err().to_string().contains("solver.pcg.tol"));
+    /// ```
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tol.is_finite() && self.tol > 0.0 && self.tol < 1.0) {
+            return Err(Error::invalid("solver.pcg.tol", self.tol, "(0, 1)"));
+        }
+        if self.max_iter == 0 {
+            return Err(Error::invalid("solver.pcg.max_iter", self.max_iter, ">= 1"));
+        }
+        Ok(())
+    }
+}
+
 /// PCG for (αI − βL)u = r, solved as M(αI − βL)u = M r.
+///
+/// Bitwise deterministic across rayon thread counts: the matrix-vector
+/// product, the preconditioners and the vector updates are per-entry (or
+/// per-line), and every reduction (dot products, norms) sums fixed chunks of
+/// [`DOT_CHUNK`] entries in parallel and then the chunk sums in chunk order.
 #[derive(Debug, Clone)]
 pub struct Pcg {
     a: CsMat<f64>,
@@ -50,8 +90,7 @@ pub struct Pcg {
     cp: Vec<f64>,
     pinv: Vec<f64>,
     sub: Vec<f64>,
-    tol: f64,
-    max_iter: usize,
+    params: PcgParams,
 }
 
 fn matvec(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
@@ -67,20 +106,31 @@ fn matvec(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
     });
 }
 
+/// Entries per partial sum of [`dot`]: fixed, so the summation order does not
+/// depend on the number of threads.
+pub(crate) const DOT_CHUNK: usize = 4096;
+
+/// Σ a_i b_i in a fixed order: chunk sums in parallel, then summed in chunk order.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.par_iter().zip(b).map(|(x, y)| x * y).sum()
+    let partial: Vec<f64> = a
+        .par_chunks(DOT_CHUNK)
+        .zip(b.par_chunks(DOT_CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x * y).sum::<f64>())
+        .collect();
+    partial.iter().sum()
 }
 
 impl Pcg {
-    /// Assembles and prepares PCG; `tol` is the relative residual to reach.
+    /// Assembles and prepares PCG after validating `params`.
     ///
     /// ```
     /// use ipmc3d::fd::Grid;
-    /// use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, Preconditioner};
+    /// use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner};
     /// use ipmc3d::params::Params;
     /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
     /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
-    /// let s = Pcg::new(&g, [AxisBc::Dirichlet; 3], 3.0, 0.0, Preconditioner::Line, 1e-12, 10).unwrap();
+    /// let params = PcgParams { preconditioner: Preconditioner::Line, tol: 1e-12, max_iter: 10 };
+    /// let s = Pcg::new(&g, [AxisBc::Dirichlet; 3], 3.0, 0.0, params).unwrap();
     /// let (u, info) = s.solve(&ndarray::Array3::from_elem((7, 7, 7), 6.0)).unwrap();
     /// assert!((u[[1, 2, 3]] - 2.0).abs() < 1e-12 && info.iterations == 1);
     /// ```
@@ -89,16 +139,10 @@ impl Pcg {
         bc: [AxisBc; 3],
         alpha: f64,
         beta: f64,
-        precond: Preconditioner,
-        tol: f64,
-        max_iter: usize,
+        params: PcgParams,
     ) -> Result<Pcg> {
-        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-            return Err(Error::invalid("pcg.tol", tol, "(0, 1)"));
-        }
-        if max_iter == 0 {
-            return Err(Error::invalid("pcg.max_iter", max_iter, ">= 1"));
-        }
+        params.validate()?;
+        let precond = params.preconditioner;
         let a = assemble::assemble(grid, bc, alpha, beta);
         let weight = assemble::volumes(grid, bc);
         let axes = grid.axes();
@@ -145,8 +189,7 @@ impl Pcg {
             cp,
             pinv,
             sub,
-            tol,
-            max_iter,
+            params,
         })
     }
 
@@ -240,7 +283,7 @@ impl LinearSolver for Pcg {
         let mut rz = dot(&r, &z);
         let mut ap = vec![0.0; n];
         let mut res = 1.0;
-        for it in 1..=self.max_iter {
+        for it in 1..=self.params.max_iter {
             matvec(&self.a, &p, &mut ap);
             let alpha = rz / dot(&p, &ap);
             x.par_iter_mut().zip(&p).for_each(|(x, p)| *x += alpha * p);
@@ -253,7 +296,7 @@ impl LinearSolver for Pcg {
                     value: res,
                 });
             }
-            if res <= self.tol {
+            if res <= self.params.tol {
                 let u = Array3::from_shape_vec(self.shape, x).expect("shape");
                 return Ok((
                     u,
@@ -273,9 +316,9 @@ impl LinearSolver for Pcg {
         }
         Err(Error::NoConvergence {
             solver: format!("pcg ({})", self.precond.name()),
-            iterations: self.max_iter,
+            iterations: self.params.max_iter,
             residual: res,
-            tolerance: self.tol,
+            tolerance: self.params.tol,
         })
     }
 

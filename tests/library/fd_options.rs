@@ -4,7 +4,7 @@
 use ipmc3d::fd::manufactured::Mms;
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, ProbePoint, RunOptions, Scheme, SolverChoice};
 use ipmc3d::field::{Field, Point};
-use ipmc3d::linalg::Preconditioner;
+use ipmc3d::linalg::{PcgParams, Preconditioner};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -68,14 +68,14 @@ fn integrate_rejects_bad_options_with_key() {
         ),
         (
             RunOptions {
-                solver: SolverChoice::Pcg {
+                solver: SolverChoice::Pcg(PcgParams {
                     preconditioner: Preconditioner::Line,
                     tol: 0.0,
                     max_iter: 10,
-                },
+                }),
                 ..base()
             },
-            "solver.tol",
+            "solver.pcg.tol",
         ),
     ];
     for (o, key) in cases {
@@ -107,11 +107,11 @@ fn integrate_rejects_bad_options_with_key() {
         attenuate: false,
     };
     let o = RunOptions {
-        solver: SolverChoice::Pcg {
+        solver: SolverChoice::Pcg(PcgParams {
             preconditioner: Preconditioner::Line,
             tol: 1e-10,
             max_iter: 10,
-        },
+        }),
         ..base()
     };
     let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();

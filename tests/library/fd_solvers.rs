@@ -8,7 +8,8 @@ use ipmc3d::fd::{
 };
 use ipmc3d::field::Field;
 use ipmc3d::linalg::{
-    assemble, prolong_into, restrict, AxisBc, LinearSolver, Pcg, Preconditioner, Separable,
+    assemble, prolong_into, restrict, AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner,
+    Separable,
 };
 use ipmc3d::params::Params;
 use ndarray::Array3;
@@ -130,7 +131,18 @@ fn separable_vs_pcg_agree_physical_box() {
         assert!(res < 1e-11, "{name}: separable residual {res:e}");
         let mut iters = vec![];
         for pc in Preconditioner::ALL {
-            let pcg = Pcg::new(&g, bc, alpha, beta, pc, 1e-13, 20_000).unwrap();
+            let pcg = Pcg::new(
+                &g,
+                bc,
+                alpha,
+                beta,
+                PcgParams {
+                    preconditioner: pc,
+                    tol: 1e-13,
+                    max_iter: 20_000,
+                },
+            )
+            .unwrap();
             let (up, info) = pcg.solve(&r).unwrap();
             let un = us.iter().map(|v| v * v).sum::<f64>().sqrt();
             let diff = (&up - &us).iter().map(|v| v * v).sum::<f64>().sqrt() / un;
@@ -182,11 +194,11 @@ fn integrate_pcg_matches_separable_mms() {
     let mut errs = vec![];
     for solver in [
         SolverChoice::Separable,
-        SolverChoice::Pcg {
+        SolverChoice::Pcg(PcgParams {
             preconditioner: Preconditioner::Line,
             tol: 1e-13,
             max_iter: 1000,
-        },
+        }),
     ] {
         let o = RunOptions {
             scheme: Scheme::TrBdf2,
@@ -202,4 +214,50 @@ fn integrate_pcg_matches_separable_mms() {
     println!("errors {errs:?}");
     assert!(errs[0] > 1e-4);
     assert!((errs[1] / errs[0] - 1.0).abs() < 1e-8, "{errs:?}");
+}
+
+/// Separable, PCG-Jacobi and PCG-line give bitwise-equal solutions in 1- and
+/// 2-thread rayon pools (every reduction is summed in a fixed chunk order).
+/// Poisson problem on the physical-like box, 40×24×24 cells (≈ 2.2e4
+/// unknowns, 6 chunks of the dot product); seen: all three bitwise equal.
+#[test]
+fn solvers_bitwise_equal_across_thread_counts() {
+    let (_, g) = physical_like_grid([40, 24, 24]);
+    let bc = [AxisBc::Dirichlet; 3];
+    let r = restrict(&noise(g.shape(), 11), bc);
+    let solve = |threads: usize, which: Option<Preconditioner>| -> (Vec<u64>, usize) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (u, info) = match which {
+                None => Separable::new(&g, bc, 0.0, 1.0).unwrap().solve(&r).unwrap(),
+                Some(pc) => {
+                    let params = PcgParams {
+                        preconditioner: pc,
+                        tol: 1e-12,
+                        max_iter: 20_000,
+                    };
+                    Pcg::new(&g, bc, 0.0, 1.0, params)
+                        .unwrap()
+                        .solve(&r)
+                        .unwrap()
+                }
+            };
+            (u.iter().map(|v| v.to_bits()).collect(), info.iterations)
+        })
+    };
+    let cases = [
+        None,
+        Some(Preconditioner::Jacobi),
+        Some(Preconditioner::Line),
+    ];
+    for which in cases {
+        let (u1, it1) = solve(1, which);
+        let (u2, it2) = solve(2, which);
+        println!("{which:?}: iterations {it1} / {it2}");
+        assert_eq!(it1, it2, "{which:?}");
+        assert!(u1 == u2, "{which:?}: solutions differ across thread counts");
+    }
 }
