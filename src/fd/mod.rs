@@ -56,6 +56,7 @@
 //!   in (y, z)-cosine space one 2×2-block tridiagonal system per mode across x,
 //!   in the unknowns (ψ, a²φ).
 
+pub mod diagnostics;
 pub mod exact;
 
 mod integrate;

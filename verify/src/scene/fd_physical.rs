@@ -7,10 +7,10 @@ use serde::Serialize;
 
 use super::ctx::Ctx;
 use super::fd::error_maps as fd_error_maps;
-use crate::error::{finite, Result};
+use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{diagnostics, integrate, BoundaryFamily, Grid, RunOptions};
 use ipmc3d::model::potential::Model;
 
 #[derive(Serialize)]
@@ -23,48 +23,9 @@ struct TipRow {
     tip_model: Option<f64>,
 }
 
-/// ∂u/∂c along axis `axis` on nonuniform nodes (2nd-order central inside,
-/// one-sided at the ends).
-fn derivative(u: &Array3<f64>, c: &[f64], axis: usize, idx: [usize; 3]) -> f64 {
-    let n = c.len();
-    let at = |m: usize| {
-        let mut q = idx;
-        q[axis] = m;
-        u[q]
-    };
-    let i = idx[axis];
-    if i == 0 {
-        (at(1) - at(0)) / (c[1] - c[0])
-    } else if i == n - 1 {
-        (at(n - 1) - at(n - 2)) / (c[n - 1] - c[n - 2])
-    } else {
-        let (hm, hp) = (c[i] - c[i - 1], c[i + 1] - c[i]);
-        (hm * hm * (at(i + 1) - at(i)) + hp * hp * (at(i) - at(i - 1))) / (hm * hp * (hm + hp))
-    }
-}
-
-/// M_zy(z_k) \[N·m\] of the FD field: Eq (51) with σ of Eqs (37), (39), (40)
-/// from ψ_FD (∇ψ by differences, the section integral by the dual-cell volumes).
+/// M_zy(z_k) \[N·m\] of the FD field (the library's [`ipmc3d::fd::diagnostics::fd_moment`]).
 pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f64>> {
-    let p = model.params();
-    let pre = -p.kappa_e * p.sigma_0 / (p.faraday * model.derived().r_hat);
-    let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
-    let (vx, vy) = (grid.x.volumes(), grid.y.volumes());
-    let mut out = Vec::with_capacity(zs.len());
-    for k in 0..zs.len() {
-        let mut m = 0.0;
-        for (j, wy) in vy.iter().enumerate() {
-            for (i, (wx, x)) in vx.iter().zip(xs).enumerate() {
-                let q = [i, j, k];
-                let dot = p.r_m * derivative(psi, xs, 0, q)
-                    + p.r_ew * derivative(psi, ys, 1, q)
-                    + p.r_el * derivative(psi, zs, 2, q);
-                m += wx * wy * x * pre * dot;
-            }
-        }
-        out.push(finite("fd", "M_zy of the FD field", m)?);
-    }
-    Ok(out)
+    Ok(diagnostics::fd_moment(model.params(), grid, psi)?)
 }
 
 /// The elastica tip for a tabulated moment, or `None` (with the reason recorded) if refused.
@@ -80,18 +41,6 @@ fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) 
             None
         }
     }
-}
-
-/// Σ V ψ and Σ V |ψ| over the grid.
-fn charge(grid: &Grid, u: &Array3<f64>) -> (f64, f64) {
-    let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
-    let (mut q, mut a) = (0.0, 0.0);
-    for ((i, j, k), v) in u.indexed_iter() {
-        let w = vx[i] * vy[j] * vz[k];
-        q += w * v;
-        a += w * v.abs();
-    }
-    (q, a)
 }
 
 /// Runs the physical family, once per input (`fd.inputs`, default the scene's).
@@ -164,7 +113,7 @@ pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         }
         let first = rows.len();
         for (n, &t) in sol.times.iter().enumerate() {
-            let (q, a) = charge(&grid, &sol.psi[n]);
+            let (q, a) = diagnostics::psi_volume_integrals(&grid, &sol.psi[n]);
             if a > 0.0 {
                 drift = drift.max(q.abs() / a);
             }
