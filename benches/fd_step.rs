@@ -28,7 +28,9 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{
+    integrate, laplacian, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, SolverChoice,
+};
 use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
@@ -162,7 +164,8 @@ fn stage_solves(c: &mut Criterion) {
             };
             let fam = BoundaryFamily::Physical {
                 input: VoltageInput::Constant { value: 1.0 },
-                attenuate: true,
+                electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
             };
             let t_phys = best(2, || {
                 black_box(integrate(&g, &p, fam, &o).unwrap());

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::interpolate::trilinear;
 use super::options::{RunOptions, SolverChoice};
-use super::physical::Physical;
+use super::physical::{ElectrodeData, Physical};
 use super::scheme::step;
 use super::stepper::{Problem, State};
 use super::verification::Verification;
@@ -25,13 +25,49 @@ pub enum BoundaryFamily<'a> {
         /// The field providing boundary values, initial state and forcing.
         field: &'a dyn Field,
     },
-    /// Blocking electrodes at x = ±h held at ±V_I(t)/2, insulating elsewhere, φ = ψ = 0 at t = 0.
+    /// Blocking electrodes at x = ±h held at the data of `electrodes`,
+    /// insulating elsewhere, φ = ψ = 0 at t = 0.
     Physical {
         /// V_I(t).
         input: VoltageInput,
-        /// Attenuate the electrode voltage linearly in z, from 1 at z = 0 to a_L(V_I) at z = L.
-        attenuate: bool,
+        /// The potential on the electrode planes.
+        electrodes: ElectrodeProfile,
+        /// The field whose trace φ(±h, y, z, t) the electrodes hold when
+        /// `electrodes` is [`ElectrodeProfile::Model`] (e.g. the closed-form
+        /// model, for like-for-like comparisons); ignored otherwise.
+        electrode_field: Option<&'a dyn Field>,
     },
+}
+
+/// The potential held on the electrode planes x = ±h of the physical family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ElectrodeProfile {
+    /// ±V_I(t)/2.
+    #[default]
+    Uniform,
+    /// ±V_I(t)/2·A(z), A linear from 1 at z = 0 to a_L(V_I) at z = L \[paper Eq (19)\].
+    Linear,
+    /// The trace φ(±h, y, z, t) of a given field (`electrode_field`).
+    Model,
+}
+
+impl ElectrodeProfile {
+    /// Every profile.
+    pub const ALL: [ElectrodeProfile; 3] = [
+        ElectrodeProfile::Uniform,
+        ElectrodeProfile::Linear,
+        ElectrodeProfile::Model,
+    ];
+
+    /// Stable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ElectrodeProfile::Uniform => "uniform",
+            ElectrodeProfile::Linear => "linear",
+            ElectrodeProfile::Model => "model",
+        }
+    }
 }
 
 impl BoundaryFamily<'_> {
@@ -177,14 +213,23 @@ pub fn integrate(
         BoundaryFamily::Verification { field } => {
             Box::new(Verification::new(grid, field, params.d, dv.k, opts.solver))
         }
-        BoundaryFamily::Physical { input, attenuate } => Box::new(Physical::new(
-            grid,
-            params.d,
-            dv.k,
-            dv.a,
+        BoundaryFamily::Physical {
             input,
-            attenuate.then_some((params.a_l, params.l)),
-        )),
+            electrodes,
+            electrode_field,
+        } => {
+            let data = match (electrodes, electrode_field) {
+                (ElectrodeProfile::Uniform, _) => ElectrodeData::Uniform,
+                (ElectrodeProfile::Linear, _) => ElectrodeData::Linear(params.a_l, params.l),
+                (ElectrodeProfile::Model, Some(f)) => ElectrodeData::Field(f),
+                (ElectrodeProfile::Model, None) => return Err(Error::invalid(
+                    "electrode_field",
+                    "none",
+                    "a field whose trace φ(±h, y, z, t) the electrodes hold (electrodes = model)",
+                )),
+            };
+            Box::new(Physical::new(grid, params.d, dv.k, dv.a, input, data))
+        }
     };
     let (nx, ny, nz) = grid.shape();
     let mut sol = Solution {

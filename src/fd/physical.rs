@@ -28,9 +28,22 @@ use rayon::prelude::*;
 use super::stepper::{Problem, State};
 use super::{laplacian, Grid};
 use crate::error::{Error, Result};
+use crate::field::{Field, Point};
 use crate::linalg::{solve_block2, transform_plane, transform_yz, AxisBc, Direction, Eigen1d};
 use crate::params::Attenuation;
 use crate::signal::VoltageInput;
+
+/// The electrode data of [`Physical`], resolved from
+/// [`super::ElectrodeProfile`] by the driver.
+#[derive(Clone, Copy)]
+pub(crate) enum ElectrodeData<'a> {
+    /// ±V_I(t)/2.
+    Uniform,
+    /// ±V_I(t)/2·(1 + (a_L(V_I) − 1) z/L): the law a_L and the length L \[m\].
+    Linear(Attenuation, f64),
+    /// φ(±h, y, z, t) of a field.
+    Field(&'a dyn Field),
+}
 
 struct Coupled {
     ey: Eigen1d,
@@ -44,7 +57,7 @@ pub(crate) struct Physical<'a> {
     k: f64,
     a2: f64,
     input: VoltageInput,
-    attenuation: Option<(Attenuation, f64)>,
+    electrodes: ElectrodeData<'a>,
     stages: HashMap<u64, Coupled>,
     stats: (usize, usize),
 }
@@ -56,7 +69,7 @@ impl<'a> Physical<'a> {
         k: f64,
         a: f64,
         input: VoltageInput,
-        attenuation: Option<(Attenuation, f64)>,
+        electrodes: ElectrodeData<'a>,
     ) -> Self {
         Physical {
             grid,
@@ -64,24 +77,40 @@ impl<'a> Physical<'a> {
             k,
             a2: a * a,
             input,
-            attenuation,
+            electrodes,
             stages: HashMap::new(),
             stats: (0, 0),
         }
     }
 
     /// q = a²φ on the electrode x = −h (sign −1) or x = +h (sign +1).
-    fn electrode(&self, t: f64, sign: f64) -> Array2<f64> {
-        let (_, ny, nz) = self.grid.shape();
+    fn electrode(&self, t: f64, sign: f64) -> Result<Array2<f64>> {
+        let (nx, ny, nz) = self.grid.shape();
         let v = self.input.at(t);
-        let zs = self.grid.z.nodes();
-        Array2::from_shape_fn((ny, nz), |(_, k)| {
-            let att = match self.attenuation {
-                Some((law, l)) => 1.0 + (law.at(v) - 1.0) * zs[k] / l,
-                None => 1.0,
-            };
-            sign * 0.5 * v * att * self.a2
-        })
+        let (ys, zs) = (self.grid.y.nodes(), self.grid.z.nodes());
+        let q = match self.electrodes {
+            ElectrodeData::Uniform => {
+                Array2::from_shape_fn((ny, nz), |_| sign * 0.5 * v * 1.0 * self.a2)
+            }
+            ElectrodeData::Linear(law, l) => Array2::from_shape_fn((ny, nz), |(_, k)| {
+                let att = 1.0 + (law.at(v) - 1.0) * zs[k] / l;
+                sign * 0.5 * v * att * self.a2
+            }),
+            ElectrodeData::Field(f) => {
+                let x = self.grid.x.nodes()[if sign < 0.0 { 0 } else { nx - 1 }];
+                Array2::from_shape_fn((ny, nz), |(j, k)| {
+                    f.phi(Point::new(x, ys[j], zs[k], t)) * self.a2
+                })
+            }
+        };
+        if let Some(bad) = q.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "physical electrode data".into(),
+                quantity: "phi on the electrode".into(),
+                value: *bad,
+            });
+        }
+        Ok(q)
     }
 
     fn coupled_solve(
@@ -193,7 +222,7 @@ impl Problem for Physical<'_> {
             };
             self.stages.insert(key, c);
         }
-        let (q0, qn) = (self.electrode(t, -1.0), self.electrode(t, 1.0));
+        let (q0, qn) = (self.electrode(t, -1.0)?, self.electrode(t, 1.0)?);
         let (psi, q) = self.coupled_solve(&self.stages[&key], r, &q0, &qn);
         self.stats.0 += 1;
         if let Some(v) = psi.iter().chain(q.iter()).find(|v| !v.is_finite()) {

@@ -2,7 +2,9 @@
 //! and the probe output.
 
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, ProbePoint, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{
+    integrate, BoundaryFamily, ElectrodeProfile, Grid, ProbePoint, RunOptions, Scheme, SolverChoice,
+};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::linalg::{PcgParams, Preconditioner};
 use ipmc3d::params::Params;
@@ -97,14 +99,16 @@ fn integrate_rejects_bad_options_with_key() {
             frequency: -1.0,
             phase: 0.0,
         },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let e = integrate(&g, &p, fam, &base()).unwrap_err().to_string();
     assert!(e.contains("input.frequency"), "{e}");
     // PCG is not offered for the coupled physical stage.
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let o = RunOptions {
         solver: SolverChoice::Pcg(PcgParams {

@@ -3,7 +3,10 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::laplacian::integral;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{
+    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
+};
+use ipmc3d::field::{Field, Point};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -37,7 +40,8 @@ fn steady_errors(nx: usize, delta: f64) -> (f64, f64, f64) {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: v },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     let (mut ephi, mut epsi) = (0.0f64, 0.0f64);
@@ -117,7 +121,8 @@ fn physical_charge_conserved_every_scheme() {
         };
         let fam = BoundaryFamily::Physical {
             input,
-            attenuate: true,
+            electrodes: ElectrodeProfile::Linear,
+            electrode_field: None,
         };
         let s = integrate(&g, &p, fam, &o).unwrap();
         for psi in &s.psi {
@@ -166,7 +171,8 @@ fn physical_big_grid_one_step_runs() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        attenuate: true,
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     println!("stats {:?}", s.stats);
@@ -205,7 +211,8 @@ fn physical_block_solve_satisfies_discrete_equations() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 2.3 },
-        attenuate: true,
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     let (psi, phi) = (&s.psi[0], &s.phi[0]);
@@ -262,7 +269,8 @@ fn physical_temporal_order_every_scheme() {
     };
     let fam = BoundaryFamily::Physical {
         input,
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let t_end = 0.1;
     for scheme in Scheme::ALL {
@@ -299,4 +307,58 @@ fn physical_temporal_order_every_scheme() {
             scheme.name()
         );
     }
+}
+
+/// ±V/2 as a field (its trace at x = ±h is the uniform electrode data).
+struct HalfVoltage(VoltageInput);
+
+impl Field for HalfVoltage {
+    fn phi(&self, p: Point) -> f64 {
+        let sign = if p.x < 0.0 { -1.0 } else { 1.0 };
+        sign * 0.5 * self.0.at(p.t) * 1.0
+    }
+    fn psi(&self, _p: Point) -> f64 {
+        0.0
+    }
+}
+
+/// `ElectrodeProfile::Model` reads the electrode data from the field: a field
+/// whose trace is ±V_I/2 reproduces the uniform profile bitwise; the linear
+/// profile differs (a_L ≠ 1); `Model` without a field is refused by key.
+#[test]
+fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [40, 3, 4], 5e-9).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 5.0,
+        phase: 0.3,
+    };
+    let o = RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt: 0.01,
+        output_times: vec![0.05],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let trace = HalfVoltage(input);
+    let run = |electrodes, electrode_field: Option<&dyn Field>| {
+        let fam = BoundaryFamily::Physical {
+            input,
+            electrodes,
+            electrode_field,
+        };
+        integrate(&g, &p, fam, &o)
+    };
+    let uni = run(ElectrodeProfile::Uniform, None).unwrap();
+    let model = run(ElectrodeProfile::Model, Some(&trace)).unwrap();
+    let lin = run(ElectrodeProfile::Linear, None).unwrap();
+    assert!(uni.phi[0] == model.phi[0] && uni.psi[0] == model.psi[0]);
+    let gap = (&uni.phi[0] - &lin.phi[0])
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("max |φ_uniform − φ_linear| = {gap:e} V");
+    assert!(gap > 1e-3, "{gap:e}");
+    let e = run(ElectrodeProfile::Model, None).unwrap_err().to_string();
+    assert!(e.contains("electrode_field"), "{e}");
 }

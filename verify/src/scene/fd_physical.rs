@@ -10,7 +10,7 @@ use super::fd::error_maps as fd_error_maps;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{diagnostics, integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{diagnostics, integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions};
 use ipmc3d::model::potential::Model;
 
 #[derive(Serialize)]
@@ -82,7 +82,12 @@ pub fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             p,
             BoundaryFamily::Physical {
                 input: *input,
-                attenuate: fd.attenuate,
+                electrodes: if fd.attenuate {
+                    ElectrodeProfile::Linear
+                } else {
+                    ElectrodeProfile::Uniform
+                },
+                electrode_field: None,
             },
             &o,
         )?;
