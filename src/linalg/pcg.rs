@@ -79,7 +79,7 @@ impl PcgParams {
 /// Bitwise deterministic across rayon thread counts: the matrix-vector
 /// product, the preconditioners and the vector updates are per-entry (or
 /// per-line), and every reduction (dot products, norms) sums fixed chunks of
-/// [`DOT_CHUNK`] entries in parallel and then the chunk sums in chunk order.
+/// 4096 entries in parallel and then the chunk sums in chunk order.
 #[derive(Debug, Clone)]
 pub struct Pcg {
     a: CsMat<f64>,
