@@ -26,7 +26,8 @@ pub enum BoundaryFamily<'a> {
         field: &'a dyn Field,
     },
     /// Blocking electrodes at x = ±h held at the data of `electrodes`,
-    /// insulating elsewhere, φ = ψ = 0 at t = 0.
+    /// insulating elsewhere. Start: ψ = 0 and φ solving Laplace with the
+    /// electrode data at t = 0 (the zero state when V_I(0) = 0).
     Physical {
         /// V_I(t).
         input: VoltageInput,

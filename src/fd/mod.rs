@@ -41,7 +41,8 @@
 //!   output time.
 //! - physical [paper Eq (19)]: φ = ±V_I(t)/2·A(z) at x = ±h (A = 1, or linear
 //!   from 1 at z = 0 to a_L(V_I) at z = L), blocking ∂x(ψ − a²φ) = 0 there, zero
-//!   flux of φ and ψ on the four other faces, φ = ψ = 0 at t = 0. The ψ flux
+//!   flux of φ and ψ on the four other faces; at t = 0 ψ = 0 and φ solves Laplace
+//!   with the electrode data (the zero state when V_I(0) = 0). The ψ flux
 //!   through an electrode is a² times the φ flux, read off the half-cell
 //!   Poisson balance at the electrode node, ∂xφ|₀ = V₀\[(L_Nφ)₀ − ψ₀\]. Hence
 //!

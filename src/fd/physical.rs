@@ -243,12 +243,23 @@ impl Problem for Physical<'_> {
         Ok(u.phi.clone().unwrap_or_else(|| Array3::zeros(u.psi.dim())))
     }
 
+    /// The state consistent with the electrode data at t = 0: the ions have
+    /// not moved, so ψ = 0, and φ solves Laplace with the electrode values
+    /// (zero flux elsewhere). It is the θ = 0 coupled stage with r = 0
+    /// (ψ rows: ψ = 0; Poisson rows: L_N φ = 0). Zero electrode data gives
+    /// the zero state directly (no solve).
     fn initial(&mut self) -> Result<State> {
         let z = Array3::zeros(self.grid.shape());
-        Ok(State {
-            psi: z.clone(),
-            phi: Some(z),
-        })
+        let (q0, qn) = (self.electrode(0.0, -1.0)?, self.electrode(0.0, 1.0)?);
+        if q0.iter().chain(qn.iter()).all(|&v| v == 0.0) {
+            return Ok(State {
+                psi: z.clone(),
+                phi: Some(z),
+            });
+        }
+        let mut u = self.solve(0.0, 0.0, &z)?;
+        u.psi.fill(0.0);
+        Ok(u)
     }
 
     fn solver_stats(&self) -> (usize, usize) {

@@ -362,3 +362,101 @@ fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
     let e = run(ElectrodeProfile::Model, None).unwrap_err().to_string();
     assert!(e.contains("electrode_field"), "{e}");
 }
+
+/// Successive differences max |φ_dt − φ_dt/2| at t_end on a 1D-like physical
+/// grid with h·a = 10 (C⁻ lowered), dt = T/8 … T/512, as a table.
+fn start_table(scheme: Scheme, input: VoltageInput) -> ConvergenceTable {
+    let mut p = Params::default();
+    let a = p.derived().unwrap().a;
+    p.c_minus *= (10.0 / (a * p.h)).powi(2); // a² ∝ C⁻: h·a = 10
+    let dv = p.derived().unwrap();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(2.0),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [40, 3, 3], sp).unwrap();
+    let t_end = p.h / (dv.a * p.d); // the double-layer charging time
+    let runs: Vec<_> = [8usize, 16, 32, 64, 128, 256, 512]
+        .iter()
+        .map(|&n| {
+            let o = RunOptions {
+                scheme,
+                dt: t_end / n as f64,
+                output_times: vec![t_end],
+                probes: vec![],
+                solver: Default::default(),
+            };
+            let fam = BoundaryFamily::Physical {
+                input,
+                electrodes: ElectrodeProfile::Uniform,
+                electrode_field: None,
+            };
+            integrate(&g, &p, fam, &o).unwrap().phi[0].clone()
+        })
+        .collect();
+    let d: Vec<f64> = runs
+        .windows(2)
+        .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
+        .collect();
+    let level: Vec<f64> = (0..d.len()).map(|i| i as f64).collect();
+    ConvergenceTable::from_column("level", "diff", RateFormula::Log2, &level, &d).unwrap()
+}
+
+/// The consistent start (ψ = 0, φ Laplace with the electrode data) keeps every
+/// scheme at its declared order for a constant and a step input with V_I(0) ≠ 0.
+/// Seen (both inputs identical, orders of the 5 successive pairs): backward_euler
+/// 0.95 0.97 0.99 0.99 1.00; bdf2 1.93 1.97 1.99 1.99 2.00; tr_bdf2 2.01 2.01
+/// 2.00 2.00 2.00; crank_nicolson 2.35 2.14 2.18 2.05 2.00 (pre-asymptotic ringing).
+#[test]
+fn physical_consistent_start_temporal_order_every_scheme() {
+    let inputs = [
+        VoltageInput::Constant { value: 1.0 },
+        VoltageInput::Step {
+            value: 1.0,
+            t0: 0.0,
+        },
+    ];
+    for input in inputs {
+        for scheme in Scheme::ALL {
+            let t = start_table(scheme, input);
+            println!("{} {input:?}:\n{t}", scheme.name());
+            assert!(
+                t.is_monotone_decreasing(0),
+                "{}: not monotone",
+                scheme.name()
+            );
+            let last = t.last_order(0).unwrap();
+            assert!(
+                (last - scheme.order() as f64).abs() <= 0.1,
+                "{} {input:?}: order {last}",
+                scheme.name()
+            );
+        }
+    }
+}
+
+/// The old zero start, reproduced by a step just after t = 0 (V_I(0) = 0, so
+/// φ = ψ = 0 at t = 0, and V_I = 1 at every stage time): TR-BDF2 and BDF2 drop
+/// to first order. Seen: tr_bdf2 1.04 1.02 1.01 1.01 1.00; bdf2 1.11 1.04 1.02
+/// 1.01 1.00.
+#[test]
+fn physical_zero_start_first_order_step() {
+    let input = VoltageInput::Step {
+        value: 1.0,
+        t0: 1e-300,
+    };
+    for scheme in [Scheme::TrBdf2, Scheme::Bdf2] {
+        let t = start_table(scheme, input);
+        println!("{} zero start:\n{t}", scheme.name());
+        let last = t.last_order(0).unwrap();
+        assert!(
+            (last - 1.0).abs() <= 0.15,
+            "{}: order {last}",
+            scheme.name()
+        );
+    }
+}
