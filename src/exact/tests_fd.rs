@@ -8,6 +8,7 @@
 
 use super::*;
 use crate::fd::manufactured::Mms;
+use crate::fd::ElectrodeProfile as FdElectrodes;
 use crate::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
@@ -42,7 +43,12 @@ fn fd_steady(p: &Params, g: &Grid, attenuate: bool) -> ndarray::Array3<f64> {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        attenuate,
+        electrodes: if attenuate {
+            FdElectrodes::Linear
+        } else {
+            FdElectrodes::Uniform
+        },
+        electrode_field: None,
     };
     integrate(g, p, fam, &o).unwrap().phi.remove(0)
 }
@@ -126,7 +132,8 @@ fn fd_vs_exact_1d_transient_converges() {
             };
             let fam = BoundaryFamily::Physical {
                 input: v,
-                attenuate: false,
+                electrodes: FdElectrodes::Uniform,
+                electrode_field: None,
             };
             let s = integrate(&g, &p, fam, &o).unwrap();
             s.phi

@@ -2,9 +2,11 @@
 //! and the probe output.
 
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, ProbePoint, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{
+    integrate, BoundaryFamily, ElectrodeProfile, Grid, ProbePoint, RunOptions, Scheme, SolverChoice,
+};
 use ipmc3d::field::{Field, Point};
-use ipmc3d::linalg::Preconditioner;
+use ipmc3d::linalg::{PcgParams, Preconditioner};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -68,14 +70,14 @@ fn integrate_rejects_bad_options_with_key() {
         ),
         (
             RunOptions {
-                solver: SolverChoice::Pcg {
+                solver: SolverChoice::Pcg(PcgParams {
                     preconditioner: Preconditioner::Line,
                     tol: 0.0,
                     max_iter: 10,
-                },
+                }),
                 ..base()
             },
-            "solver.tol",
+            "solver.pcg.tol",
         ),
     ];
     for (o, key) in cases {
@@ -97,21 +99,23 @@ fn integrate_rejects_bad_options_with_key() {
             frequency: -1.0,
             phase: 0.0,
         },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let e = integrate(&g, &p, fam, &base()).unwrap_err().to_string();
     assert!(e.contains("input.frequency"), "{e}");
     // PCG is not offered for the coupled physical stage.
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let o = RunOptions {
-        solver: SolverChoice::Pcg {
+        solver: SolverChoice::Pcg(PcgParams {
             preconditioner: Preconditioner::Line,
             tol: 1e-10,
             max_iter: 10,
-        },
+        }),
         ..base()
     };
     let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();

@@ -1,8 +1,12 @@
 //! Physical boundary family at Table 1 values: the 1D Debye steady state
 //! and discrete charge conservation.
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::laplacian::integral;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{
+    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
+};
+use ipmc3d::field::{Field, Point};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -36,7 +40,8 @@ fn steady_errors(nx: usize, delta: f64) -> (f64, f64, f64) {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: v },
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     let (mut ephi, mut epsi) = (0.0f64, 0.0f64);
@@ -71,8 +76,10 @@ fn physical_debye_steady_state_order() {
             .iter()
             .map(|r| if q == 0 { r.0 } else { r.1 })
             .collect();
-        assert!(e.windows(2).all(|w| w[1] < w[0]), "not monotone: {e:?}");
-        let rate = (e[e.len() - 2] / e[e.len() - 1]).log2();
+        let nx: Vec<f64> = levels.iter().map(|&n| n as f64).collect();
+        let t = ConvergenceTable::from_column("nx", "error", RateFormula::Log2, &nx, &e).unwrap();
+        assert!(t.is_monotone_decreasing(0), "not monotone: {e:?}");
+        let rate = t.last_order(0).unwrap();
         assert!((rate - 2.0).abs() <= 0.1, "rate {rate}: {e:?}");
     }
     // At the resolution of the graded physical grid (a few hundred cells)
@@ -114,7 +121,8 @@ fn physical_charge_conserved_every_scheme() {
         };
         let fam = BoundaryFamily::Physical {
             input,
-            attenuate: true,
+            electrodes: ElectrodeProfile::Linear,
+            electrode_field: None,
         };
         let s = integrate(&g, &p, fam, &o).unwrap();
         for psi in &s.psi {
@@ -163,7 +171,8 @@ fn physical_big_grid_one_step_runs() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        attenuate: true,
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     println!("stats {:?}", s.stats);
@@ -202,7 +211,8 @@ fn physical_block_solve_satisfies_discrete_equations() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 2.3 },
-        attenuate: true,
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
     let (psi, phi) = (&s.psi[0], &s.phi[0]);
@@ -259,7 +269,8 @@ fn physical_temporal_order_every_scheme() {
     };
     let fam = BoundaryFamily::Physical {
         input,
-        attenuate: false,
+        electrodes: ElectrodeProfile::Uniform,
+        electrode_field: None,
     };
     let t_end = 0.1;
     for scheme in Scheme::ALL {
@@ -280,17 +291,171 @@ fn physical_temporal_order_every_scheme() {
             .windows(2)
             .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
             .collect();
-        let r: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-        println!("{}: diffs {d:?} rates {r:?}", scheme.name());
+        let level: Vec<f64> = (0..d.len()).map(|i| i as f64).collect();
+        let t =
+            ConvergenceTable::from_column("level", "diff", RateFormula::Log2, &level, &d).unwrap();
+        println!("{}:\n{t}", scheme.name());
         assert!(
-            d.windows(2).all(|w| w[1] < w[0]),
+            t.is_monotone_decreasing(0),
             "{}: not monotone",
             scheme.name()
         );
-        let last = r[r.len() - 1];
+        let last = t.last_order(0).unwrap();
         assert!(
             (last - scheme.order() as f64).abs() <= 0.1,
             "{}: rate {last}",
+            scheme.name()
+        );
+    }
+}
+
+/// ±V/2 as a field (its trace at x = ±h is the uniform electrode data).
+struct HalfVoltage(VoltageInput);
+
+impl Field for HalfVoltage {
+    fn phi(&self, p: Point) -> f64 {
+        let sign = if p.x < 0.0 { -1.0 } else { 1.0 };
+        sign * 0.5 * self.0.at(p.t) * 1.0
+    }
+    fn psi(&self, _p: Point) -> f64 {
+        0.0
+    }
+}
+
+/// `ElectrodeProfile::Model` reads the electrode data from the field: a field
+/// whose trace is ±V_I/2 reproduces the uniform profile bitwise; the linear
+/// profile differs (a_L ≠ 1); `Model` without a field is refused by key.
+#[test]
+fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [40, 3, 4], 5e-9).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 5.0,
+        phase: 0.3,
+    };
+    let o = RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt: 0.01,
+        output_times: vec![0.05],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let trace = HalfVoltage(input);
+    let run = |electrodes, electrode_field: Option<&dyn Field>| {
+        let fam = BoundaryFamily::Physical {
+            input,
+            electrodes,
+            electrode_field,
+        };
+        integrate(&g, &p, fam, &o)
+    };
+    let uni = run(ElectrodeProfile::Uniform, None).unwrap();
+    let model = run(ElectrodeProfile::Model, Some(&trace)).unwrap();
+    let lin = run(ElectrodeProfile::Linear, None).unwrap();
+    assert!(uni.phi[0] == model.phi[0] && uni.psi[0] == model.psi[0]);
+    let gap = (&uni.phi[0] - &lin.phi[0])
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("max |φ_uniform − φ_linear| = {gap:e} V");
+    assert!(gap > 1e-3, "{gap:e}");
+    let e = run(ElectrodeProfile::Model, None).unwrap_err().to_string();
+    assert!(e.contains("electrode_field"), "{e}");
+}
+
+/// Successive differences max |φ_dt − φ_dt/2| at t_end on a 1D-like physical
+/// grid with h·a = 10 (C⁻ lowered), dt = T/8 … T/512, as a table.
+fn start_table(scheme: Scheme, input: VoltageInput) -> ConvergenceTable {
+    let mut p = Params::default();
+    let a = p.derived().unwrap().a;
+    p.c_minus *= (10.0 / (a * p.h)).powi(2); // a² ∝ C⁻: h·a = 10
+    let dv = p.derived().unwrap();
+    let sp = [
+        Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::Factor(2.0),
+        },
+        Spacing::Uniform,
+        Spacing::Uniform,
+    ];
+    let g = Grid::new(&p, [40, 3, 3], sp).unwrap();
+    let t_end = p.h / (dv.a * p.d); // the double-layer charging time
+    let runs: Vec<_> = [8usize, 16, 32, 64, 128, 256, 512]
+        .iter()
+        .map(|&n| {
+            let o = RunOptions {
+                scheme,
+                dt: t_end / n as f64,
+                output_times: vec![t_end],
+                probes: vec![],
+                solver: Default::default(),
+            };
+            let fam = BoundaryFamily::Physical {
+                input,
+                electrodes: ElectrodeProfile::Uniform,
+                electrode_field: None,
+            };
+            integrate(&g, &p, fam, &o).unwrap().phi[0].clone()
+        })
+        .collect();
+    let d: Vec<f64> = runs
+        .windows(2)
+        .map(|w| (&w[0] - &w[1]).iter().fold(0.0f64, |a, v| a.max(v.abs())))
+        .collect();
+    let level: Vec<f64> = (0..d.len()).map(|i| i as f64).collect();
+    ConvergenceTable::from_column("level", "diff", RateFormula::Log2, &level, &d).unwrap()
+}
+
+/// The consistent start (ψ = 0, φ Laplace with the electrode data) keeps every
+/// scheme at its declared order for a constant and a step input with V_I(0) ≠ 0.
+/// Seen (both inputs identical, orders of the 5 successive pairs): backward_euler
+/// 0.95 0.97 0.99 0.99 1.00; bdf2 1.93 1.97 1.99 1.99 2.00; tr_bdf2 2.01 2.01
+/// 2.00 2.00 2.00; crank_nicolson 2.35 2.14 2.18 2.05 2.00 (pre-asymptotic ringing).
+#[test]
+fn physical_consistent_start_temporal_order_every_scheme() {
+    let inputs = [
+        VoltageInput::Constant { value: 1.0 },
+        VoltageInput::Step {
+            value: 1.0,
+            t0: 0.0,
+        },
+    ];
+    for input in inputs {
+        for scheme in Scheme::ALL {
+            let t = start_table(scheme, input);
+            println!("{} {input:?}:\n{t}", scheme.name());
+            assert!(
+                t.is_monotone_decreasing(0),
+                "{}: not monotone",
+                scheme.name()
+            );
+            let last = t.last_order(0).unwrap();
+            assert!(
+                (last - scheme.order() as f64).abs() <= 0.1,
+                "{} {input:?}: order {last}",
+                scheme.name()
+            );
+        }
+    }
+}
+
+/// The old zero start, reproduced by a step just after t = 0 (V_I(0) = 0, so
+/// φ = ψ = 0 at t = 0, and V_I = 1 at every stage time): TR-BDF2 and BDF2 drop
+/// to first order. Seen: tr_bdf2 1.04 1.02 1.01 1.01 1.00; bdf2 1.11 1.04 1.02
+/// 1.01 1.00.
+#[test]
+fn physical_zero_start_first_order_step() {
+    let input = VoltageInput::Step {
+        value: 1.0,
+        t0: 1e-300,
+    };
+    for scheme in [Scheme::TrBdf2, Scheme::Bdf2] {
+        let t = start_table(scheme, input);
+        println!("{} zero start:\n{t}", scheme.name());
+        let last = t.last_order(0).unwrap();
+        assert!(
+            (last - 1.0).abs() <= 0.15,
+            "{}: order {last}",
             scheme.name()
         );
     }

@@ -2,6 +2,7 @@
 //! plots, the `verify` binary and its reliability).
 
 mod claims_ledger;
+mod fd_nothing_needed;
 mod plot_deps;
 mod plot_render;
 mod reliability_bad_scenes;
@@ -14,4 +15,3 @@ mod reliability_runs;
 mod report_atomic;
 mod report_json;
 mod verify_cli;
-mod fd_nothing_needed;

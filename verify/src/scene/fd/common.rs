@@ -7,6 +7,7 @@ use ndarray::Array3;
 use crate::error::Result;
 use crate::plot::{heatmap, HeatmapSpec};
 use crate::scene::ctx::Ctx;
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::{interpolate, Grid, Solution};
 use ipmc3d::model::potential::Model;
 
@@ -24,11 +25,10 @@ pub(super) fn h_max(g: &Grid) -> f64 {
 
 /// Observed order from the last pair of levels.
 pub(super) fn order(e: &[f64], h: &[f64]) -> f64 {
-    let n = e.len();
-    if n < 2 {
-        return f64::NAN;
-    }
-    (e[n - 2] / e[n - 1]).ln() / (h[n - 2] / h[n - 1]).ln()
+    ConvergenceTable::from_column("h", "error", RateFormula::SpacingRatio, h, e)
+        .ok()
+        .and_then(|t| t.last_order(0))
+        .unwrap_or(f64::NAN)
 }
 
 /// max |φ_model| over a coarse sample, the scale of relative errors.

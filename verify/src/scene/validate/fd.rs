@@ -87,19 +87,9 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
         inp.validate()
             .map_err(|e| under(file, &format!("fd.inputs[{i}]."), e))?;
     }
-    if let SolverChoice::Pcg { tol, max_iter, .. } = fd.solver {
-        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-            return Err(err(
-                "fd.solver.pcg.tol",
-                format!("{tol} is out of range: allowed (0, 1)"),
-            ));
-        }
-        if max_iter == 0 {
-            return Err(err(
-                "fd.solver.pcg.max_iter",
-                format!("{max_iter} is out of range: allowed >= 1"),
-            ));
-        }
+    if let SolverChoice::Pcg(pcg) = fd.solver {
+        // The library's one check of the PCG parameters, re-keyed under `fd.`.
+        pcg.validate().map_err(|e| under(file, "fd.", e))?;
     }
     if !s.stages.contains(&Stage::Fd) {
         return Ok(Vec::new());
