@@ -71,12 +71,18 @@ fn claims_scene(n: usize) -> Value {
                    "gamma": [1e4, 2e3, 3e3]}})
 }
 
-// Measured: N = 32 estimate 22.0 MiB, peak 16.1 MiB (1.37); N = 48 45.8 / 36.8 MiB (1.24).
+// Measured: series on 64³ points estimate 20.9 MiB, peak 14.6 MiB (1.43);
+// on 96³ 40.6 / 34.4 MiB (1.18); each run 0.1 s. (The claims stage at
+// N = 32, 48 — 1.37, 1.24 — takes minutes on a loaded machine: it is in the
+// ignored test below.)
 #[test]
-fn resources_claims_peak_within_estimate_and_twice_measured() {
-    for n in [32, 48] {
-        let (est, peak) = measured(&claims_scene(n), "claims");
-        assert_bounds(&format!("claims N = {n}"), est, peak);
+fn resources_series_peak_within_estimate_and_twice_measured() {
+    for g in [64, 96] {
+        let scene = json!({"name": format!("series{g}"), "stages": ["series"],
+            "params": {"Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]},
+            "series": {"grid": [g, g, g], "harmonics": [4, 8], "reference_harmonics": 16}});
+        let (est, peak) = measured(&scene, "series");
+        assert_bounds(&format!("series on {g}³"), est, peak);
     }
 }
 
@@ -86,7 +92,7 @@ fn resources_claims_peak_within_estimate_and_twice_measured() {
 #[ignore]
 fn resources_every_stage_peak_within_estimate_and_twice_measured() {
     let mut cases: Vec<(Value, &str)> = Vec::new();
-    for n in [64, 96, 128] {
+    for n in [32, 48, 64, 96, 128] {
         cases.push((claims_scene(n), "claims"));
     }
     for g in [32, 64, 96] {
@@ -183,11 +189,12 @@ fn sigint_stops_between_scenes_keeps_finished_exit_130() {
     let scenes = dir.path().join("scenes");
     std::fs::create_dir_all(&scenes).unwrap();
     write(&scenes, &beam_scene("a-first"));
-    // A scene of a few seconds, then one that must never start.
+    // A scene of a few seconds (200 verification-family steps on 8³ cells,
+    // ~2.5 s on this machine), then one that must never start.
     write(
         &scenes,
-        &json!({"name": "b-slow", "stages": ["claims"],
-        "params": {"harmonics": 48, "Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]}}),
+        &json!({"name": "b-slow", "stages": ["fd"],
+        "fd": {"grids": [[8, 8, 8]], "dt": 1e-3, "t_end": 0.2, "manufactured": false}}),
     );
     write(&scenes, &beam_scene("c-never"));
     let out = dir.path().join("out");
