@@ -246,6 +246,11 @@ pub struct Report {
     /// ([`crate::scene::resources`]).
     #[serde(default)]
     pub resources: BTreeMap<String, crate::scene::resources::StageResources>,
+    /// The `linearisation` stage's rows `{V, q_nonlinear, q_linear,
+    /// c_plus_min, c_plus_max, moment_nonlinear, moment_linear,
+    /// tip_nonlinear_m, tip_linear_m}` (SI; interface contract).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub linearisation: Vec<serde_json::Value>,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.
@@ -327,6 +332,16 @@ impl Report {
     ) -> Result<()> {
         let v = checked_value(stage, name, data)?;
         self.series.insert(name.to_string(), v);
+        Ok(())
+    }
+
+    /// Records the `linearisation` rows (non-finite numbers refused, as for series).
+    pub fn set_linearisation<T: Serialize>(&mut self, rows: &[T]) -> Result<()> {
+        let v = checked_value("linearisation", "linearisation", rows)?;
+        self.linearisation = match v {
+            serde_json::Value::Array(a) => a,
+            other => vec![other],
+        };
         Ok(())
     }
 

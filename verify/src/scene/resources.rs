@@ -152,6 +152,7 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
             let w = 1e4 * s.beam.cases.len().max(1) as f64;
             (w, "ODE steps", w * SECONDS_PER_SMALL_UNIT)
         }
+        Stage::Linearisation => super::linearisation::work(s),
         Stage::Extremes => {
             let w: f64 = s
                 .extremes

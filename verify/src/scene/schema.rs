@@ -31,11 +31,13 @@ pub enum Stage {
     Extremes,
     /// Error against run time for every method (Pareto plot).
     Pareto,
+    /// Nonlinear PNP against the linearised transport of Eq (12) over V.
+    Linearisation,
 }
 
 impl Stage {
     /// Every stage, in run order.
-    pub const ALL: [Stage; 7] = [
+    pub const ALL: [Stage; 8] = [
         Stage::Claims,
         Stage::Series,
         Stage::Fd,
@@ -43,6 +45,7 @@ impl Stage {
         Stage::Stability,
         Stage::Extremes,
         Stage::Pareto,
+        Stage::Linearisation,
     ];
 
     /// Stable name (the JSON spelling).
@@ -55,6 +58,7 @@ impl Stage {
             Stage::Stability => "stability",
             Stage::Extremes => "extremes",
             Stage::Pareto => "pareto",
+            Stage::Linearisation => "linearisation",
         }
     }
 }
@@ -361,6 +365,9 @@ pub struct Scene {
     /// `pareto` stage.
     #[serde(default)]
     pub pareto: ParetoConfig,
+    /// `linearisation` stage.
+    #[serde(default)]
+    pub linearisation: super::linearisation::LinearisationConfig,
     /// Tolerances by check name; checks without one are recorded for information.
     #[serde(default)]
     pub checks: BTreeMap<String, Limit>,

@@ -252,6 +252,7 @@ pub fn validate(
         ));
     }
     validate_pareto(file, s)?;
+    super::linearisation::validate(file, s)?;
     if s.stability.cells < 3 {
         return Err(err(
             "stability.cells",

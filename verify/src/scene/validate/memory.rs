@@ -117,6 +117,10 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
             consider(series_bytes(n_ref, [32.0; 3]), "pareto.harmonics".into());
         }
+        Stage::Linearisation => consider(
+            super::super::linearisation::memory_bytes(s),
+            "linearisation.cells".into(),
+        ),
         Stage::Beam => {}
     }
     worst
