@@ -9,6 +9,7 @@
 mod beam;
 mod derivation;
 mod evidence2;
+mod linearisation;
 mod mechanics;
 pub mod pin;
 mod potential;
@@ -219,6 +220,7 @@ pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
     out.extend(mechanics::claims(inputs)?);
     out.extend(unit_invariance::claims(inputs)?);
     out.extend(beam::claims(inputs)?);
+    out.extend(linearisation::claims(inputs)?);
     out.into_iter().map(scope::judge).collect()
 }
 

@@ -48,6 +48,12 @@ const EQ64: &str = "§II.F, Eq (64): \"Eq (63) is a nonlinear PDE, but it is sol
 /// Every claim's scope.
 pub const SCOPES: &[Scope] = &[
     Scope {
+        id: "eq12_linearisation_at_2v3",
+        paper: "§II.A, Eqs (10)–(12): term 1 of Eq (10) (the product of ρ and ∇φ) is dropped, leaving the linear Eq (12), and the model is then applied at V_I = 2.3 V (Figs 4–6)",
+        regime: "the paper's operating voltage V_I = 2.3 V, Table 1 values, ΔV = 0, steady 1D blocking electrodes",
+        judgement: InScope,
+    },
+    Scope {
         id: "eq14_from_eq12",
         paper: "§II.A, Eqs (13)–(14): \"using a combination of equations (12), (5) and (4) we can find a PDE for … ρ\", K = F²C⁻dκe⁻¹K̃",
         regime: LINEAR,

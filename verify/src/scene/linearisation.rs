@@ -91,7 +91,7 @@ pub struct LinearisationConfig {
 impl Default for LinearisationConfig {
     fn default() -> Self {
         LinearisationConfig {
-            cells: 800,
+            cells: 3200,
             voltages: sweep_voltages(),
             alpha0: None,
             step: LinearisationStep::default(),

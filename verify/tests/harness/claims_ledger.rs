@@ -256,7 +256,7 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
     let (code, r) = run_edited("asis", |_| {});
     assert_eq!(code, 0);
     let n = &r["series"]["claims_by_verdict"];
-    assert_eq!(n["fails"], 20);
+    assert_eq!(n["fails"], 21);
     assert_eq!(n["out_of_scope"], 7);
     let c = check(&r, "claim_evidence3_linear_limit_kl_1");
     assert_eq!(c["pass"], true);
@@ -266,7 +266,7 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
         .unwrap()
         .to_string();
     assert!(
-        note.contains("20 fails") && note.contains("7 out_of_scope"),
+        note.contains("21 fails") && note.contains("7 out_of_scope"),
         "{note}"
     );
 }
