@@ -3,6 +3,7 @@
 
 mod claims_ledger;
 mod fd_nothing_needed;
+mod linearisation;
 mod plot_deps;
 mod plot_render;
 mod reliability_bad_scenes;
