@@ -57,6 +57,7 @@
 //!   in the unknowns (ψ, a²φ).
 
 pub mod exact;
+pub mod frequency;
 
 mod integrate;
 pub mod interpolate;
