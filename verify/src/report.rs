@@ -220,6 +220,27 @@ pub struct StageError {
     pub message: String,
 }
 
+/// One row of `frequency_response` (keys fixed by the interface contract
+/// in `shared/DESIGN.md`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrequencyRow {
+    /// `exact`, `fd` or `model`.
+    pub source: String,
+    /// Frequency \[Hz\].
+    pub f_hz: f64,
+    /// |Z| \[Ω\].
+    pub z_abs_ohm: f64,
+    /// arg Z \[deg\].
+    pub z_phase_deg: f64,
+    /// |Q̂/V̂|/(WL) \[C/(m²·V)\].
+    pub q_abs: f64,
+    /// |tip/V̂| \[m/V\].
+    pub tip_abs_m: f64,
+    /// arg(tip/V̂) \[deg\].
+    pub tip_phase_deg: f64,
+}
+
 /// One scene's report.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -246,6 +267,9 @@ pub struct Report {
     /// ([`crate::scene::resources`]).
     #[serde(default)]
     pub resources: BTreeMap<String, crate::scene::resources::StageResources>,
+    /// The `frequency` stage's rows (absent when empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frequency_response: Vec<FrequencyRow>,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.
@@ -346,6 +370,13 @@ impl Report {
             finite(stage, &q(k), *v)?;
         }
         self.probes.push(probe);
+        Ok(())
+    }
+
+    /// Appends frequency-response rows; every number must be finite.
+    pub fn add_frequency_rows(&mut self, stage: &str, rows: Vec<FrequencyRow>) -> Result<()> {
+        checked_value(stage, "frequency_response", &rows)?;
+        self.frequency_response.extend(rows);
         Ok(())
     }
 

@@ -7,6 +7,7 @@ mod claims;
 mod ctx;
 mod extremes;
 mod fd;
+mod frequency;
 pub mod load;
 mod pareto;
 mod probes;

@@ -152,6 +152,11 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
             let w = 1e4 * s.beam.cases.len().max(1) as f64;
             (w, "ODE steps", w * SECONDS_PER_SMALL_UNIT)
         }
+        Stage::Frequency => {
+            let f = &s.frequency;
+            let w = (f.points * (f.fd_cells_x + 1)) as f64;
+            (w, "1D node-solves", w * SECONDS_PER_SMALL_UNIT * 1e-1)
+        }
         Stage::Extremes => {
             let w: f64 = s
                 .extremes

@@ -8,7 +8,7 @@ use super::ctx::Ctx;
 use super::load::{merge_patch, read_json, typed};
 use super::schema::{Scene, Stage};
 use super::validate::validate;
-use super::{beam, claims, extremes, fd, pareto, series, stability};
+use super::{beam, claims, extremes, fd, frequency, pareto, series, stability};
 use crate::atomic::remove_stale_temps;
 use crate::error::{Error, Result};
 use crate::report::{ProbeResult, Report};
@@ -25,6 +25,7 @@ pub fn stage_checks(stage: Stage) -> &'static [&'static str] {
         Stage::Stability => stability::CHECKS,
         Stage::Extremes => extremes::CHECKS,
         Stage::Pareto => pareto::CHECKS,
+        Stage::Frequency => frequency::CHECKS,
     }
 }
 
@@ -93,6 +94,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             Stage::Stability => stability::run(&mut ctx),
             Stage::Extremes => extremes::run(&mut ctx),
             Stage::Pareto => pareto::run(&mut ctx),
+            Stage::Frequency => frequency::run(&mut ctx),
         };
         let name = format!("{}_completed", stage.name());
         match outcome {

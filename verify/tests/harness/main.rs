@@ -2,6 +2,7 @@
 //! plots, the `verify` binary and its reliability).
 
 mod claims_ledger;
+mod frequency;
 mod plot_deps;
 mod plot_render;
 mod reliability_bad_scenes;

@@ -117,6 +117,11 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
             consider(series_bytes(n_ref, [32.0; 3]), "pareto.harmonics".into());
         }
+        Stage::Frequency => consider(
+            // 8 complex 2×2 blocks and vectors per node (16 B per entry).
+            16.0 * 24.0 * (s.frequency.fd_cells_x as f64 + 1.0),
+            "frequency.fd_cells_x".into(),
+        ),
         Stage::Beam => {}
     }
     worst
