@@ -59,7 +59,10 @@ fn inv(m: &Block) -> Option<Block> {
     if det.norm() == 0.0 || !det.re.is_finite() || !det.im.is_finite() {
         return None;
     }
-    Some([[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]])
+    Some([
+        [m[1][1] / det, -m[0][1] / det],
+        [-m[1][0] / det, m[0][0] / det],
+    ])
 }
 
 fn mul(a: &Block, b: &Block) -> Block {
@@ -73,7 +76,10 @@ fn mul(a: &Block, b: &Block) -> Block {
 }
 
 fn mulv(a: &Block, v: [C64; 2]) -> [C64; 2] {
-    [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
+    [
+        a[0][0] * v[0] + a[0][1] * v[1],
+        a[1][0] * v[0] + a[1][1] * v[1],
+    ]
 }
 
 fn c(re: f64) -> C64 {

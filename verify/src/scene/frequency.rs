@@ -94,13 +94,19 @@ fn profile(cfg: &FrequencyConfig) -> (ElectrodeProfile, ModeCounts) {
         FrequencyElectrode::Uniform => (ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }),
         FrequencyElectrode::Linear => (
             ElectrodeProfile::Linear { a_l: cfg.a_l },
-            ModeCounts { ny: 1, nz: NZ_MODES },
+            ModeCounts {
+                ny: 1,
+                nz: NZ_MODES,
+            },
         ),
         FrequencyElectrode::SheetResistance => (
             ElectrodeProfile::SheetResistance {
                 ohm_per_square: cfg.sheet_ohm_per_square,
             },
-            ModeCounts { ny: 1, nz: NZ_MODES },
+            ModeCounts {
+                ny: 1,
+                nz: NZ_MODES,
+            },
         ),
     }
 }
@@ -174,7 +180,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             let s = C64::new(0.0, 2.0 * PI * f);
             z_exact.push(ex.impedance(s)?);
             let tip = C64::from_polar(fp.tip_abs_m, fp.tip_phase_deg.to_radians());
-            rows.push(row(FrequencySource::Exact, f, z_exact[z_exact.len() - 1], fp.q_abs, tip));
+            rows.push(row(
+                FrequencySource::Exact,
+                f,
+                z_exact[z_exact.len() - 1],
+                fp.q_abs,
+                tip,
+            ));
         }
     }
     let mut fd_rel_max: f64 = 0.0;
@@ -198,7 +210,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             if let Some(ze) = z_exact.get(i) {
                 fd_rel_max = fd_rel_max.max((z - ze).norm() / ze.norm());
             }
-            rows.push(row(FrequencySource::Fd, f, z, r.charge_per_area.norm(), tip));
+            rows.push(row(
+                FrequencySource::Fd,
+                f,
+                z,
+                r.charge_per_area.norm(),
+                tip,
+            ));
         }
     }
     let mut model_phase_dev: f64 = 0.0;
@@ -212,7 +230,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             let s = C64::new(0.0, 2.0 * PI * f);
             let z = 1.0 / (s * q * area);
             model_phase_dev = model_phase_dev.max((z.arg().to_degrees() + 90.0).abs());
-            rows.push(row(FrequencySource::Model, f, z, q.abs(), C64::new(tip, 0.0)));
+            rows.push(row(
+                FrequencySource::Model,
+                f,
+                z,
+                q.abs(),
+                C64::new(tip, 0.0),
+            ));
         }
     }
 
@@ -261,7 +285,10 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     ctx.check(
         "frequency_rc_time_s",
         tau.tau,
-        format!("−1/s₁, slowest pole of D(s) (1D), {} bisections", tau.iterations),
+        format!(
+            "−1/s₁, slowest pole of D(s) (1D), {} bisections",
+            tau.iterations
+        ),
     );
     ctx.check(
         "frequency_rc_time_pole_vs_rc_rel",
@@ -299,7 +326,11 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
 }
 
 /// The x/y columns of `source`'s rows.
-fn column(rows: &[FrequencyRow], source: &str, y: fn(&FrequencyRow) -> f64) -> (Vec<f64>, Vec<f64>) {
+fn column(
+    rows: &[FrequencyRow],
+    source: &str,
+    y: fn(&FrequencyRow) -> f64,
+) -> (Vec<f64>, Vec<f64>) {
     rows.iter()
         .filter(|r| r.source == source)
         .map(|r| (r.f_hz, y(r)))
@@ -339,7 +370,11 @@ fn plot_bode(ctx: &mut Ctx, rows: &[FrequencyRow], corner: f64, coupling: Coupli
         s
     };
     let (mut zs, _) = series_of(|r| r.z_abs_ohm, true);
-    let all_z: Vec<f64> = rows.iter().map(|r| r.z_abs_ohm).filter(|v| *v > 0.0).collect();
+    let all_z: Vec<f64> = rows
+        .iter()
+        .map(|r| r.z_abs_ohm)
+        .filter(|v| *v > 0.0)
+        .collect();
     if let (Some(lo), Some(hi)) = (
         all_z.iter().copied().reduce(f64::min),
         all_z.iter().copied().reduce(f64::max),
@@ -388,7 +423,10 @@ fn plot_bode(ctx: &mut Ctx, rows: &[FrequencyRow], corner: f64, coupling: Coupli
     lines(
         &path,
         &LinesSpec {
-            title: format!("Tip amplitude per volt, {} coupling{undefined}", coupling.name()),
+            title: format!(
+                "Tip amplitude per volt, {} coupling{undefined}",
+                coupling.name()
+            ),
             x_label: "frequency f [Hz]".into(),
             y_label: "|tip/V| [m/V]".into(),
             x_scale: Scale::Log,

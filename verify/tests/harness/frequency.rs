@@ -48,7 +48,11 @@ fn frequency_rows_every_source_at_the_decades() {
         }
         assert_eq!(rows.iter().filter(|r| r.source == src).count(), 61);
     }
-    assert!(outcome().0.report.all_pass(), "{:#?}", outcome().0.report.checks);
+    assert!(
+        outcome().0.report.all_pass(),
+        "{:#?}",
+        outcome().0.report.checks
+    );
 }
 
 #[test]
@@ -63,7 +67,11 @@ fn frequency_fd_matches_exact_within_scene_limit() {
             .iter()
             .find(|r| r.source == "fd" && r.f_hz == e.f_hz)
             .unwrap();
-        assert!((fd.z_abs_ohm / e.z_abs_ohm - 1.0).abs() <= limit, "{}", e.f_hz);
+        assert!(
+            (fd.z_abs_ohm / e.z_abs_ohm - 1.0).abs() <= limit,
+            "{}",
+            e.f_hz
+        );
         assert!((fd.z_phase_deg - e.z_phase_deg).abs() <= limit.to_degrees() + 1e-12);
     }
 }
@@ -89,7 +97,12 @@ fn frequency_model_phase_is_minus_90() {
     let model: Vec<_> = rows.iter().filter(|r| r.source == "model").collect();
     assert_eq!(model.len(), 61);
     for r in model {
-        assert!((r.z_phase_deg + 90.0).abs() < 1e-9, "{} Hz: {}", r.f_hz, r.z_phase_deg);
+        assert!(
+            (r.z_phase_deg + 90.0).abs() < 1e-9,
+            "{} Hz: {}",
+            r.f_hz,
+            r.z_phase_deg
+        );
         assert!(r.tip_phase_deg.abs() < 1e-9 || (r.tip_phase_deg.abs() - 180.0).abs() < 1e-9);
     }
 }
