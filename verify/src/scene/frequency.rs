@@ -337,13 +337,14 @@ fn column(
         .unzip()
 }
 
-const SOURCES: [&str; 3] = ["exact", "fd", "model"];
+/// Drawing order: FD markers first, the exact line on top of them.
+const SOURCES: [&str; 3] = ["fd", "exact", "model"];
 
 fn plot_bode(ctx: &mut Ctx, rows: &[FrequencyRow], corner: f64, coupling: Coupling) -> Result<()> {
     let series_of = |y: fn(&FrequencyRow) -> f64, positive_only: bool| {
         let mut out = Vec::new();
         let mut skipped = Vec::new();
-        for (i, src) in SOURCES.iter().enumerate() {
+        for src in SOURCES.iter() {
             let (x, v) = column(rows, src, y);
             if x.is_empty() {
                 continue;
@@ -353,8 +354,8 @@ fn plot_bode(ctx: &mut Ctx, rows: &[FrequencyRow], corner: f64, coupling: Coupli
                 continue;
             }
             let mut s = LineSeries::new(*src, x, v);
-            s.markers = i != 0;
-            s.dashed = i == 2;
+            s.markers = *src != "exact";
+            s.dashed = *src == "model";
             out.push(s);
         }
         (out, skipped)
