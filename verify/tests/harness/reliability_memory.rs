@@ -51,7 +51,8 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    assert_eq!(n, 16);
+    // 10 scene files (frequency-response and frequency-sheet added by issue 11), each full and quick.
+    assert_eq!(n, 20);
 }
 
 #[test]
