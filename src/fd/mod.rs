@@ -59,6 +59,7 @@
 
 pub mod diagnostics;
 pub mod exact;
+pub mod frequency;
 
 mod integrate;
 pub mod interpolate;

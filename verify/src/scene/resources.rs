@@ -153,6 +153,11 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
             (w, "ODE steps", w * SECONDS_PER_SMALL_UNIT)
         }
         Stage::Linearisation => super::linearisation::work(s),
+        Stage::Frequency => {
+            let f = &s.frequency;
+            let w = (f.points * (f.fd_cells_x + 1)) as f64;
+            (w, "1D node-solves", w * SECONDS_PER_SMALL_UNIT * 1e-1)
+        }
         Stage::Extremes => {
             let w: f64 = s
                 .extremes

@@ -121,6 +121,11 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             super::super::linearisation::memory_bytes(s),
             "linearisation.cells".into(),
         ),
+        Stage::Frequency => consider(
+            // 8 complex 2×2 blocks and vectors per node (16 B per entry).
+            16.0 * 24.0 * (s.frequency.fd_cells_x as f64 + 1.0),
+            "frequency.fd_cells_x".into(),
+        ),
         Stage::Beam => {}
     }
     worst
