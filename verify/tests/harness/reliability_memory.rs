@@ -51,8 +51,9 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // 10 scene files (frequency-response and frequency-sheet added by issue 11), each full and quick.
-    assert_eq!(n, 20);
+    // 11 scene files (linearisation, frequency-response and frequency-sheet
+    // added by issues 11 and 12), each full and quick.
+    assert_eq!(n, 22);
 }
 
 #[test]
