@@ -12,7 +12,7 @@ pub fn model_probes(ctx: &mut Ctx, model: &Model) -> Result<()> {
     for pr in ctx.scene.probes.clone() {
         let v = model.eval(Point::new(pr.x, pr.y, pr.z, pr.t))?;
         ctx.probe_value(&pr.name, "phi_model", v.phi);
-        ctx.probe_value(&pr.name, "psi_model", v.psi);
+        ctx.probe_value(&pr.name, "lap_phi_model", v.psi);
         ctx.probe_value(&pr.name, "rho_model", v.rho);
         ctx.probe_value(&pr.name, "c_plus_model", v.c_plus);
         ctx.probe_value(

@@ -56,7 +56,7 @@ pub(super) fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Mode
             let psi = interpolate::trilinear(grid, &sol.psi[n], pr.x, pr.y, pr.z)?;
             let p = model.params();
             ctx.probe_value(&pr.name, "phi_fd", phi);
-            ctx.probe_value(&pr.name, "psi_fd", psi);
+            ctx.probe_value(&pr.name, "lap_phi_fd", psi);
             ctx.probe_value(&pr.name, "rho_fd", -p.kappa_e * psi);
             ctx.probe_value(
                 &pr.name,
