@@ -17,3 +17,4 @@ mod reliability_runs;
 mod report_atomic;
 mod report_json;
 mod verify_cli;
+mod regression;
