@@ -55,7 +55,10 @@ fn compare(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
             }
         }
         (Value::Number(x), Value::Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
             if !((x - y).abs() <= REL * x.abs().max(y.abs()) + 1e-300) {
                 out.push(format!("{path}: committed {x:e}, now {y:e}"));
             }
@@ -116,7 +119,8 @@ fn regression_default_run_matches_committed_results() {
 fn regression_compare_flags_a_moved_number_and_skips_timings() {
     let a = serde_json::json!({"checks": [{"name": "x", "value": 1.0}], "seconds": {"fd": 1.0}});
     let same = serde_json::json!({"checks": [{"name": "x", "value": 1.0 + 1e-12}], "seconds": {"fd": 9.0}});
-    let moved = serde_json::json!({"checks": [{"name": "x", "value": 1.0 + 1e-6}], "seconds": {"fd": 1.0}});
+    let moved =
+        serde_json::json!({"checks": [{"name": "x", "value": 1.0 + 1e-6}], "seconds": {"fd": 1.0}});
     let mut out = Vec::new();
     compare(&a, &same, "s", &mut out);
     assert!(out.is_empty(), "{out:?}");
