@@ -59,16 +59,14 @@ fn compare(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
                 x.as_f64().unwrap_or(f64::NAN),
                 y.as_f64().unwrap_or(f64::NAN),
             );
-            if !((x - y).abs() <= REL * x.abs().max(y.abs()) + 1e-300) {
+            let close = (x - y).abs() <= REL * x.abs().max(y.abs()) + 1e-300;
+            if !close {
                 out.push(format!("{path}: committed {x:e}, now {y:e}"));
             }
         }
-        (x, y) if x != y => {
-            // Notes carry formatted numbers; compare them only when they
-            // hold no digits that could be timings.
-            if !(path.ends_with("/note") || path.contains("/plots")) {
-                out.push(format!("{path}: committed {x}, now {y}"));
-            }
+        // Notes carry formatted numbers (some of them timings): skipped.
+        (x, y) if x != y && !(path.ends_with("/note") || path.contains("/plots")) => {
+            out.push(format!("{path}: committed {x}, now {y}"));
         }
         _ => {}
     }
