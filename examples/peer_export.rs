@@ -263,11 +263,11 @@ struct Mode1d {
 }
 
 impl Field for Mode1d {
-    fn phi(&self, p: Point) -> f64 {
-        -self.psi(p) / (self.k * self.k)
+    fn phi(&self, p: Point) -> ipmc3d::error::Result<f64> {
+        Ok(-self.psi(p)? / (self.k * self.k))
     }
-    fn psi(&self, p: Point) -> f64 {
-        (-self.sigma * p.t).exp() * (self.k * (p.x + self.h)).sin()
+    fn psi(&self, p: Point) -> ipmc3d::error::Result<f64> {
+        Ok((-self.sigma * p.t).exp() * (self.k * (p.x + self.h)).sin())
     }
 }
 
@@ -302,7 +302,7 @@ fn sweep1d(cli: &Cli) -> Res<()> {
             let fam = BoundaryFamily::Verification { field: &f };
             let (secs, sol) = tp.install(|| best(5, || Ok(integrate(&grid, &p, fam, &o)?)))?;
             let amp = (-f.sigma * t_end).exp();
-            let err = max_error(&grid, &sol.psi[0], t_end, &|q| f.psi(q)) / amp;
+            let err = max_error(&grid, &sol.psi[0], t_end, &|q| f.psi(q))? / amp;
             rows.push(json!({"nx": nx, "steps": steps, "rel_max_error": err, "seconds": secs}));
         }
     }

@@ -4,6 +4,8 @@
 //! manufactured solutions of the FD tests. The FD *verification* boundary
 //! family takes φ and ψ on the six faces and at t = 0 from a `Field`.
 
+use crate::error::Result;
+
 /// A point of space-time: x ∈ \[−h, h\], y ∈ \[0, W\], z ∈ \[0, L\] \[m\], t \[s\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
@@ -25,14 +27,17 @@ impl Point {
 }
 
 /// A potential field with its Laplacian, evaluated pointwise.
+///
+/// An evaluation that can fail (a formula leaving its domain) returns the
+/// typed error; it never turns it into NaN.
 pub trait Field: Sync {
     /// φ \[V\].
-    fn phi(&self, p: Point) -> f64;
+    fn phi(&self, p: Point) -> Result<f64>;
     /// ψ = ∇²φ \[V/m²\].
-    fn psi(&self, p: Point) -> f64;
+    fn psi(&self, p: Point) -> Result<f64>;
     /// Forcing s of ψ_t = d∇²ψ − Kψ + s [V/(m²·s)]: zero for a field that is
     /// claimed to solve Eq (16); non-zero for a manufactured solution.
-    fn forcing(&self, _p: Point) -> f64 {
-        0.0
+    fn forcing(&self, _p: Point) -> Result<f64> {
+        Ok(0.0)
     }
 }

@@ -21,7 +21,7 @@ use crate::params::Params;
 /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
 /// let m = SineMode::new(&g, &p, [1, 1, 1]).unwrap();
 /// let u0 = ndarray::Array3::from_shape_fn(g.shape(), |(i, j, k)| {
-///     m.psi(Point::new(g.x.nodes()[i], g.y.nodes()[j], g.z.nodes()[k], 0.0)) });
+///     m.psi(Point::new(g.x.nodes()[i], g.y.nodes()[j], g.z.nodes()[k], 0.0)).unwrap() });
 /// let u = exact::propagate(&g, &p, &u0, 0.1).unwrap();
 /// assert!((u[[4, 4, 4]] - (m.sigma() * 0.1).exp()).abs() < 1e-12);
 /// ```

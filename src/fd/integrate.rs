@@ -188,7 +188,7 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
 /// let o = RunOptions { scheme: Scheme::TrBdf2, dt: 0.1, output_times: vec![1.0],
 ///     probes: vec![], solver: Default::default() };
 /// let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
-/// let err = ipmc3d::fd::manufactured::max_error(&g, &s.phi[0], 1.0, &|q| ipmc3d::field::Field::phi(&f, q));
+/// let err = ipmc3d::fd::manufactured::max_error(&g, &s.phi[0], 1.0, &|q| ipmc3d::field::Field::phi(&f, q)).unwrap();
 /// assert!(err < 2e-3, "{err}");
 /// ```
 pub fn integrate(

@@ -68,18 +68,18 @@ impl Mms {
 }
 
 impl Field for Mms {
-    fn phi(&self, p: Point) -> f64 {
+    fn phi(&self, p: Point) -> Result<f64> {
         let c = [p.x, p.y, p.z];
-        (-self.beta * p.t).exp()
+        Ok((-self.beta * p.t).exp()
             * (0..3)
                 .map(|a| (self.k[a] * (c[a] - self.origin[a]) + self.phase[a]).sin())
-                .product::<f64>()
+                .product::<f64>())
     }
-    fn psi(&self, p: Point) -> f64 {
-        -self.k2() * self.phi(p)
+    fn psi(&self, p: Point) -> Result<f64> {
+        Ok(-self.k2() * self.phi(p)?)
     }
-    fn forcing(&self, p: Point) -> f64 {
-        (self.d * self.k2() + self.kk - self.beta) * self.psi(p)
+    fn forcing(&self, p: Point) -> Result<f64> {
+        Ok((self.d * self.k2() + self.kk - self.beta) * self.psi(p)?)
     }
 }
 
@@ -143,38 +143,54 @@ impl SineMode {
 }
 
 impl Field for SineMode {
-    fn phi(&self, p: Point) -> f64 {
-        self.psi(p) / self.lambda
+    fn phi(&self, p: Point) -> Result<f64> {
+        Ok(self.psi(p)? / self.lambda)
     }
-    fn psi(&self, p: Point) -> f64 {
+    fn psi(&self, p: Point) -> Result<f64> {
         let c = [p.x, p.y, p.z];
-        (self.sigma * p.t).exp()
+        Ok((self.sigma * p.t).exp()
             * (0..3)
                 .map(|a| (self.m[a] as f64 * PI * (c[a] - self.origin[a]) / self.len[a]).sin())
-                .product::<f64>()
+                .product::<f64>())
     }
 }
 
-fn errors(grid: &Grid, u: &Array3<f64>, t: f64, f: &dyn Fn(Point) -> f64) -> (f64, f64) {
+fn errors(
+    grid: &Grid,
+    u: &Array3<f64>,
+    t: f64,
+    f: &dyn Fn(Point) -> Result<f64>,
+) -> Result<(f64, f64)> {
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
     let (mut mx, mut s2, mut vol) = (0.0f64, 0.0, 0.0);
     for ((i, j, k), &v) in u.indexed_iter() {
-        let e = v - f(Point::new(xs[i], ys[j], zs[k], t));
+        let e = v - f(Point::new(xs[i], ys[j], zs[k], t))?;
         let w = vx[i] * vy[j] * vz[k];
         mx = mx.max(e.abs());
         s2 += w * e * e;
         vol += w;
     }
-    (mx, (s2 / vol).sqrt())
+    Ok((mx, (s2 / vol).sqrt()))
 }
 
-/// max over nodes of |u − f(·, t)|.
-pub fn max_error(grid: &Grid, u: &Array3<f64>, t: f64, f: &dyn Fn(Point) -> f64) -> f64 {
-    errors(grid, u, t, f).0
+/// max over nodes of |u − f(·, t)|; the first error of `f` is returned.
+pub fn max_error(
+    grid: &Grid,
+    u: &Array3<f64>,
+    t: f64,
+    f: &dyn Fn(Point) -> Result<f64>,
+) -> Result<f64> {
+    Ok(errors(grid, u, t, f)?.0)
 }
 
-/// Volume-weighted RMS of u − f(·, t): √(Σ V e² / Σ V).
-pub fn l2_error(grid: &Grid, u: &Array3<f64>, t: f64, f: &dyn Fn(Point) -> f64) -> f64 {
-    errors(grid, u, t, f).1
+/// Volume-weighted RMS of u − f(·, t): √(Σ V e² / Σ V); the first error of
+/// `f` is returned.
+pub fn l2_error(
+    grid: &Grid,
+    u: &Array3<f64>,
+    t: f64,
+    f: &dyn Fn(Point) -> Result<f64>,
+) -> Result<f64> {
+    Ok(errors(grid, u, t, f)?.1)
 }

@@ -98,9 +98,11 @@ impl<'a> Physical<'a> {
             }),
             ElectrodeData::Field(f) => {
                 let x = self.grid.x.nodes()[if sign < 0.0 { 0 } else { nx - 1 }];
-                Array2::from_shape_fn((ny, nz), |(j, k)| {
-                    f.phi(Point::new(x, ys[j], zs[k], t)) * self.a2
-                })
+                let mut q = Array2::zeros((ny, nz));
+                for ((j, k), v) in q.indexed_iter_mut() {
+                    *v = f.phi(Point::new(x, ys[j], zs[k], t))? * self.a2;
+                }
+                q
             }
         };
         if let Some(bad) = q.iter().find(|v| !v.is_finite()) {

@@ -23,25 +23,30 @@ use crate::linalg::{prolong_into, restrict, AxisBc, LinearSolver, Pcg, Separable
 const BC: [AxisBc; 3] = [AxisBc::Dirichlet; 3];
 
 /// φ/ψ/s of `f` sampled on every node at time t.
-pub(crate) fn sample(grid: &Grid, t: f64, f: &(dyn Fn(Point) -> f64 + Sync)) -> Array3<f64> {
+pub(crate) fn sample(
+    grid: &Grid,
+    t: f64,
+    f: &(dyn Fn(Point) -> Result<f64> + Sync),
+) -> Result<Array3<f64>> {
     let (nx, ny, nz) = grid.shape();
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let mut a = Array3::zeros((nx, ny, nz));
     a.outer_iter_mut()
         .into_par_iter()
         .enumerate()
-        .for_each(|(i, mut pl)| {
+        .try_for_each(|(i, mut pl)| -> Result<()> {
             for j in 0..ny {
                 for k in 0..nz {
-                    pl[[j, k]] = f(Point::new(xs[i], ys[j], zs[k], t));
+                    pl[[j, k]] = f(Point::new(xs[i], ys[j], zs[k], t))?;
                 }
             }
-        });
-    a
+            Ok(())
+        })?;
+    Ok(a)
 }
 
 /// Zero inside, `f` on the six faces.
-fn boundary(grid: &Grid, t: f64, f: &(dyn Fn(Point) -> f64 + Sync)) -> Array3<f64> {
+fn boundary(grid: &Grid, t: f64, f: &(dyn Fn(Point) -> Result<f64> + Sync)) -> Result<Array3<f64>> {
     let (nx, ny, nz) = grid.shape();
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let mut a = Array3::zeros((nx, ny, nz));
@@ -49,12 +54,12 @@ fn boundary(grid: &Grid, t: f64, f: &(dyn Fn(Point) -> f64 + Sync)) -> Array3<f6
         for j in 0..ny {
             for k in 0..nz {
                 if i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1 {
-                    a[[i, j, k]] = f(Point::new(xs[i], ys[j], zs[k], t));
+                    a[[i, j, k]] = f(Point::new(xs[i], ys[j], zs[k], t))?;
                 }
             }
         }
     }
-    a
+    Ok(a)
 }
 
 pub(crate) fn make_solver(
@@ -100,7 +105,7 @@ impl Problem for Verification<'_> {
     fn rhs(&mut self, t: f64, u: &State) -> Result<Array3<f64>> {
         let mut lu = Array3::zeros(u.psi.dim());
         laplacian::apply(self.grid, &u.psi, &mut lu);
-        let s = sample(self.grid, t, &|p| self.field.forcing(p));
+        let s = sample(self.grid, t, &|p| self.field.forcing(p))?;
         let (d, k) = (self.d, self.k);
         Zip::from(&mut lu)
             .and(&u.psi)
@@ -110,10 +115,10 @@ impl Problem for Verification<'_> {
     }
 
     fn solve(&mut self, t: f64, theta: f64, r: &Array3<f64>) -> Result<State> {
-        let g = boundary(self.grid, t, &|p| self.field.psi(p));
+        let g = boundary(self.grid, t, &|p| self.field.psi(p))?;
         let mut lg = Array3::zeros(g.dim());
         laplacian::apply(self.grid, &g, &mut lg);
-        let s = sample(self.grid, t, &|p| self.field.forcing(p));
+        let s = sample(self.grid, t, &|p| self.field.forcing(p))?;
         let td = theta * self.d;
         Zip::from(&mut lg)
             .and(r)
@@ -132,7 +137,7 @@ impl Problem for Verification<'_> {
     }
 
     fn phi(&mut self, t: f64, u: &State) -> Result<Array3<f64>> {
-        let g = boundary(self.grid, t, &|p| self.field.phi(p));
+        let g = boundary(self.grid, t, &|p| self.field.phi(p))?;
         let mut lg = Array3::zeros(g.dim());
         laplacian::apply(self.grid, &g, &mut lg);
         Zip::from(&mut lg)
@@ -153,7 +158,7 @@ impl Problem for Verification<'_> {
 
     fn initial(&mut self) -> Result<State> {
         Ok(State {
-            psi: sample(self.grid, 0.0, &|p| self.field.psi(p)),
+            psi: sample(self.grid, 0.0, &|p| self.field.psi(p))?,
             phi: None,
         })
     }

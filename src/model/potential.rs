@@ -251,14 +251,14 @@ impl Model {
 
 /// The model as boundary and initial data for the FD verification family.
 /// A domain error cannot occur after [`Model::new`] succeeded for a constant
-/// a_L; for a voltage-dependent a_L it maps to NaN, which the FD integrator
-/// refuses as a non-finite value.
+/// a_L; for a voltage-dependent a_L it is returned as the typed error of
+/// [`Model::eval`].
 impl Field for Model {
-    fn phi(&self, p: Point) -> f64 {
-        self.eval(p).map_or(f64::NAN, |v| v.phi)
+    fn phi(&self, p: Point) -> Result<f64> {
+        self.eval(p).map(|v| v.phi)
     }
 
-    fn psi(&self, p: Point) -> f64 {
-        self.eval(p).map_or(f64::NAN, |v| v.psi)
+    fn psi(&self, p: Point) -> Result<f64> {
+        self.eval(p).map(|v| v.psi)
     }
 }

@@ -39,7 +39,7 @@ fn mms_1d_error_same_along_each_axis() {
             solver: Default::default(),
         };
         let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
-        *err = max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q));
+        *err = max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)).unwrap();
     }
     println!("errors along x, y, z: {errs:?}");
     assert!(

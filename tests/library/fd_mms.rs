@@ -43,10 +43,10 @@ fn run(cells: usize, graded: bool) -> [f64; 4] {
     let phi = |q| f.phi(q);
     let psi = |q| f.psi(q);
     [
-        l2_error(&g, &s.phi[0], 1.0, &phi),
-        max_error(&g, &s.phi[0], 1.0, &phi),
-        l2_error(&g, &s.psi[0], 1.0, &psi),
-        max_error(&g, &s.psi[0], 1.0, &psi),
+        l2_error(&g, &s.phi[0], 1.0, &phi).unwrap(),
+        max_error(&g, &s.phi[0], 1.0, &phi).unwrap(),
+        l2_error(&g, &s.psi[0], 1.0, &psi).unwrap(),
+        max_error(&g, &s.psi[0], 1.0, &psi).unwrap(),
     ]
 }
 

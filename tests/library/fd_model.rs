@@ -44,7 +44,7 @@ fn errors(p: &Params, opts: ModelOptions) -> [f64; 3] {
             solver: Default::default(),
         };
         let s = integrate(&g, p, BoundaryFamily::Verification { field: &m }, &o).unwrap();
-        out[i] = max_error(&g, &s.phi[0], 4.0, &|q: Point| m.phi(q));
+        out[i] = max_error(&g, &s.phi[0], 4.0, &|q: Point| m.phi(q)).unwrap();
     }
     out
 }

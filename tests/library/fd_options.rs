@@ -144,7 +144,7 @@ fn integrate_probes_track_the_field() {
     assert_eq!(s.stats.steps, 5);
     let pr = &s.probes[0];
     for (n, &t) in s.times.iter().enumerate() {
-        let want = f.phi(Point::new(0.123, 0.456, 0.789, t));
+        let want = f.phi(Point::new(0.123, 0.456, 0.789, t)).unwrap();
         // Trilinear interpolation error ≈ Δ²|∇²φ|/8 ≈ (1/24)²·7.5·0.3/8 ≈ 5e-4, plus O(Δ²) FD error.
         assert!(
             (pr.phi[n] - want).abs() < 2e-3,

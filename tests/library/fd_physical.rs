@@ -313,12 +313,12 @@ fn physical_temporal_order_every_scheme() {
 struct HalfVoltage(VoltageInput);
 
 impl Field for HalfVoltage {
-    fn phi(&self, p: Point) -> f64 {
+    fn phi(&self, p: Point) -> ipmc3d::error::Result<f64> {
         let sign = if p.x < 0.0 { -1.0 } else { 1.0 };
-        sign * 0.5 * self.0.at(p.t) * 1.0
+        Ok(sign * 0.5 * self.0.at(p.t) * 1.0)
     }
-    fn psi(&self, _p: Point) -> f64 {
-        0.0
+    fn psi(&self, _p: Point) -> ipmc3d::error::Result<f64> {
+        Ok(0.0)
     }
 }
 

@@ -209,7 +209,7 @@ fn integrate_pcg_matches_separable_mms() {
         };
         let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
         println!("{:?}: stats {:?}", solver, s.stats);
-        errs.push(max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)));
+        errs.push(max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)).unwrap());
     }
     println!("errors {errs:?}");
     assert!(errs[0] > 1e-4);

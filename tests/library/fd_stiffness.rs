@@ -32,7 +32,7 @@ fn scheme_amplification_stiff_limit() {
     let g = Grid::uniform(&p, [4, 4, 4]).unwrap();
     let m = SineMode::new(&g, &p, [1, 1, 1]).unwrap();
     let probe = |s: &ndarray::Array3<f64>| s[[2, 2, 2]];
-    let centre = m.psi(Point::new(0.0, 0.5, 0.5, 0.0));
+    let centre = m.psi(Point::new(0.0, 0.5, 0.5, 0.0)).unwrap();
     for scheme in Scheme::ALL {
         let mut last = f64::NAN;
         for e in -2..=6 {

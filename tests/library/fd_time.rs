@@ -63,7 +63,7 @@ fn scheme_temporal_order_eigenmode() {
                     &opts(scheme, t_end / n as f64, t_end),
                 )
                 .unwrap();
-                max_error(&g, &s.psi[0], t_end, &|q| m.psi(q))
+                max_error(&g, &s.psi[0], t_end, &|q| m.psi(q)).unwrap()
             })
             .collect();
         assert_order(scheme.name(), &errs, scheme.order());
@@ -77,14 +77,14 @@ struct Bump {
 }
 
 impl Field for Bump {
-    fn phi(&self, _p: Point) -> f64 {
-        0.0
+    fn phi(&self, _p: Point) -> ipmc3d::error::Result<f64> {
+        Ok(0.0)
     }
-    fn psi(&self, q: Point) -> f64 {
+    fn psi(&self, q: Point) -> ipmc3d::error::Result<f64> {
         use std::f64::consts::PI;
-        ((q.x + self.p.h) * PI / (2.0 * self.p.h)).sin()
+        Ok(((q.x + self.p.h) * PI / (2.0 * self.p.h)).sin()
             * (q.y * PI / self.p.w).sin()
-            * (2.0 * q.z * PI / self.p.l).sin()
+            * (2.0 * q.z * PI / self.p.l).sin())
     }
 }
 
@@ -114,6 +114,7 @@ fn scheme_temporal_order_graded_vs_exact_propagator() {
             g.z.nodes()[k],
             0.0,
         ))
+        .unwrap()
     });
     let reference = exact::propagate(&g, &p, &sample, t_end).unwrap();
     for scheme in Scheme::ALL {

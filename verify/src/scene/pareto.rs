@@ -116,8 +116,8 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             let (sol, secs) = best_of(1, || {
                 integrate(&grid, &pu, BoundaryFamily::Verification { field: &mms }, &o)
             })?;
-            let scale = mms.phi(Point::new(0.0, 0.5, 0.5, t_end)).abs().max(1e-3);
-            let err = max_error(&grid, &sol.phi[0], t_end, &|q| mms.phi(q)) / scale;
+            let scale = mms.phi(Point::new(0.0, 0.5, 0.5, t_end))?.abs().max(1e-3);
+            let err = max_error(&grid, &sol.phi[0], t_end, &|q| mms.phi(q))? / scale;
             pts.push(ParetoPoint {
                 method: format!("FD {} (MMS)", scheme.name()),
                 setting: format!("{c}³"),

@@ -38,7 +38,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         grid.y.nodes()[cj],
         grid.z.nodes()[ck],
         0.0,
-    ));
+    ))?;
     let mut curves = Vec::new();
     for scheme in Scheme::ALL {
         let mut g = Vec::new();

@@ -63,8 +63,8 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             let sol = integrate(&grid, p, BoundaryFamily::Verification { field: &mms }, &o)?;
             let f = |q: Point| mms.phi(q);
             (
-                Some(max_error(&grid, &sol.phi[0], t_end, &f)),
-                Some(l2_error(&grid, &sol.phi[0], t_end, &f)),
+                Some(max_error(&grid, &sol.phi[0], t_end, &f)?),
+                Some(l2_error(&grid, &sol.phi[0], t_end, &f)?),
             )
         } else {
             (None, None)
@@ -80,8 +80,8 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             dt: o.dt,
             mms_max,
             mms_l2,
-            model_max: max_error(&grid, &sol.phi[last], t_end, &f),
-            model_l2: l2_error(&grid, &sol.phi[last], t_end, &f),
+            model_max: max_error(&grid, &sol.phi[last], t_end, &f)?,
+            model_l2: l2_error(&grid, &sol.phi[last], t_end, &f)?,
             seconds: sol.stats.seconds_setup + sol.stats.seconds_steps,
             linear_iterations: sol.stats.linear_iterations,
         });
