@@ -42,7 +42,7 @@ impl Dim {
     }
 
     /// Dimension to an integer power.
-    pub fn pow(self, k: i32) -> Dim {
+    pub(crate) fn pow(self, k: i32) -> Dim {
         Dim(self.0.map(|e| e * k))
     }
 }

@@ -78,7 +78,7 @@ impl Inversion {
 }
 
 /// Fixed-Talbot nodes and weights for time `t` > 0: f(t) ≈ Σ Re(w_k F(s_k)).
-pub fn talbot_nodes(t: f64, m: usize) -> Vec<(C64, C64)> {
+pub(crate) fn talbot_nodes(t: f64, m: usize) -> Vec<(C64, C64)> {
     use std::f64::consts::PI;
     let r = 2.0 * m as f64 / (5.0 * t);
     let mut out = Vec::with_capacity(m);
@@ -98,7 +98,7 @@ pub fn talbot_nodes(t: f64, m: usize) -> Vec<(C64, C64)> {
 }
 
 /// f(t) by de Hoog–Knight–Stokes from F on the Bromwich line right of Re s = 0.
-pub fn de_hoog(f: &dyn Fn(C64) -> Result<C64>, t: f64, m: usize, tol: f64) -> Result<f64> {
+pub(crate) fn de_hoog(f: &dyn Fn(C64) -> Result<C64>, t: f64, m: usize, tol: f64) -> Result<f64> {
     use std::f64::consts::PI;
     let big_t = 2.0 * t;
     let gamma = -tol.ln() / (2.0 * big_t);

@@ -116,7 +116,7 @@ impl Kernel {
     }
 
     /// (φ̂, ψ̂) per g at x, given S_q(x) (hoisted out of loops over s).
-    pub fn profile_with(&self, x: f64, sq: f64) -> (C64, C64) {
+    pub(crate) fn profile_with(&self, x: f64, sq: f64) -> (C64, C64) {
         let sb = sinh_ratio(self.beta, x, self.h);
         (self.c_beta * sb + self.c_q * sq, self.c_psi * sb)
     }

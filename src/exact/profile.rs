@@ -200,7 +200,7 @@ impl ModeSet {
     }
 
     /// γ(s) of the sheet-resistance line (None for static profiles).
-    pub fn line_gamma(&self, ph: &Physics, s: C64) -> Option<C64> {
+    pub(crate) fn line_gamma(&self, ph: &Physics, s: C64) -> Option<C64> {
         match self.coef {
             Coefficients::Static(_) => None,
             Coefficients::Line { r_s } => Some((admittance_per_area(ph, s) * (2.0 * r_s)).sqrt()),

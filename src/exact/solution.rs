@@ -198,7 +198,7 @@ impl ExactSolution {
     /// q̂_e/V̂: charge per area on the electrode x = +h at (y, z), q_e = κe ∂xφ|_{x=h}
     /// (Gauss: the conductor's surface charge, equal and opposite to the
     /// ionic + polarisation charge of the half x > 0) \[C/(m²·V)\].
-    pub fn electrode_charge_hat(&self, y: f64, z: f64, s: C64) -> Result<C64> {
+    pub(crate) fn electrode_charge_hat(&self, y: f64, z: f64, s: C64) -> Result<C64> {
         self.check_point(self.ph.h, y, z)?;
         let (kr, e) = self.kernels(s);
         let mut q = C64::default();
@@ -215,7 +215,7 @@ impl ExactSolution {
     }
 
     /// Q̂/V̂ = ∬ q̂_e dA over the W×L electrode (only mode (0, 0) contributes) \[C/V\].
-    pub fn total_charge_hat(&self, s: C64) -> C64 {
+    pub(crate) fn total_charge_hat(&self, s: C64) -> C64 {
         let e00 = self.modes.coefficients(&self.ph, s)[0];
         let k = Kernel::new(&self.ph, 0.0, s);
         k.slope_h * e00 * (0.5 * self.ph.kappa_e * self.ph.w * self.ph.l)
@@ -308,7 +308,7 @@ impl ExactSolution {
     }
 
     /// Small-deflection tip/V̂ = ∫₀ᴸ (L − z) M̂(z)/(YI) dz \[paper Eq (59)\] \[m/V\].
-    pub fn tip_hat(&self, s: C64, coupling: Coupling, beam: &Beam) -> Result<C64> {
+    pub(crate) fn tip_hat(&self, s: C64, coupling: Coupling, beam: &Beam) -> Result<C64> {
         beam.validate()?;
         let (kr, e) = self.kernels(s);
         let (w, l) = (self.ph.w, self.ph.l);

@@ -164,7 +164,7 @@ impl ExactSolution {
     }
 
     /// The linear functional y(t) = Σ Re(c_n H(s_n)) of the fixed-Talbot route.
-    pub fn talbot_functional(
+    pub(crate) fn talbot_functional(
         &self,
         input: &VoltageInput,
         t: f64,

@@ -32,7 +32,7 @@ pub enum Mode {
 impl Mode {
     /// The mode for separation constant `sq` = α² (may be negative or zero),
     /// keeping the sign convention of `alpha_sign` for the hyperbolic case.
-    pub fn from_square(sq: f64, alpha_sign: f64) -> Mode {
+    pub(crate) fn from_square(sq: f64, alpha_sign: f64) -> Mode {
         if sq > 0.0 {
             Mode::Hyperbolic(sq.sqrt().copysign(alpha_sign))
         } else if sq < 0.0 {
@@ -131,12 +131,12 @@ impl Mode {
     }
 
     /// 1/s(v): csch(αv) = 2e^{−|αv|}/(1 − e^{−2|αv|})·sgn, 1/sin(βv) or 1/v — overflow-safe.
-    pub fn inv_s(&self, v: f64, equation: &str) -> Result<f64> {
+    pub(crate) fn inv_s(&self, v: f64, equation: &str) -> Result<f64> {
         Ok(self.ratios(0.0, v, equation)?.1) // c(0) = 1
     }
 
     /// c(v)/s(v): coth(αv), cot(βv) or 1/v — overflow-safe for any v ≠ 0.
-    pub fn c_over_s(&self, v: f64, equation: &str) -> Result<f64> {
+    pub(crate) fn c_over_s(&self, v: f64, equation: &str) -> Result<f64> {
         Ok(self.ratios(v, v, equation)?.1)
     }
 }

@@ -148,14 +148,14 @@ impl U1 {
     }
 
     /// α̂1² + α̂2² + α̂3² (= K̂ by Eq 26): ∇²U1 = this·U1.
-    pub fn laplacian_eigenvalue(&self) -> f64 {
+    pub(crate) fn laplacian_eigenvalue(&self) -> f64 {
         self.waves.x.square() + self.waves.y.square() + self.waves.z.square()
     }
 
     /// ∫_{−h}^{h} x·X(x) dx, exact and overflow-safe:
     /// 2\[h·coth(α̂1h)/α̂1 − 1/α̂1²\] (hyperbolic), 2\[−h·cot(βh)/β + 1/β²\]
     /// (continued), 2h²/3 (linear). Needed by M_zy of Eq (51).
-    pub fn x_moment_integral(&self) -> Result<f64> {
+    pub(crate) fn x_moment_integral(&self) -> Result<f64> {
         let m = self.waves.x;
         let sq = m.square();
         if sq == 0.0 {
@@ -167,7 +167,7 @@ impl U1 {
     }
 
     /// ∫_0^W Y(y) dy = (2/α̂2)·tanh(α̂2W/2) (hyperbolic), exact.
-    pub fn y_integral(&self) -> f64 {
+    pub(crate) fn y_integral(&self) -> f64 {
         match self.waves.y {
             Mode::Hyperbolic(a) => 2.0 / a * (0.5 * a * self.w).tanh(),
             Mode::Trigonometric(b) => 2.0 / b * (0.5 * b * self.w).tan(),

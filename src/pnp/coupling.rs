@@ -31,7 +31,7 @@ pub fn tip_small_deflection(p: &Params, m: f64) -> Result<f64> {
 
 impl Pnp1d {
     /// ∫ x ρ dx \[C/m\] (trapezoid on the nodes).
-    pub fn dipole(&self, f: &Field) -> f64 {
+    pub(crate) fn dipole(&self, f: &Field) -> f64 {
         let s = self.scales();
         let m = self.mesh();
         let sum: f64 = (0..m.len())
@@ -77,7 +77,7 @@ impl Pnp1d {
     /// Double-layer thickness at (x = +h, x = −h) \[m\]: the distance of the
     /// charge centroid of that half from its electrode, ∫(h − |x|)|ρ| / ∫|ρ|
     /// (1/a for the linear layer, [`super::linear::linear_layer_thickness`]).
-    pub fn layer_thickness(&self, f: &Field) -> (f64, f64) {
+    pub(crate) fn layer_thickness(&self, f: &Field) -> (f64, f64) {
         let s = self.scales();
         let m = self.mesh();
         let half = |upper: bool| {

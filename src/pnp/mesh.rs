@@ -64,7 +64,7 @@ impl Scales {
     }
 
     /// Half-width a·h of the nondimensional domain.
-    pub fn half_width(&self) -> f64 {
+    pub(crate) fn half_width(&self) -> f64 {
         self.a * self.h
     }
 }

@@ -87,7 +87,7 @@ impl Stage<'_> {
     }
 
     /// The exact Jacobian as 2×2 blocks (sub, diag, sup) over unknowns (cᵢ, ϕᵢ).
-    pub fn jacobian(
+    pub(crate) fn jacobian(
         &self,
         c: &[f64],
         phi: &[f64],

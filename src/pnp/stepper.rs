@@ -251,7 +251,7 @@ impl<'a, F: Forcing> Integrator<'a, F> {
     }
 
     /// Steps until τ = tau_end (the last step lands on it).
-    pub fn advance(&mut self, s: &mut State, tau_end: f64) -> Result<()> {
+    pub(crate) fn advance(&mut self, s: &mut State, tau_end: f64) -> Result<()> {
         while s.tau < tau_end * (1.0 - 1e-14) {
             self.step(s, tau_end)?;
         }
