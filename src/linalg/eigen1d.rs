@@ -307,11 +307,11 @@ impl Eigen1d {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fd::Spacing;
+    use crate::mesh::Spacing;
 
     #[test]
     fn eigen1d_parity_products_equal_dense() {
-        use crate::fd::{Side, Stretch};
+        use crate::mesh::{Side, Stretch};
         let sp = Spacing::Tanh {
             toward: Side::Both,
             stretch: Stretch::Factor(2.0),

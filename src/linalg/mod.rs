@@ -1,4 +1,5 @@
-//! Linear solvers for the implicit stages and the Poisson problem of [`crate::fd`].
+//! Linear solvers for the implicit stages and the Poisson problem of the FD
+//! integrator (`fd`, which builds on this module; this module does not import it).
 //!
 //! Every scalar system has the form
 //!

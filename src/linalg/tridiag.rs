@@ -2,7 +2,7 @@
 
 /// Solves the tridiagonal system sub\[i\]·u\[i−1\] + diag\[i\]·u\[i\] + sup\[i\]·u\[i+1\] = rhs\[i\]
 /// in place in `rhs` (sub\[0\], sup\[n−1\] ignored). No pivoting: the caller
-/// guarantees diagonal dominance (all systems of [`crate::fd`] have it).
+/// guarantees diagonal dominance (all systems of the FD integrator have it).
 ///
 /// ```
 /// let mut r = vec![1.0, 0.0, 1.0];

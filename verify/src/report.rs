@@ -264,9 +264,9 @@ pub struct Report {
     /// The parameters the scene ran with.
     pub params: serde_json::Value,
     /// Per stage: estimated memory and work, wall time, measured peak RSS
-    /// ([`crate::scene::resources`]).
+    /// (estimated and measured by the scene runner).
     #[serde(default)]
-    pub resources: BTreeMap<String, crate::scene::resources::StageResources>,
+    pub resources: BTreeMap<String, StageResources>,
     /// The `linearisation` stage's rows `{V, q_nonlinear, q_linear,
     /// c_plus_min, c_plus_max, moment_nonlinear, moment_linear,
     /// tip_nonlinear_m, tip_linear_m}` (SI; interface contract).
@@ -321,11 +321,7 @@ impl Report {
     }
 
     /// Records the cost of `stage` (every number must be finite and ≥ 0).
-    pub fn set_resources(
-        &mut self,
-        stage: &str,
-        r: crate::scene::resources::StageResources,
-    ) -> Result<()> {
+    pub fn set_resources(&mut self, stage: &str, r: StageResources) -> Result<()> {
         for (k, v) in [
             ("memory_estimate_bytes", r.memory_estimate_bytes),
             ("work_estimate", r.work_estimate),
@@ -430,4 +426,19 @@ impl Report {
         write_atomic(&path, &bytes)?;
         Ok(path)
     }
+}
+
+/// One stage's cost in the report: `resources.<stage>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageResources {
+    /// Estimated peak resident memory, baseline included \[bytes\].
+    pub memory_estimate_bytes: f64,
+    /// Estimated work (the unit is the stage's).
+    pub work_estimate: f64,
+    /// Wall time \[s\].
+    pub seconds: f64,
+    /// Measured peak resident memory of the process during the stage
+    /// \[bytes\] (0 where it cannot be measured).
+    pub peak_rss_bytes: f64,
 }

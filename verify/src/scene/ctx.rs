@@ -4,7 +4,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::run::stage_emits;
 use super::schema::{Scene, Stage};
 use crate::error::Result;
 use crate::report::{Check, Report};
@@ -19,8 +18,8 @@ pub struct Ctx<'a> {
     pub report: Report,
     /// Probe values by probe name, then `<quantity>_<source>`.
     pub probes: BTreeMap<String, BTreeMap<String, f64>>,
-    /// The stage now running (its check list is enforced), if any.
-    pub stage: Option<Stage>,
+    /// The stage now running and its check names (enforced by [`Ctx::check`]), if any.
+    pub stage: Option<(Stage, &'static [&'static str])>,
 }
 
 impl<'a> Ctx<'a> {
@@ -59,7 +58,7 @@ impl<'a> Ctx<'a> {
     /// and fails the check instead of passing unnoticed.
     fn push(&mut self, c: Check) {
         match self.stage {
-            Some(stage) if !stage_emits(stage, &c.name) => {
+            Some((stage, names)) if !emits(stage, names, &c.name) => {
                 let note = format!(
                     "internal error: `{}` is not in the {} stage's check list",
                     c.name,
@@ -103,6 +102,16 @@ impl<'a> Ctx<'a> {
     }
 }
 
+/// Does `stage`, whose check names are `names` (a trailing `*` is a prefix
+/// pattern), emit a check called `name`? Every stage also emits
+/// `<stage>_completed`.
+pub fn emits(stage: Stage, names: &[&str], name: &str) -> bool {
+    names.iter().any(|p| match p.strip_suffix('*') {
+        Some(prefix) => name.starts_with(prefix),
+        None => name == *p,
+    }) || name == format!("{}_completed", stage.name())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,7 +121,7 @@ mod tests {
         let scene: Scene = serde_json::from_str(r#"{"name": "t", "stages": ["fd"]}"#).unwrap();
         let dir = std::env::temp_dir();
         let mut ctx = Ctx::new(&scene, &dir);
-        ctx.stage = Some(Stage::Fd);
+        ctx.stage = Some((Stage::Fd, crate::scene::stage_checks(Stage::Fd)));
         ctx.check("fd_charge_drift", 1e-16, "listed");
         ctx.check("fd_tip_gap_sine", 0.5, "listed by prefix");
         ctx.check("series_error_max", 1.0, "another stage's name");

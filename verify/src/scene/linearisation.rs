@@ -18,19 +18,15 @@
 //!   inversion with 24 nodes); and the scene's input (the paper's 2.3 V,
 //!   0.16 Hz sine by default) over `sine_periods` periods.
 
-use std::path::Path;
-
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::ctx::Ctx;
-use super::load::scene_error;
-use super::schema::{Scene, Stage};
+use super::schema::PAPER_VOLTS;
+use super::validate::index_of;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use ipmc3d::exact::{ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
-use ipmc3d::pnp::{
-    linearisation_sweep, sweep_axis, sweep_voltages, LinearisationRow, Pnp1d, StepOptions,
-};
+use ipmc3d::pnp::{linearisation_sweep, sweep_axis, LinearisationRow, Pnp1d, StepOptions};
 use ipmc3d::signal::VoltageInput;
 
 /// Check names this stage produces.
@@ -41,168 +37,6 @@ pub const CHECKS: &[&str] = &[
     "linearisation_equilibrium_rel",
     "linearisation_linear_c_plus_negative_above_v",
 ];
-
-/// The paper's operating voltage \[V\] (Figs 4–6).
-pub const PAPER_VOLTS: f64 = 2.3;
-
-/// Talbot nodes of the linear time responses.
-const TALBOT_NODES: usize = 24;
-
-/// The voltage step in time.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct LinearisationStep {
-    /// Step height \[V\] in (0, 5\].
-    pub volts: f64,
-    /// End time \[s\] in (0, 100\] (the linear charging time h/(a d) is ≈ 0.15 s).
-    pub t_end: f64,
-    /// Output times, log-spaced from t_end·1e-6 to t_end: 2 ..= 1000.
-    pub outputs: usize,
-    /// Periods of the scene's input (if a sine) to run as well: \[0, 4\]; 0 = none.
-    pub sine_periods: f64,
-}
-
-impl Default for LinearisationStep {
-    fn default() -> Self {
-        LinearisationStep {
-            volts: PAPER_VOLTS,
-            t_end: 1.0,
-            outputs: 40,
-            sine_periods: 1.0,
-        }
-    }
-}
-
-/// The `linearisation` section of a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct LinearisationConfig {
-    /// Cells of the graded axis ([`sweep_axis`]): 50 ..= 20000.
-    pub cells: usize,
-    /// Voltages \[V\]: ascending, in (0, 5\], ≥ 3 entries, including 2.3 V.
-    pub voltages: Vec<f64>,
-    /// Charge-eigenstress coefficient α0 \[Pa·m³/C\]; absent = the paper's
-    /// Eq (39) coupling (see the module docs).
-    pub alpha0: Option<f64>,
-    /// The step in time.
-    pub step: LinearisationStep,
-}
-
-impl Default for LinearisationConfig {
-    fn default() -> Self {
-        LinearisationConfig {
-            cells: 3200,
-            voltages: sweep_voltages(),
-            alpha0: None,
-            step: LinearisationStep::default(),
-        }
-    }
-}
-
-/// Range checks of the section (only when the stage is listed).
-pub fn validate(file: &Path, s: &Scene) -> Result<()> {
-    if !s.stages.contains(&Stage::Linearisation) {
-        return Ok(());
-    }
-    let c = &s.linearisation;
-    let err = |key: &str, msg: String| Err(scene_error(file, format!("linearisation.{key}"), msg));
-    if !(50..=20_000).contains(&c.cells) {
-        return err(
-            "cells",
-            format!("{} is out of range: allowed 50 ..= 20000", c.cells),
-        );
-    }
-    if c.voltages.len() < 3 {
-        return err(
-            "voltages",
-            format!(
-                "{} entries: allowed >= 3 (the small-V rate uses the three smallest)",
-                c.voltages.len()
-            ),
-        );
-    }
-    for (i, &v) in c.voltages.iter().enumerate() {
-        if !(v.is_finite() && v > 0.0 && v <= 5.0) {
-            return err(
-                &format!("voltages[{i}]"),
-                format!("{v} is out of range: allowed (0, 5] V"),
-            );
-        }
-        if i > 0 && v <= c.voltages[i - 1] {
-            return err(
-                &format!("voltages[{i}]"),
-                format!(
-                    "{v} is out of range: allowed > voltages[{}] = {} (strictly ascending)",
-                    i - 1,
-                    c.voltages[i - 1]
-                ),
-            );
-        }
-    }
-    if index_of(&c.voltages, PAPER_VOLTS).is_none() {
-        return err(
-            "voltages",
-            "must include 2.3 V (check linearisation_q_ratio_at_2_3v)".into(),
-        );
-    }
-    if let Some(a) = c.alpha0 {
-        if !(a.is_finite() && a != 0.0 && a.abs() <= 1e12) {
-            return err(
-                "alpha0",
-                format!("{a} is out of range: allowed 0 < |alpha0| <= 1e12 Pa·m³/C"),
-            );
-        }
-    }
-    let st = &c.step;
-    for (k, v, hi) in [("volts", st.volts, 5.0), ("t_end", st.t_end, 100.0)] {
-        if !(v.is_finite() && v > 0.0 && v <= hi) {
-            return err(
-                &format!("step.{k}"),
-                format!("{v} is out of range: allowed (0, {hi}]"),
-            );
-        }
-    }
-    if !(2..=1000).contains(&st.outputs) {
-        return err(
-            "step.outputs",
-            format!("{} is out of range: allowed 2 ..= 1000", st.outputs),
-        );
-    }
-    if !(st.sine_periods.is_finite() && (0.0..=4.0).contains(&st.sine_periods)) {
-        return err(
-            "step.sine_periods",
-            format!("{} is out of range: allowed [0, 4]", st.sine_periods),
-        );
-    }
-    Ok(())
-}
-
-/// Index of `v` in `list` (relative match 1e-9).
-fn index_of(list: &[f64], v: f64) -> Option<usize> {
-    list.iter().position(|&x| (x / v - 1.0).abs() < 1e-9)
-}
-
-/// Work of the stage \[1D cell-steps\] and its predicted seconds: ~30 Newton
-/// iterations per steady solve, ~2000 cell-steps per output of a run.
-pub fn work(s: &Scene) -> (f64, &'static str, f64) {
-    let c = &s.linearisation;
-    let n = c.cells as f64 + 1.0;
-    let runs = c.step.outputs as f64 + 60.0 * c.step.sine_periods;
-    let w = n * (30.0 * c.voltages.len() as f64 + 2000.0 + 20.0 * runs);
-    (
-        w,
-        "1D cell-steps",
-        w * super::resources::SECONDS_PER_SMALL_UNIT,
-    )
-}
-
-/// Peak memory above the baseline \[bytes\]: ~60 vectors of the nodes
-/// (fields kept at every output, the block-tridiagonal Newton system).
-pub fn memory_bytes(s: &Scene) -> f64 {
-    let c = &s.linearisation;
-    let outputs = c.step.outputs as f64 + 60.0 * c.step.sine_periods;
-    8.0 * (c.cells as f64 + 1.0) * (60.0 + 2.0 * outputs)
-}
 
 /// The extra per-voltage columns (series `linearisation_extra`).
 #[derive(Serialize)]
@@ -240,6 +74,9 @@ fn log_slope(v: &[f64], e: &[f64]) -> f64 {
     let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
     sxy / sxx
 }
+
+/// Talbot nodes of the linear time responses.
+const TALBOT_NODES: usize = 24;
 
 /// Runs the stage.
 pub fn run(ctx: &mut Ctx) -> Result<()> {

@@ -11,6 +11,7 @@ mod frequency;
 pub mod linearisation;
 pub mod load;
 mod pareto;
+pub mod plan;
 mod probes;
 pub mod resources;
 mod run;

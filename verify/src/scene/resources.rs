@@ -21,12 +21,11 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
 use super::load::scene_error;
 use super::schema::{FdBoundary, Scene, Stage};
 pub use super::validate::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
 use crate::error::Result;
+pub use crate::report::StageResources;
 
 /// Work the run may plan for without `--allow-long` \[s of predicted wall
 /// time\]: one hour.
@@ -152,7 +151,7 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
             let w = 1e4 * s.beam.cases.len().max(1) as f64;
             (w, "ODE steps", w * SECONDS_PER_SMALL_UNIT)
         }
-        Stage::Linearisation => super::linearisation::work(s),
+        Stage::Linearisation => linearisation_work(s),
         Stage::Frequency => {
             let f = &s.frequency;
             let w = (f.points * (f.fd_cells_x + 1)) as f64;
@@ -229,21 +228,6 @@ pub fn check_work(file: &Path, s: &Scene) -> Result<()> {
     Ok(())
 }
 
-/// One stage's cost in the report: `resources.<stage>`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StageResources {
-    /// Estimated peak resident memory, baseline included \[bytes\].
-    pub memory_estimate_bytes: f64,
-    /// Estimated work (the unit is the stage's, see [`stage_work`]).
-    pub work_estimate: f64,
-    /// Wall time \[s\].
-    pub seconds: f64,
-    /// Measured peak resident memory of the process during the stage
-    /// \[bytes\] (0 where it cannot be measured).
-    pub peak_rss_bytes: f64,
-}
-
 /// The peak-RSS probe of one stage (see the module docs for the method).
 #[derive(Debug)]
 pub struct PeakRss;
@@ -266,4 +250,14 @@ impl PeakRss {
             })
             .map_or(0.0, |kib| kib * 1024.0)
     }
+}
+
+/// Work of the stage \[1D cell-steps\] and its predicted seconds: ~30 Newton
+/// iterations per steady solve, ~2000 cell-steps per output of a run.
+fn linearisation_work(s: &Scene) -> (f64, &'static str, f64) {
+    let c = &s.linearisation;
+    let n = c.cells as f64 + 1.0;
+    let runs = c.step.outputs as f64 + 60.0 * c.step.sine_periods;
+    let w = n * (30.0 * c.voltages.len() as f64 + 2000.0 + 20.0 * runs);
+    (w, "1D cell-steps", w * SECONDS_PER_SMALL_UNIT)
 }

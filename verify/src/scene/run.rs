@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::ctx::Ctx;
+use super::ctx::{emits, Ctx};
 use super::load::{merge_patch, read_json, typed};
 use super::schema::{Scene, Stage};
 use super::validate::validate;
@@ -32,13 +32,7 @@ pub fn stage_checks(stage: Stage) -> &'static [&'static str] {
 
 /// Does `stage` emit a check called `name`?
 pub fn stage_emits(stage: Stage, name: &str) -> bool {
-    stage_checks(stage)
-        .iter()
-        .any(|p| match p.strip_suffix('*') {
-            Some(prefix) => name.starts_with(prefix),
-            None => name == *p,
-        })
-        || name == format!("{}_completed", stage.name())
+    emits(stage, stage_checks(stage), name)
 }
 
 /// Can a stage of `scene` produce a check called `name`?
@@ -84,7 +78,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
     let estimates = super::resources::estimates(scene);
     for (&stage, est) in scene.stages.iter().zip(&estimates) {
         progress(stage.name());
-        ctx.stage = Some(stage);
+        ctx.stage = Some((stage, stage_checks(stage)));
         let rss = super::resources::PeakRss::start();
         let t0 = Instant::now();
         let outcome = match stage {

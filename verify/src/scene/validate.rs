@@ -11,8 +11,11 @@ use ipmc3d::params::MAX_HARMONICS;
 use ipmc3d::Error as LibError;
 
 mod fd;
+mod linearisation;
 mod memory;
-pub(crate) use fd::{fd_plan, FdLevel};
+use super::plan::FdLevel;
+pub(crate) use fd::fd_plan;
+pub(crate) use linearisation::index_of;
 use memory::check_memory;
 pub use memory::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
 
@@ -362,7 +365,7 @@ pub fn validate(
         ));
     }
     validate_pareto(file, s)?;
-    super::linearisation::validate(file, s)?;
+    linearisation::validate(file, s)?;
     validate_frequency(file, s)?;
     if s.stability.cells < 3 {
         return Err(err(

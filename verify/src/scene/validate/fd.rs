@@ -7,17 +7,9 @@ use std::path::Path;
 use super::{grid_error, under, MAX_STEPS};
 use crate::error::Result;
 use crate::scene::load::scene_error;
+use crate::scene::plan::FdLevel;
 use crate::scene::schema::{FdBoundary, Scene, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
-
-/// One refinement level as the stage runs it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FdLevel {
-    /// Cells per axis.
-    pub cells: [usize; 3],
-    /// Scheme, step, output times and solver of this level.
-    pub options: RunOptions,
-}
 
 /// The dt refinement factor of level `i`: the level's x cells over the
 /// coarsest level's (≥ 1), when `refine_dt`.

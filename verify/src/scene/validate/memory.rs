@@ -117,10 +117,7 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
             consider(series_bytes(n_ref, [32.0; 3]), "pareto.harmonics".into());
         }
-        Stage::Linearisation => consider(
-            super::super::linearisation::memory_bytes(s),
-            "linearisation.cells".into(),
-        ),
+        Stage::Linearisation => consider(linearisation_bytes(s), "linearisation.cells".into()),
         Stage::Frequency => consider(
             // 8 complex 2×2 blocks and vectors per node (16 B per entry).
             16.0 * 24.0 * (s.frequency.fd_cells_x as f64 + 1.0),
@@ -176,4 +173,12 @@ pub(super) fn check_memory(file: &Path, s: &Scene) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// Peak memory above the baseline \[bytes\]: ~60 vectors of the nodes
+/// (fields kept at every output, the block-tridiagonal Newton system).
+fn linearisation_bytes(s: &Scene) -> f64 {
+    let c = &s.linearisation;
+    let outputs = c.step.outputs as f64 + 60.0 * c.step.sine_periods;
+    8.0 * (c.cells as f64 + 1.0) * (60.0 + 2.0 * outputs)
 }
