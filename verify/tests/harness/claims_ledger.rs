@@ -12,6 +12,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use crate::reliability_common::check;
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
@@ -240,15 +241,6 @@ fn run_edited(tag: &str, edit: impl Fn(&mut serde_json::Value)) -> (i32, serde_j
         st.status.code().unwrap(),
         serde_json::from_str(&text).unwrap(),
     )
-}
-
-fn check<'a>(r: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
-    r["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["name"] == name)
-        .unwrap_or_else(|| panic!("no check {name}"))
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! Seen (3200 cells): q ratio at 2.3 V 0.28728, small-V rate 1.9999,
 //! min C⁺ 3.7e-47 mol/m³, equilibrium rel 5.8e-6, linear C⁺ < 0 above 50.5 mV.
 
-use crate::reliability_common::{fresh_dir, root};
+use crate::reliability_common::{check_value, fresh_dir, root};
 
 use ipmc3d_verify::scene::{load_scene, run_scene};
 
@@ -20,17 +20,6 @@ const ROW_KEYS: [&str; 9] = [
     "tip_nonlinear_m",
     "tip_linear_m",
 ];
-
-fn check_value(r: &serde_json::Value, name: &str) -> f64 {
-    r["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["name"] == name)
-        .unwrap_or_else(|| panic!("no check {name}"))["value"]
-        .as_f64()
-        .unwrap()
-}
 
 #[test]
 fn linearisation_default_scene_rows_keys_ratio_rate_positivity() {

@@ -72,3 +72,18 @@ pub fn runner(seed: u8, default_cases: u32) -> proptest::test_runner::TestRunner
         TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
     )
 }
+
+/// The check called `name` of report `r` (panics naming it if absent).
+pub fn check<'a>(r: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    r["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no check {name}"))
+}
+
+/// The value of check `name` of report `r`.
+pub fn check_value(r: &serde_json::Value, name: &str) -> f64 {
+    check(r, name)["value"].as_f64().unwrap()
+}

@@ -7,7 +7,7 @@ use crate::reliability_common;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use reliability_common::{files_under, fresh_dir, report, root, run, verify};
+use reliability_common::{check, files_under, fresh_dir, report, root, run, verify};
 use serde_json::Value;
 
 /// A resolvable parameter set (a·h ≈ 5) shared by the FD scenes below.
@@ -65,15 +65,6 @@ fn args<'a>(a: &'a [&'a str], out: &'a Path) -> Vec<&'a std::ffi::OsStr> {
     v.push("--out".as_ref());
     v.push(out.as_os_str());
     v
-}
-
-fn check<'a>(r: &'a Value, name: &str) -> &'a Value {
-    r["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["name"] == name)
-        .unwrap_or_else(|| panic!("no check {name}"))
 }
 
 #[test]

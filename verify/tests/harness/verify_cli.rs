@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use crate::reliability_common::check_value;
 use ipmc3d_verify::scene::load_scene;
 
 fn verify() -> Command {
@@ -31,17 +32,6 @@ fn scene_files() -> Vec<PathBuf> {
 fn report(dir: &Path, scene: &str) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join(scene).join("report.json")).unwrap();
     serde_json::from_str(&text).unwrap()
-}
-
-fn check_value(r: &serde_json::Value, name: &str) -> f64 {
-    r["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["name"] == name)
-        .unwrap_or_else(|| panic!("no check {name}"))["value"]
-        .as_f64()
-        .unwrap()
 }
 
 #[test]
