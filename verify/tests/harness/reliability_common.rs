@@ -27,6 +27,14 @@ pub fn fresh_dir(tag: &str) -> PathBuf {
     d
 }
 
+/// A pid that is not alive: a child that has exited and been reaped.
+pub fn dead_pid() -> u32 {
+    let mut c = Command::new("true").spawn().unwrap();
+    let pid = c.id();
+    c.wait().unwrap();
+    pid
+}
+
 /// Runs `verify` with `args`, returning the output (never panics on a non-zero exit).
 pub fn run(args: &[&std::ffi::OsStr]) -> Output {
     verify().args(args).output().unwrap()

@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use ipmc3d_verify::atomic::{remove_stale_temps, write_atomic, write_atomic_with, PendingFile};
 use ipmc3d_verify::Error;
 
+use crate::reliability_common::dead_pid;
+
 /// A fresh directory, removed when dropped.
 struct TestDir(PathBuf);
 
@@ -121,15 +123,77 @@ fn pending_file_temp_keeps_extension_and_directory() {
 }
 
 #[test]
-fn stale_temps_are_removed_and_counted() {
+fn stale_temps_of_dead_pid_removed_and_counted() {
     let dir = fresh_dir("stale");
-    // What a SIGKILL between write and rename would leave.
-    let p = PendingFile::new(&dir.join("report.json")).unwrap();
-    fs::write(p.temp_path(), b"x").unwrap();
-    std::mem::forget(p);
+    // What a SIGKILL between write and rename would leave: the name carries
+    // the killed run's pid.
+    let stale = format!(".report.json.ipmc-tmp-{}.AbC123.json", dead_pid());
+    fs::write(dir.join(&stale), b"x").unwrap();
     fs::write(dir.join("keep.json"), b"y").unwrap();
     assert_eq!(remove_stale_temps(&dir).unwrap(), 1);
     assert_eq!(names(&dir), vec!["keep.json".to_string()]);
+}
+
+#[test]
+fn stale_temps_of_live_pid_spared() {
+    let dir = fresh_dir("stale-live");
+    // Another run writing into the same directory right now: a live child.
+    let mut other = std::process::Command::new("sleep")
+        .arg("30")
+        .spawn()
+        .unwrap();
+    let live = format!(".report.json.ipmc-tmp-{}.AbC123.json", other.id());
+    fs::write(dir.join(&live), b"half").unwrap();
+    // This process's own in-flight temp (a PendingFile not yet committed).
+    let mine = PendingFile::new(&dir.join("a.png")).unwrap();
+    let removed = remove_stale_temps(&dir);
+    other.kill().unwrap();
+    other.wait().unwrap();
+    assert_eq!(removed.unwrap(), 0);
+    let mine_name = mine
+        .temp_path()
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
+    let mut expect = vec![live.clone(), mine_name];
+    expect.sort();
+    assert_eq!(names(&dir), expect);
+    // Once its owner has exited the same file is stale and goes.
+    drop(mine);
+    assert_eq!(remove_stale_temps(&dir).unwrap(), 1);
+    assert!(names(&dir).is_empty(), "{:?}", names(&dir));
+}
+
+#[test]
+fn stale_temps_without_pid_removed() {
+    // Decision: a marked name without a parsable pid is not written by any
+    // run of this version (every writer puts its pid in the name), so it is
+    // stale and removed.
+    let dir = fresh_dir("stale-nopid");
+    fs::write(dir.join(".report.json.ipmc-tmp-.json"), b"x").unwrap();
+    fs::write(dir.join(".report.json.ipmc-tmp-abc.json"), b"x").unwrap();
+    assert_eq!(remove_stale_temps(&dir).unwrap(), 2);
+    assert!(names(&dir).is_empty());
+}
+
+#[test]
+fn temp_name_carries_marker_and_own_pid() {
+    let dir = fresh_dir("tmp-name");
+    let p = PendingFile::new(&dir.join("report.json")).unwrap();
+    let name = p
+        .temp_path()
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
+    let prefix = format!(".report.json.ipmc-tmp-{}.", std::process::id());
+    assert!(
+        name.starts_with(&prefix) && name.ends_with(".json"),
+        "{name}"
+    );
+    // Created on disk (exclusively, by tempfile), empty until the tool writes.
+    assert_eq!(fs::read(p.temp_path()).unwrap().len(), 0);
 }
 
 #[test]
