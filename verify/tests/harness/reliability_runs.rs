@@ -259,7 +259,10 @@ fn interrupted_run_keeps_finished_scenes_and_rerun_overwrites_cleanly() {
     assert!(left.is_empty(), "temporary files left: {left:?}");
 
     // A stale temporary from an earlier killed run, planted in a's directory.
-    let stale = out.join("a-beam/.report.json.ipmc-tmp-999999-0.json");
+    let stale = out.join(format!(
+        "a-beam/.report.json.ipmc-tmp-{}.AbC123.json",
+        reliability_common::dead_pid()
+    ));
     std::fs::write(&stale, b"{\"half\": ").unwrap();
     // Re-run (c fast under --quick, a with a new description): everything
     // completes, overwrites, and no temporary remains anywhere.
@@ -288,65 +291,59 @@ fn interrupted_run_keeps_finished_scenes_and_rerun_overwrites_cleanly() {
 }
 
 #[test]
-fn killed_inside_a_write_leaves_only_a_marked_temp_that_rerun_removes() {
-    // Kill the moment a temporary file appears (mid-write of a PNG or the
-    // report), up to 4 attempts. Whatever the timing: no file under a result
-    // name is partial, a leftover is hidden and carries the atomic marker, and
-    // the next run of the scene removes it.
+fn killed_inside_a_write_keeps_previous_report_and_rerun_removes_temp() {
+    // The atomic writer's test hook (`IPMC3D_PAUSE_IN_WRITE`) pauses the
+    // report write after half the bytes are in the temporary file and
+    // creates a marker; the kill lands while the marker says "mid-write", so
+    // this test cannot pass with a kill outside the write.
     let scenes = fresh_dir("killw-scenes");
+    let out = fresh_dir("killw-out");
     write_scenes(&scenes, &[("b.json", small_fd_scene("b-fd"))]);
     let scene = scenes.join("b.json");
-    let mut caught = 0;
-    for attempt in 0..4 {
-        let out = fresh_dir(&format!("killw-out-{attempt}"));
-        let mut child = verify()
-            .args(args(&["--scene", scene.to_str().unwrap()], &out))
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        let dir = out.join("b-fd");
-        let mut seen = false;
-        while child.try_wait().unwrap().is_none() {
-            if std::fs::read_dir(&dir)
-                .map(|rd| {
-                    rd.flatten()
-                        .any(|e| e.file_name().to_string_lossy().contains(".ipmc-tmp-"))
-                })
-                .unwrap_or(false)
-            {
-                let _ = child.kill();
-                seen = true;
-                break;
-            }
-        }
-        let _ = child.wait();
-        for f in files_under(&out) {
-            let name = f.file_name().unwrap().to_string_lossy().to_string();
-            if name.contains("tmp") {
-                assert!(
-                    name.starts_with('.') && name.contains(".ipmc-tmp-"),
-                    "{f:?}"
-                );
-            } else if name.ends_with(".png") {
-                assert!(png_complete(&f), "partial {f:?}");
-            } else if name.ends_with(".json") {
-                serde_json::from_slice::<Value>(&std::fs::read(&f).unwrap()).unwrap();
-            }
-        }
-        eprintln!(
-            "attempt {attempt}: killed mid-write: {seen}, temporaries left: {:?}",
-            temps_under(&out)
-        );
-        let o = run(&args(&["--scene", scene.to_str().unwrap()], &out));
-        assert_eq!(o.status.code(), Some(0));
-        assert!(temps_under(&out).is_empty(), "{:?}", temps_under(&out));
-        let _ = std::fs::remove_dir_all(&out);
-        if seen {
-            caught += 1;
-            break;
-        }
+    let o = run(&args(&["--scene", scene.to_str().unwrap()], &out));
+    assert_eq!(o.status.code(), Some(0));
+    let report_file = out.join("b-fd/report.json");
+    let before = std::fs::read(&report_file).unwrap();
+    let marker = scenes.join("paused-mid-write");
+    let mut child = verify()
+        .args(args(&["--scene", scene.to_str().unwrap()], &out))
+        .env(ipmc3d_verify::atomic::PAUSE_ENV, &marker)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !marker.exists() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "never paused");
+        assert!(child.try_wait().unwrap().is_none(), "verify exited early");
+        std::thread::sleep(Duration::from_millis(20));
     }
-    eprintln!("killed inside a write in {caught} of the attempts");
-    let _ = std::fs::remove_dir_all(scenes);
+    let pid = child.id();
+    child.kill().unwrap(); // SIGKILL inside the write
+    assert!(!child.wait().unwrap().success());
+    // Proof it was mid-write: the killed run's half-written temporary exists.
+    let prefix = format!(".report.json.ipmc-tmp-{pid}.");
+    let temps = temps_under(&out);
+    assert_eq!(temps.len(), 1, "{temps:?}");
+    let name = temps[0].file_name().unwrap().to_string_lossy().into_owned();
+    assert!(
+        name.starts_with(&prefix) && name.ends_with(".json"),
+        "{name}"
+    );
+    let half = std::fs::read(&temps[0]).unwrap();
+    assert!(!half.is_empty() && half.starts_with(b"{"), "{half:?}");
+    assert!(
+        serde_json::from_slice::<Value>(&half).is_err(),
+        "temp is whole"
+    );
+    // The previous complete report is untouched, byte for byte.
+    assert_eq!(std::fs::read(&report_file).unwrap(), before);
+    // The next run removes the stale temporary (its owner is dead) and writes whole.
+    let o = run(&args(&["--scene", scene.to_str().unwrap()], &out));
+    assert_eq!(o.status.code(), Some(0));
+    assert!(temps_under(&out).is_empty(), "{:?}", temps_under(&out));
+    serde_json::from_slice::<Value>(&std::fs::read(&report_file).unwrap()).unwrap();
+    for d in [scenes, out] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
