@@ -85,6 +85,15 @@ pub enum Error {
         /// Scaled residual norm after each Newton iteration (first = initial).
         residuals: Vec<f64>,
     },
+    /// The caller's cancellation hook asked a long computation to stop (see
+    /// [`crate::fd::integrate_cancellable`]); nothing half-done is returned.
+    #[error("interrupted in {during} before step {step}")]
+    Interrupted {
+        /// The computation that stopped (and where, e.g. the time reached).
+        during: String,
+        /// Steps (or items) completed before the stop.
+        step: usize,
+    },
 }
 
 /// Crate-wide result alias.

@@ -197,6 +197,36 @@ pub fn integrate(
     family: BoundaryFamily<'_>,
     opts: &RunOptions,
 ) -> Result<Solution> {
+    integrate_cancellable(grid, params, family, opts, &|| false)
+}
+
+/// [`integrate`] with a cancellation hook: `cancel` is called once per time
+/// step (before the step); when it returns `true` the run stops at that safe
+/// point with [`Error::Interrupted`] and returns no partial solution. The
+/// library knows nothing of signals: a caller maps Ctrl-C (or a deadline, or
+/// a GUI button) onto the hook.
+///
+/// ```
+/// use ipmc3d::fd::{integrate_cancellable, manufactured::Mms, BoundaryFamily, Grid, RunOptions, Scheme};
+/// use std::cell::Cell;
+/// let p = Mms::unit_params(1.0, 1.0);
+/// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);
+/// let g = Grid::uniform(&p, [4, 4, 4]).unwrap();
+/// let o = RunOptions { scheme: Scheme::Bdf2, dt: 0.1, output_times: vec![1.0],
+///     probes: vec![], solver: Default::default() };
+/// let polls = Cell::new(0);
+/// let stop_after_3 = || { polls.set(polls.get() + 1); polls.get() > 3 };
+/// let e = integrate_cancellable(&g, &p, BoundaryFamily::Verification { field: &f }, &o, &stop_after_3)
+///     .unwrap_err();
+/// assert!(matches!(e, ipmc3d::Error::Interrupted { step: 3, .. }), "{e}");
+/// ```
+pub fn integrate_cancellable(
+    grid: &Grid,
+    params: &Params,
+    family: BoundaryFamily<'_>,
+    opts: &RunOptions,
+    cancel: &dyn Fn() -> bool,
+) -> Result<Solution> {
     let t0 = Instant::now();
     let dv = params.derived()?;
     let out_steps = validate(grid, params, opts)?;
@@ -263,6 +293,12 @@ pub fn integrate(
         if n > 0 {
             let ts = Instant::now();
             let t = (n - 1) as f64 * opts.dt;
+            if cancel() {
+                return Err(Error::Interrupted {
+                    during: format!("the fd time loop ({} family, t = {t:e} s)", family.name()),
+                    step: n - 1,
+                });
+            }
             let new = step(
                 opts.scheme,
                 problem.as_mut(),

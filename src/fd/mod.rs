@@ -72,6 +72,9 @@ mod stepper;
 mod verification;
 
 pub use crate::mesh::{Axis, Grid, Side, Spacing, Stretch};
-pub use integrate::{integrate, BoundaryFamily, ElectrodeProfile, ProbeSeries, RunStats, Solution};
+pub use integrate::{
+    integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile, ProbeSeries, RunStats,
+    Solution,
+};
 pub use options::{ProbePoint, RunOptions, SolverChoice};
 pub use scheme::{Scheme, TRBDF2_GAMMA};

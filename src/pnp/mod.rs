@@ -93,7 +93,10 @@ pub use linear::{
 pub use mesh::{Mesh, Scales};
 pub use newton::NewtonOptions;
 pub use stepper::StepStats;
-pub use sweep::{linearisation_sweep, sweep_axis, sweep_voltages, LinearisationRow, SweepPoint};
+pub use sweep::{
+    linearisation_sweep, linearisation_sweep_cancellable, sweep_axis, sweep_voltages,
+    LinearisationRow, SweepPoint,
+};
 
 #[cfg(test)]
 mod tests;

@@ -85,6 +85,19 @@ pub fn linearisation_sweep(
     volts: &[f64],
     alpha_0: f64,
 ) -> Result<Vec<SweepPoint>> {
+    linearisation_sweep_cancellable(p, axis, volts, alpha_0, &|| false)
+}
+
+/// [`linearisation_sweep`] with a cancellation hook, called before each
+/// voltage: when it returns `true` the sweep stops with
+/// [`Error::Interrupted`] (no partial rows).
+pub fn linearisation_sweep_cancellable(
+    p: &Params,
+    axis: &Axis,
+    volts: &[f64],
+    alpha_0: f64,
+    cancel: &dyn Fn() -> bool,
+) -> Result<Vec<SweepPoint>> {
     if !alpha_0.is_finite() {
         return Err(Error::invalid("alpha_0", alpha_0, "finite"));
     }
@@ -92,7 +105,13 @@ pub fn linearisation_sweep(
     let s = *pnp.scales();
     let mut prev: Option<Field> = None;
     let mut out = Vec::with_capacity(volts.len());
-    for &v in volts {
+    for (i, &v) in volts.iter().enumerate() {
+        if cancel() {
+            return Err(Error::Interrupted {
+                during: format!("the linearisation sweep (V = {v:e} V)"),
+                step: i,
+            });
+        }
         let f = pnp.steady(v, prev.as_ref())?;
         let smp = pnp.sample(&f);
         let m_nl = pnp.moment_eigenstress(&f, alpha_0)?;

@@ -10,6 +10,7 @@
 pub mod atomic;
 pub mod claims;
 pub mod error;
+pub mod interrupt;
 pub mod plot;
 pub mod report;
 pub mod scene;

@@ -5,29 +5,28 @@
 //! failed or a stage errored, 2 for bad input (a scene file that does not
 //! parse or is out of range, or over the memory or work budget — nothing is
 //! written for it), 130 when interrupted by SIGINT (Ctrl-C): the run stops
-//! at the next safe point, after the scene that is running (whose report is
-//! written whole, atomically); every finished scene's report is kept and
-//! listed, and no later scene starts.
+//! at the next safe point — between FD time steps, between the items of the
+//! long loops, between stages ([`ipmc3d_verify::interrupt`]); the interrupted
+//! scene writes no report (its previous report, if any, is kept untouched),
+//! every finished scene's report is kept and listed, and no later scene
+//! starts.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ipmc3d_verify::interrupt;
 use ipmc3d_verify::scene::resources::check_work;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
 
-/// Set by the SIGINT handler; polled between scenes.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
 extern "C" fn on_sigint(_: libc::c_int) {
     // Only an atomic store: async-signal-safe.
-    INTERRUPTED.store(true, Ordering::SeqCst);
+    interrupt::request();
 }
 
-/// Routes SIGINT to [`INTERRUPTED`] instead of killing the process.
+/// Routes SIGINT to [`interrupt::request`] instead of killing the process.
 fn install_sigint() {
     let handler: extern "C" fn(libc::c_int) = on_sigint;
     // SAFETY: the handler only stores to an atomic, which is
@@ -153,7 +152,7 @@ fn main() -> ExitCode {
     install_sigint();
     let mut interrupted = false;
     for (_, scene) in &scenes {
-        if INTERRUPTED.load(Ordering::SeqCst) {
+        if interrupt::requested() {
             interrupted = true;
             break;
         }
@@ -173,12 +172,16 @@ fn main() -> ExitCode {
             bar.inc(if bar.message().is_empty() { 0 } else { 1 });
         });
         bar.finish_and_clear();
-        if INTERRUPTED.load(Ordering::SeqCst) {
-            // Interrupted inside this scene: its report may be complete, but
-            // the run stops here; what finished is kept.
-            interrupted = true;
-        }
         match outcome {
+            Err(e) if interrupt::is_interrupt(&e) => {
+                eprintln!(
+                    "{}: {e}; no report written (a previous {} is kept untouched)",
+                    scene.name,
+                    cli.out.join(&scene.name).join("report.json").display()
+                );
+                interrupted = true;
+                break;
+            }
             Ok(o) => {
                 if !o.report.all_pass() {
                     failed = true;

@@ -211,16 +211,24 @@ pub struct LedgerInputs {
 /// Every claim of the ledger, each judged in the paper's regime
 /// ([`scope::judge`]).
 pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
+    type Topic = fn(&LedgerInputs) -> Result<Vec<Claim>>;
+    let topics: [(&str, Topic); 9] = [
+        ("transport", transport::claims),
+        ("derivation", derivation::claims),
+        ("potential", potential::claims),
+        ("series", series::claims),
+        ("evidence2", evidence2::claims),
+        ("mechanics", mechanics::claims),
+        ("unit_invariance", unit_invariance::claims),
+        ("beam", beam::claims),
+        ("linearisation", linearisation::claims),
+    ];
     let mut out = Vec::new();
-    out.extend(transport::claims(inputs)?);
-    out.extend(derivation::claims(inputs)?);
-    out.extend(potential::claims(inputs)?);
-    out.extend(series::claims(inputs)?);
-    out.extend(evidence2::claims(inputs)?);
-    out.extend(mechanics::claims(inputs)?);
-    out.extend(unit_invariance::claims(inputs)?);
-    out.extend(beam::claims(inputs)?);
-    out.extend(linearisation::claims(inputs)?);
+    for (i, (name, topic)) in topics.into_iter().enumerate() {
+        // A safe point between topics (the series topic is the long one).
+        crate::interrupt::check(&format!("the claims ledger (next topic: {name})"), i)?;
+        out.extend(topic(inputs)?);
+    }
     out.into_iter().map(scope::judge).collect()
 }
 

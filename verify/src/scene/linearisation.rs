@@ -3,7 +3,7 @@
 //! over the electrode voltage, steady and in time.
 //!
 //! - **Sweep.** Steady nonlinear and linear states at each voltage
-//!   ([`linearisation_sweep`]); the rows go to the report's top-level
+//!   ([`ipmc3d::pnp::linearisation_sweep`]); the rows go to the report's top-level
 //!   `linearisation` key, the extra columns to the series
 //!   `linearisation_extra`.
 //! - **Moment columns.** With `alpha0` given: the charge-eigenstress
@@ -26,7 +26,9 @@ use super::validate::index_of;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use ipmc3d::exact::{ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
-use ipmc3d::pnp::{linearisation_sweep, sweep_axis, LinearisationRow, Pnp1d, StepOptions};
+use ipmc3d::pnp::{
+    linearisation_sweep_cancellable, sweep_axis, LinearisationRow, Pnp1d, StepOptions,
+};
 use ipmc3d::signal::VoltageInput;
 
 /// Check names this stage produces.
@@ -86,7 +88,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     let axis = sweep_axis(p, cfg.cells)?;
     let pnp = Pnp1d::new(p, &axis)?;
     let vt = pnp.scales().thermal_voltage;
-    let mut points = linearisation_sweep(p, &axis, &cfg.voltages, cfg.alpha0.unwrap_or(1.0))?;
+    let mut points = linearisation_sweep_cancellable(
+        p,
+        &axis,
+        &cfg.voltages,
+        cfg.alpha0.unwrap_or(1.0),
+        &crate::interrupt::requested,
+    )?;
     let coupling = if cfg.alpha0.is_some() {
         "charge eigenstress sigma = alpha0 rho (alpha0 from the scene)"
     } else {

@@ -14,7 +14,7 @@ use crate::plot::{pareto, ParetoPoint, ParetoSpec};
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::{solve_arc_length, Beam, MomentCoordinate, Tolerance, Uniform};
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::model::coefficients::Coefficients;
 use ipmc3d::model::psi::Psi;
@@ -23,10 +23,13 @@ use ipmc3d::model::series::{SeriesQuantity, U2Series};
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &["pareto_*"];
 
+/// The result of `f` and its best wall time over `n` runs; every run is a
+/// safe point for an interrupt.
 fn best_of<T>(n: usize, mut f: impl FnMut() -> ipmc3d::Result<T>) -> Result<(T, f64)> {
     let mut best = f64::INFINITY;
     let mut out = None;
-    for _ in 0..n {
+    for i in 0..n {
+        crate::interrupt::check("the pareto sweep", i)?;
         let t0 = Instant::now();
         let v = f()?;
         best = best.min(t0.elapsed().as_secs_f64());
@@ -114,7 +117,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
                 solver: Default::default(),
             };
             let (sol, secs) = best_of(1, || {
-                integrate(&grid, &pu, BoundaryFamily::Verification { field: &mms }, &o)
+                integrate_cancellable(
+                    &grid,
+                    &pu,
+                    BoundaryFamily::Verification { field: &mms },
+                    &o,
+                    &crate::interrupt::requested,
+                )
             })?;
             let scale = mms.phi(Point::new(0.0, 0.5, 0.5, t_end))?.abs().max(1e-3);
             let err = max_error(&grid, &sol.phi[0], t_end, &|q| mms.phi(q))? / scale;

@@ -11,6 +11,7 @@ use super::validate::validate;
 use super::{beam, claims, extremes, fd, frequency, linearisation, pareto, series, stability};
 use crate::atomic::remove_stale_temps;
 use crate::error::{Error, Result};
+use crate::interrupt;
 use crate::report::{ProbeResult, Report};
 
 /// The check names (a trailing `*` is a prefix pattern) `stage` emits: the
@@ -64,7 +65,11 @@ pub struct SceneOutcome {
 }
 
 /// Runs every stage of `scene` writing into `out/<scene.name>/`; `progress`
-/// is told each stage's name as it starts.
+/// is told each stage's name as it starts. When an interrupt is requested
+/// ([`crate::interrupt`]) the scene stops at the next safe point with the
+/// interrupt error and writes no report: the previous `report.json` (if
+/// any) stays as it was. Plots of stages that finished before the stop are
+/// whole files of this run.
 pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<SceneOutcome> {
     let dir = out.join(&scene.name);
     std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
@@ -76,7 +81,11 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
     ctx.report.set_params(&scene.params)?;
     let total = Instant::now();
     let estimates = super::resources::estimates(scene);
-    for (&stage, est) in scene.stages.iter().zip(&estimates) {
+    for (i, (&stage, est)) in scene.stages.iter().zip(&estimates).enumerate() {
+        interrupt::check(
+            &format!("scene {} (next stage: {})", scene.name, stage.name()),
+            i,
+        )?;
         progress(stage.name());
         ctx.stage = Some((stage, stage_checks(stage)));
         let rss = super::resources::PeakRss::start();
@@ -92,6 +101,16 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             Stage::Linearisation => linearisation::run(&mut ctx),
             Stage::Frequency => frequency::run(&mut ctx),
         };
+        // Interrupted inside (or at the end of) the stage: the scene stops
+        // here and writes no report, so its previous report stays whole.
+        let outcome = match outcome {
+            Err(e) if interrupt::is_interrupt(&e) => return Err(e),
+            o => o,
+        };
+        interrupt::check(
+            &format!("scene {} (after stage {})", scene.name, stage.name()),
+            i + 1,
+        )?;
         let name = format!("{}_completed", stage.name());
         match outcome {
             Ok(()) => ctx.check_holds(&name, true, ""),

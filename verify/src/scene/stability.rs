@@ -8,7 +8,7 @@ use super::ctx::Ctx;
 use crate::error::Result;
 use crate::plot::{stability, StabilityCurve, StabilitySpec};
 use ipmc3d::fd::manufactured::{Mms, SineMode};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
 
 /// Check names this stage produces.
@@ -55,7 +55,13 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
                 probes: vec![],
                 solver: Default::default(),
             };
-            let sol = integrate(&grid, &p, BoundaryFamily::Verification { field: &mode }, &o)?;
+            let sol = integrate_cancellable(
+                &grid,
+                &p,
+                BoundaryFamily::Verification { field: &mode },
+                &o,
+                &crate::interrupt::requested,
+            )?;
             let total = sol.psi[0][[ci, cj, ck]] / centre;
             g.push(if steps == 1 {
                 total

@@ -184,20 +184,31 @@ fn beam_scene(name: &str) -> Value {
 }
 
 #[test]
-fn sigint_stops_between_scenes_keeps_finished_exit_130() {
+fn sigint_inside_long_fd_stage_exit_130_keeps_previous_report() {
     let dir = tempfile::tempdir().unwrap();
     let scenes = dir.path().join("scenes");
     std::fs::create_dir_all(&scenes).unwrap();
     write(&scenes, &beam_scene("a-first"));
-    // A scene of a few seconds (200 verification-family steps on 8³ cells,
-    // ~2.5 s on this machine), then one that must never start.
-    write(
+    // 4000 verification-family steps on 8³ cells: ≳ 40 s on this machine
+    // (~10 ms a step), 2 steps under --quick.
+    let slow = write(
         &scenes,
         &json!({"name": "b-slow", "stages": ["fd"],
-        "fd": {"grids": [[8, 8, 8]], "dt": 1e-3, "t_end": 0.2, "manufactured": false}}),
+        "fd": {"grids": [[8, 8, 8]], "dt": 1e-3, "t_end": 4.0, "manufactured": false},
+        "quick": {"fd": {"t_end": 2e-3}}}),
     );
     write(&scenes, &beam_scene("c-never"));
     let out = dir.path().join("out");
+    // A previous, complete report of the slow scene (quick run).
+    let o = run(&[
+        "--quick".as_ref(),
+        "--scene".as_ref(),
+        slow.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let previous = std::fs::read(out.join("b-slow/report.json")).unwrap();
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_verify"))
         .args([
             "--scenes".as_ref(),
@@ -209,28 +220,43 @@ fn sigint_stops_between_scenes_keeps_finished_exit_130() {
         .stdout(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // Wait (sleep-polling, no busy loop) until b-slow's directory exists: a is done, b runs.
+    // Sleep-polling (no busy loop) until a-first's report exists: b-slow runs.
     let t0 = Instant::now();
-    while !out.join("b-slow").exists() {
+    while !out.join("a-first/report.json").exists() {
         assert!(
             t0.elapsed() < Duration::from_secs(60),
-            "b-slow never started"
+            "a-first never finished"
         );
         std::thread::sleep(Duration::from_millis(20));
     }
+    // Well inside b-slow's time loop (its setup takes milliseconds).
+    std::thread::sleep(Duration::from_millis(1500));
+    let signalled = Instant::now();
     // SAFETY: sending a signal to our own child by its pid.
     assert_eq!(
         unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
         0
     );
     let o = child.wait_with_output().unwrap();
+    let waited = signalled.elapsed();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{err}");
-    assert!(err.contains("interrupted (SIGINT): kept 2"), "{err}");
-    // a and the running b are whole; c never started; no temporaries.
-    for s in ["a-first", "b-slow"] {
-        assert_eq!(report(&out, s)["scene"], s);
-    }
+    // Stopped at the next time step, not at the end of the ≥ 40 s stage.
+    assert!(
+        waited < Duration::from_secs(5),
+        "exit took {waited:?}: {err}"
+    );
+    assert!(
+        err.contains("b-slow: interrupted in the fd time loop (verification family"),
+        "{err}"
+    );
+    assert!(err.contains("interrupted (SIGINT): kept 1"), "{err}");
+    // a is whole; b's previous report is untouched, byte for byte; c never started.
+    assert_eq!(report(&out, "a-first")["scene"], "a-first");
+    assert_eq!(
+        std::fs::read(out.join("b-slow/report.json")).unwrap(),
+        previous
+    );
     assert!(!out.join("c-never").exists());
     assert!(files_under(&out)
         .iter()

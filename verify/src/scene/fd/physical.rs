@@ -10,7 +10,7 @@ use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{diagnostics, integrate, BoundaryFamily, ElectrodeProfile, Grid};
+use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
 use ipmc3d::model::potential::Model;
 
 #[derive(Serialize)]
@@ -75,7 +75,7 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         } else {
             Model::new(p, *input, s.model)?
         };
-        let sol = integrate(
+        let sol = integrate_cancellable(
             &grid,
             p,
             BoundaryFamily::Physical {
@@ -88,6 +88,7 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
                 electrode_field: None,
             },
             o,
+            &crate::interrupt::requested,
         )?;
         let name = input.kind_name().to_string();
         if which == 0 {

@@ -10,7 +10,9 @@ use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
 use crate::scene::ctx::Ctx;
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions};
+
+use crate::interrupt;
 use ipmc3d::field::{Field, Point};
 use ipmc3d::model::potential::Model;
 
@@ -60,7 +62,13 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
                 output_times: vec![t_end],
                 ..level.options.clone()
             };
-            let sol = integrate(&grid, p, BoundaryFamily::Verification { field: &mms }, &o)?;
+            let sol = integrate_cancellable(
+                &grid,
+                p,
+                BoundaryFamily::Verification { field: &mms },
+                &o,
+                &interrupt::requested,
+            )?;
             let f = |q: Point| mms.phi(q);
             (
                 Some(max_error(&grid, &sol.phi[0], t_end, &f)?),
@@ -70,7 +78,13 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             (None, None)
         };
         let o = &level.options;
-        let sol = integrate(&grid, p, BoundaryFamily::Verification { field: model }, o)?;
+        let sol = integrate_cancellable(
+            &grid,
+            p,
+            BoundaryFamily::Verification { field: model },
+            o,
+            &interrupt::requested,
+        )?;
         let last = sol.phi.len() - 1;
         let reference = model.grid(grid.x.nodes(), grid.y.nodes(), grid.z.nodes(), t_end, false)?;
         let f = |q: Point| model.phi(q);
