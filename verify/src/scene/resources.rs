@@ -23,7 +23,9 @@ use std::path::Path;
 
 use super::load::scene_error;
 use super::schema::{FdBoundary, Scene, Stage};
-pub use super::validate::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
+pub use super::validate::{
+    memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET, PLOT_BYTES,
+};
 use crate::error::Result;
 pub use crate::report::StageResources;
 
@@ -35,6 +37,13 @@ pub const WORK_BUDGET_SECONDS: f64 = 3600.0;
 /// the separable solver): issue 15 measured ≈ 0.6 s per step on
 /// 256×64×180 cells (2.99e6 nodes), 2.0e-7 s; rounded up.
 pub const SECONDS_PER_CELL_STEP: f64 = 2.5e-7;
+
+/// Seconds per boundary point-harmonic term of the verification family: every
+/// step re-evaluates the model's φ, ψ and forcing (with their derivatives) at
+/// each boundary node, point-wise over the N³ harmonics. Issue 15 measured
+/// ≈ 20 ms a step on 8³ cells at N = 16 (386 boundary nodes × 4096 terms):
+/// 1.3e-8 s.
+pub const SECONDS_PER_BOUNDARY_TERM: f64 = 1.3e-8;
 
 /// Seconds per ledger point-harmonic term (one (m, n, p) term of one point
 /// evaluation of U2): fitted to the `claims` stage with a full Ψ, 4.8 s at
@@ -106,7 +115,23 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
                     nodes * (fd_steps(s, i) + 1.0) * runs
                 })
                 .sum();
-            (w, "cell-steps", w * SECONDS_PER_CELL_STEP)
+            // The verification family's model run evaluates the series at the
+            // boundary nodes every step (the manufactured run is closed form).
+            let boundary: f64 = match fd.boundary {
+                FdBoundary::Verification => (0..fd.grids.len())
+                    .map(|i| {
+                        let g = fd.grids[i].map(|c| c as f64 + 1.0);
+                        let inner: f64 = g.iter().map(|&c| (c - 2.0).max(0.0)).product();
+                        (g.iter().product::<f64>() - inner) * n.powi(3) * (fd_steps(s, i) + 1.0)
+                    })
+                    .sum(),
+                FdBoundary::Physical => 0.0,
+            };
+            (
+                w + boundary,
+                "cell-steps + boundary point-harmonic terms",
+                w * SECONDS_PER_CELL_STEP + boundary * SECONDS_PER_BOUNDARY_TERM,
+            )
         }
         Stage::Series => {
             let g = s.series.grid.map(|c| c as f64);
@@ -155,7 +180,9 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
         Stage::Frequency => {
             let f = &s.frequency;
             let w = (f.points * (f.fd_cells_x + 1)) as f64;
-            (w, "1D node-solves", w * SECONDS_PER_SMALL_UNIT * 1e-1)
+            // Measured 0.28 s for 61 × 2001 node-solves on a loaded machine
+            // (2.3e-6 s each); 1e-6 s each idle.
+            (w, "1D node-solves", w * SECONDS_PER_SMALL_UNIT)
         }
         Stage::Extremes => {
             let w: f64 = s

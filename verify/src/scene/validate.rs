@@ -17,7 +17,7 @@ use super::plan::FdLevel;
 pub(crate) use fd::fd_plan;
 pub(crate) use linearisation::index_of;
 use memory::check_memory;
-pub use memory::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET};
+pub use memory::{memory_estimate, stage_memory, BASELINE_BYTES, MEMORY_BUDGET, PLOT_BYTES};
 
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 pub(super) fn under(file: &Path, prefix: &str, e: LibError) -> Error {

@@ -19,8 +19,9 @@ fn write(dir: &Path, v: &Value) -> std::path::PathBuf {
     f
 }
 
-/// Runs `scene` in a child and returns `resources.<stage>` (memory estimate, peak).
-fn measured(scene: &Value, stage: &str) -> (f64, f64) {
+/// Runs `scene` in a child and returns `resources.<stage>` (memory estimate,
+/// peak, seconds).
+fn measured(scene: &Value, stage: &str) -> (f64, f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let f = write(dir.path(), scene);
     let out = dir.path().join("out");
@@ -47,6 +48,7 @@ fn measured(scene: &Value, stage: &str) -> (f64, f64) {
     (
         res["memory_estimate_bytes"].as_f64().unwrap(),
         res["peak_rss_bytes"].as_f64().unwrap(),
+        res["seconds"].as_f64().unwrap(),
     )
 }
 
@@ -81,24 +83,54 @@ fn resources_series_peak_within_estimate_and_twice_measured() {
         let scene = json!({"name": format!("series{g}"), "stages": ["series"],
             "params": {"Upsilon": [1000.0, 0, 0, 0, 0, 0, 0, 1.0]},
             "series": {"grid": [g, g, g], "harmonics": [4, 8], "reference_harmonics": 16}});
-        let (est, peak) = measured(&scene, "series");
+        let (est, peak, _) = measured(&scene, "series");
         assert_bounds(&format!("series on {g}³"), est, peak);
     }
 }
 
-/// Every stage at several sizes (minutes): `cargo test --release -p
-/// ipmc3d-verify --test harness reliability_resources -- --ignored`.
+/// Runs `scene` in a child; returns (memory estimate, peak RSS, predicted
+/// seconds, measured seconds) of `stage`.
+fn measured_all(scene: &Value, stage: &str) -> (f64, f64, f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(dir.path(), scene);
+    let loaded = ipmc3d_verify::scene::load_scene(&f, false).unwrap();
+    let predicted = ipmc3d_verify::scene::resources::estimates(&loaded)
+        .iter()
+        .find(|e| e.stage.name() == stage)
+        .map(|e| e.seconds)
+        .unwrap();
+    let (est, peak, secs) = measured(scene, stage);
+    (est, peak, predicted, secs)
+}
+
+/// Every stage at two or more sizes: memory estimate within [peak, 2·peak],
+/// and the work estimate's predicted seconds printed against the measured
+/// ones (minutes on a loaded machine): `cargo test --release -p
+/// ipmc3d-verify --test harness resources_every_stage -- --ignored --nocapture`.
+/// Measured ratios: see the README (Reliability, resources).
 #[test]
 #[ignore]
 fn resources_every_stage_peak_within_estimate_and_twice_measured() {
+    let root = super::reliability_common::root();
+    let section = |file: &str, key: &str| -> Value {
+        let t = std::fs::read_to_string(root.join("verify/scenes").join(file)).unwrap();
+        serde_json::from_str::<Value>(&t).unwrap()[key].clone()
+    };
     let mut cases: Vec<(Value, &str)> = Vec::new();
-    for n in [32, 48, 64, 96, 128] {
+    for n in [16, 32] {
         cases.push((claims_scene(n), "claims"));
     }
-    for g in [32, 64, 96] {
+    for g in [[8, 8, 8], [16, 16, 16]] {
         cases.push((
-            json!({"name": format!("fd{g}"), "stages": ["fd"],
-            "fd": {"grids": [[g, g, g]], "manufactured": false}}),
+            json!({"name": format!("fdv{}", g[0]), "stages": ["fd"],
+            "fd": {"grids": [g], "manufactured": true}}),
+            "fd",
+        ));
+    }
+    for g in [[32, 16, 32], [64, 32, 64]] {
+        cases.push((
+            json!({"name": format!("fdp{}", g[0]), "stages": ["fd"],
+            "fd": {"boundary": "physical", "grids": [g], "dt": 1e-3, "t_end": 1e-2}}),
             "fd",
         ));
     }
@@ -114,10 +146,69 @@ fn resources_every_stage_peak_within_estimate_and_twice_measured() {
         json!({"name": "stab", "stages": ["stability"]}),
         "stability",
     ));
+    cases.push((
+        json!({"name": "stab2", "stages": ["stability"], "stability": {"cells": 256}}),
+        "stability",
+    ));
+    let beam = section("beam-references.json", "beam");
+    cases.push((
+        json!({"name": "beam1", "stages": ["beam"],
+            "beam": {"cases": [{"kind": "uniform_moment", "kappa_l": [0.5, 1.0]}]}}),
+        "beam",
+    ));
+    cases.push((
+        json!({"name": "beam2", "stages": ["beam"], "beam": beam}),
+        "beam",
+    ));
+    let extremes = section("extremes.json", "extremes");
+    cases.push((
+        json!({"name": "ext1", "stages": ["extremes"], "extremes": extremes}),
+        "extremes",
+    ));
+    cases.push((
+        json!({"name": "ext2", "stages": ["extremes"], "extremes": {"cases": [
+            {"name": "many_harmonics", "params": {"harmonics": 96}}]}}),
+        "extremes",
+    ));
+    cases.push((
+        json!({"name": "par1", "stages": ["pareto"],
+            "pareto": {"harmonics": [4, 8], "fd_cells": [8, 16], "beam_tolerances": [1e-6]}}),
+        "pareto",
+    ));
+    cases.push((json!({"name": "par2", "stages": ["pareto"]}), "pareto"));
+    cases.push((
+        json!({"name": "lin1", "stages": ["linearisation"]}),
+        "linearisation",
+    ));
+    cases.push((
+        json!({"name": "lin2", "stages": ["linearisation"], "linearisation": {"cells": 3200}}),
+        "linearisation",
+    ));
+    cases.push((
+        json!({"name": "freq1", "stages": ["frequency"]}),
+        "frequency",
+    ));
+    cases.push((
+        json!({"name": "freq2", "stages": ["frequency"], "frequency": {"fd_cells_x": 8000}}),
+        "frequency",
+    ));
+    let mut bad = Vec::new();
     for (scene, stage) in cases {
-        let (est, peak) = measured(&scene, stage);
-        assert_bounds(scene["name"].as_str().unwrap(), est, peak);
+        let name = scene["name"].as_str().unwrap().to_string();
+        let (est, peak, predicted, secs) = measured_all(&scene, stage);
+        let mib = 1024.0 * 1024.0;
+        eprintln!(
+            "{name:>10} {stage:>14}: memory estimate {:7.1} MiB, peak {:7.1} MiB, ratio {:.2}; predicted {predicted:.3} s, measured {secs:.3} s, ratio {:.2}",
+            est / mib,
+            peak / mib,
+            est / peak,
+            predicted / secs
+        );
+        if !(peak > 0.0 && peak <= est && est <= 2.0 * peak) {
+            bad.push(format!("{name}: estimate {est} vs peak {peak}"));
+        }
     }
+    assert!(bad.is_empty(), "{bad:#?}");
 }
 
 fn refused(scene: &Value, extra: &[&str]) -> (Option<i32>, String, usize) {

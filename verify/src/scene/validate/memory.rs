@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::super::load::scene_error;
-use super::super::schema::{Scene, Stage};
+use super::super::schema::{BeamCase, Scene, Stage};
 use crate::error::Result;
 
 /// Memory the run may plan for \[bytes\]: 16 GiB of the machine's 24.
@@ -35,9 +35,16 @@ fn fd_bytes(cells: [usize; 3], outputs: usize, pcg: bool) -> f64 {
 
 /// Resident memory of the `verify` process before any stage allocates
 /// \[bytes\]: code, the bundled font, the rayon pool, the scene. Measured
-/// as VmHWM of a beam-only scene (the beam works on 1D data): 6–9 MiB on
-/// this machine; 12 MiB leaves room for the plot bitmaps (1024×768 RGB).
-pub const BASELINE_BYTES: f64 = 12.0 * 1024.0 * 1024.0;
+/// as VmHWM of stages that allocate almost nothing and plot nothing (a beam
+/// stage without cases 5.45 MiB, extremes without cases 5.37 MiB, the
+/// claims stage at N = 16 6.48 MiB); 7 MiB.
+pub const BASELINE_BYTES: f64 = 7.0 * 1024.0 * 1024.0;
+
+/// Extra resident memory of a stage that renders plots \[bytes\]: the
+/// 1000×700 RGB bitmap (2.1 MB), the PNG encoder's buffers and the glyph
+/// cache. Measured: stability 9.07 MiB and frequency 10.66 MiB peak with
+/// ≤ 0.7 MiB of data; 5 MiB.
+pub const PLOT_BYTES: f64 = 5.0 * 1024.0 * 1024.0;
 
 /// Does Ψ of these parameters have a part odd (`true`) or even (`false`) in x?
 fn psi_parts(s: &Scene) -> (bool, bool) {
@@ -48,7 +55,7 @@ fn psi_parts(s: &Scene) -> (bool, bool) {
 }
 
 /// Estimated peak memory of one stage of `s` above [`BASELINE_BYTES`]
-/// \[bytes\], and the JSON path of the setting that needs it (empty for a
+/// \[bytes\] (its data, plus [`PLOT_BYTES`] when it plots), and the JSON path of the setting that needs it (empty for a
 /// stage that works on 1D data: the beam).
 pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
     let mut worst = (0.0, String::new());
@@ -81,20 +88,30 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             } else {
                 0.0
             };
-            let bytes = (4.0 * model_n.powi(3)).max(5.0 * n_src.powi(3));
+            // Measured at N = 32 (x-odd Ψ): 17.3 MiB peak against 5 such
+            // arrays' 17.0 MiB estimate, so 6 (a sixth array is in flight
+            // while the contraction temporaries are alive).
+            let bytes = (4.0 * model_n.powi(3)).max(6.0 * n_src.powi(3));
             consider(8.0 * bytes, "params.harmonics".into());
         }
         Stage::Extremes => {
-            // Each case builds the model with its own (patched) harmonics; above
+            // Each case builds the model with its own (patched) harmonics (its
+            // a, c and −|k|²a: 3 N³ arrays) beside a case's fixed working set
+            // (point evaluations, the elastica, the error strings: 1.7 MiB
+            // measured on the default extremes scene, 3 MiB allowed); above
             // MAX_HARMONICS the model refuses before allocating (a typed outcome).
+            const CASE_BYTES: f64 = 3.0 * 1024.0 * 1024.0;
             for (i, c) in s.extremes.cases.iter().enumerate() {
-                if let Some(n) = c.params.get("harmonics").and_then(|v| v.as_u64()) {
-                    let n = (n as f64).min(ipmc3d::params::MAX_HARMONICS as f64);
-                    consider(
-                        series_bytes(n, [8.0; 3]),
-                        format!("extremes.cases[{i}].params.harmonics"),
-                    );
-                }
+                let n = c
+                    .params
+                    .get("harmonics")
+                    .and_then(|v| v.as_u64())
+                    .map_or(model_n, |n| n as f64)
+                    .min(ipmc3d::params::MAX_HARMONICS as f64);
+                consider(
+                    CASE_BYTES + 8.0 * 3.0 * n.powi(3),
+                    format!("extremes.cases[{i}].params.harmonics"),
+                );
             }
         }
         Stage::Fd => {
@@ -124,6 +141,20 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             "frequency.fd_cells_x".into(),
         ),
         Stage::Beam => {}
+    }
+    let plots = match stage {
+        Stage::Claims | Stage::Extremes => false,
+        // Only the tolerance sweep and the trajectories plot.
+        Stage::Beam => s.beam.cases.iter().any(|c| {
+            matches!(
+                c,
+                BeamCase::ToleranceSweep { .. } | BeamCase::Trajectory { .. }
+            )
+        }),
+        _ => true,
+    };
+    if plots {
+        worst.0 += PLOT_BYTES;
     }
     worst
 }
