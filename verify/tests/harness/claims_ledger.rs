@@ -9,6 +9,8 @@
 //! 9.9e4; M_zx/M_zy 3.4e7.
 
 use std::collections::BTreeSet;
+
+use approx::assert_relative_eq;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -137,14 +139,18 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
         (17, 7, 21, 4, 7)
     );
-    for id in [
-        "evidence3_linear_limit_kl_1",
-        "eq16_by_eq20_with_u2",
-        "evidence2_eq30_form",
-        "eq41_vs_eq39",
+    // The residuals docs/ledger.md quotes for them, to 1 % (each would fail
+    // its threshold if it were in scope).
+    for (id, quoted) in [
+        ("evidence3_linear_limit_kl_1", 0.0877),
+        ("eq16_by_eq20_with_u2", 1.0),
+        ("evidence2_eq30_form", 0.847),
+        ("eq41_vs_eq39", 0.176),
     ] {
         assert_eq!(find(&l, id).verdict, Verdict::OutOfScope, "{id}");
-        assert!(residual(&l, id) > find(&l, id).threshold, "{id}");
+        let r = residual(&l, id);
+        assert_relative_eq!(r, quoted, max_relative = 0.01);
+        assert!(r > find(&l, id).threshold, "{id}");
     }
 }
 

@@ -6,6 +6,7 @@
 //! min C⁺ 3.7e-47 mol/m³, equilibrium rel 5.8e-6, linear C⁺ < 0 above 50.5 mV.
 
 use crate::reliability_common::{check_value, fresh_dir, root};
+use approx::assert_relative_eq;
 
 use ipmc3d_verify::scene::{load_scene, run_scene};
 
@@ -54,9 +55,15 @@ fn linearisation_default_scene_rows_keys_ratio_rate_positivity() {
     let q = row["q_nonlinear"].as_f64().unwrap() / row["q_linear"].as_f64().unwrap();
     assert!((q / ratio - 1.0).abs() < 1e-12);
     let rate = check_value(&r, "linearisation_small_v_rate");
-    assert!((rate - 2.0).abs() <= 0.1, "rate {rate}");
+    // README quotes 2.00 (observed 1.99990): pinned to 1 %.
+    assert_relative_eq!(rate, 2.0, max_relative = 0.01);
     assert!(check_value(&r, "linearisation_c_plus_min_positive") > 0.0);
-    assert!(check_value(&r, "linearisation_equilibrium_rel") <= 1e-5);
+    // README quotes 5.8e-6 (observed 5.789e-6): pinned to 1 %.
+    assert_relative_eq!(
+        check_value(&r, "linearisation_equilibrium_rel"),
+        5.8e-6,
+        max_relative = 0.01
+    );
     let cross = check_value(&r, "linearisation_linear_c_plus_negative_above_v");
     let p = &scene.params;
     let vt = p.gas_constant * p.temperature / p.faraday;
