@@ -185,6 +185,7 @@ impl fmt::Display for ConvergenceTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn table_orders_exact_power_laws_every_formula() {
@@ -201,7 +202,7 @@ mod tests {
             for p in t.orders(0) {
                 assert!((p - 3.0).abs() < 1e-12, "{f:?}: {p}");
             }
-            assert!((t.order_between(0, 0, 2) - 3.0).abs() < 1e-12);
+            assert_abs_diff_eq!(t.order_between(0, 0, 2), 3.0, epsilon = 1e-12);
             assert!(t.is_monotone_decreasing(0));
         }
     }

@@ -128,6 +128,7 @@ pub fn convert_params(p: &Params, u: &UnitSystem) -> Params {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// Derived scales are physical: K \[1/s\] and a \[1/m\] convert back exactly.
     #[test]
@@ -136,16 +137,16 @@ mod tests {
         let q = convert_params(&p, &UnitSystem::MILLI);
         let (dp, dq) = (p.derived().unwrap(), q.derived().unwrap());
         let u = UnitSystem::MILLI;
-        assert!((u.to_si(dq.k, T.pow(-1)) / dp.k - 1.0).abs() < 1e-12);
-        assert!((u.to_si(dq.a, L.pow(-1)) / dp.a - 1.0).abs() < 1e-12);
+        assert_abs_diff_eq!(u.to_si(dq.k, T.pow(-1)) / dp.k, 1.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(u.to_si(dq.a, L.pow(-1)) / dp.a, 1.0, epsilon = 1e-12);
     }
 
     #[test]
     fn units_round_trip() {
         let u = UnitSystem::MILLI;
         let d = Dim::NEWTON_METRE2;
-        assert!((u.to_si(u.from_si(1.6e-6, d), d) - 1.6e-6).abs() < 1e-20);
+        assert_abs_diff_eq!(u.to_si(u.from_si(1.6e-6, d), d), 1.6e-6, epsilon = 1e-20);
         // 1 N·m² = 1e3 mN · 1e6 mm² … in (mm, ms, mg): kg·m³/s² = 1e6 mg·1e9 mm³/1e6 ms² = 1e9.
-        assert!((u.from_si(1.0, d) - 1e9).abs() < 1e-3);
+        assert_abs_diff_eq!(u.from_si(1.0, d), 1e9, epsilon = 1e-3);
     }
 }

@@ -190,6 +190,7 @@ pub fn tip_load_elastica(alpha: f64) -> Result<ElasticaTip> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// Carlson's test values \[Carlson1995\] §2 (his 14 digits, extended to 20 with
     /// the same integrals in mpmath: elliprf, elliprd); f64 reaches ~2 ulp.
@@ -217,8 +218,16 @@ mod tests {
             );
         }
         // Symmetry and homogeneity R_F(λx, λy, λz) = λ^{-1/2} R_F(x, y, z).
-        assert!((carlson_rf(4.0, 3.0, 2.0) - carlson_rf(2.0, 3.0, 4.0)).abs() < 2e-16);
-        assert!((carlson_rf(8.0, 12.0, 16.0) - carlson_rf(2.0, 3.0, 4.0) / 2.0).abs() < 2e-16);
+        assert_abs_diff_eq!(
+            carlson_rf(4.0, 3.0, 2.0),
+            carlson_rf(2.0, 3.0, 4.0),
+            epsilon = 2e-16
+        );
+        assert_abs_diff_eq!(
+            carlson_rf(8.0, 12.0, 16.0),
+            carlson_rf(2.0, 3.0, 4.0) / 2.0,
+            epsilon = 2e-16
+        );
     }
 
     /// Legendre's relation E K′ + E′ K − K K′ = π/2 at k² = 0.3.
@@ -241,7 +250,7 @@ mod tests {
         let a = 1e-3;
         let t = tip_load_elastica(a).unwrap();
         assert!((t.x_over_l - a / 3.0).abs() < 1e-8, "{}", t.x_over_l);
-        assert!((t.theta - a / 2.0).abs() < 1e-8);
+        assert_abs_diff_eq!(t.theta, a / 2.0, epsilon = 1e-8);
         assert!(tip_load_elastica(0.0).is_err());
     }
 }

@@ -195,6 +195,7 @@ fn vertical_from_underflow(e: Error, l: f64) -> Error {
 mod tests {
     use super::*;
     use crate::beam::Uniform;
+    use approx::assert_abs_diff_eq;
 
     /// κL = 2 > π/2: the arc turns vertical at s = π/(2κ) < L.
     #[test]
@@ -240,6 +241,6 @@ mod tests {
             &tol,
         );
         assert!(w.unwrap().is_none());
-        assert!((z.tip_x - (1.0 - 1.2f64.cos()) / 1.2).abs() < 1e-9);
+        assert_abs_diff_eq!(z.tip_x, (1.0 - 1.2f64.cos()) / 1.2, epsilon = 1e-9);
     }
 }

@@ -87,6 +87,7 @@ pub(crate) fn cosh_ratio(gamma: C64, z: f64, l: f64) -> C64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// The ratio forms agree with the naive formulas where those do not overflow.
     #[test]
@@ -128,7 +129,7 @@ mod tests {
         let (a, h) = (5.85e7, 88.9e-6);
         let beta = C64::new(a, 0.0) * C64::new(1.0, 0.3).sqrt();
         let r = sinh_ratio(C64::new(a, 0.0), h - 1.0 / a, h);
-        assert!((r.re - (-1.0f64).exp()).abs() < 1e-12);
+        assert_abs_diff_eq!(r.re, (-1.0f64).exp(), epsilon = 1e-12);
         for x in [-h, -0.5 * h, 0.0, h] {
             assert!(sinh_ratio(beta * 1e3, x, h).norm().is_finite());
         }

@@ -6,6 +6,7 @@ use crate::beam::Beam;
 use crate::fd::manufactured::Mms;
 use crate::params::{InertiaReading, Params};
 use crate::signal::VoltageInput;
+use approx::assert_abs_diff_eq;
 
 fn table1(profile: ElectrodeProfile, nz: usize) -> (Params, ExactSolution) {
     let p = Params::default();
@@ -137,7 +138,11 @@ fn impedance_low_frequency_rc_limit() {
     assert!(rel <= 1e-6 && rel_re <= 1e-6, "{rel:e} {rel_re:e}");
     assert!(r0_rel.abs() <= 2.0 / (ah * ah), "{r0_rel:e}");
     // C is κe·a·coth(ah)/2 per area: two Debye capacitors κe·a in series.
-    assert!((lf.c / (p.kappa_e * ex.physics().a() * p.w * p.l / 2.0) - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(
+        lf.c / (p.kappa_e * ex.physics().a() * p.w * p.l / 2.0),
+        1.0,
+        epsilon = 1e-12
+    );
 }
 
 /// 1/τ ≪ ω ≪ K: Z = R_bulk/(1 + s/K) + 1/(sC) up to the layers' correction
@@ -312,8 +317,8 @@ fn time_prbs_superposition_consistent() {
     let got = ex.response(&q, &prbs, t, TALBOT).unwrap();
     let dh = ex.response(&q, &prbs, t, DEHOOG).unwrap();
     println!("prbs talbot {got:e} de Hoog {dh:e} sum {want:e}");
-    assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-30));
-    assert!((got - dh).abs() <= 1e-8 * got.abs());
+    assert_abs_diff_eq!(got, want, epsilon = 1e-12 * want.abs().max(1e-30));
+    assert_abs_diff_eq!(got, dh, epsilon = 1e-8 * got.abs());
     let one_bit = VoltageInput::Prbs {
         amplitude: 1.0,
         bit_time: 1.0,
@@ -326,5 +331,5 @@ fn time_prbs_superposition_consistent() {
         ex.response(&q, &one_bit, 0.03, TALBOT).unwrap(),
         ex.response(&q, &c, 0.03, TALBOT).unwrap(),
     );
-    assert!((x - y).abs() <= 1e-14 * y.abs());
+    assert_abs_diff_eq!(x, y, epsilon = 1e-14 * y.abs());
 }

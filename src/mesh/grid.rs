@@ -342,6 +342,7 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn axis_rejects_bad_input_with_key() {
@@ -376,7 +377,7 @@ mod tests {
                 };
                 assert!((first / 1e-4 - 1.0).abs() < 1e-9, "{s:?}: {first}");
                 let total: f64 = a.volumes().iter().sum();
-                assert!((total - 2.0).abs() < 1e-14);
+                assert_abs_diff_eq!(total, 2.0, epsilon = 1e-14);
             }
         }
     }

@@ -144,6 +144,7 @@ impl Mode {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn ratios_match_direct_where_f64_works() {
@@ -195,8 +196,8 @@ mod tests {
         let m = Mode::from_square(-4.0, 1.0);
         assert_eq!(m, Mode::Trigonometric(2.0));
         let (s, c) = m.ratios(0.3, 0.7, "25").unwrap();
-        assert!((s - 0.6f64.sin() / 1.4f64.sin()).abs() < 1e-15);
-        assert!((c - 0.6f64.cos() / 1.4f64.sin()).abs() < 1e-15);
+        assert_abs_diff_eq!(s, 0.6f64.sin() / 1.4f64.sin(), epsilon = 1e-15);
+        assert_abs_diff_eq!(c, 0.6f64.cos() / 1.4f64.sin(), epsilon = 1e-15);
         let err = Mode::Trigonometric(std::f64::consts::PI)
             .ratios(0.2, 1.0, "25")
             .unwrap_err();

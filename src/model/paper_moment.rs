@@ -154,6 +154,7 @@ impl PaperMoment {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// Eq (55) equals Eq (52) times t, for every t: the factor t of Eqs (56)–(58).
     #[test]
@@ -179,6 +180,6 @@ mod tests {
             .m1(0.01, 2.3)
             .unwrap();
         // (1 − α̂1 coth)/(1 − α̂1 h coth) → 1/h for α̂1h ≫ 1.
-        assert!((printed / with_h * p.h - 1.0).abs() < 1e-3);
+        assert_abs_diff_eq!(printed / with_h * p.h, 1.0, epsilon = 1e-3);
     }
 }

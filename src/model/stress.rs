@@ -58,6 +58,7 @@ mod tests {
     use crate::model::potential::ModelOptions;
     use crate::params::Params;
     use crate::signal::VoltageInput;
+    use approx::assert_abs_diff_eq;
 
     /// With k1 = 1 and λ = 0 the two readings agree to rounding; with k1 = 2
     /// the printed one is off by exactly the factor k1·e^{−λt}.
@@ -84,6 +85,6 @@ mod tests {
         let m2 = Model::new(&p, input, ModelOptions::default()).unwrap();
         let ratio = m2.sigma_with(pt, StressReading::FromEq39).unwrap()
             / m2.sigma_with(pt, StressReading::Printed).unwrap();
-        assert!((ratio - 2.0).abs() < 1e-12);
+        assert_abs_diff_eq!(ratio, 2.0, epsilon = 1e-12);
     }
 }

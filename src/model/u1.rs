@@ -180,6 +180,7 @@ impl U1 {
 mod tests {
     use super::*;
     use crate::params::Attenuation;
+    use approx::assert_abs_diff_eq;
 
     fn moderate() -> Params {
         Params {
@@ -215,7 +216,11 @@ mod tests {
                 reading.name(),
                 v.laplacian
             );
-            assert!((v.laplacian - d.k_hat * v.value).abs() < 1e-12 * v.laplacian.abs());
+            assert_abs_diff_eq!(
+                v.laplacian,
+                d.k_hat * v.value,
+                epsilon = 1e-12 * v.laplacian.abs()
+            );
             // gradient by 4th-order differences
             let d1 = |g: &dyn Fn(f64) -> f64, c: f64| {
                 (-g(c + 2.0 * hs) + 8.0 * g(c + hs) - 8.0 * g(c - hs) + g(c - 2.0 * hs))
@@ -281,7 +286,7 @@ mod tests {
             .eval(p.h - d.debye_length(), 0.5 * p.w, 0.5 * p.l)
             .unwrap()
             .value;
-        assert!((inside / wall - (-1.0f64).exp()).abs() < 1e-9);
+        assert_abs_diff_eq!(inside / wall, (-1.0f64).exp(), epsilon = 1e-9);
     }
 
     #[test]
@@ -297,8 +302,12 @@ mod tests {
         assert!(err.contains("Eq (21)") && err.contains("4W/L"), "{err}");
         // The other readings continue to sin/cos and stay finite and exact at the corners.
         let u = U1::new(&p, &d, ZFactorReading::CornerConsistent, 1.0).unwrap();
-        assert!((u.eval(p.h, 0.0, p.l).unwrap().value - 0.5 * 0.95).abs() < 1e-12);
-        assert!((u.laplacian_eigenvalue() - d.k_hat).abs() < 1e-15 * d.k_hat);
+        assert_abs_diff_eq!(
+            u.eval(p.h, 0.0, p.l).unwrap().value,
+            0.5 * 0.95,
+            epsilon = 1e-12
+        );
+        assert_abs_diff_eq!(u.laplacian_eigenvalue(), d.k_hat, epsilon = 1e-15 * d.k_hat);
     }
 
     #[test]
@@ -315,7 +324,7 @@ mod tests {
             let y = (i as f64 + 0.5) * p.w / n as f64;
             iy += u.y_factor(y).unwrap().0 * p.w / n as f64;
         }
-        assert!((ix / u.x_moment_integral().unwrap() - 1.0).abs() < 1e-7);
-        assert!((iy / u.y_integral() - 1.0).abs() < 1e-7);
+        assert_abs_diff_eq!(ix / u.x_moment_integral().unwrap(), 1.0, epsilon = 1e-7);
+        assert_abs_diff_eq!(iy / u.y_integral(), 1.0, epsilon = 1e-7);
     }
 }

@@ -71,6 +71,7 @@ impl Wavenumbers {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn wavenumbers_eq26_holds_by_construction() {
@@ -87,7 +88,7 @@ mod tests {
         let p = Params::default();
         let d = p.derived().unwrap();
         let thr = Wavenumbers::a_l_threshold(&p);
-        assert!((thr - 24.0 / 28.0).abs() < 1e-15);
+        assert_abs_diff_eq!(thr, 24.0 / 28.0, epsilon = 1e-15);
         let below = Wavenumbers::new(&p, &d, thr * 0.99);
         let above = Wavenumbers::new(&p, &d, (thr * 1.01).min(1.0));
         assert!(below.alpha3_sq > 0.0 && matches!(below.z, Mode::Hyperbolic(_)));
@@ -100,7 +101,7 @@ mod tests {
         let d = p.derived().unwrap();
         let w = Wavenumbers::new(&p, &d, 0.5);
         // α̂2² + α̂3² ~ 1e4 1/m² ≪ K̂ = a² ~ 3.4e15: α̂1 = a to 1e-11.
-        assert!((w.alpha1_sq.sqrt() / d.a - 1.0).abs() < 1e-11);
-        assert!((w.alpha1_sq.sqrt() * p.h - 5.2e3).abs() < 50.0);
+        assert_abs_diff_eq!(w.alpha1_sq.sqrt() / d.a, 1.0, epsilon = 1e-11);
+        assert_abs_diff_eq!(w.alpha1_sq.sqrt() * p.h, 5.2e3, epsilon = 50.0);
     }
 }

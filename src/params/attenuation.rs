@@ -75,6 +75,7 @@ impl Attenuation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn attenuation_saturating_limits() {
@@ -84,8 +85,8 @@ mod tests {
             v_ref: 1.0,
         };
         assert_eq!(law.at(0.0), 0.8);
-        assert!((law.at(50.0) - 0.3).abs() < 1e-15);
-        assert!((law.at(-1.0) - (0.3 + 0.5 * (-1.0f64).exp())).abs() < 1e-15);
+        assert_abs_diff_eq!(law.at(50.0), 0.3, epsilon = 1e-15);
+        assert_abs_diff_eq!(law.at(-1.0), (0.3 + 0.5 * (-1.0f64).exp()), epsilon = 1e-15);
     }
 
     #[test]

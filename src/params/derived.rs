@@ -98,6 +98,7 @@ impl Derived {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// The scales DESIGN.md quotes for Table 1, recomputed.
     #[test]
@@ -106,9 +107,9 @@ mod tests {
         let dv = p.derived().unwrap();
         assert!((dv.k / 3.52e4 - 1.0).abs() < 5e-3, "K = {}", dv.k);
         assert!((dv.a / 5.85e7 - 1.0).abs() < 5e-3, "a = {}", dv.a);
-        assert!((dv.debye_length() / 17.1e-9 - 1.0).abs() < 1e-2);
-        assert!((p.h * dv.a / 5.2e3 - 1.0).abs() < 1e-2);
-        assert!((p.h * p.h / p.d / 767.3 - 1.0).abs() < 1e-3);
+        assert_abs_diff_eq!(dv.debye_length() / 17.1e-9, 1.0, epsilon = 1e-2);
+        assert_abs_diff_eq!(p.h * dv.a / 5.2e3, 1.0, epsilon = 1e-2);
+        assert_abs_diff_eq!(p.h * p.h / p.d / 767.3, 1.0, epsilon = 1e-3);
         // Default λ = K − dK̂ = K − d a² vanishes to rounding (Evidence 1: K/d = a²).
         assert!(dv.lambda.abs() < 1e-12 * dv.k, "lambda = {}", dv.lambda);
     }
@@ -118,8 +119,8 @@ mod tests {
         let (h, w, l) = (0.0889e-3, 6e-3, 28e-3);
         let std = InertiaReading::Standard.inertia(h, w, l);
         let printed = InertiaReading::Eq60Printed.inertia(h, w, l);
-        assert!((printed / std - l).abs() < 1e-15 * l);
-        assert!((std - 2.0 / 3.0 * h.powi(3) * w).abs() < 1e-15 * std);
+        assert_abs_diff_eq!(printed / std, l, epsilon = 1e-15 * l);
+        assert_abs_diff_eq!(std, 2.0 / 3.0 * h.powi(3) * w, epsilon = 1e-15 * std);
         assert!(InertiaReading::Eq60Integral.inertia(h, w, l) > printed);
     }
 }

@@ -40,6 +40,7 @@ pub fn bernoulli_derivative(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn bernoulli_identities_hold_across_range() {
@@ -62,6 +63,6 @@ mod tests {
             bernoulli_derivative(0.1 - 1e-15),
             bernoulli_derivative(0.1 + 1e-15),
         );
-        assert!((a - b).abs() < 1e-13);
+        assert_abs_diff_eq!(a, b, epsilon = 1e-13);
     }
 }

@@ -10,6 +10,7 @@ use crate::error::Error;
 use crate::fd::{Axis, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
+use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 
 /// Observed rates log2(e_k/e_{k+1}) of a halving sequence; asserts monotone.
@@ -292,8 +293,8 @@ fn run_to_steady_matches_direct_steady_at_2v3() {
         "run_to_steady: t = {} s, {st:?}, {el:?}; q {} vs {}",
         f.t, a.q_upper, b.q_upper
     );
-    assert!((a.q_upper / b.q_upper - 1.0).abs() < 1e-6);
-    assert!((a.c_plus_max / b.c_plus_max - 1.0).abs() < 1e-6);
+    assert_abs_diff_eq!(a.q_upper / b.q_upper, 1.0, epsilon = 1e-6);
+    assert_abs_diff_eq!(a.c_plus_max / b.c_plus_max, 1.0, epsilon = 1e-6);
 }
 
 /// Step of 3 V on Table 1 (first cell 0.05 nm): the trapezoid cation
@@ -324,7 +325,7 @@ fn run_conserves_cations_and_positivity_at_3v() {
     println!("{:?}\n{:?}", r.samples.last(), r.stats);
     let last = r.samples.last().unwrap();
     let eq = equilibrium(s.scales(), 3.0).unwrap();
-    assert!((last.q_upper / eq.q - 1.0).abs() < 1e-4);
+    assert_abs_diff_eq!(last.q_upper / eq.q, 1.0, epsilon = 1e-4);
 }
 
 #[test]
@@ -362,18 +363,26 @@ fn linear_closed_forms_and_eq39_symmetry() {
     let sc = *s.scales();
     // Grid-matched linear state vs closed form (2nd-order grid error ~1e-5 at 2000 cells).
     let f = s.steady_linear(0.5);
-    assert!((s.sample(&f).q_upper / linear_charge(&sc, 0.5) - 1.0).abs() < 5e-5);
+    assert_abs_diff_eq!(
+        s.sample(&f).q_upper / linear_charge(&sc, 0.5),
+        1.0,
+        epsilon = 5e-5
+    );
     let x = s.x()[1990];
-    assert!((f.phi[1990] * sc.thermal_voltage / linear_phi(&sc, 0.5, x) - 1.0).abs() < 1e-4);
+    assert_abs_diff_eq!(
+        f.phi[1990] * sc.thermal_voltage / linear_phi(&sc, 0.5, x),
+        1.0,
+        epsilon = 1e-4
+    );
     // The linear layer is one Debye length thick; Eq 39 gives no moment for it.
-    assert!((linear_layer_thickness(&sc) * sc.a - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(linear_layer_thickness(&sc) * sc.a, 1.0, epsilon = 1e-12);
     let (lu, ll) = s.layer_thickness(&f);
     assert!(
         (lu * sc.a - 1.0).abs() < 1e-3 && (ll * sc.a - 1.0).abs() < 1e-3,
         "{lu} {ll}"
     );
     assert!(s.moment_eq39(&f, &p).unwrap().abs() < 1e-9 * p.sigma_0.abs().max(1.0));
-    assert!((s.dipole(&f) / linear_dipole(&sc, 0.5) - 1.0).abs() < 1e-4);
+    assert_abs_diff_eq!(s.dipole(&f) / linear_dipole(&sc, 0.5), 1.0, epsilon = 1e-4);
     let (lo, hi) = linear_c_plus_extremes(&sc, 0.5);
     assert!(lo < 0.0 && hi > sc.c_minus);
     // Nonlinear: the accumulation layer outweighs the depletion one, Eq 39 ≠ 0.
@@ -399,12 +408,20 @@ fn sweep_rows_cover_range_and_ratio_at_2v3() {
     for r in &rows {
         assert!(r.row.c_plus_min > 0.0 && (r.row.q_nonlinear / r.q_equilibrium - 1.0).abs() < 2e-5);
         let tip_ratio = r.row.tip_nonlinear_m / r.row.tip_linear_m;
-        assert!((tip_ratio - r.row.moment_nonlinear / r.row.moment_linear).abs() < 1e-12);
+        assert_abs_diff_eq!(
+            tip_ratio,
+            r.row.moment_nonlinear / r.row.moment_linear,
+            epsilon = 1e-12
+        );
     }
     let r23 = rows.iter().find(|r| r.row.v == 2.3).unwrap();
     println!(
         "2.3 V: {r23:?} ratio {}",
         r23.row.q_nonlinear / r23.row.q_linear
     );
-    assert!((r23.row.q_nonlinear / r23.row.q_linear - 0.2873).abs() < 1e-3);
+    assert_abs_diff_eq!(
+        r23.row.q_nonlinear / r23.row.q_linear,
+        0.2873,
+        epsilon = 1e-3
+    );
 }

@@ -1,6 +1,7 @@
 //! The paper's closed form Eqs (64)–(69) checked against what it claims:
 //! a solution of Eq (63) with the clamp ω(0) = ω′(0) = 0.
 
+use approx::assert_abs_diff_eq;
 use ipmc3d::beam::closed_form::{real_s_from, MReading, PaperOmega};
 use ipmc3d::beam::{MomentProfile, Polynomial, Uniform};
 use ipmc3d::params::{InertiaReading, Params};
@@ -80,7 +81,7 @@ fn closed_form_table2_collapses_to_zero_when_defined() {
     let c = w.check(p.l, 32).unwrap();
     eprintln!("Table 2 at t = {t:.1} s: {c:?}");
     assert_eq!((c.omega0, c.slope0), (0.0, 0.0));
-    assert!((c.max_residual / c.curvature_scale - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(c.max_residual / c.curvature_scale, 1.0, epsilon = 1e-12);
 }
 
 /// The Integrated reading m = ∫₀^z M has m(0) = 0 for every moment, and
@@ -186,7 +187,7 @@ fn closed_form_tips_match_numerical_where_exact() {
     );
     assert!((d71 - zf.tip_x).abs() < 1e-10 && (zl - zf.z_tip).abs() < 1e-10);
     assert!((d71 - arc.tip_x).abs() < 1e-10 && (zl - arc.tip_z).abs() < 1e-10);
-    assert!((d70 - w70).abs() < 1e-10);
+    assert_abs_diff_eq!(d70, w70, epsilon = 1e-10);
 }
 
 /// Eq (67): at t* + 1 s (Table 2, standard YI) f/YI ≈ 0.977, so a moment of

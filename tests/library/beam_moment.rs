@@ -1,6 +1,7 @@
 //! Moment profiles and their coordinate: material arc length vs deformed z;
 //! tabulated input convergence; the blocking force.
 
+use approx::assert_abs_diff_eq;
 use ipmc3d::beam::{
     blocking_force, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate,
     MomentProfile, Polynomial, Tabulated, Tolerance, Uniform,
@@ -96,7 +97,7 @@ fn blocking_force_uniform_moment_linear_limit_and_growth() {
             b.force / kl, b.iterations, b.tip.iterations, b.residual, b.tip.shape.tip_z, b.tip.shape.tip_theta);
         assert!(b.residual < 1e-10, "kL {kl}: residual {}", b.residual);
         if kl < 0.01 {
-            assert!((b.force / kl / 1.5 - 1.0).abs() < 1e-5);
+            assert_abs_diff_eq!(b.force / kl / 1.5, 1.0, epsilon = 1e-5);
         }
         assert!(
             b.force / kl > prev && b.tip.shape.tip_z > 0.9,
@@ -168,7 +169,7 @@ fn moment_readings_at_paper_2_3_volts() {
         m.c1, m.c2, m.c3, m.alpha3
     );
     assert!((m.c3 / 5.438e-5 - 1.0).abs() < 1e-3, "{}", m.c3);
-    assert!((m.alpha3 - 80.104).abs() < 1e-3);
+    assert_abs_diff_eq!(m.alpha3, 80.104, epsilon = 1e-3);
     for reading in [InertiaReading::Standard, InertiaReading::Eq60Printed] {
         let beam = Beam::from_params(&p, reading).unwrap();
         eprintln!(

@@ -1,6 +1,7 @@
 //! The beam solvers against exact references: the circular arc of a uniform
 //! moment and the tip-loaded elastica [Bisshopp1945] by elliptic integrals.
 
+use approx::assert_abs_diff_eq;
 use ipmc3d::beam::reference::{circular_arc_tip, tip_load_elastica};
 use ipmc3d::beam::{shoot_tip_load, solve_arc_length, Beam, MomentCoordinate, Tolerance, Uniform};
 
@@ -35,7 +36,7 @@ fn arc_length_uniform_moment_matches_circular_arc() {
             shape.stats.steps
         );
         assert!(ex <= 1e-10 && ez <= 1e-10, "kL = {kl}: {ex:e} {ez:e}");
-        assert!((shape.tip_theta - th).abs() <= 1e-12 * th.max(1.0));
+        assert_abs_diff_eq!(shape.tip_theta, th, epsilon = 1e-12 * th.max(1.0));
     }
 }
 
@@ -82,6 +83,14 @@ fn tip_load_reference_matches_bisshopp_and_mpmath() {
             r.theta
         );
     }
-    assert!((tip_load_elastica(1.0).unwrap().x_over_l - 0.302).abs() < 5e-4);
-    assert!((tip_load_elastica(10.0).unwrap().x_over_l - 0.81).abs() < 5e-3);
+    assert_abs_diff_eq!(
+        tip_load_elastica(1.0).unwrap().x_over_l,
+        0.302,
+        epsilon = 5e-4
+    );
+    assert_abs_diff_eq!(
+        tip_load_elastica(10.0).unwrap().x_over_l,
+        0.81,
+        epsilon = 5e-3
+    );
 }

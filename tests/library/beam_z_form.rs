@@ -1,6 +1,7 @@
 //! The paper's z form of Eq (63) with the tip by Eqs (71)–(72), against the
 //! arc-length elastica; Eq (70) against Eq (71).
 
+use approx::assert_abs_diff_eq;
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::z_form::omega_at_length;
 use ipmc3d::beam::{
@@ -34,7 +35,7 @@ fn z_form_agrees_with_arc_length_varying_moment() {
                 "{} {m0_kl}: {dx:e} {dz:e}",
                 coord.name()
             );
-            assert!((a.tip_theta - z.tip_theta).abs() < 1e-9);
+            assert_abs_diff_eq!(a.tip_theta, z.tip_theta, epsilon = 1e-9);
         }
     }
 }
@@ -70,7 +71,7 @@ fn eq70_vs_eq71_gap_grows_with_deflection() {
         let exact70 = (1.0 - (1.0 - kl * kl).sqrt()) / kl;
         let gap = (w70 - z.tip_x) / z.tip_x;
         eprintln!("kL = {kl}: Eq71 δ/L = {:.6} (exact {x71:.6}), Eq70 ω(L)/L = {w70:.6}, relative gap {gap:.3e}", z.tip_x);
-        assert!((z.tip_x - x71).abs() < 1e-11);
+        assert_abs_diff_eq!(z.tip_x, x71, epsilon = 1e-11);
         assert!(
             (w70 - exact70).abs() < 1e-9 * exact70.max(1e-3),
             "kL {kl}: {w70} vs {exact70}"

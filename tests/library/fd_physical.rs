@@ -1,6 +1,7 @@
 //! Physical boundary family at Table 1 values: the 1D Debye steady state
 //! and discrete charge conservation.
 
+use approx::assert_abs_diff_eq;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::laplacian::integral;
 use ipmc3d::fd::{
@@ -242,7 +243,7 @@ fn physical_block_solve_satisfies_discrete_equations() {
     // Electrode values: +V/2·A(z) at x = +h with A(L) = a_L.
     let (_, ny, nz) = g.shape();
     let want = 0.5 * 2.3 * p.a_l.at(2.3);
-    assert!((phi[[nx - 1, ny / 2, nz - 1]] - want).abs() < 1e-12);
+    assert_abs_diff_eq!(phi[[nx - 1, ny / 2, nz - 1]], want, epsilon = 1e-12);
 }
 
 /// Temporal order of every scheme on the stiff physical family (Table 1,

@@ -3,6 +3,7 @@
 //! exact parity structure of the x Gram matrix.
 
 use crate::series_common;
+use approx::assert_abs_diff_eq;
 
 use std::f64::consts::PI;
 
@@ -121,7 +122,11 @@ fn gram_matrix_parity_structure_exact() {
         }
     }
     // the largest coupling, X_1 with X_2: (2h/π)(1 + 1/3) = 8h/(3π) ≈ 0.849 h
-    assert!((max_off_diagonal_ratio(&g) - 8.0 / (3.0 * PI)).abs() < 1e-15);
+    assert_abs_diff_eq!(
+        max_off_diagonal_ratio(&g),
+        8.0 / (3.0 * PI),
+        epsilon = 1e-15
+    );
     for (b, half) in [(SineBasis::y(W, n), 0.5 * W), (SineBasis::z(L, n), 0.5 * L)] {
         let g = gram_matrix(&b);
         assert_eq!(max_off_diagonal_ratio(&g), 0.0);

@@ -3,6 +3,7 @@
 //! decades, FD against exact within the scene's limit, the exact low-frequency
 //! limit R0 + 1/(iωC), the model's −90° phase, and the report's exact keys.
 
+use approx::assert_abs_diff_eq;
 use std::collections::BTreeSet;
 use std::sync::OnceLock;
 
@@ -72,7 +73,11 @@ fn frequency_fd_matches_exact_within_scene_limit() {
             "{}",
             e.f_hz
         );
-        assert!((fd.z_phase_deg - e.z_phase_deg).abs() <= limit.to_degrees() + 1e-12);
+        assert_abs_diff_eq!(
+            fd.z_phase_deg,
+            e.z_phase_deg,
+            epsilon = limit.to_degrees() + 1e-12
+        );
     }
 }
 

@@ -6,6 +6,7 @@
 //! min C⁺ 3.7e-47 mol/m³, equilibrium rel 5.8e-6, linear C⁺ < 0 above 50.5 mV.
 
 use crate::reliability_common::{check_value, fresh_dir, root};
+use approx::assert_abs_diff_eq;
 use approx::assert_relative_eq;
 
 use ipmc3d_verify::scene::{load_scene, run_scene};
@@ -53,7 +54,7 @@ fn linearisation_default_scene_rows_keys_ratio_rate_positivity() {
         .find(|row| (row["V"].as_f64().unwrap() - 2.3).abs() < 1e-12)
         .unwrap();
     let q = row["q_nonlinear"].as_f64().unwrap() / row["q_linear"].as_f64().unwrap();
-    assert!((q / ratio - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(q / ratio, 1.0, epsilon = 1e-12);
     let rate = check_value(&r, "linearisation_small_v_rate");
     // README quotes 2.00 (observed 1.99990): pinned to 1 %.
     assert_relative_eq!(rate, 2.0, max_relative = 0.01);

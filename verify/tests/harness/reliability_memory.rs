@@ -8,6 +8,7 @@
 //! N = 128 on 128³ points, estimate 158 MiB, peak 119 MiB — conservative by
 //! 1.3–1.9×.
 
+use approx::assert_abs_diff_eq;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -105,7 +106,7 @@ fn memory_estimate_fd_counts_snapshots_and_pcg() {
     let (snap, _) = memory_estimate(&scene(many));
     // 100 more snapshots of φ and ψ: 200 arrays of 65³ f64 ≈ 419 MiB more.
     let per_array = 8.0 * 65f64.powi(3);
-    assert!(((snap - plain) / per_array - 200.0).abs() < 1e-9);
+    assert_abs_diff_eq!((snap - plain) / per_array, 200.0, epsilon = 1e-9);
     // PCG serves the verification family only (the physical family with a
     // PCG solver is refused at load, see bad_scenes/physical_with_pcg).
     let mut direct = base;
@@ -116,5 +117,5 @@ fn memory_estimate_fd_counts_snapshots_and_pcg() {
     pcg["fd"]["solver"] = json!({"pcg": {"preconditioner": "line", "tol": 1e-10, "max_iter": 100}});
     let (with_pcg, _) = memory_estimate(&scene(pcg));
     // The assembled 7-point matrix (value + index) and 4 PCG vectors.
-    assert!(((with_pcg - separable) / per_array - 18.0).abs() < 1e-9);
+    assert_abs_diff_eq!((with_pcg - separable) / per_array, 18.0, epsilon = 1e-9);
 }

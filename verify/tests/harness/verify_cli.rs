@@ -1,5 +1,6 @@
 //! The `verify` binary end to end: scene files, reports, plots, exit codes.
 
+use approx::assert_abs_diff_eq;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -172,7 +173,7 @@ fn verify_quick_default_set_passes() {
     }
     // The U1-only model solves Eq (16): the FD converges to it at second order.
     let u1 = report(&out_dir, "u1-vs-fd");
-    assert!((check_value(&u1, "fd_model_order_max") - 2.0).abs() < 0.15);
+    assert_abs_diff_eq!(check_value(&u1, "fd_model_order_max"), 2.0, epsilon = 0.15);
     std::fs::remove_dir_all(&out_dir).unwrap();
 }
 
