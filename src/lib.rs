@@ -40,6 +40,7 @@ pub mod error;
 pub mod exact;
 pub mod fd;
 pub mod field;
+pub mod fit;
 pub mod linalg;
 pub mod mesh;
 pub mod model;

@@ -86,38 +86,18 @@ fn c(re: f64) -> C64 {
     C64::new(re, 0.0)
 }
 
-/// The discrete frequency response of the 1D physical family on `axis`
-/// (nodes on \[−h, h\] of `p`) at Laplace variable `s` (Re s ≥ 0, s ≠ 0).
-///
-/// ```
-/// use ipmc3d::exact::{ElectrodeProfile, ExactSolution, ModeCounts};
-/// use ipmc3d::fd::frequency::physical_1d_response;
-/// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
-/// use ipmc3d::params::Params;
-/// let p = Params::default();
-/// let sp = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-9) };
-/// let axis = Axis::new("x", -p.h, p.h, 2000, sp).unwrap();
-/// let s = nalgebra::Complex::new(0.0, 2.0 * std::f64::consts::PI); // 1 Hz
-/// let z_fd = physical_1d_response(&axis, &p, s).unwrap().impedance(p.w * p.l);
-/// let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
-/// let z_ex = ex.impedance(s).unwrap();
-/// assert!((z_fd - z_ex).norm() / z_ex.norm() < 1e-3);
-/// ```
-pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1d> {
+/// Solves (s I − f)(ψ̂, φ̂) = (r, 0) of the 1D physical family on `axis`:
+/// ψ rows forced by `r_psi` (per node), φ̂ = `g` = (φ̂_0, φ̂_n) on the electrodes.
+/// Returns the nodal (ψ̂, a²φ̂) pairs.
+fn solve_1d(
+    axis: &Axis,
+    p: &Params,
+    s: C64,
+    r_psi: &[C64],
+    g: (C64, C64),
+) -> Result<Vec<[C64; 2]>> {
     let dv = p.derived()?;
-    let xs = axis.nodes();
-    let n = xs.len();
-    let eps = 1e-9 * p.h;
-    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
-        return Err(Error::invalid(
-            "axis",
-            format!("{} nodes on [{:e}, {:e}]", n, xs[0], xs[n - 1]),
-            "≥ 3 nodes spanning [−h, h] of the parameters",
-        ));
-    }
-    if !(s.re.is_finite() && s.im.is_finite() && s.re >= 0.0 && s.norm() > 0.0) {
-        return Err(Error::invalid("s", s, "finite, Re s ≥ 0, s ≠ 0"));
-    }
+    let n = axis.nodes().len();
     let (d, k, a2) = (p.d, dv.k, dv.a * dv.a);
     let kd = d * a2 - k;
     let (lo, up) = (axis.lower(), axis.upper());
@@ -133,8 +113,8 @@ pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1
             let w = if i == 0 { up[0] } else { lo[n - 1] };
             b_blk[i] = [[s + c(d * w - kd), c(-d * w)], [zero, one]];
             let off = [[c(-d * w), c(d * w)], [zero, zero]];
-            let g = if i == 0 { -0.5 } else { 0.5 };
-            r[i] = [zero, c(a2 * g)];
+            let gi = if i == 0 { g.0 } else { g.1 };
+            r[i] = [r_psi[i], gi * a2];
             if i == 0 {
                 c_blk[i] = off;
             } else {
@@ -145,6 +125,7 @@ pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1
             b_blk[i] = [[s + c(k + d * (l + u)), zero], [c(-a2), c(-(l + u))]];
             a_blk[i] = [[c(-d * l), zero], [zero, c(l)]];
             c_blk[i] = [[c(-d * u), zero], [zero, c(u)]];
+            r[i] = [r_psi[i], zero];
         }
     }
     let singular = || Error::NonFinite {
@@ -178,6 +159,45 @@ pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1
         let cu = mulv(&cp[i], u[i + 1]);
         u[i] = [rp[i][0] - cu[0], rp[i][1] - cu[1]];
     }
+    Ok(u)
+}
+
+/// The discrete frequency response of the 1D physical family on `axis`
+/// (nodes on \[−h, h\] of `p`) at Laplace variable `s` (Re s ≥ 0, s ≠ 0).
+///
+/// ```
+/// use ipmc3d::exact::{ElectrodeProfile, ExactSolution, ModeCounts};
+/// use ipmc3d::fd::frequency::physical_1d_response;
+/// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+/// use ipmc3d::params::Params;
+/// let p = Params::default();
+/// let sp = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-9) };
+/// let axis = Axis::new("x", -p.h, p.h, 2000, sp).unwrap();
+/// let s = nalgebra::Complex::new(0.0, 2.0 * std::f64::consts::PI); // 1 Hz
+/// let z_fd = physical_1d_response(&axis, &p, s).unwrap().impedance(p.w * p.l);
+/// let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 }).unwrap();
+/// let z_ex = ex.impedance(s).unwrap();
+/// assert!((z_fd - z_ex).norm() / z_ex.norm() < 1e-3);
+/// ```
+pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1d> {
+    let dv = p.derived()?;
+    let xs = axis.nodes();
+    let n = xs.len();
+    let eps = 1e-9 * p.h;
+    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
+        return Err(Error::invalid(
+            "axis",
+            format!("{} nodes on [{:e}, {:e}]", n, xs[0], xs[n - 1]),
+            "≥ 3 nodes spanning [−h, h] of the parameters",
+        ));
+    }
+    if !(s.re.is_finite() && s.im.is_finite() && s.re >= 0.0 && s.norm() > 0.0) {
+        return Err(Error::invalid("s", s, "finite, Re s ≥ 0, s ≠ 0"));
+    }
+    let zero = C64::default();
+    let u = solve_1d(axis, p, s, &vec![zero; n], (c(-0.5), c(0.5)))?;
+    let a2 = dv.a * dv.a;
+    let lo = axis.lower();
     let psi: Vec<C64> = u.iter().map(|v| v[0]).collect();
     let phi: Vec<C64> = u.iter().map(|v| v[1] / a2).collect();
     let last = n - 1;
@@ -203,5 +223,93 @@ pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1
         x_moment,
         psi,
         phi,
+    })
+}
+
+/// The slowest decaying eigenvalue of the discrete 1D physical family: the
+/// double-layer charging pole.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChargingPole {
+    /// The eigenvalue s* < 0 \[1/s\].
+    pub s: f64,
+    /// The charging time τ = −1/s* \[s\].
+    pub tau: f64,
+    /// Inverse iterations used.
+    pub iterations: usize,
+}
+
+/// The slowest decaying eigenvalue of the semi-discrete 1D physical family
+/// on `axis` (ψ_t = f(ψ, φ) with the Poisson rows as constraints and φ = 0
+/// on the electrodes): the generalized problem s B u = A u, B = diag(1 on
+/// the ψ rows, 0 on the Poisson rows), by shifted inverse iteration.
+///
+/// ```text
+/// (σ I − f) w_k = (v_k, 0)         (the block solve of `physical_1d_response` at s = σ)
+/// w_k → v/(σ − s*)  ⇒  s* = σ − ⟨v_k, v_k⟩/⟨w_k, v_k⟩,   v_{k+1} = w_k/‖w_k‖
+/// ```
+///
+/// Shift σ = −1/τ_RC with τ_RC = h a coth(a h)/K (= R_bulk·C of the exact
+/// solution, within 1/(2ah) of the pole), start vector ψ = x (odd): the
+/// family also has the eigenvalue 0 (the conserved total charge, an even
+/// mode), which an odd start and a shift next to s* both suppress. The next
+/// eigenvalues lie beyond −K (≈ 1/K = 28 µs at Table 1), so each iteration
+/// gains a factor |σ − s*|/|σ| ≈ 1e-4: a few iterations reach round-off.
+///
+/// ```
+/// use ipmc3d::fd::frequency::slowest_pole_1d;
+/// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+/// use ipmc3d::params::Params;
+/// let p = Params::default();
+/// let sp = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-9) };
+/// let axis = Axis::new("x", -p.h, p.h, 2000, sp).unwrap();
+/// let pole = slowest_pole_1d(&axis, &p).unwrap();
+/// assert!((pole.tau - 0.1475683).abs() < 1e-4, "{}", pole.tau); // exact::charging_time
+/// ```
+pub fn slowest_pole_1d(axis: &Axis, p: &Params) -> Result<ChargingPole> {
+    let dv = p.derived()?;
+    let xs = axis.nodes();
+    let n = xs.len();
+    let eps = 1e-9 * p.h;
+    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
+        return Err(Error::invalid(
+            "axis",
+            format!("{} nodes on [{:e}, {:e}]", n, xs[0], xs[n - 1]),
+            "≥ 3 nodes spanning [−h, h] of the parameters",
+        ));
+    }
+    let ah = dv.a * p.h;
+    let tau_rc = ah / ah.tanh() / dv.k;
+    let sigma = -1.0 / tau_rc;
+    let zero = C64::default();
+    let mut v: Vec<C64> = xs.iter().map(|&x| c(x / p.h)).collect();
+    let mut s_est = sigma;
+    for it in 1..=50 {
+        let w = solve_1d(axis, p, c(sigma), &v, (zero, zero))?;
+        let wv: f64 = w.iter().zip(&v).map(|(a, b)| a[0].re * b.re).sum();
+        let vv: f64 = v.iter().map(|b| b.re * b.re).sum();
+        let s_new = sigma - vv / wv;
+        let norm = w.iter().map(|a| a[0].re * a[0].re).sum::<f64>().sqrt();
+        if !(s_new.is_finite() && norm.is_finite() && norm > 0.0) {
+            return Err(Error::NonFinite {
+                stage: "fd.frequency".into(),
+                quantity: "inverse iteration for the charging pole".into(),
+                value: s_new,
+            });
+        }
+        v = w.iter().map(|a| c(a[0].re / norm)).collect();
+        let done = (s_new - s_est).abs() <= 1e-14 * s_new.abs();
+        s_est = s_new;
+        if done && it > 1 {
+            return Ok(ChargingPole {
+                s: s_est,
+                tau: -1.0 / s_est,
+                iterations: it,
+            });
+        }
+    }
+    Err(Error::NonFinite {
+        stage: "fd.frequency".into(),
+        quantity: "charging pole: inverse iteration did not settle in 50 iterations".into(),
+        value: s_est,
     })
 }
