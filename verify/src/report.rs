@@ -275,6 +275,10 @@ pub struct Report {
     /// The `frequency` stage's rows (absent when empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub frequency_response: Vec<FrequencyRow>,
+    /// The fd stage's gap decomposition rows `{step, changed, phi_diff_max,
+    /// tip_amplitude_ratio, tip_phase_lag_deg, share_…}` (absent when empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gap_decomposition: Vec<serde_json::Value>,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.
@@ -359,6 +363,16 @@ impl Report {
     pub fn set_linearisation<T: Serialize>(&mut self, rows: &[T]) -> Result<()> {
         let v = checked_value("linearisation", "linearisation", rows)?;
         self.linearisation = match v {
+            serde_json::Value::Array(a) => a,
+            other => vec![other],
+        };
+        Ok(())
+    }
+
+    /// Records the gap decomposition rows (non-finite numbers refused).
+    pub fn set_gap_decomposition<T: Serialize>(&mut self, rows: &[T]) -> Result<()> {
+        let v = checked_value("fd", "gap_decomposition", rows)?;
+        self.gap_decomposition = match v {
             serde_json::Value::Array(a) => a,
             other => vec![other],
         };

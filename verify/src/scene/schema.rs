@@ -126,6 +126,39 @@ pub enum FdBoundary {
     Physical,
 }
 
+/// The scene key `fd.electrode`: the potential the physical family holds on
+/// the electrode planes x = ±h.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FdElectrode {
+    /// ±V_I(t)/2·A(z), A linear from 1 at z = 0 to a_L(V_I) at z = L \[paper Eq (19)\].
+    Linear,
+    /// ±V_I(t)/2.
+    #[default]
+    Uniform,
+    /// The closed form's own electrode trace φ_model(±h, y, z, t) for the
+    /// scene's `model` readings and input.
+    Model,
+}
+
+impl FdElectrode {
+    /// Every value, in the order the gap decomposition walks them.
+    pub const ALL: [FdElectrode; 3] = [
+        FdElectrode::Model,
+        FdElectrode::Uniform,
+        FdElectrode::Linear,
+    ];
+
+    /// The JSON spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            FdElectrode::Linear => "linear",
+            FdElectrode::Uniform => "uniform",
+            FdElectrode::Model => "model",
+        }
+    }
+}
+
 /// Per-axis node distribution of the FD grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -171,8 +204,11 @@ pub struct FdConfig {
     pub output_times: Vec<f64>,
     /// Linear solver of the verification family.
     pub solver: SolverChoice,
-    /// Physical family: attenuate the electrode voltage along z to a_L at z = L.
-    pub attenuate: bool,
+    /// Physical family: the potential held on the electrodes x = ±h.
+    pub electrode: FdElectrode,
+    /// Physical family: run the chain of comparisons that takes the
+    /// model–FD gap apart (`scene/fd/gap.rs`) instead of the per-input runs.
+    pub gap_decomposition: bool,
     /// Physical family: the inputs to run (empty = the scene's input).
     pub inputs: Vec<VoltageInput>,
     /// Also run a manufactured solution on the same grids (the FD's own order check).
@@ -191,7 +227,8 @@ impl Default for FdConfig {
             t_end: 1e-2,
             output_times: Vec::new(),
             solver: SolverChoice::Separable,
-            attenuate: false,
+            electrode: FdElectrode::Uniform,
+            gap_decomposition: false,
             inputs: Vec::new(),
             manufactured: true,
         }

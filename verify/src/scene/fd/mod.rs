@@ -8,6 +8,7 @@
 //! what both share is in [`common`].
 
 mod common;
+mod gap;
 mod physical;
 mod verification;
 
@@ -25,6 +26,10 @@ pub const CHECKS: &[&str] = &[
     "fd_model_error_*",
     "fd_charge_drift",
     "fd_tip_gap_*",
+    "fd_tip_amplitude_ratio_*",
+    "fd_tip_phase_lag_deg_*",
+    "fd_rc_time_*",
+    "fd_gap_*",
 ];
 
 /// Runs the stage.
@@ -34,6 +39,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     model_probes(ctx, &model)?;
     match s.fd.boundary {
         FdBoundary::Verification => verification::run(ctx, &model),
+        FdBoundary::Physical if s.fd.gap_decomposition => gap::run(ctx, &model),
         FdBoundary::Physical => physical::run(ctx, &model),
     }
 }

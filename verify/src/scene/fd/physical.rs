@@ -9,6 +9,7 @@ use super::common::error_maps as fd_error_maps;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
+use crate::scene::schema::FdElectrode;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::fd::{diagnostics, integrate, BoundaryFamily, ElectrodeProfile, Grid};
 use ipmc3d::model::potential::Model;
@@ -29,7 +30,14 @@ pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f6
 }
 
 /// The elastica tip for a tabulated moment, or `None` (with the reason recorded) if refused.
-fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) -> Option<f64> {
+pub(super) fn tip(
+    ctx: &mut Ctx,
+    beam: &Beam,
+    zs: &[f64],
+    m: Vec<f64>,
+    what: &str,
+    t: f64,
+) -> Option<f64> {
     let tol = Tolerance::new(ctx.scene.beam.tolerance).ok()?;
     let r = Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural)
         .and_then(|table| solve_arc_length(beam, &table, ctx.scene.beam.coordinate, &tol));
@@ -80,12 +88,12 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             p,
             BoundaryFamily::Physical {
                 input: *input,
-                electrodes: if fd.attenuate {
-                    ElectrodeProfile::Linear
-                } else {
-                    ElectrodeProfile::Uniform
+                electrodes: match fd.electrode {
+                    FdElectrode::Linear => ElectrodeProfile::Linear,
+                    FdElectrode::Uniform => ElectrodeProfile::Uniform,
+                    FdElectrode::Model => ElectrodeProfile::Model,
                 },
-                electrode_field: None,
+                electrode_field: Some(&model),
             },
             o,
         )?;

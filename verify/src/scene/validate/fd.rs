@@ -10,6 +10,8 @@ use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
 use crate::scene::schema::{FdBoundary, Scene, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::params::Attenuation;
+use ipmc3d::signal::VoltageInput;
 
 /// The dt refinement factor of level `i`: the level's x cells over the
 /// coarsest level's (≥ 1), when `refine_dt`.
@@ -104,6 +106,9 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
             "the physical family solves each stage with the monolithic separable block solver: allowed \"separable\"".into(),
         ));
     }
+    if fd.gap_decomposition {
+        gap_checks(file, s)?;
+    }
     for (i, g) in fd.grids.iter().enumerate() {
         Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
             .map_err(|e| grid_error(file, i, *g, e))?;
@@ -160,4 +165,45 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
         });
     }
     Ok(plan)
+}
+
+/// What the gap decomposition (`scene/fd/gap.rs`) needs: the physical
+/// family, a sine input (it fits sinusoids) run over at least two periods
+/// (the fit uses the whole periods after the first), and a constant a_L (the
+/// quasi-static row scales one steady state with V_I(t)).
+fn gap_checks(file: &Path, s: &Scene) -> Result<()> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return Err(err(
+            "fd.gap_decomposition",
+            "true needs the physical family: allowed with boundary = \"physical\"".into(),
+        ));
+    }
+    let VoltageInput::Sine { frequency, .. } = s.input else {
+        return Err(err(
+            "input.kind",
+            format!(
+                "\"{}\" with fd.gap_decomposition: allowed \"sine\" (the decomposition fits sinusoids to the tip)",
+                s.input.kind_name()
+            ),
+        ));
+    };
+    if fd.t_end < 2.0 / frequency * (1.0 - 1e-12) {
+        return Err(err(
+            "fd.t_end",
+            format!(
+                "{} s with fd.gap_decomposition: allowed >= 2 periods of the input = {} s (the fit uses the whole periods after the first)",
+                fd.t_end,
+                2.0 / frequency
+            ),
+        ));
+    }
+    if !matches!(s.params.a_l, Attenuation::Constant(_)) {
+        return Err(err(
+            "params.a_L",
+            "a voltage-dependent a_L with fd.gap_decomposition: allowed a constant a_L (the quasi-static row scales one steady state with V_I(t))".into(),
+        ));
+    }
+    Ok(())
 }
