@@ -164,7 +164,9 @@ fn stage_solves(c: &mut Criterion) {
             };
             let fam = BoundaryFamily::Physical {
                 input: VoltageInput::Constant { value: 1.0 },
-                electrodes: ElectrodeProfile::Linear,
+                electrodes: ElectrodeProfile::Linear {
+                    a_l: p.a_l.at(1.0),
+                },
         electrode_field: None,
             };
             let t_phys = best(2, || {

@@ -36,6 +36,7 @@
 
 pub mod beam;
 pub mod convergence;
+pub mod electrode;
 pub mod error;
 pub mod exact;
 pub mod fd;

@@ -15,66 +15,14 @@
 //! 2R_s/W and the membrane has the shunt admittance W·Y_a(s), where Y_a is
 //! the exact 1D (q = 0) admittance per area of [`super::ExactSolution::admittance_per_area`].
 
-use serde::{Deserialize, Serialize};
-
 use super::kernel::{Kernel, Physics};
 use super::ratios::{tanhc, C64};
 use crate::error::{Error, Result};
-use crate::model::reading::ZFactorReading;
 use crate::model::u1::U1;
 use crate::params::Params;
 use crate::quadrature::Rule;
 
-/// The electrode voltage profile: φ(±h, y, z) = ±V_I(t)/2 · E(y, z).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ElectrodeProfile {
-    /// E = 1 (ideal electrodes; the FD's `attenuate: false`).
-    Uniform,
-    /// E = 1 + (a_l − 1) z/L (the FD's `attenuate: true` with a_L = a_l).
-    Linear {
-        /// a_L: the fraction of the clamp voltage at the tip z = L.
-        a_l: f64,
-    },
-    /// E = Y(y)·Z(z), the y- and z-factors of the closed-form U1 \[paper Eq (21)\]
-    /// at input voltage `volts` (a_L and α̂3 depend on it).
-    Model {
-        /// Reading of the printed z-factor.
-        reading: ZFactorReading,
-        /// V_I at which a_L(V_I) is taken \[V\].
-        volts: f64,
-    },
-    /// Electrodes of finite sheet resistance driven at z = 0: distributed RC line.
-    SheetResistance {
-        /// Sheet resistance of each electrode R_s \[Ω/□\].
-        ohm_per_square: f64,
-    },
-}
-
-impl ElectrodeProfile {
-    /// One of each kind with representative values, for tests and benches to iterate.
-    pub const ALL: [ElectrodeProfile; 4] = [
-        ElectrodeProfile::Uniform,
-        ElectrodeProfile::Linear { a_l: 0.5 },
-        ElectrodeProfile::Model {
-            reading: ZFactorReading::CornerConsistent,
-            volts: 1.0,
-        },
-        ElectrodeProfile::SheetResistance {
-            ohm_per_square: 1.0,
-        },
-    ];
-
-    /// Stable name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            ElectrodeProfile::Uniform => "uniform",
-            ElectrodeProfile::Linear { .. } => "linear",
-            ElectrodeProfile::Model { .. } => "model",
-            ElectrodeProfile::SheetResistance { .. } => "sheet_resistance",
-        }
-    }
-}
+pub use crate::electrode::ElectrodeProfile;
 
 /// Coefficients prepared for evaluation.
 #[derive(Debug, Clone)]

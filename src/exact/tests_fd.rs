@@ -8,7 +8,6 @@
 
 use super::*;
 use crate::fd::manufactured::Mms;
-use crate::fd::ElectrodeProfile as FdElectrodes;
 use crate::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
@@ -44,9 +43,9 @@ fn fd_steady(p: &Params, g: &Grid, attenuate: bool) -> ndarray::Array3<f64> {
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
         electrodes: if attenuate {
-            FdElectrodes::Linear
+            ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }
         } else {
-            FdElectrodes::Uniform
+            ElectrodeProfile::Uniform
         },
         electrode_field: None,
     };
@@ -132,7 +131,7 @@ fn fd_vs_exact_1d_transient_converges() {
             };
             let fam = BoundaryFamily::Physical {
                 input: v,
-                electrodes: FdElectrodes::Uniform,
+                electrodes: ElectrodeProfile::Uniform,
                 electrode_field: None,
             };
             let s = integrate(&g, &p, fam, &o).unwrap();

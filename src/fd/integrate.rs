@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use ndarray::Array3;
+use ndarray::{Array2, Array3};
 use serde::{Deserialize, Serialize};
 
 use super::interpolate::trilinear;
@@ -12,8 +12,10 @@ use super::scheme::step;
 use super::stepper::{Problem, State};
 use super::verification::Verification;
 use super::Grid;
+pub use crate::electrode::ElectrodeProfile;
 use crate::error::{Error, Result};
 use crate::field::Field;
+use crate::model::u1::U1;
 use crate::params::Params;
 use crate::signal::VoltageInput;
 
@@ -31,44 +33,18 @@ pub enum BoundaryFamily<'a> {
     Physical {
         /// V_I(t).
         input: VoltageInput,
-        /// The potential on the electrode planes.
+        /// The potential on the electrode planes, ±V_I(t)/2·E(y, z): the
+        /// profile type the exact engine uses too. `Uniform`, `Linear{a_l}`
+        /// (fixed a_l) and `Model{reading, volts}` (E = Y(y)Z(z) of U1 at
+        /// V_I = volts) are evaluated on the electrode nodes once;
+        /// `SheetResistance` (a frequency-domain line) is refused.
         electrodes: ElectrodeProfile,
-        /// The field whose trace φ(±h, y, z, t) the electrodes hold when
-        /// `electrodes` is [`ElectrodeProfile::Model`] (e.g. the closed-form
-        /// model, for like-for-like comparisons); ignored otherwise.
+        /// With `electrodes` = [`ElectrodeProfile::Model`]: the field whose
+        /// trace φ(±h, y, z, t) the electrodes hold instead (e.g. the
+        /// closed-form model with its own input, U2 included, for
+        /// like-for-like comparisons). Ignored for the other profiles.
         electrode_field: Option<&'a dyn Field>,
     },
-}
-
-/// The potential held on the electrode planes x = ±h of the physical family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ElectrodeProfile {
-    /// ±V_I(t)/2.
-    #[default]
-    Uniform,
-    /// ±V_I(t)/2·A(z), A linear from 1 at z = 0 to a_L(V_I) at z = L \[paper Eq (19)\].
-    Linear,
-    /// The trace φ(±h, y, z, t) of a given field (`electrode_field`).
-    Model,
-}
-
-impl ElectrodeProfile {
-    /// Every profile.
-    pub const ALL: [ElectrodeProfile; 3] = [
-        ElectrodeProfile::Uniform,
-        ElectrodeProfile::Linear,
-        ElectrodeProfile::Model,
-    ];
-
-    /// Stable name.
-    pub fn name(self) -> &'static str {
-        match self {
-            ElectrodeProfile::Uniform => "uniform",
-            ElectrodeProfile::Linear => "linear",
-            ElectrodeProfile::Model => "model",
-        }
-    }
 }
 
 impl BoundaryFamily<'_> {
@@ -176,6 +152,36 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
     Ok(idx)
 }
 
+/// E(y_j, z_k) of a static electrode profile on the grid's electrode nodes.
+fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<Array2<f64>> {
+    let (ys, zs) = (grid.y.nodes(), grid.z.nodes());
+    let shape = (ys.len(), zs.len());
+    Ok(match profile {
+        ElectrodeProfile::Linear { a_l } => {
+            if !(a_l.is_finite() && a_l > 0.0) {
+                return Err(Error::invalid("electrodes.a_l", a_l, "finite and > 0"));
+            }
+            Array2::from_shape_fn(shape, |(_, k)| 1.0 + (a_l - 1.0) * zs[k] / p.l)
+        }
+        ElectrodeProfile::Model { reading, volts } => {
+            if !volts.is_finite() {
+                return Err(Error::invalid("electrodes.volts", volts, "a finite number"));
+            }
+            let u1 = U1::new(p, &p.derived()?, reading, volts)?;
+            let fy: Vec<f64> = ys
+                .iter()
+                .map(|&y| u1.y_factor(y).map(|f| f.0))
+                .collect::<Result<_>>()?;
+            let fz: Vec<f64> = zs
+                .iter()
+                .map(|&z| u1.z_factor(z).map(|f| f.0))
+                .collect::<Result<_>>()?;
+            Array2::from_shape_fn(shape, |(j, k)| fy[j] * fz[k])
+        }
+        ElectrodeProfile::Uniform | ElectrodeProfile::SheetResistance { .. } => Array2::ones(shape),
+    })
+}
+
 /// Integrates ψ_t = d∇²ψ − Kψ + s, ∇²φ = ψ \[paper Eq (16)\] on `grid` with
 /// the boundary family `family`, reporting fields and probes at the output times.
 ///
@@ -220,14 +226,15 @@ pub fn integrate(
             electrode_field,
         } => {
             let data = match (electrodes, electrode_field) {
-                (ElectrodeProfile::Uniform, _) => ElectrodeData::Uniform,
-                (ElectrodeProfile::Linear, _) => ElectrodeData::Linear(params.a_l, params.l),
-                (ElectrodeProfile::Model, Some(f)) => ElectrodeData::Field(f),
-                (ElectrodeProfile::Model, None) => return Err(Error::invalid(
-                    "electrode_field",
-                    "none",
-                    "a field whose trace φ(±h, y, z, t) the electrodes hold (electrodes = model)",
-                )),
+                (ElectrodeProfile::Model { .. }, Some(f)) => ElectrodeData::Field(f),
+                (ElectrodeProfile::SheetResistance { ohm_per_square }, _) => {
+                    return Err(Error::Unsupported {
+                        what: "electrodes = sheet_resistance with the physical FD family (ohm_per_square)".into(),
+                        value: ohm_per_square,
+                        allowed: "uniform, linear or model: the sheet-resistance line is solved in the frequency domain by ipmc3d::exact only".into(),
+                    })
+                }
+                (profile, _) => ElectrodeData::Static(static_profile(grid, params, profile)?),
             };
             Box::new(Physical::new(grid, params.d, dv.k, dv.a, input, data))
         }

@@ -2,7 +2,7 @@
 //! faces elsewhere \[paper Eq (19) for the electrode voltage\].
 //!
 //! ```text
-//! x = ±h:   φ = ±V_I(t)/2 · A(z)        A(z) = 1 or 1 + (a_L − 1) z/L
+//! x = ±h:   φ = ±V_I(t)/2 · E(y, z)     E of [`crate::electrode::ElectrodeProfile`] (or a field's trace)
 //!           ∂x(ψ − a²φ) = 0             (zero cation flux, J = (dκe/F)∇(ψ − a²φ))
 //! y, z faces: ∂nφ = 0, ∂nψ = 0
 //! ```
@@ -30,17 +30,13 @@ use super::{laplacian, Grid};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
 use crate::linalg::{solve_block2, transform_plane, transform_yz, AxisBc, Direction, Eigen1d};
-use crate::params::Attenuation;
 use crate::signal::VoltageInput;
 
 /// The electrode data of [`Physical`], resolved from
-/// [`super::ElectrodeProfile`] by the driver.
-#[derive(Clone, Copy)]
+/// [`crate::electrode::ElectrodeProfile`] by the driver.
 pub(crate) enum ElectrodeData<'a> {
-    /// ±V_I(t)/2.
-    Uniform,
-    /// ±V_I(t)/2·(1 + (a_L(V_I) − 1) z/L): the law a_L and the length L \[m\].
-    Linear(Attenuation, f64),
+    /// ±V_I(t)/2·E(y_j, z_k), E on the electrode nodes.
+    Static(Array2<f64>),
     /// φ(±h, y, z, t) of a field.
     Field(&'a dyn Field),
 }
@@ -88,14 +84,8 @@ impl<'a> Physical<'a> {
         let (nx, ny, nz) = self.grid.shape();
         let v = self.input.at(t);
         let (ys, zs) = (self.grid.y.nodes(), self.grid.z.nodes());
-        let q = match self.electrodes {
-            ElectrodeData::Uniform => {
-                Array2::from_shape_fn((ny, nz), |_| sign * 0.5 * v * 1.0 * self.a2)
-            }
-            ElectrodeData::Linear(law, l) => Array2::from_shape_fn((ny, nz), |(_, k)| {
-                let att = 1.0 + (law.at(v) - 1.0) * zs[k] / l;
-                sign * 0.5 * v * att * self.a2
-            }),
+        let q = match &self.electrodes {
+            ElectrodeData::Static(e) => e * (sign * 0.5 * v * self.a2),
             ElectrodeData::Field(f) => {
                 let x = self.grid.x.nodes()[if sign < 0.0 { 0 } else { nx - 1 }];
                 let mut q = Array2::zeros((ny, nz));

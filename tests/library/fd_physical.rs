@@ -7,6 +7,8 @@ use ipmc3d::fd::{
     integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
 };
 use ipmc3d::field::{Field, Point};
+use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -121,7 +123,7 @@ fn physical_charge_conserved_every_scheme() {
         };
         let fam = BoundaryFamily::Physical {
             input,
-            electrodes: ElectrodeProfile::Linear,
+            electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
             electrode_field: None,
         };
         let s = integrate(&g, &p, fam, &o).unwrap();
@@ -171,7 +173,7 @@ fn physical_big_grid_one_step_runs() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
-        electrodes: ElectrodeProfile::Linear,
+        electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
         electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
@@ -211,7 +213,7 @@ fn physical_block_solve_satisfies_discrete_equations() {
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 2.3 },
-        electrodes: ElectrodeProfile::Linear,
+        electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
         electrode_field: None,
     };
     let s = integrate(&g, &p, fam, &o).unwrap();
@@ -322,9 +324,12 @@ impl Field for HalfVoltage {
     }
 }
 
-/// `ElectrodeProfile::Model` reads the electrode data from the field: a field
-/// whose trace is ±V_I/2 reproduces the uniform profile bitwise; the linear
-/// profile differs (a_L ≠ 1); `Model` without a field is refused by key.
+/// `ElectrodeProfile::Model` with a field reads the electrode data from the
+/// field: a field whose trace is ±V_I/2 reproduces the uniform profile
+/// bitwise; the linear profile differs (a_L ≠ 1). Without a field, `Model`
+/// holds V_I/2·Y(y)Z(z) of U1 — the same profile type the exact engine
+/// takes — which equals the closed form's own trace (U2 = 0 here) to
+/// round-off (measured 0 to 1e-16 V); a sheet-resistance profile is refused.
 #[test]
 fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
     let p = Params::default();
@@ -350,17 +355,44 @@ fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
         };
         integrate(&g, &p, fam, &o)
     };
+    let model_profile = ElectrodeProfile::Model {
+        reading: ZFactorReading::CornerConsistent,
+        volts: 2.3,
+    };
     let uni = run(ElectrodeProfile::Uniform, None).unwrap();
-    let model = run(ElectrodeProfile::Model, Some(&trace)).unwrap();
-    let lin = run(ElectrodeProfile::Linear, None).unwrap();
+    let model = run(model_profile, Some(&trace)).unwrap();
+    let lin = run(ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }, None).unwrap();
     assert!(uni.phi[0] == model.phi[0] && uni.psi[0] == model.psi[0]);
     let gap = (&uni.phi[0] - &lin.phi[0])
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
     println!("max |φ_uniform − φ_linear| = {gap:e} V");
     assert!(gap > 1e-3, "{gap:e}");
-    let e = run(ElectrodeProfile::Model, None).unwrap_err().to_string();
-    assert!(e.contains("electrode_field"), "{e}");
+    let closed = Model::new(
+        &p,
+        input,
+        ModelOptions {
+            z_factor: ZFactorReading::CornerConsistent,
+            ..ModelOptions::default()
+        },
+    )
+    .unwrap();
+    let by_profile = run(model_profile, None).unwrap();
+    let by_trace = run(model_profile, Some(&closed)).unwrap();
+    let d = (&by_profile.phi[0] - &by_trace.phi[0])
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("max |φ(Y·Z profile) − φ(closed-form trace)| = {d:e} V");
+    assert!(d <= 1e-12, "{d:e}");
+    let e = run(
+        ElectrodeProfile::SheetResistance {
+            ohm_per_square: 1.0,
+        },
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("sheet_resistance"), "{e}");
 }
 
 /// Successive differences max |φ_dt − φ_dt/2| at t_end on a 1D-like physical

@@ -174,6 +174,11 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let model_tip = tips(ctx, &beam, &zs, model_m, "model", &times);
     let model_fit = fit_sinusoid(&times, &model_tip, frequency)?;
 
+    // The model's trace is held through the field (`electrode_field`).
+    let model_profile = ElectrodeProfile::Model {
+        reading: s.model.z_factor,
+        volts: amplitude,
+    };
     // Row 1: the quasi-static FD (steady state with the model's trace at V0, scaled).
     let v0 = amplitude;
     let model_c = Model::new(p, VoltageInput::Constant { value: v0 }, s.model)?;
@@ -196,7 +201,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         p,
         BoundaryFamily::Physical {
             input: VoltageInput::Constant { value: v0 },
-            electrodes: ElectrodeProfile::Model,
+            electrodes: model_profile,
             electrode_field: Some(&model_c),
         },
         // Backward Euler with dt = 0.5 s ≈ 3.4τ: each step leaves 1/(1 + dt/τ)
@@ -247,9 +252,15 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         let tip = tips(ctx, &beam, &zs, m, what, &times);
         Ok(Trace { phi: sol.phi, tip })
     };
-    let dynamic = run_fd(ctx, ElectrodeProfile::Model, "fd_model")?;
+    let dynamic = run_fd(ctx, model_profile, "fd_model")?;
     let uniform = run_fd(ctx, ElectrodeProfile::Uniform, "fd_uniform")?;
-    let linear = run_fd(ctx, ElectrodeProfile::Linear, "fd_linear")?;
+    let linear = run_fd(
+        ctx,
+        ElectrodeProfile::Linear {
+            a_l: p.a_l.at(amplitude),
+        },
+        "fd_linear",
+    )?;
 
     // The charging time, two ways, and the exact engine's.
     let tau = charging_time(ctx, &grid)?;

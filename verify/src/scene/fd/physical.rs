@@ -89,9 +89,16 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             BoundaryFamily::Physical {
                 input: *input,
                 electrodes: match fd.electrode {
-                    FdElectrode::Linear => ElectrodeProfile::Linear,
+                    // a_L constant (checked at load).
+                    FdElectrode::Linear => ElectrodeProfile::Linear {
+                        a_l: p.a_l.at(input.peak()),
+                    },
                     FdElectrode::Uniform => ElectrodeProfile::Uniform,
-                    FdElectrode::Model => ElectrodeProfile::Model,
+                    // The trace of `model` (its own input, U2 included) is held.
+                    FdElectrode::Model => ElectrodeProfile::Model {
+                        reading: s.model.z_factor,
+                        volts: input.peak(),
+                    },
                 },
                 electrode_field: Some(&model),
             },

@@ -8,7 +8,7 @@ use super::{grid_error, under, MAX_STEPS};
 use crate::error::Result;
 use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
-use crate::scene::schema::{FdBoundary, Scene, Stage};
+use crate::scene::schema::{FdBoundary, FdElectrode, Scene, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
 use ipmc3d::params::Attenuation;
 use ipmc3d::signal::VoltageInput;
@@ -108,6 +108,15 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
     }
     if fd.gap_decomposition {
         gap_checks(file, s)?;
+    }
+    if fd.boundary == FdBoundary::Physical
+        && fd.electrode == FdElectrode::Linear
+        && !matches!(s.params.a_l, Attenuation::Constant(_))
+    {
+        return Err(err(
+            "fd.electrode",
+            "\"linear\" holds a fixed a_L, but params.a_L is voltage-dependent: allowed with a constant a_L (or use \"model\", whose trace follows a_L(V_I))".into(),
+        ));
     }
     for (i, g) in fd.grids.iter().enumerate() {
         Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
