@@ -36,10 +36,12 @@
 
 pub mod beam;
 pub mod convergence;
+pub mod electrode;
 pub mod error;
 pub mod exact;
 pub mod fd;
 pub mod field;
+pub mod fit;
 pub mod linalg;
 pub mod mesh;
 pub mod model;

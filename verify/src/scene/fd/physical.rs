@@ -9,6 +9,7 @@ use super::common::error_maps as fd_error_maps;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
+use crate::scene::schema::FdElectrode;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
 use ipmc3d::model::potential::Model;
@@ -29,7 +30,14 @@ pub fn fd_moment(model: &Model, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<f6
 }
 
 /// The elastica tip for a tabulated moment, or `None` (with the reason recorded) if refused.
-fn tip(ctx: &mut Ctx, beam: &Beam, zs: &[f64], m: Vec<f64>, what: &str, t: f64) -> Option<f64> {
+pub(super) fn tip(
+    ctx: &mut Ctx,
+    beam: &Beam,
+    zs: &[f64],
+    m: Vec<f64>,
+    what: &str,
+    t: f64,
+) -> Option<f64> {
     let tol = Tolerance::new(ctx.scene.beam.tolerance).ok()?;
     let r = Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural)
         .and_then(|table| solve_arc_length(beam, &table, ctx.scene.beam.coordinate, &tol));
@@ -80,12 +88,19 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             p,
             BoundaryFamily::Physical {
                 input: *input,
-                electrodes: if fd.attenuate {
-                    ElectrodeProfile::Linear
-                } else {
-                    ElectrodeProfile::Uniform
+                electrodes: match fd.electrode {
+                    // a_L constant (checked at load).
+                    FdElectrode::Linear => ElectrodeProfile::Linear {
+                        a_l: p.a_l.at(input.peak()),
+                    },
+                    FdElectrode::Uniform => ElectrodeProfile::Uniform,
+                    // The trace of `model` (its own input, U2 included) is held.
+                    FdElectrode::Model => ElectrodeProfile::Model {
+                        reading: s.model.z_factor,
+                        volts: input.peak(),
+                    },
                 },
-                electrode_field: None,
+                electrode_field: Some(&model),
             },
             o,
             &crate::interrupt::requested,
