@@ -12,16 +12,20 @@
 //! [`AxisBc::Dirichlet`] closure (boundary values lifted into r by the caller).
 //! Two implementations of [`LinearSolver`]: the exact separable direct solver
 //! [`Separable`] and preconditioned CG [`Pcg`] on the `sprs`-assembled,
-//! volume-weighted (hence symmetric) operator.
+//! volume-weighted (hence symmetric) operator. Beside them, restarted
+//! right-preconditioned [`gmres`] on closures, for the nonsymmetric Newton
+//! systems of the 3D PNP driver.
 
 pub mod assemble;
 mod eigen1d;
+mod gmres;
 mod parity;
 mod pcg;
 mod separable;
 mod tridiag;
 
 pub use eigen1d::{Direction, Eigen1d};
+pub use gmres::{dot, gmres, GmresInfo, GmresParams};
 pub use pcg::{Pcg, PcgParams, Preconditioner};
 pub use separable::{
     prolong_into, restrict, transform_plane, transform_x, transform_yz, Separable,

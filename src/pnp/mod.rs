@@ -74,11 +74,15 @@
 pub mod bernoulli;
 pub mod coupling;
 pub mod driver;
+pub mod driver3d;
 pub mod equilibrium;
+pub(crate) mod grid3d;
 pub mod linear;
 pub mod mesh;
 pub mod newton;
+pub mod newton3d;
 pub(crate) mod operator;
+pub(crate) mod precond3d;
 pub mod steady;
 pub mod stepper;
 pub mod sweep;
@@ -86,12 +90,14 @@ pub mod sweep;
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
+pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, Scheme3d};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
 pub use linear::{
     linear_c_plus_extremes, linear_charge, linear_dipole, linear_layer_thickness, linear_phi,
 };
 pub use mesh::{Mesh, Scales};
 pub use newton::NewtonOptions;
+pub use newton3d::KrylovStats;
 pub use stepper::StepStats;
 pub use sweep::{linearisation_sweep, sweep_axis, sweep_voltages, LinearisationRow, SweepPoint};
 

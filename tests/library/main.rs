@@ -15,6 +15,7 @@ mod fd_physical;
 mod fd_solvers;
 mod fd_stiffness;
 mod fd_time;
+mod pnp3d;
 mod series_common;
 mod series_derivatives;
 mod series_identities;

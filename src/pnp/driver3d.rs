@@ -1,0 +1,353 @@
+//! The 3D time-dependent driver on the box \[−h, h\] × \[0, W\] × \[0, L\]:
+//! electrodes x = ±h at ±V_I(t)/2·A(z) (uniform or linear attenuation,
+//! [`ElectrodeProfile`]), blocking; insulating y and z faces; C⁺ = C⁻ at
+//! t = 0 with ϕ solving Poisson for the electrode data at t = 0.
+//!
+//! Fixed-step time stepping with the schemes of [`Scheme3d`]: backward
+//! Euler (order 1) or TR-BDF2 with γ = 2 − √2 (order 2, both L-stable; the
+//! stage formulas of the 1D [`super::stepper`]). Every stage is one
+//! Newton–Krylov solve ([`super::newton3d`]).
+
+use super::grid3d::Mesh3;
+use super::mesh::Scales;
+use super::newton::NewtonOptions;
+use super::newton3d::{self, KrylovStats, Stage3};
+use super::precond3d::{Modes, Precond};
+use crate::error::{Error, Result};
+use crate::fd::ElectrodeProfile;
+use crate::linalg::GmresParams;
+use crate::mesh::Grid;
+use crate::params::{Attenuation, Params};
+use crate::signal::VoltageInput;
+
+const GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
+
+/// The time schemes of the 3D driver (a closed set).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme3d {
+    /// Backward Euler: order 1, L-stable; positivity proven for frozen ϕ (see [`crate::pnp`]).
+    BackwardEuler,
+    /// TR-BDF2, γ = 2 − √2: order 2, L-stable \[Bank1985\].
+    TrBdf2,
+}
+
+impl Scheme3d {
+    /// Every scheme.
+    pub const ALL: [Scheme3d; 2] = [Scheme3d::BackwardEuler, Scheme3d::TrBdf2];
+    /// Declared order.
+    pub fn order(self) -> usize {
+        match self {
+            Scheme3d::BackwardEuler => 1,
+            Scheme3d::TrBdf2 => 2,
+        }
+    }
+    /// Both are L-stable.
+    pub fn l_stable(self) -> bool {
+        true
+    }
+    /// Stable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme3d::BackwardEuler => "backward_euler",
+            Scheme3d::TrBdf2 => "tr_bdf2",
+        }
+    }
+}
+
+/// Solver settings of the 3D driver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options3d {
+    /// Newton settings per stage (as in 1D).
+    pub newton: NewtonOptions,
+    /// GMRES settings of each Newton correction.
+    pub krylov: GmresParams,
+}
+
+impl Default for Options3d {
+    /// The 1D Newton defaults; GMRES(30) to 1e-10 relative, 300 iterations.
+    fn default() -> Self {
+        Options3d {
+            newton: NewtonOptions::default(),
+            krylov: GmresParams::default(),
+        }
+    }
+}
+
+/// A 3D solution at one time, nondimensional, node order (i, j, k) with k fastest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field3d {
+    /// Time \[s\].
+    pub t: f64,
+    /// V_I(t) \[V\].
+    pub voltage: f64,
+    /// c = C⁺/C⁻.
+    pub c: Vec<f64>,
+    /// ϕ = φ/(RT/F).
+    pub phi: Vec<f64>,
+}
+
+/// Scalar outputs at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample3d {
+    /// Time \[s\].
+    pub t: f64,
+    /// Total charge on the electrode x = +h \[C\].
+    pub q_upper: f64,
+    /// min C⁺ \[mol/m³\].
+    pub c_plus_min: f64,
+    /// max C⁺ \[mol/m³\].
+    pub c_plus_max: f64,
+    /// Total cation number ∫C⁺ dV \[mol\] (trapezoid).
+    pub cation_number: f64,
+}
+
+/// A fixed-step run: one sample per step (the first at t = 0), the final field.
+#[derive(Debug, Clone)]
+pub struct Run3d {
+    /// Samples at t = 0, dt, 2dt, ….
+    pub samples: Vec<Sample3d>,
+    /// The field at the last time.
+    pub field: Field3d,
+    /// Newton–Krylov work.
+    pub stats: KrylovStats,
+}
+
+/// The 3D cation-only PNP problem on a graded tensor grid.
+pub struct Pnp3d {
+    scales: Scales,
+    mesh: Mesh3,
+    modes: Modes,
+    z: Vec<f64>,
+    law: Option<Attenuation>,
+}
+
+impl Pnp3d {
+    /// The problem for `p` on `grid` (the box of `p`) with electrode data
+    /// `profile` (uniform or linear; the model trace is refused).
+    pub fn new(p: &Params, grid: &Grid, profile: ElectrodeProfile) -> Result<Pnp3d> {
+        let scales = Scales::new(p)?;
+        grid.check_box(p)?;
+        let law = match profile {
+            ElectrodeProfile::Uniform => None,
+            ElectrodeProfile::Linear => Some(p.a_l),
+            ElectrodeProfile::Model => {
+                return Err(Error::invalid(
+                    "pnp3d.electrodes",
+                    "model",
+                    "uniform or linear",
+                ))
+            }
+        };
+        Ok(Pnp3d {
+            mesh: Mesh3::new(grid, scales.a),
+            modes: Modes::new(grid, scales.a),
+            z: grid.z.nodes().to_vec(),
+            scales,
+            law,
+        })
+    }
+
+    /// The physical scales.
+    pub fn scales(&self) -> &Scales {
+        &self.scales
+    }
+
+    /// Node counts (nx, ny, nz).
+    pub fn shape(&self) -> (usize, usize, usize) {
+        self.mesh.shape()
+    }
+
+    /// ϕ on the upper electrode plane at V_I = `volts` (the lower holds −ϕ).
+    fn phi_electrode(&self, volts: f64) -> Vec<f64> {
+        let (_, ny, _) = self.mesh.shape();
+        let v = 0.5 * volts / self.scales.thermal_voltage;
+        let a = self.law.map(|l| l.at(volts));
+        let l = self.scales.l;
+        let row: Vec<f64> = self
+            .z
+            .iter()
+            .map(|z| v * a.map_or(1.0, |a| 1.0 + (a - 1.0) * z / l))
+            .collect();
+        (0..ny).flat_map(|_| row.iter().copied()).collect()
+    }
+
+    /// The consistent field at t with cations `c`: ϕ solves Poisson with the
+    /// electrode data (one exact separable solve: P is exact for θk = 0).
+    pub fn consistent(&self, t: f64, volts: f64, c: Vec<f64>) -> Field3d {
+        let n = self.mesh.nodes();
+        let pe = self.phi_electrode(volts);
+        let st = Stage3 {
+            mesh: &self.mesh,
+            mass: 1.0,
+            theta_k: 0.0,
+            rhs: &c,
+            phi_e: &pe,
+        };
+        let mut u = c.clone();
+        u.extend(std::iter::repeat_n(0.0, n));
+        let mut r = vec![0.0; 2 * n];
+        st.residual(&u, &mut r);
+        r.iter_mut().for_each(|v| *v = -*v);
+        let pc = Precond::new(&self.mesh, &self.modes, None, &c, 1.0, 0.0);
+        let mut d = vec![0.0; 2 * n];
+        pc.apply(&r, &mut d);
+        Field3d {
+            t,
+            voltage: volts,
+            c,
+            phi: d[n..].to_vec(),
+        }
+    }
+
+    /// dc/dτ = −D/V^x at the nodes.
+    fn rate(&self, c: &[f64], phi: &[f64]) -> Vec<f64> {
+        let (_, ny, nz) = self.mesh.shape();
+        let mut d = vec![0.0; c.len()];
+        self.mesh.divergence(c, phi, &mut d);
+        d.iter()
+            .enumerate()
+            .map(|(p, d)| -d / self.mesh.x.vol[p / (ny * nz)])
+            .collect()
+    }
+
+    /// The scalar outputs of a field.
+    pub fn sample(&self, f: &Field3d) -> Sample3d {
+        let s = &self.scales;
+        let (lo, hi) =
+            f.c.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+        Sample3d {
+            t: f.t,
+            q_upper: s.q0 / (s.a * s.a) * self.mesh.charge_upper(&f.c, &f.phi),
+            c_plus_min: s.c_minus * lo,
+            c_plus_max: s.c_minus * hi,
+            cation_number: s.c_minus / s.a.powi(3) * self.mesh.integral(&f.c),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn stage(
+        &self,
+        t: f64,
+        volts: f64,
+        tk: f64,
+        rhs: &[f64],
+        u: &mut [f64],
+        total: f64,
+        o: &Options3d,
+        stats: &mut KrylovStats,
+        step: f64,
+    ) -> Result<()> {
+        let pe = self.phi_electrode(volts);
+        let st = Stage3 {
+            mesh: &self.mesh,
+            mass: 1.0,
+            theta_k: tk,
+            rhs,
+            phi_e: &pe,
+        };
+        newton3d::solve(&st, &self.modes, u, total, &o.newton, &o.krylov, stats).map_err(
+            |residuals| Error::NewtonFailed {
+                solver: "pnp3d Newton–Krylov stage".into(),
+                time: t,
+                step,
+                residuals,
+            },
+        )
+    }
+
+    /// Integrates `steps` fixed steps of `dt` seconds with `scheme` from
+    /// t = 0 (C⁺ = C⁻), V_I(t) from `input` (a jump between two steps is
+    /// taken as given: the stage at the later time sees the new value).
+    pub fn run(
+        &self,
+        input: &VoltageInput,
+        dt: f64,
+        steps: usize,
+        scheme: Scheme3d,
+        o: &Options3d,
+    ) -> Result<Run3d> {
+        input.validate()?;
+        o.newton.validate()?;
+        o.krylov.validate()?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::invalid("pnp3d.dt", dt, "finite and > 0"));
+        }
+        let n = self.mesh.nodes();
+        let kk = self.scales.k;
+        let mut f = self.consistent(0.0, input.at(0.0), vec![1.0; n]);
+        let total = self.mesh.integral(&f.c);
+        let mut samples = vec![self.sample(&f)];
+        let mut stats = KrylovStats::default();
+        let k = dt * kk;
+        for s in 0..steps {
+            let t = s as f64 * dt;
+            let mut u = f.c.clone();
+            u.extend_from_slice(&f.phi);
+            match scheme {
+                Scheme3d::BackwardEuler => {
+                    let rhs = f.c.clone();
+                    self.stage(
+                        t + dt,
+                        input.at(t + dt),
+                        k,
+                        &rhs,
+                        &mut u,
+                        total,
+                        o,
+                        &mut stats,
+                        dt,
+                    )?;
+                }
+                Scheme3d::TrBdf2 => {
+                    let th = 0.5 * GAMMA * k;
+                    let f0 = self.rate(&f.c, &f.phi);
+                    let rhs: Vec<f64> = f.c.iter().zip(&f0).map(|(c, r)| c + th * r).collect();
+                    let tg = t + GAMMA * dt;
+                    self.stage(tg, input.at(tg), th, &rhs, &mut u, total, o, &mut stats, dt)?;
+                    let w = 1.0 / (GAMMA * (2.0 - GAMMA));
+                    let g1 = (1.0 - GAMMA) * (1.0 - GAMMA);
+                    let rhs: Vec<f64> = u[..n]
+                        .iter()
+                        .zip(&f.c)
+                        .map(|(a, b)| w * (a - g1 * b))
+                        .collect();
+                    let th = (1.0 - GAMMA) / (2.0 - GAMMA) * k;
+                    self.stage(
+                        t + dt,
+                        input.at(t + dt),
+                        th,
+                        &rhs,
+                        &mut u,
+                        total,
+                        o,
+                        &mut stats,
+                        dt,
+                    )?;
+                }
+            }
+            let phi = u.split_off(n);
+            f = Field3d {
+                t: t + dt,
+                voltage: input.at(t + dt),
+                c: u,
+                phi,
+            };
+            if let Some(bad) = f.c.iter().find(|c| !(c.is_finite() && **c > 0.0)) {
+                return Err(Error::NonFinite {
+                    stage: "pnp3d step".into(),
+                    quantity: "c (non-positive or non-finite)".into(),
+                    value: *bad,
+                });
+            }
+            samples.push(self.sample(&f));
+        }
+        Ok(Run3d {
+            samples,
+            field: f,
+            stats,
+        })
+    }
+}
