@@ -3,10 +3,25 @@
 //!
 //! Measured (2-core shared machine): step to steady 0.565 s, direct steady
 //! 14.2 ms, sweep of 28 voltages 24.1 ms.
+//!
+//! `newton_step_3d` (one-shot timings, printed; not criterion samples): one
+//! 3D TR-BDF2 step (two Newton–Krylov stages) at 2.3 V with linearly
+//! attenuated electrodes on the physical 256×64×180 grid from t = 0, against
+//! one linear TR-BDF2 step of the physical FD on the same grid and step.
+//! Run alone: `cargo bench --bench pnp -- newton_step_3d`.
+
+use std::hint::black_box;
+use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ipmc3d::fd::{
+    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, SolverChoice,
+};
 use ipmc3d::params::Params;
-use ipmc3d::pnp::{linearisation_sweep, sweep_axis, sweep_voltages, Pnp1d, StepOptions};
+use ipmc3d::pnp::{
+    linearisation_sweep, sweep_axis, sweep_voltages, Options3d, Pnp1d, Pnp3d, Scheme3d, StepOptions,
+};
+use ipmc3d::signal::VoltageInput;
 
 fn bench(c: &mut Criterion) {
     let p = Params::default();
@@ -29,5 +44,55 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// One 3D Newton–Krylov TR-BDF2 step vs one linear FD step (printed).
+fn newton_step_3d(c: &mut Criterion) {
+    // Only when asked for by name: the step takes tens of seconds.
+    if !std::env::args().any(|a| a.contains("newton_step_3d")) {
+        return;
+    }
+    let _ = c;
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [256, 64, 180], 5e-9).expect("grid");
+    let (dt, volts) = (1e-5, 2.3);
+    let input = VoltageInput::Constant { value: volts };
+    let t0 = Instant::now();
+    let o = RunOptions {
+        scheme: Scheme::TrBdf2,
+        dt,
+        output_times: vec![dt],
+        probes: vec![],
+        solver: SolverChoice::Separable,
+    };
+    let fam = BoundaryFamily::Physical {
+        input,
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
+    };
+    black_box(integrate(&g, &p, fam, &o).expect("linear step"));
+    let t_lin = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).expect("problem");
+    let t_setup = t1.elapsed().as_secs_f64();
+    let o3 = Options3d::default();
+    let t2 = Instant::now();
+    let run = s3
+        .run(&input, dt, 1, Scheme3d::TrBdf2, &o3)
+        .expect("newton step");
+    let t_nl = t2.elapsed().as_secs_f64();
+    let st = run.stats;
+    println!(
+        "256x64x180 graded, 2.3 V, linear A(z), dt = {dt:e} s: linear FD TR-BDF2 step {t_lin:.3} s; \
+         3D Newton-Krylov TR-BDF2 step {t_nl:.3} s (+ setup {t_setup:.3} s), ratio {:.1}; \
+         Newton iterations {} (2 stages), GMRES {} ({:.2} per Newton, max {}), simplified-correction GMRES {}, splits {}",
+        t_nl / t_lin,
+        st.newton_iterations,
+        st.krylov_iterations,
+        st.krylov_iterations as f64 / st.newton_iterations as f64,
+        st.max_krylov_per_newton,
+        st.krylov_iterations_simplified,
+        st.step_splits
+    );
+}
+
+criterion_group!(benches, bench, newton_step_3d);
 criterion_main!(benches);

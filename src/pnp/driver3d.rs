@@ -22,6 +22,9 @@ use crate::signal::VoltageInput;
 
 const GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
 
+/// Levels of step halving after a Newton failure (a step may end as 2¹⁰ pieces).
+pub const MAX_SPLITS: usize = 10;
+
 /// The time schemes of the 3D driver (a closed set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scheme3d {
@@ -184,7 +187,7 @@ impl Pnp3d {
             phi_e: &pe,
         };
         let mut u = c.clone();
-        u.extend(std::iter::repeat_n(0.0, n));
+        u.resize(2 * n, 0.0);
         let mut r = vec![0.0; 2 * n];
         st.residual(&u, &mut r);
         r.iter_mut().for_each(|v| *v = -*v);
@@ -258,6 +261,113 @@ impl Pnp3d {
         )
     }
 
+    /// One step of `dt` from `f`; on a Newton failure (or a non-positive c)
+    /// the step is split in two halves, recursively, at most
+    /// [`MAX_SPLITS`] levels deep.
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &self,
+        f: &Field3d,
+        dt: f64,
+        depth: usize,
+        scheme: Scheme3d,
+        input: &VoltageInput,
+        total: f64,
+        o: &Options3d,
+        stats: &mut KrylovStats,
+    ) -> Result<Field3d> {
+        match self.step(f, dt, scheme, input, total, o, stats) {
+            Ok(g) => Ok(g),
+            Err(e @ (Error::NewtonFailed { .. } | Error::NonFinite { .. })) => {
+                if depth >= MAX_SPLITS {
+                    return Err(e);
+                }
+                stats.step_splits += 1;
+                let h = self.advance(f, 0.5 * dt, depth + 1, scheme, input, total, o, stats)?;
+                self.advance(&h, 0.5 * dt, depth + 1, scheme, input, total, o, stats)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &self,
+        f: &Field3d,
+        dt: f64,
+        scheme: Scheme3d,
+        input: &VoltageInput,
+        total: f64,
+        o: &Options3d,
+        stats: &mut KrylovStats,
+    ) -> Result<Field3d> {
+        let n = self.mesh.nodes();
+        let t = f.t;
+        let kk = self.scales.k;
+        let stats = &mut *stats;
+        let k = dt * kk;
+        let mut u = f.c.clone();
+        u.extend_from_slice(&f.phi);
+        match scheme {
+            Scheme3d::BackwardEuler => {
+                let rhs = f.c.clone();
+                self.stage(
+                    t + dt,
+                    input.at(t + dt),
+                    k,
+                    &rhs,
+                    &mut u,
+                    total,
+                    o,
+                    stats,
+                    dt,
+                )?;
+            }
+            Scheme3d::TrBdf2 => {
+                let th = 0.5 * GAMMA * k;
+                let f0 = self.rate(&f.c, &f.phi);
+                let rhs: Vec<f64> = f.c.iter().zip(&f0).map(|(c, r)| c + th * r).collect();
+                let tg = t + GAMMA * dt;
+                self.stage(tg, input.at(tg), th, &rhs, &mut u, total, o, stats, dt)?;
+                let w = 1.0 / (GAMMA * (2.0 - GAMMA));
+                let g1 = (1.0 - GAMMA) * (1.0 - GAMMA);
+                let rhs: Vec<f64> = u[..n]
+                    .iter()
+                    .zip(&f.c)
+                    .map(|(a, b)| w * (a - g1 * b))
+                    .collect();
+                let th = (1.0 - GAMMA) / (2.0 - GAMMA) * k;
+                self.stage(
+                    t + dt,
+                    input.at(t + dt),
+                    th,
+                    &rhs,
+                    &mut u,
+                    total,
+                    o,
+                    stats,
+                    dt,
+                )?;
+            }
+        }
+        let phi = u.split_off(n);
+        let t = t + dt;
+        let f = Field3d {
+            t,
+            voltage: input.at(t),
+            c: u,
+            phi,
+        };
+        if let Some(bad) = f.c.iter().find(|c| !(c.is_finite() && **c > 0.0)) {
+            return Err(Error::NonFinite {
+                stage: "pnp3d step".into(),
+                quantity: "c (non-positive or non-finite)".into(),
+                value: *bad,
+            });
+        }
+        Ok(f)
+    }
+
     /// Integrates `steps` fixed steps of `dt` seconds with `scheme` from
     /// t = 0 (C⁺ = C⁻), V_I(t) from `input` (a jump between two steps is
     /// taken as given: the stage at the later time sees the new value).
@@ -269,79 +379,31 @@ impl Pnp3d {
         scheme: Scheme3d,
         o: &Options3d,
     ) -> Result<Run3d> {
+        self.run_steps(input, &vec![dt; steps], scheme, o)
+    }
+
+    /// As [`Pnp3d::run`] with the step sizes `dts` \[s\] in turn (e.g. a
+    /// geometric sequence from 1/K up, for the fast start of a voltage step).
+    pub fn run_steps(
+        &self,
+        input: &VoltageInput,
+        dts: &[f64],
+        scheme: Scheme3d,
+        o: &Options3d,
+    ) -> Result<Run3d> {
         input.validate()?;
         o.newton.validate()?;
         o.krylov.validate()?;
-        if !(dt.is_finite() && dt > 0.0) {
+        if let Some(dt) = dts.iter().find(|dt| !(dt.is_finite() && **dt > 0.0)) {
             return Err(Error::invalid("pnp3d.dt", dt, "finite and > 0"));
         }
         let n = self.mesh.nodes();
-        let kk = self.scales.k;
         let mut f = self.consistent(0.0, input.at(0.0), vec![1.0; n]);
         let total = self.mesh.integral(&f.c);
         let mut samples = vec![self.sample(&f)];
         let mut stats = KrylovStats::default();
-        let k = dt * kk;
-        for s in 0..steps {
-            let t = s as f64 * dt;
-            let mut u = f.c.clone();
-            u.extend_from_slice(&f.phi);
-            match scheme {
-                Scheme3d::BackwardEuler => {
-                    let rhs = f.c.clone();
-                    self.stage(
-                        t + dt,
-                        input.at(t + dt),
-                        k,
-                        &rhs,
-                        &mut u,
-                        total,
-                        o,
-                        &mut stats,
-                        dt,
-                    )?;
-                }
-                Scheme3d::TrBdf2 => {
-                    let th = 0.5 * GAMMA * k;
-                    let f0 = self.rate(&f.c, &f.phi);
-                    let rhs: Vec<f64> = f.c.iter().zip(&f0).map(|(c, r)| c + th * r).collect();
-                    let tg = t + GAMMA * dt;
-                    self.stage(tg, input.at(tg), th, &rhs, &mut u, total, o, &mut stats, dt)?;
-                    let w = 1.0 / (GAMMA * (2.0 - GAMMA));
-                    let g1 = (1.0 - GAMMA) * (1.0 - GAMMA);
-                    let rhs: Vec<f64> = u[..n]
-                        .iter()
-                        .zip(&f.c)
-                        .map(|(a, b)| w * (a - g1 * b))
-                        .collect();
-                    let th = (1.0 - GAMMA) / (2.0 - GAMMA) * k;
-                    self.stage(
-                        t + dt,
-                        input.at(t + dt),
-                        th,
-                        &rhs,
-                        &mut u,
-                        total,
-                        o,
-                        &mut stats,
-                        dt,
-                    )?;
-                }
-            }
-            let phi = u.split_off(n);
-            f = Field3d {
-                t: t + dt,
-                voltage: input.at(t + dt),
-                c: u,
-                phi,
-            };
-            if let Some(bad) = f.c.iter().find(|c| !(c.is_finite() && **c > 0.0)) {
-                return Err(Error::NonFinite {
-                    stage: "pnp3d step".into(),
-                    quantity: "c (non-positive or non-finite)".into(),
-                    value: *bad,
-                });
-            }
+        for &dt in dts {
+            f = self.advance(&f, dt, 0, scheme, input, total, o, &mut stats)?;
             samples.push(self.sample(&f));
         }
         Ok(Run3d {

@@ -6,7 +6,7 @@
 //! shortened so that no cᵢ falls below a tenth of its value, then halved
 //! until the natural monotonicity test \[Deuflhard2004\] holds, the
 //! simplified correction J⁻¹R(u + λδ) being a second (looser) GMRES solve
-//! with the same Jacobian. Convergence: a full step whose update is below
+//! with the same Jacobian (to 1e-2 relative: only its norm is used). Convergence: a full step whose update is below
 //! `tol` in the weighted max norm of [`NewtonOptions`].
 //!
 //! **Conservation.** The exact Jacobian's c-rows sum (with weights
@@ -44,6 +44,8 @@ pub struct KrylovStats {
     pub krylov_iterations_simplified: usize,
     /// Largest GMRES count of one Newton correction.
     pub max_krylov_per_newton: usize,
+    /// Steps split in two after a Newton failure.
+    pub step_splits: usize,
 }
 
 impl Stage3<'_> {
@@ -132,7 +134,7 @@ pub(crate) fn solve(
     stage.residual(u, &mut r);
     let mut history = vec![norm2(&r)];
     let loose = GmresParams {
-        tol: kp.tol.max(1e-3),
+        tol: kp.tol.max(1e-2),
         ..*kp
     };
     for _ in 1..=o.max_iter {
@@ -163,16 +165,32 @@ pub(crate) fn solve(
             history.push(f64::INFINITY);
             return Err(history);
         }
+        // Positivity: no c may fall below a tenth of its value. Updates below
+        // the Newton resolution tol·atol_c (where the Krylov error, absolute
+        // ~η‖R‖, can exceed a depleted c ~ 1e-40) are clipped per node
+        // instead of shortening the whole step; the clip moves c by less
+        // than the resolution, and the rescaling restores the total.
+        let negligible = o.tol * o.atol_c;
         let mut lambda: f64 = 1.0;
         for q in 0..n {
-            if dx[q] < 0.0 && u[q] + dx[q] < 0.1 * u[q] {
+            if dx[q] < 0.0 && u[q] + dx[q] < 0.1 * u[q] && -dx[q] > negligible {
                 lambda = lambda.min(0.9 * u[q] / -dx[q]);
             }
         }
+        let floor = |c: f64, d: f64| {
+            if -d <= negligible {
+                (c + d).max(0.1 * c)
+            } else {
+                c + d
+            }
+        };
         let full = wnorm(&dx, u, n, o);
         let mut new_res = f64::INFINITY;
         for _ in 0..7 {
-            for q in 0..2 * n {
+            for q in 0..n {
+                trial[q] = floor(u[q], lambda * dx[q]);
+            }
+            for q in n..2 * n {
                 trial[q] = u[q] + lambda * dx[q];
             }
             let s = mesh.integral(&trial[..n]);

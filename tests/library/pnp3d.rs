@@ -58,3 +58,103 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
     assert!(worst.0 < 1e-9 && worst.1 < 1e-9);
     assert_eq!(run3.stats.max_krylov_per_newton, 1);
 }
+
+/// Total electrode charge from a linear physical FD run, through the same
+/// discrete functional as the nonlinear one: c = 1 − κe ψ/(F C⁻), ϕ = φ F/(RT).
+fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps: usize) -> f64 {
+    use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+    let o = RunOptions {
+        scheme: Scheme::BackwardEuler,
+        dt,
+        output_times: vec![steps as f64 * dt],
+        probes: vec![],
+        solver: SolverChoice::Separable,
+    };
+    let fam = BoundaryFamily::Physical {
+        input: VoltageInput::Constant { value: volts },
+        electrodes: ElectrodeProfile::Linear,
+        electrode_field: None,
+    };
+    let sol = integrate(g, p, fam, &o).unwrap();
+    let sc = s3.scales();
+    let c: Vec<f64> = sol.psi[0]
+        .iter()
+        .map(|psi| 1.0 - p.kappa_e * psi / (p.faraday * p.c_minus))
+        .collect();
+    let phi: Vec<f64> = sol.phi[0].iter().map(|v| v / sc.thermal_voltage).collect();
+    let f = ipmc3d::pnp::Field3d {
+        t: 0.0,
+        voltage: volts,
+        c,
+        phi,
+    };
+    s3.sample(&f).q_upper
+}
+
+/// Attenuated electrodes (a_L = 0.5), backward Euler on the same grid and
+/// steps as the linear physical FD, whose discrete operator is the
+/// linearisation of the SG scheme at c = 1 (identical rows): the relative
+/// charge difference is the nonlinearity alone and vanishes at rate 2 in V
+/// (q is odd in V).
+#[test]
+fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [60, 4, 8], 5e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let vt = s3.scales().thermal_voltage;
+    let (dt, steps) = (0.5, 2);
+    let mut o = Options3d::default();
+    o.newton.tol = 1e-4;
+    let mut diffs = vec![];
+    let mut kry = vec![];
+    for v in [0.8, 0.4, 0.2] {
+        let volts = v * vt;
+        let input = VoltageInput::Constant { value: volts };
+        let run = s3
+            .run(&input, dt, steps, Scheme3d::BackwardEuler, &o)
+            .unwrap();
+        let q = run.samples.last().unwrap().q_upper;
+        let ql = fd_linear_charge(&p, &g, &s3, volts, dt, steps);
+        diffs.push((q / ql - 1.0).abs());
+        kry.push(run.stats.krylov_iterations as f64 / run.stats.newton_iterations as f64);
+    }
+    let rates: Vec<f64> = diffs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("small-V: diffs {diffs:?}, rates {rates:.3?}, krylov/newton {kry:.2?}");
+    assert!(diffs.windows(2).all(|w| w[1] < w[0]));
+    assert!((rates[rates.len() - 1] - 2.0).abs() < 0.1, "{rates:?}");
+}
+
+/// Attenuated electrodes at 3 V (≈ 117 RT/F), TR-BDF2: the total cation
+/// number is conserved to rounding and C⁺ stays positive on the 2 nm cells.
+#[test]
+fn pnp3d_conserves_cations_and_positivity_at_3v_attenuated() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [80, 3, 6], 2e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let input = VoltageInput::Constant { value: 3.0 };
+    // 1 µs … 6.6 ms (factor 3): 9.8 ms ≈ 350/K, deep depletion layers.
+    let dts: Vec<f64> = (0..9).map(|k| 1e-6 * 3f64.powi(k)).collect();
+    let run = s3
+        .run_steps(&input, &dts, Scheme3d::TrBdf2, &Options3d::default())
+        .unwrap();
+    let n0 = run.samples[0].cation_number;
+    let drift = run
+        .samples
+        .iter()
+        .fold(0.0f64, |m, s| m.max((s.cation_number / n0 - 1.0).abs()));
+    let cmin = run
+        .samples
+        .iter()
+        .fold(f64::INFINITY, |m, s| m.min(s.c_plus_min));
+    let st = run.stats;
+    println!(
+        "3 V attenuated: drift {drift:.3e}, min C+ {cmin:.3e}, max C+ {:.3e}; newton {}, krylov {} (+{} simplified), max {} per newton",
+        run.samples.last().unwrap().c_plus_max,
+        st.newton_iterations,
+        st.krylov_iterations,
+        st.krylov_iterations_simplified,
+        st.max_krylov_per_newton
+    );
+    assert!(drift <= 1e-12, "{drift:e}");
+    assert!(cmin > 0.0);
+}
