@@ -12,7 +12,16 @@
 //! - `b.f64`: b = M r, r uniform in [−1, 1) from a fixed seed (raw little-endian f64);
 //! - `x_separable.f64`, `x_pcg_line.f64`, `x_pcg_jacobi.f64`: ipmc3d's solutions of A x = b;
 //! - `meta.json`: shape, α, β, tolerance, iteration counts and best-of-5 wall
-//!   times on 1 and 2 rayon threads, measured in this process.
+//!   times on 1 and 2 rayon threads, measured in this process;
+//! - `A.petsc`, `b.petsc`: the same A (full, not a triangle) and b in PETSc's
+//!   binary format (big-endian; `MatLoad`/`VecLoad` distribute them over ranks);
+//! - `axes.json`: per axis the dual-cell lengths V and face coefficients c of
+//!   the grid, from which `benches/peer/petsc_dmda.py` assembles the same
+//!   operator itself on a DMDA.
+//!
+//! `--time-only` writes nothing and prints one JSON line: the separable factor
+//! and solve times (best of 5, 2 rayon threads), so that `run.sh` can
+//! interleave ipmc3d and PETSc timings in one run.
 //!
 //! Sweep mode writes `DIR/sweep1d.json`: the 1D eigenmode problem
 //! ψ_t = d ψ_xx − K ψ on [−h, h], ψ(±h) = 0, ψ(x, 0) = sin(π(x + h)/2h), exact
@@ -53,6 +62,12 @@ struct Cli {
     /// Run the 1D eigenmode sweep instead of exporting a stage.
     #[arg(long)]
     sweep1d: bool,
+    /// Only time the separable factor and solve (2 threads); print one JSON line.
+    #[arg(long)]
+    time_only: bool,
+    /// Repetitions per timing (best of).
+    #[arg(long, default_value_t = 5)]
+    reps: usize,
 }
 
 type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
@@ -147,6 +162,62 @@ fn write_mtx(path: &Path, a: &sprs::CsMat<f64>) -> Res<()> {
     Ok(())
 }
 
+/// PETSc binary `Mat` (MATAIJ): class id, rows, cols, nnz, row lengths,
+/// column indices (0-based), values; big-endian int32 / f64.
+fn write_petsc_mat(path: &Path, a: &sprs::CsMat<f64>) -> Res<()> {
+    let mut w = BufWriter::with_capacity(1 << 22, File::create(path)?);
+    let i32be = |v: usize| -> Res<[u8; 4]> { Ok(i32::try_from(v)?.to_be_bytes()) };
+    for v in [1_211_216, a.rows(), a.cols(), a.nnz()] {
+        w.write_all(&i32be(v)?)?;
+    }
+    for row in a.outer_iterator() {
+        w.write_all(&i32be(row.nnz())?)?;
+    }
+    for row in a.outer_iterator() {
+        for (c, _) in row.iter() {
+            w.write_all(&i32be(c)?)?;
+        }
+    }
+    for row in a.outer_iterator() {
+        for (_, v) in row.iter() {
+            w.write_all(&v.to_be_bytes())?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// PETSc binary `Vec`: class id, length, values (big-endian).
+fn write_petsc_vec(path: &Path, v: &[f64]) -> Res<()> {
+    let mut w = BufWriter::new(File::create(path)?);
+    w.write_all(&1_211_214i32.to_be_bytes())?;
+    w.write_all(&i32::try_from(v.len())?.to_be_bytes())?;
+    for x in v {
+        w.write_all(&x.to_be_bytes())?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Separable factor and solve, best of `reps`, on 2 rayon threads; one JSON line.
+fn time_only(c: &Case, reps: usize) -> Res<()> {
+    let k = c.params.derived()?.k;
+    let theta = 0.5 * TRBDF2_GAMMA * c.dt;
+    let (alpha, beta) = (1.0 + theta * k, theta * c.params.d);
+    let bc = [AxisBc::Dirichlet; 3];
+    let (nx, ny, nz) = c.grid.shape();
+    let shape = (nx - 2, ny - 2, nz - 2);
+    let r3 = Array3::from_shape_vec(shape, random_rhs(shape.0 * shape.1 * shape.2, 20_261_213))?;
+    let row: Res<Value> = pool(2)?.install(|| {
+        let (t_fac, sep) = best(reps, || Ok(Separable::new(&c.grid, bc, alpha, beta)?))?;
+        let (t_sep, _) = best(reps, || Ok(sep.solve(&r3)?))?;
+        Ok(json!({"case": c.name, "threads": 2, "reps": reps,
+                  "separable_factor_s": t_fac, "separable_solve_s": t_sep}))
+    });
+    println!("{}", row?);
+    Ok(())
+}
+
 /// ‖b − Ax‖/‖b‖.
 fn rel_residual(a: &sprs::CsMat<f64>, x: &[f64], b: &[f64]) -> f64 {
     let mut num = 0.0;
@@ -163,6 +234,9 @@ fn pool(n: usize) -> Res<rayon::ThreadPool> {
 
 fn export(cli: &Cli) -> Res<()> {
     let c = case(cli)?;
+    if cli.time_only {
+        return time_only(&c, cli.reps);
+    }
     let dir = cli.out.join(&c.name);
     fs::create_dir_all(&dir)?;
     let k = c.params.derived()?.k;
@@ -185,13 +259,23 @@ fn export(cli: &Cli) -> Res<()> {
     write_mtx(&dir.join("A.mtx"), &a)?;
     eprintln!("  A.mtx written in {:.1} s", t.elapsed().as_secs_f64());
     write_f64(&dir.join("b.f64"), &b)?;
+    write_petsc_mat(&dir.join("A.petsc"), &a)?;
+    write_petsc_vec(&dir.join("b.petsc"), &b)?;
+    let axes: Vec<Value> = c
+        .grid
+        .axes()
+        .iter()
+        .map(|ax| json!({"cells": ax.cells(), "volumes": ax.volumes(), "faces": ax.faces()}))
+        .collect();
+    let axes = json!({"axes": axes, "alpha": alpha, "beta": beta, "bc": "dirichlet on every face"});
+    fs::write(dir.join("axes.json"), serde_json::to_string(&axes)?)?;
 
     let mut timings = serde_json::Map::new();
     for threads in [1usize, 2] {
         let tp = pool(threads)?;
         let row: Res<Value> = tp.install(|| {
-            let (t_fac, sep) = best(5, || Ok(Separable::new(&c.grid, bc, alpha, beta)?))?;
-            let (t_sep, (x_sep, _)) = best(5, || Ok(sep.solve(&r3)?))?;
+            let (t_fac, sep) = best(cli.reps, || Ok(Separable::new(&c.grid, bc, alpha, beta)?))?;
+            let (t_sep, (x_sep, _)) = best(cli.reps, || Ok(sep.solve(&r3)?))?;
             let mut row = json!({
                 "separable_factor_s": t_fac,
                 "separable_solve_s": t_sep,

@@ -1,8 +1,12 @@
-"""Merge the SciPy and FiPy results into results/peer/{results.json, README.md}."""
+"""Merge the SciPy, FiPy and PETSc results, the cost growth, the MPI run and the
+thread scaling into results/peer/{results.json, README.md}."""
 
 import argparse
 import json
 import os
+import statistics
+
+import petsc_report
 
 TARGET = 20.0
 
@@ -119,13 +123,32 @@ def main():
     ap.add_argument("--scipy", required=True)
     ap.add_argument("--fipy")
     ap.add_argument("--no-fipy", action="store_true")
+    ap.add_argument("--previous", help="results.json whose fipy section is kept when FiPy is skipped")
+    ap.add_argument("--petsc-rounds", nargs="*", default=[], help="petsc_solve.py JSON per round")
+    ap.add_argument("--ipmc3d-rounds", nargs="*", default=[], help="peer_export --time-only JSON lines per round")
+    ap.add_argument("--scaling")
+    ap.add_argument("--kernels")
+    ap.add_argument("--mpi")
     for k in ("nproc", "lscpu", "date", "load", "commit", "out"):
         ap.add_argument(f"--{k}", required=True)
     a = ap.parse_args()
     sc = json.load(open(a.scipy))
     fp = None if a.no_fipy or not a.fipy or not os.path.exists(a.fipy) else json.load(open(a.fipy))
+    if fp is None and a.previous and os.path.exists(a.previous):
+        fp = json.load(open(a.previous)).get("fipy")
+        if fp is not None:
+            fp["reused_from_previous_run"] = True
     machine = {"nproc": a.nproc, "lscpu": a.lscpu, "date": a.date, "loadavg": a.load, "commit": a.commit}
-    json.dump({"machine": machine, "scipy": sc, "fipy": fp}, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    ps = petsc_report.petsc_section(a.petsc_rounds, a.ipmc3d_rounds) if a.petsc_rounds else None
+    scaling = petsc_report.scaling_section(json.load(open(a.scaling))) if a.scaling else None
+    kernels = json.load(open(a.kernels)) if a.kernels else None
+    mpi = json.load(open(a.mpi)) if a.mpi else None
+    summary = petsc_report.summary_rows(sc, fp, ps)
+    res = {"machine": machine, "summary": summary, "scipy": sc, "fipy": fp, "petsc": ps,
+           "scaling": scaling, "mpi": mpi, "parallel_efficiency": kernels}
+    json.dump(res, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    if scaling:
+        petsc_report.scaling_plot(scaling, os.path.join(a.out, "scaling.png"))
     md = [
         "# Peer, side by side: ipmc3d vs SciPy and FiPy",
         "",
@@ -148,7 +171,10 @@ def main():
     ]
     md += scipy_section(sc)
     md += ["## Same 1D problem at equal error against the exact solution (FiPy)", ""]
+    if fp and fp.get("reused_from_previous_run"):
+        md += ["FiPy not re-run (PEER_SKIP_FIPY): the section below is the previous run's.", ""]
     md += fipy_section(fp) if fp else ["FiPy not run (PEER_SKIP_FIPY)."]
+    md += petsc_report.markdown(res)
     open(os.path.join(a.out, "README.md"), "w").write("\n".join(md) + "\n")
 
 

@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
-# Peer, side by side: ipmc3d vs SciPy on the same exported implicit stage, and
-# vs FiPy on the 1D eigenmode problem at equal error. See benches/peer/README.md.
+# Peer, side by side: ipmc3d vs SciPy and PETSc on the same exported implicit
+# stage, vs FiPy on the 1D eigenmode problem at equal error; the separable
+# stage's cost growth, the stage as a distributed PETSc DMDA program under
+# mpirun, and 1 -> 2 thread scaling of the kernels. See benches/peer/README.md.
 #
-#   bash benches/peer/run.sh            # everything (~10-15 min on 2 cores)
-#   PEER_SKIP_FIPY=1 bash benches/peer/run.sh
+#   bash benches/peer/run.sh            # everything (~40-60 min on 2 shared cores)
+#   PEER_SKIP_FIPY=1 bash benches/peer/run.sh   # keeps the previous run's FiPy section
 #   PEER_FIPY_LONG=1 bash benches/peer/run.sh   # + the FiPy run that reaches 1e-4 (~6 min more)
+#   PEER_ROUNDS=3                       # interleaved ipmc3d / PETSc rounds
+#   PEER_SCALING_MAX=384                # largest cube edge of the cost-growth sweep
 #
-# Writes results/peer/results.json and results/peer/README.md; the exported
-# matrices (up to ~0.5 GB) stay in target/peer/data.
+# Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
+# OpenMPI, matplotlib). Writes results/peer/{results.json, README.md,
+# scaling.png} and the generated peer block of the top-level README.md; the
+# exported matrices (up to ~1 GB) stay in target/peer/data.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
@@ -22,11 +28,19 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$PY" -m venv "$VENV"
 fi
 "$VENV/bin/pip" install -q --disable-pip-version-check -r benches/peer/requirements.txt
+bash benches/peer/setup_petsc.sh
+export PETSC_DIR="${PETSC_DIR:-/usr/lib/petscdir/petsc3.18/x86_64-linux-gnu-real}"
+# mpirun refuses root without these; one rank per core, no OpenMP inside a rank.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+MPIRUN=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE mpirun -np 2 /usr/bin/python3)
+MPIRUN1=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE mpirun -np 1 /usr/bin/python3)
+ROUNDS="${PEER_ROUNDS:-3}"
 
 mkdir -p "$DATA" "$OUT"
 LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
-cargo build --release --example peer_export
+cargo build --release --example peer_export --example peer_cost
 EXP="$CARGO_TARGET_DIR/release/examples/peer_export"
+COST="$CARGO_TARGET_DIR/release/examples/peer_cost"
 "$EXP" --out "$DATA" --grid 32 32 32       # uniform 32^3 unit box (29 791): SuperLU finishes
 "$EXP" --out "$DATA"                       # uniform 64^3 unit box (250 047 unknowns)
 "$EXP" --out "$DATA" --graded              # Table 1 box, 256x64x181 tanh (2 891 700 unknowns)
@@ -40,11 +54,42 @@ PYRUN=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$VENV/bin/python")
 if [ -z "${PEER_SKIP_FIPY:-}" ]; then
   "${PYRUN[@]}" benches/peer/fipy1d.py --cn "$DATA/sweep/sweep1d.json" --json "$DATA/fipy.json"
 fi
+
+# PETSc against ipmc3d, interleaved: each round times ipmc3d's separable stage
+# (best of 5, 2 threads) and then every PETSc configuration (2 ranks) on the
+# same three matrices, so both see the same machine load.
+CASES=("$DATA/uniform_32x32x32" "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181")
+PETSC_ROUNDS=() IPMC_ROUNDS=()
+for k in $(seq 1 "$ROUNDS"); do
+  echo "== round $k/$ROUNDS ($(cut -d' ' -f1-3 /proc/loadavg))"
+  : > "$DATA/ipmc3d_round$k.jsonl"
+  "$EXP" --out "$DATA" --grid 32 32 32 --time-only >> "$DATA/ipmc3d_round$k.jsonl"
+  "$EXP" --out "$DATA" --time-only >> "$DATA/ipmc3d_round$k.jsonl"
+  "$EXP" --out "$DATA" --graded --time-only >> "$DATA/ipmc3d_round$k.jsonl"
+  cat "$DATA/ipmc3d_round$k.jsonl"
+  # MUMPS on the 2.9 M graded matrix fails inside its memory cap (PEER_MUMPS_MB) after
+  # minutes: tried in round 1 only.
+  SKIP=""; [ "$k" -gt 1 ] && SKIP="mumps_cholesky"
+  "${MPIRUN[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np2.json" --skip "$SKIP"
+  # One rank as well: on a loaded machine two ranks wait for each other's time slices.
+  "${MPIRUN1[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np1.json" --skip "mumps_cholesky"
+  PETSC_ROUNDS+=("$DATA/petsc_round${k}_np2.json" "$DATA/petsc_round${k}_np1.json")
+  IPMC_ROUNDS+=("$DATA/ipmc3d_round$k.jsonl" "$DATA/ipmc3d_round$k.jsonl")
+done
+
+# Cost growth of the separable stage, the DMDA program, 1 -> 2 thread kernels.
+"$COST" scaling --max-cells "${PEER_SCALING_MAX:-384}" --mem-gib 6 > "$DATA/scaling.json"
+"${MPIRUN[@]}" benches/peer/petsc_dmda.py "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" --json "$DATA/mpi.json"
+"$COST" kernels --rounds 3 > "$DATA/kernels.json"
 LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)
 
 "${PYRUN[@]}" benches/peer/report.py --scipy "$DATA/scipy.json" \
-  ${PEER_SKIP_FIPY:+--no-fipy} --fipy "$DATA/fipy.json" \
+  ${PEER_SKIP_FIPY:+--no-fipy} --fipy "$DATA/fipy.json" --previous "$OUT/results.json" \
+  --petsc-rounds "${PETSC_ROUNDS[@]}" --ipmc3d-rounds "${IPMC_ROUNDS[@]}" \
+  --scaling "$DATA/scaling.json" --mpi "$DATA/mpi.json" --kernels "$DATA/kernels.json" \
   --nproc "$(nproc)" --lscpu "$(lscpu | head -n 15)" --date "$(date -u +%Y-%m-%dT%H:%MZ)" \
   --load "start $LOAD_START / end $LOAD_END" --commit "$(git rev-parse --short HEAD)" \
   --out "$OUT"
+/usr/bin/python3 benches/peer/petsc_report.py plot "$OUT/results.json" "$OUT/scaling.png"
+/usr/bin/python3 benches/peer/petsc_report.py readme "$OUT/results.json" README.md
 cat "$OUT/README.md"
