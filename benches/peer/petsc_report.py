@@ -201,6 +201,58 @@ def scaling_section(raw):
     return dict(raw, fits=fits, fast_length_test=fast_lengths)
 
 
+# Assumed interconnect for the cost model (not measured here): 100 Gb/s per node, 2 µs latency.
+LINK_BYTES_PER_S = 12.5e9
+LINK_LATENCY_S = 2e-6
+NODE_MEMORY_BYTES = 24 * 2**30
+
+
+def cost_model(sc, mpi):
+    """Separable solve of a 1024³ grid on P nodes like this one, from the measured
+    single-node solve time per unknown at the largest fast-transform cube, scaled
+    by N log N; four global transposes per solve (z→y→x pencils and back), each
+    moving the whole array once over links of LINK_BYTES_PER_S, plus LINK_LATENCY_S
+    per message of the √P-wide all-to-alls. The PETSc DMDA path: its measured
+    seconds per unknown (assembly + AMG setup + solve, 2 ranks) divided by P
+    (ideal weak scaling of AMG, constant iteration count)."""
+    fast = [r for r in sc["rows"] if r["family"] == "uniform" and r["fast_y"] and r["fast_z"]]
+    if not fast:
+        return None
+    ref = max(fast, key=lambda r: r["unknowns"])
+    n = 1024 ** 3
+    t1 = ref["solve_s"] * (n / ref["unknowns"]) * (math.log(n) / math.log(ref["unknowns"]))
+    bytes_arr = 8.0 * n
+    mem_sep = 6 * bytes_arr  # r, transformed copy, work, result, c', 1/pivot
+    graded = None
+    if mpi:
+        graded = max(mpi["cases"], key=lambda c: c["unknowns"])
+    rows = []
+    for p in (1, 4, 16, 64, 256, 1024):
+        comp = t1 / p
+        comm = 0.0 if p == 1 else 4 * (bytes_arr / p) * (p - 1) / p / LINK_BYTES_PER_S \
+            + 4 * 2 * math.sqrt(p) * LINK_LATENCY_S
+        row = {"nodes": p, "separable_compute_s": comp, "separable_transpose_s": comm,
+               "separable_s": comp + comm, "separable_memory_per_node_gib": mem_sep / p / 2**30,
+               "fits_24_gib": mem_sep / p < 0.75 * NODE_MEMORY_BYTES}
+        if graded:
+            per = graded["seconds"] / graded["unknowns"]
+            row["petsc_dmda_s"] = per * n / p
+        rows.append(row)
+    return {
+        "grid": "1024^3", "unknowns": n,
+        "reference": {"cells": ref["cells"], "unknowns": ref["unknowns"], "solve_s": ref["solve_s"],
+                      "ns_per_unknown": 1e9 * ref["solve_s"] / ref["unknowns"]},
+        "single_node_s": t1,
+        "assumptions": f"nodes like this one (2 cores, measured); links {LINK_BYTES_PER_S / 1e9:g} GB/s, "
+                       f"latency {LINK_LATENCY_S * 1e6:g} us (assumed); 4 transposes per solve; "
+                       "memory 6 arrays of 8 B per unknown; PETSc DMDA time per unknown from the mpi run "
+                       "(largest case), ideal 1/P",
+        "petsc_reference": None if not graded else {"case": graded["case"], "seconds": graded["seconds"],
+                                                    "unknowns": graded["unknowns"]},
+        "rows": rows,
+    }
+
+
 def scaling_plot(sc, path):
     import matplotlib
 
@@ -339,6 +391,17 @@ def readme_block(res):
     if mpi:
         lines += ["", f"DMDA program under `mpirun -np {mpi['np']}`: agrees to {mpi['agrees_to']:.1e}, "
                       f"{mpi['seconds']:.3g} s."]
+    cm = res.get("cost_model")
+    if cm:
+        lines += ["", f"Cost model, {cm['grid']} ({cm['unknowns']:,} unknowns) on P nodes ({cm['assumptions']}; "
+                      f"reference {'×'.join(map(str, cm['reference']['cells']))}, "
+                      f"{cm['reference']['ns_per_unknown']:.1f} ns/unknown):", "",
+                  "| nodes | separable compute s | transposes s | separable s | memory/node GiB | fits 24 GiB "
+                  "| PETSc DMDA CG+AMG s |", "|---|---|---|---|---|---|---|"]
+        for r in cm["rows"]:
+            lines.append(f"| {r['nodes']} | {r['separable_compute_s']:.3g} | {r['separable_transpose_s']:.3g} "
+                         f"| {r['separable_s']:.3g} | {r['separable_memory_per_node_gib']:.3g} "
+                         f"| {'yes' if r['fits_24_gib'] else 'no'} | {g(r.get('petsc_dmda_s'))} |")
     k = res.get("parallel_efficiency")
     if k:
         lines += ["", "Parallel efficiency 1 → 2 threads (speedup / 2): " + ", ".join(

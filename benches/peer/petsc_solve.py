@@ -108,7 +108,7 @@ def solve_case(d, reps, only, skip):
                "ranks": COMM.size, "options": opts}
         if key in skip:
             row.update({"setup_s": None, "solve_s": None, "iterations": None, "residual": None,
-                        "max_rel_diff_vs_separable": None, "note": "skipped in this round (--skip)"})
+                        "max_rel_diff_vs_separable": None, "note": "skipped in this round (--skip / --skip-graded)"})
             rows.append(row)
             continue
         ksp = None
@@ -168,9 +168,11 @@ def main():
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--only", default="", help="comma-separated config keys")
     ap.add_argument("--skip", default="", help="comma-separated config keys, recorded as skipped")
+    ap.add_argument("--skip-graded", default="", help="the same, on the graded case only")
     args = ap.parse_args()
     only = [k for k in args.only.split(",") if k]
     skip = [k for k in args.skip.split(",") if k]
+    skip_graded = skip + [k for k in args.skip_graded.split(",") if k]
     v = PETSc.Sys.getVersion()
     out = {
         "petsc": ".".join(map(str, v)),
@@ -180,7 +182,7 @@ def main():
         "external_packages": {p: bool(PETSc.Sys.hasExternalPackage(p))
                               for p in ("hypre", "mumps", "superlu_dist", "ml", "ptscotch")},
         "reps": args.reps,
-        "cases": [solve_case(d, args.reps, only, skip if 'graded' in d else []) for d in args.cases],
+        "cases": [solve_case(d, args.reps, only, skip_graded if 'graded' in d else skip) for d in args.cases],
     }
     if COMM.rank == 0:
         with open(args.json, "w") as f:

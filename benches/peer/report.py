@@ -145,7 +145,8 @@ def main():
     mpi = json.load(open(a.mpi)) if a.mpi else None
     summary = petsc_report.summary_rows(sc, fp, ps)
     res = {"machine": machine, "summary": summary, "scipy": sc, "fipy": fp, "petsc": ps,
-           "scaling": scaling, "mpi": mpi, "parallel_efficiency": kernels}
+           "scaling": scaling, "mpi": mpi, "parallel_efficiency": kernels,
+           "cost_model": petsc_report.cost_model(scaling, mpi) if scaling else None}
     json.dump(res, open(os.path.join(a.out, "results.json"), "w"), indent=1)
     if scaling:
         petsc_report.scaling_plot(scaling, os.path.join(a.out, "scaling.png"))

@@ -9,6 +9,8 @@
 #   PEER_FIPY_LONG=1 bash benches/peer/run.sh   # + the FiPy run that reaches 1e-4 (~6 min more)
 #   PEER_ROUNDS=3                       # interleaved ipmc3d / PETSc rounds
 #   PEER_SCALING_MAX=384                # largest cube edge of the cost-growth sweep
+#   PEER_REUSE=1                        # keep target/peer/data's export and scipy.json if present
+#   PEER_MUMPS_GRADED=1                 # also try MUMPS on the 2.9 M graded matrix (fails at 2000 MB/rank)
 #
 # Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
 # OpenMPI, matplotlib). Writes results/peer/{results.json, README.md,
@@ -41,18 +43,22 @@ LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
 cargo build --release --example peer_export --example peer_cost
 EXP="$CARGO_TARGET_DIR/release/examples/peer_export"
 COST="$CARGO_TARGET_DIR/release/examples/peer_cost"
-"$EXP" --out "$DATA" --grid 32 32 32       # uniform 32^3 unit box (29 791): SuperLU finishes
-"$EXP" --out "$DATA"                       # uniform 64^3 unit box (250 047 unknowns)
-"$EXP" --out "$DATA" --graded              # Table 1 box, 256x64x181 tanh (2 891 700 unknowns)
-"$EXP" --out "$DATA/sweep" --sweep1d       # 1D eigenmode, ipmc3d side
-
 # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE, where this workplace sets them, slow a
 # current numpy: unset both for the timed Python runs only.
 PYRUN=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$VENV/bin/python")
-"${PYRUN[@]}" benches/peer/solve.py "$DATA/uniform_32x32x32" "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" \
-  --json "$DATA/scipy.json"
-if [ -z "${PEER_SKIP_FIPY:-}" ]; then
-  "${PYRUN[@]}" benches/peer/fipy1d.py --cn "$DATA/sweep/sweep1d.json" --json "$DATA/fipy.json"
+if [ -n "${PEER_REUSE:-}" ] && [ -f "$DATA/scipy.json" ] && [ -f "$DATA/graded_256x64x181/A.petsc" ]; then
+  echo "PEER_REUSE: keeping the export and scipy.json in $DATA"
+else
+  "$EXP" --out "$DATA" --grid 32 32 32       # uniform 32^3 unit box (29 791): SuperLU finishes
+  "$EXP" --out "$DATA"                       # uniform 64^3 unit box (250 047 unknowns)
+  "$EXP" --out "$DATA" --graded              # Table 1 box, 256x64x181 tanh (2 891 700 unknowns)
+  "$EXP" --out "$DATA/sweep" --sweep1d       # 1D eigenmode, ipmc3d side
+
+  "${PYRUN[@]}" benches/peer/solve.py "$DATA/uniform_32x32x32" "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" \
+    --json "$DATA/scipy.json"
+  if [ -z "${PEER_SKIP_FIPY:-}" ]; then
+    "${PYRUN[@]}" benches/peer/fipy1d.py --cn "$DATA/sweep/sweep1d.json" --json "$DATA/fipy.json"
+  fi
 fi
 
 # PETSc against ipmc3d, interleaved: each round times ipmc3d's separable stage
@@ -67,12 +73,14 @@ for k in $(seq 1 "$ROUNDS"); do
   "$EXP" --out "$DATA" --time-only >> "$DATA/ipmc3d_round$k.jsonl"
   "$EXP" --out "$DATA" --graded --time-only >> "$DATA/ipmc3d_round$k.jsonl"
   cat "$DATA/ipmc3d_round$k.jsonl"
-  # MUMPS on the 2.9 M graded matrix fails inside its memory cap (PEER_MUMPS_MB) after
-  # minutes: tried in round 1 only.
-  SKIP=""; [ "$k" -gt 1 ] && SKIP="mumps_cholesky"
-  "${MPIRUN[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np2.json" --skip "$SKIP"
+  # GAMG and MUMPS take minutes here and are nowhere near the fastest: round 1 only.
+  SKIP=""; [ "$k" -gt 1 ] && SKIP="cg_gamg,mumps_cholesky"
+  SKIPG="$SKIP"; [ -z "${PEER_MUMPS_GRADED:-}" ] && SKIPG="$SKIP,mumps_cholesky"
+  "${MPIRUN[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np2.json" \
+    --skip "$SKIP" --skip-graded "$SKIPG"
   # One rank as well: on a loaded machine two ranks wait for each other's time slices.
-  "${MPIRUN1[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np1.json" --skip "mumps_cholesky"
+  "${MPIRUN1[@]}" benches/peer/petsc_solve.py "${CASES[@]}" --json "$DATA/petsc_round${k}_np1.json" \
+    --skip "$SKIP" --skip-graded "$SKIPG"
   PETSC_ROUNDS+=("$DATA/petsc_round${k}_np2.json" "$DATA/petsc_round${k}_np1.json")
   IPMC_ROUNDS+=("$DATA/ipmc3d_round$k.jsonl" "$DATA/ipmc3d_round$k.jsonl")
 done
