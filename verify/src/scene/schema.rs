@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use ipmc3d::beam::closed_form::MReading;
 use ipmc3d::beam::MomentCoordinate;
 use ipmc3d::fd::{Scheme, SolverChoice, Spacing};
+use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::signal::VoltageInput;
@@ -177,6 +178,30 @@ pub struct FdConfig {
     pub inputs: Vec<VoltageInput>,
     /// Also run a manufactured solution on the same grids (the FD's own order check).
     pub manufactured: bool,
+    /// Verification family: the series-limit study (truncation × face data ×
+    /// grid) instead of the single model comparison; absent = off.
+    pub series_gap: Option<SeriesGapConfig>,
+}
+
+/// `fd.series_gap`: the FD verification family run with the model's series
+/// truncated at each N, with each kind of face data for ψ (scene
+/// `series-limit`; [`ipmc3d::model::face_limit`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SeriesGapConfig {
+    /// Harmonics per axis N, strictly ascending, each 1 ..= 128.
+    pub harmonics: Vec<usize>,
+    /// Kinds of face data (`termwise`, `limit`), each once.
+    pub face_data: Vec<FaceData>,
+}
+
+impl Default for SeriesGapConfig {
+    fn default() -> Self {
+        SeriesGapConfig {
+            harmonics: vec![4, 8, 16, 32],
+            face_data: FaceData::ALL.to_vec(),
+        }
+    }
 }
 
 impl Default for FdConfig {
@@ -194,6 +219,7 @@ impl Default for FdConfig {
             attenuate: false,
             inputs: Vec::new(),
             manufactured: true,
+            series_gap: None,
         }
     }
 }

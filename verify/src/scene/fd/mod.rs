@@ -9,6 +9,7 @@
 
 mod common;
 mod physical;
+mod series_gap;
 mod verification;
 
 use super::ctx::Ctx;
@@ -25,6 +26,7 @@ pub const CHECKS: &[&str] = &[
     "fd_model_error_*",
     "fd_charge_drift",
     "fd_tip_gap_*",
+    "fd_series_gap_*",
 ];
 
 /// Runs the stage.

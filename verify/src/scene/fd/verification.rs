@@ -38,6 +38,10 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         // probes were filled by the caller).
         return Ok(());
     }
+    if let Some(cfg) = &fd.series_gap {
+        // The series-limit study replaces the single model comparison.
+        return super::series_gap::run(ctx, cfg);
+    }
     // A manufactured field with one to two wavelengths per axis, decaying on 1/K.
     let k = model.derived().k;
     let mms = Mms::new(

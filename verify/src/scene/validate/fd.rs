@@ -8,8 +8,9 @@ use super::{grid_error, under, MAX_STEPS};
 use crate::error::Result;
 use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
-use crate::scene::schema::{FdBoundary, Scene, Stage};
+use crate::scene::schema::{FdBoundary, Scene, SeriesGapConfig, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::signal::VoltageInput;
 
 /// The dt refinement factor of level `i`: the level's x cells over the
 /// coarsest level's (≥ 1), when `refine_dt`.
@@ -45,6 +46,81 @@ fn output_times(s: &Scene) -> Vec<f64> {
 fn on_step(t: f64, dt: f64) -> bool {
     let k = t / dt;
     (k - k.round()).abs() <= 1e-9 * k.max(1.0)
+}
+
+/// Most harmonics per axis of the series-limit study (its cost is the FD,
+/// not the series; beyond 128 the face data of a 3D grid no longer resolve
+/// the harmonics anyway).
+pub const MAX_SERIES_GAP_HARMONICS: usize = 128;
+
+/// `fd.series_gap`: the verification family, a static field (constant
+/// input), t_end ≥ 2 dt (the gap is also read one step before t_end to show
+/// it has relaxed), harmonics strictly ascending in 1 ..= 128, face-data
+/// kinds listed once each.
+fn series_gap(file: &Path, s: &Scene, sg: &SeriesGapConfig) -> Result<()> {
+    let err = |key: &str, msg: String| Err(scene_error(file, key, msg));
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Verification {
+        return err(
+            "fd.series_gap",
+            "applies to the verification family only: allowed with fd.boundary = \"verification\""
+                .into(),
+        );
+    }
+    if !matches!(s.input, VoltageInput::Constant { .. }) {
+        return err(
+            "input.kind",
+            format!(
+                "`{}` with fd.series_gap: allowed \"constant\" (the study tabulates a static model field)",
+                s.input.kind_name()
+            ),
+        );
+    }
+    if fd.t_end < 2.0 * fd.dt * (1.0 - 1e-12) {
+        return err(
+            "fd.t_end",
+            format!(
+                "{} s with fd.series_gap: allowed >= 2 dt = {} s (the gap is also read at t_end − dt)",
+                fd.t_end,
+                2.0 * fd.dt
+            ),
+        );
+    }
+    if sg.harmonics.is_empty() {
+        return err(
+            "fd.series_gap.harmonics",
+            "empty: give at least one N".into(),
+        );
+    }
+    for (i, &n) in sg.harmonics.iter().enumerate() {
+        if n == 0 || n > MAX_SERIES_GAP_HARMONICS {
+            return err(
+                &format!("fd.series_gap.harmonics[{i}]"),
+                format!("{n} is out of range: allowed 1 ..= {MAX_SERIES_GAP_HARMONICS}"),
+            );
+        }
+        if i > 0 && n <= sg.harmonics[i - 1] {
+            return err(
+                &format!("fd.series_gap.harmonics[{i}]"),
+                format!("{n} is not above the entry before it: allowed strictly ascending"),
+            );
+        }
+    }
+    if sg.face_data.is_empty() {
+        return err(
+            "fd.series_gap.face_data",
+            "empty: list at least one of [\"termwise\", \"limit\"]".into(),
+        );
+    }
+    for (i, f) in sg.face_data.iter().enumerate() {
+        if sg.face_data[..i].contains(f) {
+            return err(
+                &format!("fd.series_gap.face_data[{i}]"),
+                format!("`{}` is listed twice", f.name()),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The levels the `fd` stage runs (the physical family runs the finest
@@ -103,6 +179,9 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
             "fd.solver",
             "the physical family solves each stage with the monolithic separable block solver: allowed \"separable\"".into(),
         ));
+    }
+    if let Some(sg) = &fd.series_gap {
+        series_gap(file, s, sg)?;
     }
     for (i, g) in fd.grids.iter().enumerate() {
         Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])

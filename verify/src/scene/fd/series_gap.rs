@@ -1,0 +1,261 @@
+//! The series-limit study of the verification family (`fd.series_gap`,
+//! scene `series-limit`): the paper's claim that Eq (20) with the series U2
+//! solves Eq (16) is about N → ∞, so the FD runs with the model truncated at
+//! each N and with each kind of face data for ψ
+//! ([`ipmc3d::model::face_limit`]: the termwise series, or the one-sided
+//! limit of the function it represents), on every grid level. The gap is
+//! max |φ_FD − φ_N| / max |φ_N| over the nodes at t_end, read also one step
+//! earlier to show the FD has relaxed to its steady state.
+//!
+//! Three causes come apart: the truncation (the gap with limit face data
+//! against N), the face data (termwise against limit at the same N) and the
+//! formula (the limit gap → 0 as N → ∞ iff the limit solves Eq 16).
+
+use ndarray::Array3;
+use serde::Serialize;
+
+use super::common::{fd_probes, h_max};
+use crate::error::Result;
+use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use crate::scene::ctx::Ctx;
+use crate::scene::schema::SeriesGapConfig;
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::field::{Field, Point};
+use ipmc3d::model::face_limit::FaceData;
+use ipmc3d::model::potential::Model;
+
+/// A static model field tabulated on a grid's nodes (φ, and ψ with the
+/// chosen face data), scaled by the model's k1·e^{−λt}. The verification
+/// family asks for values only at nodes.
+struct NodeTable<'a> {
+    grid: &'a Grid,
+    model: &'a Model,
+    phi: Array3<f64>,
+    psi: Array3<f64>,
+}
+
+impl NodeTable<'_> {
+    fn index(&self, p: Point) -> ipmc3d::Result<[usize; 3]> {
+        let mut idx = [0; 3];
+        for (a, (v, axis)) in [p.x, p.y, p.z]
+            .into_iter()
+            .zip(self.grid.axes())
+            .enumerate()
+        {
+            idx[a] = axis
+                .nodes()
+                .binary_search_by(|n| n.total_cmp(&v))
+                .map_err(|_| {
+                    ipmc3d::Error::invalid(["x", "y", "z"][a], v, "a node of the tabulated grid")
+                })?;
+        }
+        Ok(idx)
+    }
+
+    fn scale(&self, t: f64) -> f64 {
+        self.model.time_factor(t) / self.model.time_factor(0.0)
+    }
+}
+
+impl Field for NodeTable<'_> {
+    fn phi(&self, p: Point) -> ipmc3d::Result<f64> {
+        Ok(self.phi[self.index(p)?] * self.scale(p.t))
+    }
+
+    fn psi(&self, p: Point) -> ipmc3d::Result<f64> {
+        Ok(self.psi[self.index(p)?] * self.scale(p.t))
+    }
+}
+
+#[derive(Serialize)]
+struct Row {
+    harmonics: usize,
+    face_data: &'static str,
+    cells: [usize; 3],
+    h_max: f64,
+    dt: f64,
+    gap: f64,
+    gap_one_step_earlier: f64,
+    seconds: f64,
+}
+
+fn max_rel(fd: &Array3<f64>, model: &Array3<f64>, scale: f64) -> f64 {
+    let scale_model = model.iter().fold(0.0f64, |m, v| m.max(v.abs())) * scale;
+    let err = fd
+        .iter()
+        .zip(model.iter())
+        .fold(0.0f64, |m, (a, b)| m.max((a - scale * b).abs()));
+    err / scale_model.max(f64::MIN_POSITIVE)
+}
+
+/// ln(e0/e1)/ln(x1/x0): the observed rate at which e falls as x grows from
+/// x0 to x1 (for a grid order pass x0 = the finer spacing).
+fn rate(e0: f64, e1: f64, x0: f64, x1: f64) -> f64 {
+    (e0 / e1).ln() / (x1 / x0).ln()
+}
+
+pub(super) fn run(ctx: &mut Ctx, cfg: &SeriesGapConfig) -> Result<()> {
+    let s = ctx.scene;
+    let fd = &s.fd;
+    let t_end = fd.t_end;
+    let mut rows: Vec<Row> = Vec::new();
+    let levels = s.fd_levels.clone();
+    for (li, level) in levels.iter().enumerate() {
+        let finest = li + 1 == levels.len();
+        for &n in &cfg.harmonics {
+            let p = ipmc3d::params::Params {
+                harmonics: n,
+                ..s.params.clone()
+            };
+            let model = Model::new(&p, s.input, s.model)?;
+            let grid = Grid::new(&p, level.cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
+            let dt = level.options.dt;
+            let mut times = level.options.output_times.clone();
+            times.push(t_end - dt);
+            times.sort_by(f64::total_cmp);
+            times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(dt));
+            let o = RunOptions {
+                output_times: times,
+                ..level.options.clone()
+            };
+            for (fi, &kind) in cfg.face_data.iter().enumerate() {
+                let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
+                let (phi, psi) = model.grid_face_data(xs, ys, zs, 0.0, kind)?;
+                let table = NodeTable {
+                    grid: &grid,
+                    model: &model,
+                    phi,
+                    psi,
+                };
+                let sol = integrate(
+                    &grid,
+                    &p,
+                    BoundaryFamily::Verification { field: &table },
+                    &o,
+                )?;
+                let last = sol.times.len() - 1;
+                let at = |k: usize| max_rel(&sol.phi[k], &table.phi, table.scale(sol.times[k]));
+                rows.push(Row {
+                    harmonics: n,
+                    face_data: kind.name(),
+                    cells: level.cells,
+                    h_max: h_max(&grid),
+                    dt,
+                    gap: at(last),
+                    gap_one_step_earlier: at(last - 1),
+                    seconds: sol.stats.seconds_setup + sol.stats.seconds_steps,
+                });
+                // FD probes: the finest grid, the largest N, the first kind listed.
+                if finest && fi == 0 && Some(&n) == cfg.harmonics.last() {
+                    fd_probes(ctx, &grid, &sol, &model)?;
+                }
+            }
+        }
+    }
+    emit_checks(ctx, cfg, &rows, levels.len());
+    plot(ctx, cfg, &rows)?;
+    ctx.series("fd", "series_gap", &rows)
+}
+
+fn emit_checks(ctx: &mut Ctx, cfg: &SeriesGapConfig, rows: &[Row], n_levels: usize) {
+    let pick = |kind: FaceData, n: usize| -> Vec<&Row> {
+        rows.iter()
+            .filter(|r| r.face_data == kind.name() && r.harmonics == n)
+            .collect()
+    };
+    let mut relaxed: f64 = 0.0;
+    for &kind in &cfg.face_data {
+        let name = kind.name();
+        let mut finest = Vec::new();
+        for &n in &cfg.harmonics {
+            let r = pick(kind, n);
+            let Some(f) = r.last() else { continue };
+            finest.push((n, f.gap));
+            ctx.check(
+                &format!("fd_series_gap_{name}_n{n}"),
+                f.gap,
+                format!(
+                    "max |φ_FD − φ_N| / max |φ_N| at t_end, {name} face data for ψ, N = {n}, on {:?} cells (finest level)",
+                    f.cells
+                ),
+            );
+            for row in &r {
+                relaxed =
+                    relaxed.max((row.gap - row.gap_one_step_earlier).abs() / row.gap.max(1e-300));
+            }
+            if n_levels >= 2 {
+                let (a, b) = (r[r.len() - 2], r[r.len() - 1]);
+                ctx.check(
+                    &format!("fd_series_gap_{name}_n{n}_grid_change"),
+                    (b.gap - a.gap).abs() / b.gap.max(1e-300),
+                    format!("|gap({:?}) − gap({:?})| / gap({:?}): how much the last refinement moved the gap", b.cells, a.cells, b.cells),
+                );
+            }
+            if n_levels >= 3 {
+                let (a, b, c) = (r[r.len() - 3], r[r.len() - 2], r[r.len() - 1]);
+                // An order means something only for monotone, contracting
+                // differences (the asymptotic range).
+                let (d1, d2) = (a.gap - b.gap, b.gap - c.gap);
+                if d1 * d2 <= 0.0 || d2.abs() >= d1.abs() {
+                    continue;
+                }
+                ctx.check(
+                    &format!("fd_series_gap_{name}_n{n}_grid_order"),
+                    rate((a.gap - b.gap).abs(), (b.gap - c.gap).abs(), c.h_max, b.h_max),
+                    "observed order of the gap's grid convergence from the last three levels, ln(|g0 − g1|/|g1 − g2|)/ln(h1/h2) (emitted only when the three gaps are monotone and their differences contract): ≈ 2 in the asymptotic range",
+                );
+            }
+        }
+        if finest.len() >= 2 {
+            let ((n0, g0), (n1, g1)) = (finest[finest.len() - 2], finest[finest.len() - 1]);
+            ctx.check(
+                &format!("fd_series_gap_{name}_rate"),
+                rate(g0, g1, n0 as f64, n1 as f64),
+                format!("observed rate of the {name} gap in N, ln(g(N={n0})/g(N={n1}))/ln({n1}/{n0}), finest grid: > 0 when the gap falls with N, ≈ 0 at a plateau"),
+            );
+        }
+    }
+    ctx.check(
+        "fd_series_gap_relaxed",
+        relaxed,
+        "max over every run of |gap(t_end) − gap(t_end − dt)| / gap(t_end): the FD has reached its steady state",
+    );
+}
+
+fn plot(ctx: &mut Ctx, cfg: &SeriesGapConfig, rows: &[Row]) -> Result<()> {
+    let mut series = Vec::new();
+    let mut cells: Vec<[usize; 3]> = rows.iter().map(|r| r.cells).collect();
+    cells.dedup();
+    for &kind in &cfg.face_data {
+        for c in &cells {
+            let r: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.face_data == kind.name() && r.cells == *c)
+                .collect();
+            let mut l = LineSeries::new(
+                format!(
+                    "{} face data, {}×{}×{} cells",
+                    kind.name(),
+                    c[0],
+                    c[1],
+                    c[2]
+                ),
+                r.iter().map(|r| r.harmonics as f64).collect(),
+                r.iter().map(|r| r.gap).collect(),
+            );
+            l.dashed = kind == FaceData::Termwise;
+            series.push(l);
+        }
+    }
+    let spec = LinesSpec {
+        title: "FD with the model's series U2 as data: gap against N".into(),
+        x_label: "harmonics per axis N".into(),
+        y_label: "max |φ_FD − φ_N| / max |φ_N| at t_end".into(),
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series,
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("series_gap.png");
+    lines(&path, &spec)
+}
