@@ -1,5 +1,14 @@
 //! Probe values every stage can fill: the closed-form model at each probe
-//! point (keys `<quantity>_model`).
+//! point (keys `<quantity>_model`). Which stages fill which keys is declared
+//! once, in `validate/probes.rs` (a probe no stage fills is refused at load).
+//!
+//! `q_electrode_<source>` is the charge per unit area \[C/m²\] of the
+//! electrode on the probe's side of the mid-plane (x ≥ 0: x = +h, else
+//! x = −h) at the probe's y, z and t: q_e = −κe ∂nφ with n the normal into
+//! the polymer, i.e. +κe ∂xφ(+h) or −κe ∂xφ(−h) (for the model from its
+//! analytic gradient; for the FD from the discrete half-cell flux,
+//! `ipmc3d::fd::diagnostics::electrode_charge_density`). `moment_<source>` is
+//! M_zy \[N·m\] (Eq 51) at the probe's z and t.
 
 use ipmc3d::field::Point;
 use ipmc3d::model::potential::Model;
@@ -19,6 +28,19 @@ pub fn model_probes(ctx: &mut Ctx, model: &Model) -> Result<()> {
             &pr.name,
             "sigma_model",
             model.sigma(Point::new(pr.x, pr.y, pr.z, pr.t))?,
+        );
+        let h = model.params().h;
+        let (xe, sign) = if pr.x >= 0.0 { (h, 1.0) } else { (-h, -1.0) };
+        let e = model.eval(Point::new(xe, pr.y, pr.z, pr.t))?;
+        ctx.probe_value(
+            &pr.name,
+            "q_electrode_model",
+            sign * model.params().kappa_e * e.grad_phi[0],
+        );
+        ctx.probe_value(
+            &pr.name,
+            "moment_model",
+            model.moment_separable(pr.z, pr.t)?,
         );
     }
     Ok(())

@@ -53,6 +53,10 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     let p = &s.params;
     let d = p.derived()?;
     let cfg = &s.series;
+    if !s.probes.is_empty() {
+        let model = ipmc3d::model::potential::Model::new(p, s.input, s.model)?;
+        super::probes::model_probes(ctx, &model)?;
+    }
     let (xs, ys, zs) = (
         linspace(-p.h, p.h, cfg.grid[0]),
         linspace(0.0, p.w, cfg.grid[1]),

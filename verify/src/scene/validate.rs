@@ -13,6 +13,7 @@ use ipmc3d::Error as LibError;
 mod fd;
 mod linearisation;
 mod memory;
+pub mod probes;
 use super::plan::FdLevel;
 pub(crate) use fd::fd_plan;
 pub(crate) use linearisation::index_of;
@@ -400,6 +401,7 @@ pub fn validate(
             }
         }
     }
+    probes::validate(file, s)?;
     for (name, lim) in &s.checks {
         if !check_names(name) {
             return Err(err(

@@ -7,6 +7,7 @@ mod frequency;
 mod linearisation;
 mod plot_deps;
 mod plot_render;
+mod probes;
 mod regression;
 mod reliability_bad_scenes;
 mod reliability_common;

@@ -2,13 +2,13 @@
 //! come from the plan built at load, `Scene::fd_levels`): grid spacing, relative-error scale, FD probes and the
 //! error maps.
 
-use ndarray::Array3;
+use ndarray::{Array2, Array3};
 
 use crate::error::Result;
 use crate::plot::{heatmap, HeatmapSpec};
 use crate::scene::ctx::Ctx;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
-use ipmc3d::fd::{interpolate, Grid, Solution};
+use ipmc3d::fd::{diagnostics, interpolate, Grid, Side, Solution};
 use ipmc3d::model::potential::Model;
 
 pub(super) fn h_max(g: &Grid) -> f64 {
@@ -63,9 +63,42 @@ pub(super) fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Mode
                 "c_plus_fd",
                 p.c_minus - p.kappa_e / p.faraday * psi,
             );
+            // The electrode on the probe's side (see `scene::probes`).
+            let side = if pr.x >= 0.0 { Side::High } else { Side::Low };
+            let q = diagnostics::electrode_charge_density(
+                grid,
+                &sol.phi[n],
+                &sol.psi[n],
+                p.kappa_e,
+                side,
+            )?;
+            let (ys, zs) = (grid.y.nodes(), grid.z.nodes());
+            ctx.probe_value(&pr.name, "q_electrode_fd", bilinear(ys, zs, &q, pr.y, pr.z));
+            let m = diagnostics::fd_moment(p, grid, &sol.psi[n])?;
+            ctx.probe_value(&pr.name, "moment_fd", linear(zs, &m, pr.z));
         }
     }
     Ok(())
+}
+
+/// Index i and weight w with c\[i\] ≤ v ≤ c\[i+1\] (clamped to the ends).
+fn locate(c: &[f64], v: f64) -> (usize, f64) {
+    let i = c.partition_point(|&x| x <= v).clamp(1, c.len() - 1) - 1;
+    let w = (v - c[i]) / (c[i + 1] - c[i]);
+    (i, w.clamp(0.0, 1.0))
+}
+
+/// Piecewise-linear interpolation of node values `u` on nodes `c` at v.
+pub(super) fn linear(c: &[f64], u: &[f64], v: f64) -> f64 {
+    let (i, w) = locate(c, v);
+    (1.0 - w) * u[i] + w * u[i + 1]
+}
+
+/// Bilinear interpolation of node values q\[j, k\] on nodes ys × zs at (y, z).
+pub(super) fn bilinear(ys: &[f64], zs: &[f64], q: &Array2<f64>, y: f64, z: f64) -> f64 {
+    let ((j, wy), (k, wz)) = (locate(ys, y), locate(zs, z));
+    (1.0 - wy) * ((1.0 - wz) * q[[j, k]] + wz * q[[j, k + 1]])
+        + wy * ((1.0 - wz) * q[[j + 1, k]] + wz * q[[j + 1, k + 1]])
 }
 
 /// |a − b| on the x–z slice through the node nearest y, and the y–z slice nearest x.

@@ -5,7 +5,7 @@
 use ndarray::Array3;
 use serde::Serialize;
 
-use super::common::error_maps as fd_error_maps;
+use super::common::{error_maps as fd_error_maps, fd_probes};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
@@ -113,6 +113,8 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
                 format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]),
             );
             fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
+            // FD probe values of the scene's input (the probe times are output times).
+            fd_probes(ctx, &grid, &sol, &model)?;
         }
         let first = rows.len();
         for (n, &t) in sol.times.iter().enumerate() {

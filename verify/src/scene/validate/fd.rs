@@ -23,19 +23,19 @@ fn refinement(s: &Scene, i: usize) -> f64 {
     }
 }
 
-/// Output times of the stage: the verification family outputs at the probe
-/// times up to t_end and t_end; the physical family at `fd.output_times` and t_end.
+/// Output times of the stage: the probe times up to t_end, t_end, and for
+/// the physical family also `fd.output_times`.
 fn output_times(s: &Scene) -> Vec<f64> {
     let fd = &s.fd;
-    let mut t: Vec<f64> = match fd.boundary {
-        FdBoundary::Verification => s
-            .probes
-            .iter()
-            .map(|p| p.t)
-            .filter(|&t| t <= fd.t_end)
-            .collect(),
-        FdBoundary::Physical => fd.output_times.clone(),
-    };
+    let mut t: Vec<f64> = s
+        .probes
+        .iter()
+        .map(|p| p.t)
+        .filter(|&t| t <= fd.t_end)
+        .collect();
+    if fd.boundary == FdBoundary::Physical {
+        t.extend_from_slice(&fd.output_times);
+    }
     t.push(fd.t_end);
     t.sort_by(f64::total_cmp);
     t.dedup();
