@@ -10,6 +10,7 @@
 mod common;
 mod gap;
 mod physical;
+mod series_gap;
 mod verification;
 
 use super::ctx::Ctx;
@@ -30,6 +31,7 @@ pub const CHECKS: &[&str] = &[
     "fd_tip_phase_lag_deg_*",
     "fd_rc_time_*",
     "fd_gap_*",
+    "fd_series_gap_*",
 ];
 
 /// Runs the stage.
