@@ -19,6 +19,26 @@
 //! The x family is **not orthogonal** on [−h, h]: for j, k of different
 //! parity, G_jk = h·\[sinc-like terms\] ≠ 0 (see [`gram_matrix`]). The y and z
 //! families are orthogonal with G = ℓ/2·I.
+//!
+//! # The complete orthogonal x-basis ([`SineBasis::x_complete`])
+//!
+//! Shifting the argument by h, X_m = sin((m+1)π(x + h)/(2h)), gives the
+//! Dirichlet eigenfunctions of d²/dx² on \[−h, h\]: for odd j = m + 1,
+//! ±cos(jπx/(2h)) (even in x), for even j, ±sin(jπx/(2h)) (odd) — the
+//! paper's odd half of the family plus the cosines that replace its other
+//! half. It is the half-range sine basis of \[0, 2h\] in u = x + h, hence
+//! complete and orthogonal in L²(−h, h) with ∫X_mX_n dx = h·δ_mn — exactly
+//! the normalisation 1/h that Eq (27)'s factor 8/(2hWL) = (1/h)(2/W)(2/L)
+//! applies. Under it Eq (27) as printed *is* the L² projection and
+//! S_N → Ψ (not 2Ψ_odd). The eigenvalue is unchanged, −k_j², k_j = jπ/(2h),
+//! so U2 still solves ∇²U2 − K̂U2 = −K̂S_N term by term. The moments are
+//! closed forms again: with u = x + h,
+//!
+//! ```text
+//! ∫_{−h}^{h} x^p sin(k_j(x + h)) dx = Σ_{i ≤ p} C(p, i)(−h)^{p−i} ∫_0^{2h} u^i sin(k_j u) du
+//! ```
+//!
+//! and k_j·2h = jπ puts the ends on multiples of π/2 as before.
 
 use std::f64::consts::PI;
 
@@ -32,6 +52,9 @@ pub enum Layout {
     Symmetric,
     /// \[0, ℓ\] (the y and z axes).
     HalfRange,
+    /// \[−ℓ/2, ℓ/2\] with functions sin(k_j(s + ℓ/2)): the complete
+    /// orthogonal x-basis.
+    Shifted,
 }
 
 /// `N` functions sin(jπs/ℓ), j = 1 … N, on one axis.
@@ -66,6 +89,22 @@ impl SineBasis {
         Self::new(2.0 * h, Layout::Symmetric, n)
     }
 
+    /// The complete orthogonal x factors X_m = sin((m+1)π(x + h)/(2h)) on
+    /// \[−h, h\] (module doc).
+    ///
+    /// ```
+    /// use ipmc3d::model::basis::{gram_matrix, max_off_diagonal_ratio, SineBasis};
+    /// let b = SineBasis::x_complete(1.0, 8);
+    /// assert_eq!(max_off_diagonal_ratio(&gram_matrix(&b)), 0.0);
+    /// // X_0 = sin(π(x + 1)/2) = cos(πx/2): even in x
+    /// assert!((b.derivative(0, 0.3, 0) - (0.15 * std::f64::consts::PI).cos()).abs() < 1e-15);
+    /// // ∫ X_0 dx = 4/π
+    /// assert!((b.moment(0, 0).unwrap() - 4.0 / std::f64::consts::PI).abs() < 1e-15);
+    /// ```
+    pub fn x_complete(h: f64, n: usize) -> Self {
+        Self::new(2.0 * h, Layout::Shifted, n)
+    }
+
     /// The y factors Y_n on \[0, W\], `k = (n+1)π/W` \[paper Eq (22)\].
     pub fn y(w: f64, n: usize) -> Self {
         Self::new(w, Layout::HalfRange, n)
@@ -94,16 +133,37 @@ impl SineBasis {
     /// The interval \[lo, hi\] \[m\].
     pub fn interval(&self) -> (f64, f64) {
         match self.layout {
-            Layout::Symmetric => (-0.5 * self.scale, 0.5 * self.scale),
+            Layout::Symmetric | Layout::Shifted => (-0.5 * self.scale, 0.5 * self.scale),
             Layout::HalfRange => (0.0, self.scale),
         }
     }
 
-    /// Quarter-turn counts (q_lo, q_hi) with k_j·end = q·π/2 for j = 1.
+    /// The layout.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// The shift s0 of the argument: the functions are sin(k_j(s − s0)).
+    fn shift(&self) -> f64 {
+        match self.layout {
+            Layout::Shifted => -0.5 * self.scale,
+            _ => 0.0,
+        }
+    }
+
+    /// The interval in the shifted variable u = s − s0.
+    fn reference_interval(&self) -> (f64, f64) {
+        match self.layout {
+            Layout::Symmetric => (-0.5 * self.scale, 0.5 * self.scale),
+            Layout::HalfRange | Layout::Shifted => (0.0, self.scale),
+        }
+    }
+
+    /// Quarter-turn counts (q_lo, q_hi) with k_j·end = q·π/2 for j = 1 (in u).
     fn quarter_ends(&self) -> (i64, i64) {
         match self.layout {
             Layout::Symmetric => (-1, 1),
-            Layout::HalfRange => (0, 2),
+            Layout::HalfRange | Layout::Shifted => (0, 2),
         }
     }
 
@@ -118,7 +178,7 @@ impl SineBasis {
     /// ```
     pub fn derivative(&self, idx: usize, s: f64, order: u8) -> f64 {
         let k = self.k[idx];
-        let (sn, cs) = (k * s).sin_cos();
+        let (sn, cs) = (k * (s - self.shift())).sin_cos();
         let v = match order % 4 {
             0 => sn,
             1 => cs,
@@ -156,9 +216,28 @@ impl SineBasis {
     /// assert!((b.moment(0, 1).unwrap() - 1.0 / std::f64::consts::PI).abs() < 1e-15);
     /// ```
     pub fn moment(&self, idx: usize, power: u8) -> Option<f64> {
+        if power > 2 {
+            return None;
+        }
+        let s0 = self.shift();
+        if s0 == 0.0 {
+            return self.moment_unshifted(idx, power);
+        }
+        // ∫ s^p sin(k(s − s0)) ds = Σ C(p, i) s0^{p−i} ∫ u^i sin(ku) du.
+        let binom = [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 2.0, 1.0]];
+        let p = power as usize;
+        let mut total = 0.0;
+        for (i, &c) in binom[p].iter().enumerate().take(p + 1) {
+            total += c * s0.powi((p - i) as i32) * self.moment_unshifted(idx, i as u8)?;
+        }
+        Some(total)
+    }
+
+    /// ∫ u^power sin(k_idx u) du over the reference interval of u = s − s0.
+    fn moment_unshifted(&self, idx: usize, power: u8) -> Option<f64> {
         let j = idx as i64 + 1;
         let k = self.k[idx];
-        let (lo, hi) = self.interval();
+        let (lo, hi) = self.reference_interval();
         let (qlo, qhi) = self.quarter_ends();
         let anti = |s: f64, q: i64| -> Option<f64> {
             let (sn, cs) = (sin_quarter(q * j), cos_quarter(q * j));
@@ -207,7 +286,7 @@ impl SineBasis {
 /// ```
 pub fn gram_matrix(b: &SineBasis) -> DMatrix<f64> {
     let n = b.len();
-    let (lo, hi) = b.interval();
+    let (lo, hi) = b.reference_interval();
     let (qlo, qhi) = b.quarter_ends();
     let unit = PI / b.scale; // k_j = j·unit
     let term = |q: i64, wave: i64| -> f64 {

@@ -44,11 +44,23 @@ pub enum CoefficientReading {
     Eq27,
     /// True L² projection: G·c = b in x per (n, p), diagonal in y and z.
     GramProjection,
+    /// Eq (27) as printed on the complete orthogonal x-basis
+    /// sin((m+1)π(x + h)/(2h)) ([`SineBasis::x_complete`]): the diagonal
+    /// normalisation 1/h is then the exact L² projection and S_N → Ψ.
+    CompleteSine,
 }
 
 impl CoefficientReading {
     /// Every reading.
-    pub const ALL: [CoefficientReading; 2] =
+    pub const ALL: [CoefficientReading; 3] = [
+        CoefficientReading::Eq27,
+        CoefficientReading::GramProjection,
+        CoefficientReading::CompleteSine,
+    ];
+
+    /// The readings on the paper's x-basis sin((m+1)πx/(2h)), every
+    /// function odd in x (S_N can reach only Ψ_odd).
+    pub const ODD_X_BASIS: [CoefficientReading; 2] =
         [CoefficientReading::Eq27, CoefficientReading::GramProjection];
 
     /// Stable name for reports and scene files.
@@ -56,6 +68,7 @@ impl CoefficientReading {
         match self {
             CoefficientReading::Eq27 => "eq27",
             CoefficientReading::GramProjection => "gram_projection",
+            CoefficientReading::CompleteSine => "complete_sine",
         }
     }
 }
@@ -174,7 +187,11 @@ impl Coefficients {
                 &format!("1 ..= {MAX_HARMONICS}"),
             ));
         }
-        let (bx, by, bz) = (SineBasis::x(h, n), SineBasis::y(w, n), SineBasis::z(l, n));
+        let bx = match reading {
+            CoefficientReading::CompleteSine => SineBasis::x_complete(h, n),
+            _ => SineBasis::x(h, n),
+        };
+        let (by, bz) = (SineBasis::y(w, n), SineBasis::z(l, n));
         let moments = |b: &SineBasis| -> [Vec<f64>; 3] {
             // powers ≤ 2 always have a closed form
             [0u8, 1, 2].map(|i| b.moments(i).unwrap_or_default())
@@ -185,7 +202,7 @@ impl Coefficients {
         let eig = SymmetricEigen::new(gram.clone());
         let gram_condition = condition_of(&eig);
         let (x_proj, solve) = match reading {
-            CoefficientReading::Eq27 => (
+            CoefficientReading::Eq27 | CoefficientReading::CompleteSine => (
                 mx.map(|v| v.iter().map(|b| b / h).collect()),
                 GramSolve::Diagonal,
             ),

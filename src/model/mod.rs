@@ -9,6 +9,7 @@
 
 pub mod basis;
 pub mod coefficients;
+pub mod corrected;
 pub mod hyperbolic;
 pub mod moment;
 pub mod paper_moment;

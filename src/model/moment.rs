@@ -62,6 +62,12 @@ impl Model {
     /// assert!((exact - quad).abs() < 1e-10 * exact.abs());
     /// ```
     pub fn moment_separable(&self, z: f64, t: f64) -> Result<f64> {
+        let m = self.moment_u1(z, t)? + self.moment_u2(z, t)?;
+        finite("model.moment", "M_zy (Eq 51, separable)", m)
+    }
+
+    /// The U1 part of Eq (51), exactly.
+    pub fn moment_u1(&self, z: f64, t: f64) -> Result<f64> {
         let p = self.params();
         let u1 = self.u1(t)?;
         let k_u1 = match self.options().stress {
@@ -71,7 +77,19 @@ impl Model {
         let dz = u1.z_factor(z)?.1;
         let u1_part =
             k_u1 * 0.5 * self.input().at(t) * u1.x_moment_integral()? * u1.y_integral() * dz;
-        // U2: ∂z∇²U2 = Σ −|k|² a_mnp X_m Y_n Z′_p, integrated against x over the section.
+        let m = self.sigma_prefactor(t) * p.r_el * u1_part;
+        finite("model.moment", "M_zy of U1 (Eq 51, separable)", m)
+    }
+
+    /// The U2 part of Eq (51), exactly, for any x-basis: with
+    /// ∇²Ξ = −|k|²Ξ, the r_el term is Σ −|k|² a_mnp ∫xX_m ∫Y_n Z′_p(z) and the
+    /// r_M term Σ −|k|² a_mnp ∫xX′_m ∫Y_n Z_p(z), where
+    /// ∫xX′ dx = h(X(h) + X(−h)) − ∫X dx: zero for the paper's odd X_m, −∫X_m dx
+    /// for the complete basis (its cosines are even). The r_ew term vanishes,
+    /// ∫Y′_n dy = Y_n(W) − Y_n(0) = 0.
+    pub fn moment_u2(&self, z: f64, t: f64) -> Result<f64> {
+        let p = self.params();
+        let h = p.h;
         let coef = self.series().coefficients();
         let [bx, by, bz] = coef.bases();
         let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
@@ -81,14 +99,22 @@ impl Model {
         let iy: Vec<f64> = (0..by.len())
             .map(|n| by.moment(n, 0).unwrap_or(0.0))
             .collect();
+        let mdx: Vec<f64> = (0..bx.len())
+            .map(|m| {
+                h * (bx.derivative(m, h, 0) + bx.derivative(m, -h, 0))
+                    - bx.moment(m, 0).unwrap_or(0.0)
+            })
+            .collect();
         let zp: Vec<f64> = (0..bz.len()).map(|q| bz.derivative(q, z, 1)).collect();
-        let mut u2_part = 0.0;
+        let zv: Vec<f64> = (0..bz.len()).map(|q| bz.derivative(q, z, 0)).collect();
+        let (mut el, mut rm) = (0.0, 0.0);
         for ((m, n, q), a) in coef.a().indexed_iter() {
             let k2 = kx[m] * kx[m] + ky[n] * ky[n] + kz[q] * kz[q];
-            u2_part -= k2 * a * mx[m] * iy[n] * zp[q];
+            el -= k2 * a * mx[m] * iy[n] * zp[q];
+            rm -= k2 * a * mdx[m] * iy[n] * zv[q];
         }
-        let m = self.sigma_prefactor(t) * p.r_el * (u1_part + u2_part);
-        finite("model.moment", "M_zy (Eq 51, separable)", m)
+        let m = self.sigma_prefactor(t) * (p.r_el * el + p.r_m * rm);
+        finite("model.moment", "M_zy of U2 (Eq 51, separable)", m)
     }
 }
 

@@ -19,11 +19,10 @@
 //! ([`Eq53Reading::WithH`]) — check `eq53_vs_eq51`.
 //!
 //! For the continued modes (α̂² < 0) every product above stays real and is
-//! evaluated through [`Mode`]: α̂·coth(α̂u) → k_s·c(u)/s(u), etc.
+//! evaluated through [`crate::model::hyperbolic::Mode`]: α̂·coth(α̂u) → k_s·c(u)/s(u), etc.
 
 use serde::{Deserialize, Serialize};
 
-use super::hyperbolic::Mode;
 use super::wavenumbers::Wavenumbers;
 use crate::error::{finite, Result};
 use crate::params::{Derived, Params};
@@ -37,17 +36,27 @@ pub enum Eq53Reading {
     Printed,
     /// (1 − α̂1 h coth α̂1h), what ∫x·σ dx of Eq (51) gives.
     WithH,
+    /// The exact U1 moment of Eq (51) for the corner-consistent z-factor of
+    /// Eq (21): (1 − α̂1 h coth α̂1h) and `[c3 cosh α̂3z + sinh α̂3z]` in place
+    /// of `c3 cosh α̂3z` (the term Eq 53 drops). Derivation:
+    /// [`crate::model::corrected`].
+    Corrected,
 }
 
 impl Eq53Reading {
     /// Every reading.
-    pub const ALL: [Eq53Reading; 2] = [Eq53Reading::Printed, Eq53Reading::WithH];
+    pub const ALL: [Eq53Reading; 3] = [
+        Eq53Reading::Printed,
+        Eq53Reading::WithH,
+        Eq53Reading::Corrected,
+    ];
 
     /// Stable name for reports.
     pub fn name(self) -> &'static str {
         match self {
             Eq53Reading::Printed => "printed",
             Eq53Reading::WithH => "with_h",
+            Eq53Reading::Corrected => "corrected",
         }
     }
 }
@@ -83,9 +92,13 @@ impl PaperMoment {
         let alpha1_coth = mx.slope().0 * mx.c_over_s(p.h, "53")?; // α̂1·coth(α̂1h)
         let x_term = match self.reading {
             Eq53Reading::Printed => 1.0 - alpha1_coth, // Eq (53)
-            Eq53Reading::WithH => 1.0 - p.h * alpha1_coth,
+            Eq53Reading::WithH | Eq53Reading::Corrected => 1.0 - p.h * alpha1_coth,
         };
-        let c3 = a_l * mz.inv_s(p.l, "53")? - mz.c_over_s(p.l, "53")?;
+        let c3 = match self.reading {
+            // The corrected z-shape carries a_L and c3 itself (see `m1`).
+            Eq53Reading::Corrected => 1.0,
+            _ => a_l * mz.inv_s(p.l, "53")? - mz.c_over_s(p.l, "53")?,
+        };
         let tanh = (0.5 * w.alpha2 * p.w).tanh();
         // α̂3 of the prefactor pairs with cosh(α̂3z): d/dz of the z-mode, k_s.
         Ok(
@@ -100,11 +113,43 @@ impl PaperMoment {
         Wavenumbers::new(&self.p, &self.d, self.p.a_l.at(v))
     }
 
+    /// The z-shape of M1zy: `c3·cosh α̂3z` as printed; for
+    /// [`Eq53Reading::Corrected`] `c3 cosh α̂3z + sinh α̂3z` =
+    /// `[a_L c(α̂3z) − c(α̂3(L − z))]/s(α̂3L)`, in the ratio form that stays finite
+    /// for any α̂3L and is the exact Z′/k_s also for a continued mode.
+    fn z_shape(&self, w: &Wavenumbers, a_l: f64, z: f64) -> Result<f64> {
+        let mz = w.z;
+        match self.reading {
+            Eq53Reading::Corrected => {
+                let (_, c1) = mz.ratios(z, self.p.l, "53")?;
+                let (_, c2) = mz.ratios(self.p.l - z, self.p.l, "53")?;
+                Ok(a_l * c1 - c2)
+            }
+            _ => Ok(mz.c(z)),
+        }
+    }
+
     /// M1zy(z) of Eq (53) at input voltage `v`.
     pub fn m1(&self, z: f64, v: f64) -> Result<f64> {
         let w = self.waves(v);
-        let amp = self.m1_amplitude(&w, self.p.a_l.at(v))?;
-        finite("model.moment", "M1zy (Eq 53)", -amp * w.z.c(z) * v)
+        let a_l = self.p.a_l.at(v);
+        let amp = self.m1_amplitude(&w, a_l)?;
+        let shape = self.z_shape(&w, a_l, z)?;
+        finite("model.moment", "M1zy (Eq 53)", -amp * shape * v)
+    }
+
+    /// The corrected moment M_zy(z, t) = −(κeσ0/(F r̂))·k1e^{−λt}·M1zy(z, V_I(t))
+    /// of the U1 part (Ψ = 0), with this reading's M1zy: for
+    /// [`Eq53Reading::Corrected`] it is Eq (51) exactly, with σ from
+    /// Eqs (39)–(40) and the corner-consistent z-factor (see
+    /// [`crate::model::corrected`]).
+    pub fn with_time_factor(&self, z: f64, t: f64, v: f64) -> Result<f64> {
+        let s = self.p.k1 * (-self.d.lambda * t).exp();
+        finite(
+            "model.moment",
+            "M_zy (corrected Eq 52)",
+            -self.prefactor() * s * self.m1(z, v)?,
+        )
     }
 
     /// M2zy(z) of Eq (54).
@@ -146,8 +191,9 @@ impl PaperMoment {
     /// M_zy(z, t) of Eq (55) with Eqs (56)–(58).
     pub fn eq55(&self, z: f64, t: f64, v: f64) -> Result<f64> {
         let [u1, u2, u3] = self.upsilon_tilde(t, v)?;
-        let mz: Mode = self.waves(v).z;
-        finite("model.moment", "M_zy (Eq 55)", u1 + u2 * z + u3 * mz.c(z)) // Eq (55)
+        let w = self.waves(v);
+        let shape = self.z_shape(&w, self.p.a_l.at(v), z)?;
+        finite("model.moment", "M_zy (Eq 55)", u1 + u2 * z + u3 * shape) // Eq (55)
     }
 }
 

@@ -6,6 +6,7 @@ mod beam_integrator;
 mod beam_moment;
 mod beam_reference;
 mod beam_z_form;
+mod corrected;
 mod fd_axes;
 mod fd_diagnostics;
 mod fd_mms;

@@ -91,7 +91,7 @@ fn rate(e: &[f64], n: &[usize]) -> Vec<f64> {
 /// Exact zeros (the even moments are exact zeros, see series_integrals).
 #[test]
 fn projection_even_part_of_psi_is_zero_both_readings() {
-    for reading in CoefficientReading::ALL {
+    for reading in CoefficientReading::ODD_X_BASIS {
         for psi_reading in PsiReading::ALL {
             let psi = test_psi(psi_reading);
             assert!(psi.even_in_x().terms().len() >= 6); // Υ2, Υ3, Υ6, Υ8, γ1, γ2 (and γ3 when symmetric)
@@ -211,7 +211,7 @@ fn projection_3d_error_vs_harmonics_both_readings() {
 fn projection_3d_error_decomposition_matches_quadrature() {
     let psi = test_psi(PsiReading::Printed);
     let odd = psi.odd_in_x();
-    for reading in CoefficientReading::ALL {
+    for reading in CoefficientReading::ODD_X_BASIS {
         let c = moderate(4, &psi, reading);
         let want = error_3d(&c, &psi, 1.0);
         let s = U2Series::new(c);

@@ -137,6 +137,63 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
         ));
     }
 
+    // The corrected Eq (53) (module ipmc3d::model::corrected): exact, with the
+    // factor k1e^{−λt} showing (k1 = 2, λ = 1/s, t = 0.5 s).
+    let shown = Params {
+        k1: 2.0,
+        lambda: Some(1.0),
+        harmonics: 1,
+        ..no_psi.clone()
+    };
+    let mc = Model::new(
+        &shown,
+        VoltageInput::Constant { value: v },
+        ModelOptions::corrected(),
+    )?;
+    let pc = PaperMoment::new(&shown, mc.derived(), Eq53Reading::Corrected);
+    let (mut worst_sep, mut worst_quad): (f64, f64) = (0.0, 0.0);
+    let zs = [0.05 * p.l, 0.3 * p.l, 0.6 * p.l, 0.95 * p.l];
+    for (i, z) in zs.into_iter().enumerate() {
+        let closed = pc.with_time_factor(z, 0.5, v)?;
+        let exact = mc.moment_separable(z, 0.5)?;
+        worst_sep = worst_sep.max((closed - exact).abs() / exact.abs());
+        if i % 2 == 1 {
+            let quad = mc.moment_quadrature(z, 0.5, 16)?;
+            worst_quad = worst_quad.max((closed - quad).abs() / quad.abs());
+        }
+    }
+    out.push(Claim::measured(
+        "corrected_eq53_vs_eq51",
+        "20, 21, 39, 40, 51, 52, 53",
+        "the corrected M1zy — (1 − α̂1h coth α̂1h)·[c3 cosh α̂3z + sinh α̂3z] with k1e^{−λt} — is Eq (51) for the corner-consistent Eq (21) and σ of Eqs (39)–(40)",
+        worst_sep,
+        1e-12,
+        format!("max relative difference over 4 z from the exact separable Eq (51), V = {v} V, k1 = 2, λ = 1/s, t = 0.5 s"),
+    ));
+    out.push(Claim::measured(
+        "corrected_eq53_vs_eq51_quadrature",
+        "20, 21, 39, 40, 51, 52, 53",
+        "the corrected M1zy equals Eq (51) evaluated by quadrature of σ over the cross section",
+        worst_quad,
+        1e-10,
+        format!("max relative difference at z = 0.3L, 0.95L from graded Gauss quadrature of x·σ (16 points per panel; its rounding floor is ≈ 4e-11, tests/library/corrected.rs), V = {v} V, k1 = 2, λ = 1/s, t = 0.5 s"),
+    ));
+
+    // The corrected Eq (41): k1e^{−λt}·(Eq 41 as printed) = σ0∇_A C⁺.
+    let with_factor = m.time_factor(0.5) * m.sigma_with(pt, StressReading::Printed)?;
+    let from39 = m.sigma_with(pt, StressReading::FromEq39)?;
+    out.push(Claim::measured(
+        "corrected_eq41_time_factor",
+        "20, 39, 40, 41",
+        "Eq (41) with the factor k1e^{−λt} of Eq (20) restored is σ0·∇_A C⁺ of Eqs (39)–(40)",
+        (with_factor - from39).abs() / from39.abs(),
+        IDENTITY_TOL,
+        format!(
+            "at k1 = 2, λ = 1/s, t = 0.5 s (k1e^{{−λt}} = {:.4})",
+            m.time_factor(0.5)
+        ),
+    ));
+
     // Eq (55)–(58) vs Eq (52).
     let pm = PaperMoment::new(p, &p.derived()?, Eq53Reading::Printed);
     let t = 2.0;

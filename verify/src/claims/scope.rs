@@ -246,6 +246,36 @@ pub const SCOPES: &[Scope] = &[
         judgement: InScope,
     },
     Scope {
+        id: "corrected_eq53_vs_eq51",
+        paper: EQ53,
+        regime: "U1 part (Ψ = 0), constant V, k1 = 2, λ = 1/s so that k1e^{−λt} shows",
+        judgement: HoldsIf("the corrected Eq (53): h restored, the sinh α̂3z term of the corner-consistent z-factor kept, k1e^{−λt} of Eq (20) carried (ipmc3d::model::corrected)"),
+    },
+    Scope {
+        id: "corrected_eq53_vs_eq51_quadrature",
+        paper: EQ53,
+        regime: "U1 part (Ψ = 0), constant V, k1 = 2, λ = 1/s; Eq (51) by quadrature",
+        judgement: HoldsIf("the corrected Eq (53) (ipmc3d::model::corrected)"),
+    },
+    Scope {
+        id: "corrected_eq41_time_factor",
+        paper: "§II.D, Eq (41): σ = −(κeσ0/(F r̂))(A1 + A2 + A3 + A4) \"by combination of (37), (39) and (40)\"",
+        regime: "k1 = 2, λ = 1/s, t = 0.5 s",
+        judgement: HoldsIf("the corrected Eq (41): the factor k1e^{−λt} of Eq (20) restored"),
+    },
+    Scope {
+        id: "corrected_x_basis_orthogonal",
+        paper: "§II.B, Eqs (22), (27): a_mnp = (8K̂/(2hWL))∫∫∫ΨΞ/(…) — the normalisation of an orthogonal basis with norms h, W/2, L/2",
+        regime: "the corrected x-basis sin((m+1)π(x + h)/2h), any N",
+        judgement: HoldsIf("the corrected x-basis of Eq (22): the argument shifted by h (ipmc3d::model::basis::SineBasis::x_complete)"),
+    },
+    Scope {
+        id: "corrected_series_converges_to_psi",
+        paper: "§II.B, Eqs (22), (27)–(29): U2 is the series whose source is Ψ of Eq (29)",
+        regime: "the ledger's Ψ (Υ1 = 1000 V/m, Υ8 = 1 V), N = 8 → 16",
+        judgement: HoldsIf("the corrected x-basis of Eq (22) with Eq (27) as printed"),
+    },
+    Scope {
         id: "eq55_vs_eq52",
         paper: "§II.E, Eq (55): \"if we want to show M_zy by a unit equation we can use the following\"",
         regime: "any t > 0",

@@ -180,7 +180,7 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
         ));
     }
     if nonzero(&odd) {
-        for reading in CoefficientReading::ALL {
+        for reading in CoefficientReading::ODD_X_BASIS {
             let e1 = source_error(p, &psi, &odd, n, reading)?;
             let e2 = source_error(p, &psi, &odd, 2 * n, reading)?;
             out.push(Claim::measured(
@@ -194,6 +194,35 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
                 ),
             ));
         }
+    }
+
+    // The corrected x-basis (model::basis, `complete_sine`): orthogonal, and
+    // S_N → Ψ itself at the N^(−1/2) rate of sine series.
+    let gc = gram_matrix(&SineBasis::x_complete(p.h, n.max(2)));
+    out.push(Claim::measured(
+        "corrected_x_basis_orthogonal",
+        "22, 27",
+        "the corrected x-basis sin((m+1)π(x + h)/2h) is orthogonal on [−h, h] with the norm h that the normalisation 8/(2hWL) of Eq (27) assumes",
+        max_off_diagonal_ratio(&gc),
+        IDENTITY_TOL,
+        format!("max |G_jk|/√(G_jj G_kk), j ≠ k, N = {}; G_jj = {:.6e} = h", n.max(2), gc[(0, 0)]),
+    ));
+    if nonzero(&psi) {
+        let r = CoefficientReading::CompleteSine;
+        let (e1, e2) = (
+            source_error(p, &psi, &psi, n, r)?,
+            source_error(p, &psi, &psi, 2 * n, r)?,
+        );
+        out.push(Claim::measured(
+            "corrected_series_converges_to_psi",
+            "22, 27, 28, 29",
+            "with the corrected x-basis and a_mnp of Eq (27) as printed, the truncated source S_N converges to Ψ itself (both parities)",
+            e2 / e1,
+            0.9,
+            format!(
+                "convergence factor ‖S_2N − Ψ‖/‖S_N − Ψ‖ with N = {n}: errors {e1:.3e} → {e2:.3e}; 2^(−1/2) = 0.707 is the N^(−1/2) rate of sine series of a Ψ that does not vanish on the faces"
+            ),
+        ));
     }
     Ok(out)
 }

@@ -7,11 +7,44 @@ use serde::{Deserialize, Serialize};
 use ipmc3d::beam::closed_form::MReading;
 use ipmc3d::beam::MomentCoordinate;
 use ipmc3d::fd::{Scheme, SolverChoice, Spacing};
+use ipmc3d::model::coefficients::CoefficientReading;
+use ipmc3d::model::corrected::ModelPreset;
+use ipmc3d::model::paper_moment::Eq53Reading;
 use ipmc3d::model::potential::ModelOptions;
+use ipmc3d::model::psi::PsiReading;
+use ipmc3d::model::reading::{StressReading, ZFactorReading};
 use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::signal::VoltageInput;
 
 use super::plan::FdLevel;
+
+/// The `model` section as written: a preset and per-reading overrides.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelSection {
+    preset: Option<ModelPreset>,
+    z_factor: Option<ZFactorReading>,
+    coefficients: Option<CoefficientReading>,
+    psi: Option<PsiReading>,
+    stress: Option<StressReading>,
+    eq53: Option<Eq53Reading>,
+}
+
+/// `model`: the readings of `preset` (default `printed`, every formula as
+/// printed; `corrected`: [`ModelOptions::corrected`]), each key given beside
+/// it overriding that one reading. An unknown preset is refused at
+/// `model.preset` with the allowed values.
+fn model_section<'de, D: serde::Deserializer<'de>>(d: D) -> Result<ModelOptions, D::Error> {
+    let m = ModelSection::deserialize(d)?;
+    let base = m.preset.unwrap_or_default().options();
+    Ok(ModelOptions {
+        z_factor: m.z_factor.unwrap_or(base.z_factor),
+        coefficients: m.coefficients.unwrap_or(base.coefficients),
+        psi: m.psi.unwrap_or(base.psi),
+        stress: m.stress.unwrap_or(base.stress),
+        eq53: m.eq53.unwrap_or(base.eq53),
+    })
+}
 
 /// A stage of a scene. Only the listed stages run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -432,8 +465,9 @@ pub struct Scene {
     /// Input voltage V_I(t).
     #[serde(default)]
     pub input: VoltageInput,
-    /// Readings of the ambiguous formulas.
-    #[serde(default)]
+    /// Readings of the ambiguous formulas: an optional `preset` (`printed`,
+    /// `corrected`) with per-reading overrides (see `model_section`).
+    #[serde(default, deserialize_with = "model_section")]
     pub model: ModelOptions,
     /// `series` stage.
     #[serde(default)]

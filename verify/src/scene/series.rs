@@ -89,7 +89,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     );
 
     let mut rows = Vec::new();
-    for reading in CoefficientReading::ALL {
+    for reading in CoefficientReading::ODD_X_BASIS {
         let reference = U2Series::new(Coefficients::from_psi(
             p.h,
             p.w,
@@ -133,7 +133,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
         }
     }
     let mut series = Vec::new();
-    for reading in CoefficientReading::ALL {
+    for reading in CoefficientReading::ODD_X_BASIS {
         let r: Vec<&Row> = rows
             .iter()
             .filter(|r| r.reading == reading.name())

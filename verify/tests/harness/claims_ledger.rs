@@ -135,7 +135,7 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
     assert_eq!(n.total(), l.len());
     assert_eq!(
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
-        (17, 7, 21, 4, 7)
+        (17, 12, 21, 4, 7) // 5 of the holds_if are the corrected formulas (issue 13)
     );
     for id in [
         "evidence3_linear_limit_kl_1",

@@ -222,8 +222,8 @@ fn model_fields_finite_table1_stiff_and_alpha3_negative() {
             }
         }
     }
-    // 16 points × (3 a_L × 3 z-factors − 2 refused) × 2 coefficient readings.
-    assert_eq!(built, 16 * (3 * 3 - 2) * 2);
+    // 16 points × (3 a_L × 3 z-factors − 2 refused) × 3 coefficient readings.
+    assert_eq!(built, 16 * (3 * 3 - 2) * 3);
 }
 
 #[test]

@@ -1,0 +1,186 @@
+//! The corrected model ([`ipmc3d::model::corrected`]): its closed-form moment
+//! against the quadrature of Eq (51), and the complete orthogonal x-basis of
+//! U2 (S_N → Ψ, with its rate).
+
+use crate::series_common::*;
+
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
+use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
+use ipmc3d::model::corrected::{self, ModelPreset, ModelReadings};
+use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
+use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::psi::{Psi, PsiReading};
+use ipmc3d::model::series::{SeriesQuantity, U2Series};
+use ipmc3d::params::{InertiaReading, Params};
+use ipmc3d::signal::VoltageInput;
+
+/// The corrected closed form (Eq 53 with h, the sinh α̂3z term and k1e^{−λt})
+/// against Eq (51) by graded Gauss quadrature of σ (16 points per panel).
+/// Seen at Table 1 values, V = 2.3 V, z ∈ {0, 0.05, 0.3, 0.6, 0.95, 1}·L:
+/// relative differences 6e-13 … 4.1e-11, with 16 or 24 points per panel
+/// alike and in no common direction: the quadrature's rounding floor (σ
+/// peaks 5e3 Debye lengths from the mid-plane), so the limit is 1e-10. The
+/// test keeps 3 of the 6 z (the quadrature is ~3 s per z under load). Closed
+/// form and exact separable sum agree to 1e-13.
+/// Also at k1 = 2, λ = 1/s, where the time factor 2e^{−0.5} shows.
+#[test]
+fn corrected_moment_matches_eq51_quadrature() {
+    // Ψ = 0: one harmonic keeps the (zero) U2 sum out of the point evaluations.
+    let base = Params {
+        harmonics: 1,
+        ..Params::default()
+    };
+    let forced = Params {
+        k1: 2.0,
+        lambda: Some(1.0),
+        ..base.clone()
+    };
+    for p in [base, forced] {
+        let m = Model::new(
+            &p,
+            VoltageInput::Constant { value: 2.3 },
+            ModelOptions::corrected(),
+        )
+        .unwrap();
+        let pm = PaperMoment::new(&p, m.derived(), Eq53Reading::Corrected);
+        let mut worst: f64 = 0.0;
+        for z in [0.0, 0.3 * p.l, 0.95 * p.l] {
+            let t = 0.5;
+            let closed = pm.with_time_factor(z, t, 2.3).unwrap();
+            let quad = m.moment_quadrature(z, t, 16).unwrap();
+            println!(
+                "z = {z:.4}: closed {closed:.6e}, |closed − quad|/|quad| = {:.2e}",
+                (closed - quad).abs() / quad.abs()
+            );
+            let exact = m.moment_separable(z, t).unwrap();
+            assert!(closed.abs() > 0.0);
+            worst = worst.max((closed - quad).abs() / quad.abs());
+            assert!(
+                (closed - exact).abs() <= 1e-13 * exact.abs(),
+                "z = {z}: closed {closed:e} vs separable {exact:e}"
+            );
+            assert_eq!(corrected::moment(&m, z, t).unwrap(), closed);
+        }
+        assert!(worst < 1e-10, "closed form vs quadrature: {worst:e}");
+        println!(
+            "k1 = {}: corrected Eq 53 vs Eq 51 quadrature {worst:.2e}",
+            p.k1
+        );
+    }
+}
+
+/// The printed Eq (53) and the with-h reading both miss the sinh α̂3z term
+/// for the corner-consistent z-factor; the corrected one does not.
+#[test]
+fn corrected_moment_restores_the_dropped_term() {
+    let p = Params::default();
+    let m = Model::new(
+        &p,
+        VoltageInput::Constant { value: 2.3 },
+        ModelOptions::corrected(),
+    )
+    .unwrap();
+    let z = 0.5 * p.l;
+    let exact = m.moment_separable(z, 0.0).unwrap();
+    let with_h = PaperMoment::new(&p, m.derived(), Eq53Reading::WithH)
+        .with_time_factor(z, 0.0, 2.3)
+        .unwrap();
+    let fixed = PaperMoment::new(&p, m.derived(), Eq53Reading::Corrected)
+        .with_time_factor(z, 0.0, 2.3)
+        .unwrap();
+    assert!((fixed - exact).abs() < 1e-13 * exact.abs());
+    assert!(
+        (with_h - exact).abs() > 0.1 * exact.abs(),
+        "{with_h} vs {exact}"
+    );
+}
+
+/// The preset and the readings bundle.
+#[test]
+fn corrected_preset_readings() {
+    assert_eq!(ModelPreset::Corrected.options(), ModelOptions::corrected());
+    assert_eq!(ModelPreset::Printed.options(), ModelOptions::default());
+    let r = ModelReadings::corrected();
+    assert_eq!(r.inertia, InertiaReading::Standard);
+    assert_eq!(r.options.coefficients, CoefficientReading::CompleteSine);
+    assert_eq!(
+        ModelReadings::printed().inertia,
+        InertiaReading::Eq60Printed
+    );
+}
+
+/// ‖Ψ − S_N‖/‖Ψ‖ on the moderate box by Parseval (the basis is orthogonal
+/// with norms h, W/2, L/2): ‖Ψ − S_N‖² = ‖Ψ‖² − (hWL/4)Σc², ‖Ψ‖² from
+/// products of monomial integrals. Exact up to rounding of the difference.
+fn parseval_error(c: &Coefficients, psi: &Psi) -> f64 {
+    let [bx, by, bz] = c.bases();
+    let mut f2 = 0.0;
+    for a in psi.terms() {
+        for b in psi.terms() {
+            f2 += a.coef
+                * b.coef
+                * bx.monomial_integral((a.px + b.px) as u32)
+                * by.monomial_integral((a.py + b.py) as u32)
+                * bz.monomial_integral((a.pz + b.pz) as u32);
+        }
+    }
+    let s2: f64 = c.c().iter().map(|v| v * v).sum::<f64>() * H * W * L / 4.0;
+    ((f2 - s2).max(0.0) / f2).sqrt()
+}
+
+/// Parseval against direct Gauss quadrature of (S_N − Ψ)² (grid evaluator),
+/// N = 4 and 8: the two agree to 1e-9 relative (quadrature exact for the
+/// polynomial × trigonometric integrand at 6 panels × 12 points).
+#[test]
+fn complete_basis_parseval_matches_quadrature() {
+    let psi = test_psi(PsiReading::Printed);
+    for n in [4, 8] {
+        let c = moderate(n, &psi, CoefficientReading::CompleteSine);
+        assert_eq!(c.gram_solve(), GramSolve::Diagonal);
+        assert_eq!(c.gram_condition(), 1.0);
+        let want = parseval_error(&c, &psi);
+        let s = U2Series::new(c);
+        let (xs, wx) = composite_rule(-H, H, 6, 12);
+        let (ys, wy) = composite_rule(0.0, W, 6, 12);
+        let (zs, wz) = composite_rule(0.0, L, 6, 12);
+        let sn = s.grid(&xs, &ys, &zs, SeriesQuantity::Source).unwrap();
+        let (mut e2, mut f2) = (0.0, 0.0);
+        for ((i, j, l), v) in sn.indexed_iter() {
+            let w = wx[i] * wy[j] * wz[l];
+            let f = psi.value(xs[i], ys[j], zs[l]);
+            e2 += w * (v - f).powi(2);
+            f2 += w * f * f;
+        }
+        let got = (e2 / f2).sqrt();
+        assert!(
+            (got - want).abs() < 1e-9 * want,
+            "N = {n}: quad {got:e} vs Parseval {want:e}"
+        );
+    }
+}
+
+/// S_N → Ψ itself on the complete basis (all of Ψ, both parities), at the
+/// rate N^(−1/2) that sine series of functions not vanishing on the faces
+/// allow (coefficients ∝ 1/j per axis, tail Σ_{j>N} j⁻² ∝ 1/N). Seen
+/// (relative L², Eq 29 with every term, moderate box): N = 8: 0.445,
+/// 16: 0.324, 32: 0.233, 64: 0.166, 128: 0.118; observed orders 0.455, 0.477,
+/// 0.489, 0.494 → 1/2. The printed basis never reaches Ψ (it tends to
+/// 2Ψ_odd, `tests/library/series_projection.rs`).
+#[test]
+fn complete_basis_series_converges_to_psi() {
+    let psi = test_psi(PsiReading::Printed);
+    let ns = [8usize, 16, 32, 64, 128];
+    let errs: Vec<f64> = ns
+        .iter()
+        .map(|&n| parseval_error(&moderate(n, &psi, CoefficientReading::CompleteSine), &psi))
+        .collect();
+    let nf: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
+    let orders = ConvergenceTable::from_column("n", "error", RateFormula::CountRatio, &nf, &errs)
+        .unwrap()
+        .orders(0);
+    println!("complete basis ‖Ψ − S_N‖/‖Ψ‖ {errs:?}, orders {orders:?}");
+    assert!(errs.windows(2).all(|w| w[1] < w[0]), "{errs:?}");
+    let last = orders[orders.len() - 1];
+    assert!((last - 0.5).abs() < 0.02, "order {last}: {orders:?}");
+    assert!(errs[errs.len() - 1] < 0.12, "{errs:?}");
+}
