@@ -134,9 +134,23 @@ mod tests {
         };
         p.upsilon[0] = 50.0; // Ψ = 50 V/m · x
         p.upsilon[4] = 1e3; // + 1e3 V/m² · xz
-        for z_factor in [ZFactorReading::Printed, ZFactorReading::CornerConsistent] {
+        p.upsilon[7] = 0.5; // + 0.5 V: even in x, seen only by the complete x-basis
+        let corrected = ModelOptions::corrected();
+        for (z_factor, coefficients) in [
+            (
+                ZFactorReading::Printed,
+                ModelOptions::default().coefficients,
+            ),
+            (
+                ZFactorReading::CornerConsistent,
+                ModelOptions::default().coefficients,
+            ),
+            // the complete x-basis: even cosines bring the r_M term
+            (ZFactorReading::CornerConsistent, corrected.coefficients),
+        ] {
             let opts = ModelOptions {
                 z_factor,
+                coefficients,
                 ..ModelOptions::default()
             };
             let m = Model::new(&p, VoltageInput::Constant { value: 2.3 }, opts).unwrap();

@@ -184,3 +184,89 @@ fn complete_basis_series_converges_to_psi() {
     assert!((last - 0.5).abs() < 0.02, "order {last}: {orders:?}");
     assert!(errs[errs.len() - 1] < 0.12, "{errs:?}");
 }
+
+/// The corrected model against the exact linear blocking-electrode solution
+/// (`ipmc3d::exact`) at 2.3 V, with the model's own electrode data
+/// E = Y(y)·Z(z) (corner-consistent) and the paper's coupling (Eq 39), so that
+/// the remaining differences are the physics the closed form leaves out:
+/// - steady state (t = 20 s ≫ RC = 0.148 s): the side faces — the exact field
+///   meets insulating y and z faces, the model's U1 is one product mode
+///   that does not;
+/// - early time (t = RC): the charging dynamics — the model's charge follows
+///   V_I(t) instantly.
+///
+/// Printed numbers are the measurement; the assertions bracket them.
+#[test]
+fn corrected_model_against_exact_engine() {
+    use ipmc3d::exact::{
+        Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity,
+    };
+    use ipmc3d::model::reading::ZFactorReading;
+    let p = Params {
+        harmonics: 1,
+        ..Params::default()
+    };
+    let v = 2.3;
+    let step = VoltageInput::Step { value: v, t0: 0.0 };
+    let model = Model::new(&p, step, ModelOptions::corrected()).unwrap();
+    let prof = ElectrodeProfile::Model {
+        reading: ZFactorReading::CornerConsistent,
+        volts: v,
+    };
+    let inv = Inversion::Talbot { nodes: 32 };
+    let mut diffs = Vec::new();
+    let mut rc_ratio = 0.0;
+    for n in [16usize, 64, 256] {
+        let ex = ExactSolution::new(&p, prof, ModeCounts { ny: n, nz: n }).unwrap();
+        let z = 0.5 * p.l;
+        let q = Quantity::Moment {
+            z,
+            coupling: Coupling::PaperEq39,
+        };
+        let m_model = model.moment_separable(z, 20.0).unwrap();
+        let m_steady = ex.response(&q, &step, 20.0, inv).unwrap();
+        let m_rc = ex.response(&q, &step, 0.1476, inv).unwrap();
+        let steady = (m_model - m_steady).abs() / m_steady.abs();
+        println!(
+            "modes {n}²: M(L/2) model {m_model:.6e}, exact steady {m_steady:.6e} (rel diff {steady:.3e}), exact at t = RC {m_rc:.6e} (ratio to steady {:.4})",
+            m_rc / m_steady
+        );
+        diffs.push(steady);
+        rc_ratio = m_rc / m_steady;
+    }
+    // Steady: the distance falls ∝ 1/modes (7.2e-2, 1.7e-2, 4.2e-3): it is
+    // the exact engine's mode truncation, and the limit (Richardson, order 1)
+    // is |4.2e-3 − (1.7e-2 − 4.2e-3)/3| ≲ 1e-4.
+    assert!(
+        diffs[2] < 6e-3 && diffs[0] / diffs[1] > 3.5 && diffs[1] / diffs[2] > 3.5,
+        "{diffs:?}"
+    );
+    let limit = diffs[2] - (diffs[1] - diffs[2]) / 3.0;
+    assert!(limit.abs() < 3e-4, "{limit}");
+    // Charging: at t = RC the exact moment is 1 − e^{−1} = 0.632 of its steady
+    // value; the model's is already 1.
+    assert!((rc_ratio - 0.632).abs() < 0.005, "{rc_ratio}");
+    // Electrode profile: with uniform electrodes the paper's coupling gives
+    // M ≡ 0 exactly (∫x∂xψ = 0, no z-gradient); with the linear profile
+    // a_L = 0.5 the exact steady moment is printed beside the model's.
+    let z = 0.5 * p.l;
+    let q = Quantity::Moment {
+        z,
+        coupling: Coupling::PaperEq39,
+    };
+    let uni = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 16, nz: 16 })
+        .unwrap()
+        .response(&q, &step, 20.0, inv)
+        .unwrap();
+    let lin = ExactSolution::new(
+        &p,
+        ElectrodeProfile::Linear { a_l: 0.5 },
+        ModeCounts { ny: 16, nz: 256 },
+    )
+    .unwrap()
+    .response(&q, &step, 20.0, inv)
+    .unwrap();
+    let m_model = model.moment_separable(z, 20.0).unwrap();
+    println!("uniform electrodes: exact M = {uni:e}; linear a_L = 0.5: exact M = {lin:.6e}, model/linear = {:.4}", m_model / lin);
+    assert!(uni.abs() < 1e-6 * m_model.abs(), "{uni}");
+}
