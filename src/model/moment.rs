@@ -81,6 +81,48 @@ impl Model {
         finite("model.moment", "M_zy of U1 (Eq 51, separable)", m)
     }
 
+    /// The bending moment of the charge-eigenstress coupling σ = α0·ρ
+    /// (Nemat-Nasser & Li 2000; Chen & Tan 2008), M = α0 ∬ x ρ dA over the
+    /// section, ρ = −κe∇²φ of Eq (15), exactly: ∇²U1 = K̂U1 and ∇²Ξ = −|k|²Ξ
+    /// make it a sum of products of 1D integrals,
+    /// M = −α0κe·k1e^{−λt}·\[K̂(V_I/2)∫xX∫Y·Z(z) − Σ|k|²a_mnp∫xX_m∫Y_n·Z_p(z)\].
+    ///
+    /// `alpha0` \[Pa·m³/C\] has no default: the caller must give it (finite).
+    pub fn moment_charge_eigenstress(&self, z: f64, t: f64, alpha0: f64) -> Result<f64> {
+        if !alpha0.is_finite() {
+            return Err(crate::error::Error::invalid(
+                "alpha0",
+                alpha0,
+                "finite Pa·m³/C (required: no default value is taken from the literature)",
+            ));
+        }
+        let u1 = self.u1(t)?;
+        let zf = u1.z_factor(z)?.0;
+        let u1_part = u1.laplacian_eigenvalue()
+            * 0.5
+            * self.input().at(t)
+            * u1.x_moment_integral()?
+            * u1.y_integral()
+            * zf;
+        let coef = self.series().coefficients();
+        let [bx, by, bz] = coef.bases();
+        let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
+        let mx: Vec<f64> = (0..bx.len())
+            .map(|m| bx.moment(m, 1).unwrap_or(0.0))
+            .collect();
+        let iy: Vec<f64> = (0..by.len())
+            .map(|n| by.moment(n, 0).unwrap_or(0.0))
+            .collect();
+        let zv: Vec<f64> = (0..bz.len()).map(|q| bz.derivative(q, z, 0)).collect();
+        let mut u2_part = 0.0;
+        for ((m, n, q), a) in coef.a().indexed_iter() {
+            let k2 = kx[m] * kx[m] + ky[n] * ky[n] + kz[q] * kz[q];
+            u2_part -= k2 * a * mx[m] * iy[n] * zv[q];
+        }
+        let m = -alpha0 * self.params().kappa_e * self.time_factor(t) * (u1_part + u2_part);
+        finite("model.moment", "M_zy (charge eigenstress)", m)
+    }
+
     /// The U2 part of Eq (51), exactly, for any x-basis: with
     /// ∇²Ξ = −|k|²Ξ, the r_el term is Σ −|k|² a_mnp ∫xX_m ∫Y_n Z′_p(z) and the
     /// r_M term Σ −|k|² a_mnp ∫xX′_m ∫Y_n Z_p(z), where

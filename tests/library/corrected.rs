@@ -270,3 +270,101 @@ fn corrected_model_against_exact_engine() {
     println!("uniform electrodes: exact M = {uni:e}; linear a_L = 0.5: exact M = {lin:.6e}, model/linear = {:.4}", m_model / lin);
     assert!(uni.abs() < 1e-6 * m_model.abs(), "{uni}");
 }
+
+/// The charge-eigenstress coupling σ = α0ρ in the model
+/// (`Model::moment_charge_eigenstress`) against the exact engine's
+/// `Coupling::ChargeEigenstress` with the same electrode data, steady 2.3 V,
+/// and against Gauss quadrature of α0∬xρ dA. α0 = 1 Pa·m³/C here only to fix
+/// a scale: M is linear in α0 (no literature value is assumed).
+#[test]
+fn charge_eigenstress_moment_model_exact_quadrature() {
+    use ipmc3d::exact::{
+        Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity,
+    };
+    use ipmc3d::field::Point;
+    use ipmc3d::model::reading::ZFactorReading;
+    use ipmc3d::quadrature::Rule;
+    let p = Params {
+        harmonics: 1,
+        ..Params::default()
+    };
+    let v = 2.3;
+    let step = VoltageInput::Step { value: v, t0: 0.0 };
+    let model = Model::new(&p, step, ModelOptions::corrected()).unwrap();
+    let z = 0.5 * p.l;
+    let m = model.moment_charge_eigenstress(z, 20.0, 1.0).unwrap();
+    // quadrature of x·ρ over the section, graded on the Debye layer
+    let a1 = model.u1(20.0).unwrap().wavenumbers().alpha1_sq.sqrt();
+    let rx = Rule::graded_both_ends(-p.h, p.h, 1.0 / a1, 16);
+    let ry = Rule::composite(0.0, p.w, 2, 16);
+    let mut quad = 0.0;
+    for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
+        for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
+            quad += wx * wy * x * model.eval(Point::new(x, y, z, 20.0)).unwrap().rho;
+        }
+    }
+    let q_err = (m - quad).abs() / quad.abs();
+    let prof = ElectrodeProfile::Model {
+        reading: ZFactorReading::CornerConsistent,
+        volts: v,
+    };
+    let q = Quantity::Moment {
+        z,
+        coupling: Coupling::ChargeEigenstress { alpha0: 1.0 },
+    };
+    let ex = ExactSolution::new(&p, prof, ModeCounts { ny: 64, nz: 64 }).unwrap();
+    let m_ex = ex
+        .response(&q, &step, 20.0, Inversion::Talbot { nodes: 32 })
+        .unwrap();
+    println!(
+        "charge eigenstress, α0 = 1: model {m:.6e}, quadrature rel diff {q_err:.2e}, exact (64² modes) {m_ex:.6e}, rel diff {:.3e}",
+        (m - m_ex).abs() / m_ex.abs()
+    );
+    assert!(q_err < 1e-10, "{q_err}");
+    assert!((m - m_ex).abs() < 1e-3 * m_ex.abs(), "{m} vs {m_ex}");
+    assert!(model.moment_charge_eigenstress(z, 20.0, f64::NAN).is_err());
+}
+
+/// Steady tips at 2.3 V of the corrected model (standard I, Eq 63 in arc
+/// length) for both couplings. Seen: paper coupling (Eq 39) 0.338 µm; charge
+/// eigenstress δ/α0 = −1.425e-2 m per (Pa·m³/C) in the small-deflection limit
+/// (α0 = 1e-3 Pa·m³/C gives κL ≈ 7e-4, δ = −14.3 µm): no α0 is assumed, the
+/// tip for a given α0 is this times α0 while κL = α0·|M/α0|·L/YI ≪ 1 (the
+/// sign: σ = α0ρ with α0 > 0 bends toward the anode).
+#[test]
+fn corrected_tips_at_2v3_both_couplings() {
+    use ipmc3d::beam::{
+        solve_arc_length, Beam, Interpolation, MomentCoordinate, Tabulated, Tolerance,
+    };
+    let p = Params {
+        harmonics: 1,
+        ..Params::default()
+    };
+    let model = Model::new(
+        &p,
+        VoltageInput::Constant { value: 2.3 },
+        ModelOptions::corrected(),
+    )
+    .unwrap();
+    let beam = Beam::from_params(&p, ModelReadings::corrected().inertia).unwrap();
+    let tol = Tolerance::new(1e-10).unwrap();
+    let zs: Vec<f64> = (0..=64).map(|i| p.l * i as f64 / 64.0).collect();
+    let tip = |ms: Vec<f64>| {
+        let m = Tabulated::new(zs.clone(), ms, Interpolation::CubicNatural).unwrap();
+        solve_arc_length(&beam, &m, MomentCoordinate::MaterialArcLength, &tol)
+            .unwrap()
+            .tip_x
+    };
+    let paper = tip(zs
+        .iter()
+        .map(|&z| model.moment_separable(z, 0.0).unwrap())
+        .collect());
+    let alpha0 = 1e-3;
+    let eig = tip(zs
+        .iter()
+        .map(|&z| model.moment_charge_eigenstress(z, 0.0, alpha0).unwrap())
+        .collect());
+    println!("tip at 2.3 V: paper coupling {paper:.4e} m; charge eigenstress δ/α0 = {:.4e} m per Pa·m³/C", eig / alpha0);
+    assert!(paper.abs() > 1e-8 && paper.abs() < 1e-5, "{paper}");
+    assert!(eig.abs() > 1e3 * paper.abs() * alpha0, "{eig}");
+}
