@@ -137,7 +137,7 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
     assert_eq!(n.total(), l.len());
     assert_eq!(
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
-        (17, 7, 21, 4, 7)
+        (17, 12, 21, 4, 7) // 5 of the holds_if are the corrected formulas (issue 13)
     );
     // The residuals docs/ledger.md quotes for them, to 1 % (each would fail
     // its threshold if it were in scope).
