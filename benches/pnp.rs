@@ -65,13 +65,13 @@ fn newton_step_3d(c: &mut Criterion) {
     };
     let fam = BoundaryFamily::Physical {
         input,
-        electrodes: ElectrodeProfile::Linear,
+        electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
         electrode_field: None,
     };
     black_box(integrate(&g, &p, fam, &o).expect("linear step"));
     let t_lin = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).expect("problem");
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).expect("problem");
     let t_setup = t1.elapsed().as_secs_f64();
     let o3 = Options3d::default();
     let t2 = Instant::now();

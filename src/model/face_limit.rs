@@ -111,11 +111,14 @@ impl FaceData {
 }
 
 /// c_x of the module docs: the factor by which the x series scales Ψ_odd in
-/// the box (2 as printed in Eq 27, 1 for the true projection).
-pub fn representation_factor(reading: CoefficientReading) -> f64 {
+/// the box (2 as printed in Eq 27, 1 for the true projection); `None` for
+/// the complete sine basis of the corrected model, whose series represents
+/// Ψ itself (both parities), not a multiple of its odd part.
+pub fn representation_factor(reading: CoefficientReading) -> Option<f64> {
     match reading {
-        CoefficientReading::Eq27 => 2.0,
-        CoefficientReading::GramProjection => 1.0,
+        CoefficientReading::Eq27 => Some(2.0),
+        CoefficientReading::GramProjection => Some(1.0),
+        CoefficientReading::CompleteSine => None,
     }
 }
 
@@ -134,7 +137,11 @@ pub fn representation_factor(reading: CoefficientReading) -> f64 {
 /// assert_eq!(r, 2.0 * 2.0 * 0.5);
 /// ```
 pub fn represented_source(psi: &Psi, reading: CoefficientReading, x: f64, y: f64, z: f64) -> f64 {
-    representation_factor(reading) * psi.odd_in_x().value(x, y, z)
+    match representation_factor(reading) {
+        Some(c_x) => c_x * psi.odd_in_x().value(x, y, z),
+        // The complete basis sin((m+1)π(x + h)/(2h)) spans L²(−h, h): S_N → Ψ.
+        None => psi.value(x, y, z),
+    }
 }
 
 /// Is node (i, j, k) of a (nx, ny, nz) tensor grid on the boundary?

@@ -9,8 +9,8 @@
 
 pub mod basis;
 pub mod coefficients;
-pub mod face_limit;
 pub mod corrected;
+pub mod face_limit;
 pub mod hyperbolic;
 pub mod moment;
 pub mod paper_moment;

@@ -132,11 +132,11 @@ impl Pnp3d {
         grid.check_box(p)?;
         let law = match profile {
             ElectrodeProfile::Uniform => None,
-            ElectrodeProfile::Linear => Some(p.a_l),
-            ElectrodeProfile::Model => {
+            ElectrodeProfile::Linear { a_l } => Some(Attenuation::Constant(a_l)),
+            other => {
                 return Err(Error::invalid(
                     "pnp3d.electrodes",
-                    "model",
+                    other.name(),
                     "uniform or linear",
                 ))
             }

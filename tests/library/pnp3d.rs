@@ -72,7 +72,7 @@ fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps
     };
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: volts },
-        electrodes: ElectrodeProfile::Linear,
+        electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
         electrode_field: None,
     };
     let sol = integrate(g, p, fam, &o).unwrap();
@@ -100,7 +100,7 @@ fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps
 fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [60, 4, 8], 5e-9).unwrap();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
     let vt = s3.scales().thermal_voltage;
     let (dt, steps) = (0.5, 2);
     let mut o = Options3d::default();
@@ -130,7 +130,7 @@ fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
 fn pnp3d_conserves_cations_and_positivity_at_3v_attenuated() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [80, 3, 6], 2e-9).unwrap();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
     let input = VoltageInput::Constant { value: 3.0 };
     // 1 µs … 6.6 ms (factor 3): 9.8 ms ≈ 350/K, deep depletion layers.
     let dts: Vec<f64> = (0..9).map(|k| 1e-6 * 3f64.powi(k)).collect();

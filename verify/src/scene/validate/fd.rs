@@ -192,6 +192,7 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
             "fd.electrode",
             "\"linear\" holds a fixed a_L, but params.a_L is voltage-dependent: allowed with a constant a_L (or use \"model\", whose trace follows a_L(V_I))".into(),
         ));
+    }
     if let Some(sg) = &fd.series_gap {
         series_gap(file, s, sg)?;
     }
