@@ -158,7 +158,8 @@ def main():
         f"- date {a.date}, commit {a.commit}, nproc {a.nproc}, load average {a.load}",
         "- knobs: " + ", ".join(
             f"{k}={os.environ.get(k, '(default)')}"
-            for k in ("PEER_SPSOLVE_MAX", "PEER_SUPERLU_TIMEOUT", "PEER_FIPY_BUDGET", "PEER_FIPY_LONG")
+            for k in ("PEER_SPSOLVE_MAX", "PEER_SUPERLU_TIMEOUT", "PEER_FIPY_BUDGET", "PEER_FIPY_LONG",
+                      "PEER_SKIP_FIPY", "PEER_ROUNDS", "PEER_PETSC_BUDGET", "PEER_MUMPS_MB", "PEER_SCALING_MAX")
         ),
         f"- Python {sc['python']}, numpy {sc['numpy']}, scipy {sc['scipy']}"
         + (f", FiPy {fp['fipy']}" if fp else ""),
