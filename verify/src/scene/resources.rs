@@ -106,6 +106,19 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
                     nodes * (fd_steps(s, i) + 1.0) * runs
                 })
                 .sum();
+            // fd.exact.time: one grid, one run per dt.
+            let w = w + fd
+                .exact
+                .as_ref()
+                .and_then(|e| e.time.as_ref())
+                .map_or(0.0, |tm| {
+                    let nodes: f64 = tm.cells.iter().map(|&c| c as f64 + 1.0).product();
+                    let t = tm.times.iter().copied().fold(0.0, f64::max);
+                    tm.dts
+                        .iter()
+                        .map(|dt| nodes * ((t / dt).ceil() + 1.0))
+                        .sum()
+                });
             (w, "cell-steps", w * SECONDS_PER_CELL_STEP)
         }
         Stage::Series => {

@@ -177,6 +177,48 @@ pub struct FdConfig {
     pub inputs: Vec<VoltageInput>,
     /// Also run a manufactured solution on the same grids (the FD's own order check).
     pub manufactured: bool,
+    /// Physical family: compare with the exact 3D solution (`ipmc3d::exact`)
+    /// on every level instead of with the model (checks `fd_exact_*`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact: Option<FdExactConfig>,
+}
+
+/// `fd.exact`: the physical FD against the exact solution of the same
+/// linear blocking-electrode problem, on every refinement level.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FdExactConfig {
+    /// Cosine modes in z of the exact solution with attenuated electrodes
+    /// (odd modes carry the linear profile; its series decays as 1/k²).
+    pub modes_z: usize,
+    /// Fixed-Talbot contour nodes of the time inversion.
+    pub talbot_nodes: usize,
+    /// The temporal order check, if given.
+    pub time: Option<FdExactTime>,
+}
+
+impl Default for FdExactConfig {
+    fn default() -> Self {
+        FdExactConfig {
+            modes_z: 4001,
+            talbot_nodes: 24,
+            time: None,
+        }
+    }
+}
+
+/// `fd.exact.time`: one grid, a transient input, a sequence of time steps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FdExactTime {
+    /// Cells \[nx, ny, nz\] (spacing from `fd.spacing`).
+    pub cells: [usize; 3],
+    /// The input (its transient is what the steps resolve).
+    pub input: VoltageInput,
+    /// Time steps \[s\], decreasing, ≥ 2.
+    pub dts: Vec<f64>,
+    /// Comparison times \[s\], each a multiple of every dt.
+    pub times: Vec<f64>,
 }
 
 impl Default for FdConfig {
@@ -194,6 +236,7 @@ impl Default for FdConfig {
             attenuate: false,
             inputs: Vec::new(),
             manufactured: true,
+            exact: None,
         }
     }
 }

@@ -75,6 +75,7 @@ pub(super) fn error_maps(
     fd: &Array3<f64>,
     model: &Array3<f64>,
     tag: &str,
+    reference: &str,
 ) -> Result<()> {
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let jy = ys.len() / 2;
@@ -101,12 +102,12 @@ pub(super) fn error_maps(
     }
     let xz_spec = HeatmapSpec {
         title: format!(
-            "|φ_model − φ_FD| on the x–z slice y = {:.3} mm ({tag})",
+            "|φ_{reference} − φ_FD| on the x–z slice y = {:.3} mm ({tag})",
             ys[jy] * 1e3
         ),
         x_label: "x [µm]".into(),
         y_label: "z [mm]".into(),
-        value_label: "|φ_model − φ_FD| [V]".into(),
+        value_label: format!("|φ_{reference} − φ_FD| [V]"),
         x_unit: 1e6,
         y_unit: 1e3,
         x: xs.to_vec(),
@@ -116,12 +117,12 @@ pub(super) fn error_maps(
     };
     let yz_spec = HeatmapSpec {
         title: format!(
-            "|φ_model − φ_FD| on the y–z slice x = {:.2} µm ({tag})",
+            "|φ_{reference} − φ_FD| on the y–z slice x = {:.2} µm ({tag})",
             xs[ix] * 1e6
         ),
         x_label: "y [mm]".into(),
         y_label: "z [mm]".into(),
-        value_label: "|φ_model − φ_FD| [V]".into(),
+        value_label: format!("|φ_{reference} − φ_FD| [V]"),
         x_unit: 1e3,
         y_unit: 1e3,
         x: ys.to_vec(),

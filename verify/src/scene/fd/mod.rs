@@ -4,12 +4,14 @@
 //! the closed-form model, so the FD converges to the model iff the model
 //! solves Eq (16). *Physical family* ([`physical`]): blocking electrodes; the
 //! field is compared with the model, and its moment (Eqs 39–41, 51 on the FD
-//! field) feeds the beam. [`run`] dispatches on the scene's boundary family;
+//! field) feeds the beam; with `fd.exact` it is compared with the exact 3D
+//! solution instead ([`vs_exact`]). [`run`] dispatches on the scene's boundary family;
 //! what both share is in [`common`].
 
 mod common;
 mod physical;
 mod verification;
+mod vs_exact;
 
 use super::ctx::Ctx;
 use super::probes::model_probes;
@@ -25,11 +27,21 @@ pub const CHECKS: &[&str] = &[
     "fd_model_error_*",
     "fd_charge_drift",
     "fd_tip_gap_*",
+    "fd_exact_order_max",
+    "fd_exact_order_max_interior",
+    "fd_exact_order_l2",
+    "fd_exact_order_time",
+    "fd_exact_error_max",
+    "fd_exact_error_l2",
+    "fd_exact_max_at_corner",
 ];
 
 /// Runs the stage.
 pub fn run(ctx: &mut Ctx) -> Result<()> {
     let s = ctx.scene;
+    if let (FdBoundary::Physical, Some(cfg)) = (s.fd.boundary, &s.fd.exact) {
+        return vs_exact::run(ctx, cfg);
+    }
     let model = Model::new(&s.params, s.input, s.model)?;
     model_probes(ctx, &model)?;
     match s.fd.boundary {

@@ -112,7 +112,7 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
                 err / scale,
                 format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]),
             );
-            fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical")?;
+            fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical", "model")?;
         }
         let first = rows.len();
         for (n, &t) in sol.times.iter().enumerate() {

@@ -159,7 +159,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     lines(&path, &spec)?;
     ctx.series("fd", "levels", &levels)?;
     if let Some((grid, phi, reference)) = finest {
-        error_maps(ctx, &grid, &phi, &reference, "verification")?;
+        error_maps(ctx, &grid, &phi, &reference, "verification", "model")?;
     }
     Ok(())
 }

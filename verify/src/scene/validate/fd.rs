@@ -8,8 +8,9 @@ use super::{grid_error, under, MAX_STEPS};
 use crate::error::Result;
 use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
-use crate::scene::schema::{FdBoundary, Scene, Stage};
+use crate::scene::schema::{FdBoundary, FdExactConfig, Scene, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::params::Attenuation;
 
 /// The dt refinement factor of level `i`: the level's x cells over the
 /// coarsest level's (≥ 1), when `refine_dt`.
@@ -108,11 +109,16 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
         Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
             .map_err(|e| grid_error(file, i, *g, e))?;
     }
-    let finest_refinement = match fd.boundary {
-        FdBoundary::Verification => (0..fd.grids.len())
+    if let Some(ex) = &fd.exact {
+        validate_exact(file, s, ex)?;
+    }
+    // Against the exact solution the physical family runs every level.
+    let all_levels = fd.boundary == FdBoundary::Verification || fd.exact.is_some();
+    let finest_refinement = match all_levels {
+        true => (0..fd.grids.len())
             .map(|i| refinement(s, i))
             .fold(1.0, f64::max),
-        FdBoundary::Physical => 1.0,
+        false => 1.0,
     };
     let steps = fd.t_end / fd.dt * finest_refinement;
     if steps > MAX_STEPS {
@@ -122,15 +128,15 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
         ));
     }
     let times = output_times(s);
-    let levels: Vec<usize> = match fd.boundary {
-        FdBoundary::Verification => (0..fd.grids.len()).collect(),
-        FdBoundary::Physical => vec![fd.grids.len() - 1],
+    let levels: Vec<usize> = match all_levels {
+        true => (0..fd.grids.len()).collect(),
+        false => vec![fd.grids.len() - 1],
     };
     let mut plan = Vec::with_capacity(levels.len());
     for i in levels {
-        let dt = match fd.boundary {
-            FdBoundary::Verification => fd.dt / refinement(s, i),
-            FdBoundary::Physical => fd.dt,
+        let dt = match all_levels {
+            true => fd.dt / refinement(s, i),
+            false => fd.dt,
         };
         // Every output time must be a whole number of this level's steps.
         if let Some(&t) = times.iter().find(|&&t| !on_step(t, dt)) {
@@ -161,3 +167,88 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
     }
     Ok(plan)
 }
+
+/// `fd.exact`: the physical family only, a constant a_L (the FD takes
+/// a_L(V_I(t)) at every step; the exact solution is linear in V_I), mode and
+/// node counts in range, and a temporal sequence whose times every dt divides.
+fn validate_exact(file: &Path, s: &Scene, ex: &FdExactConfig) -> Result<()> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return Err(err(
+            "fd.exact",
+            "the exact solution has blocking electrodes: allowed only with fd.boundary = \"physical\"".into(),
+        ));
+    }
+    if fd.attenuate && !matches!(s.params.a_l, Attenuation::Constant(_)) {
+        return Err(err(
+            "params.a_L",
+            "fd.exact with attenuate needs a constant a_L (the FD's a_L(V_I(t)) makes the problem nonlinear in V_I): allowed a number in (0, 1]".into(),
+        ));
+    }
+    if !(1..=MAX_EXACT_MODES).contains(&ex.modes_z) {
+        return Err(err(
+            "fd.exact.modes_z",
+            format!(
+                "{} is out of range: allowed 1..={MAX_EXACT_MODES}",
+                ex.modes_z
+            ),
+        ));
+    }
+    if !(8..=64).contains(&ex.talbot_nodes) {
+        return Err(err(
+            "fd.exact.talbot_nodes",
+            format!("{} is out of range: allowed 8..=64", ex.talbot_nodes),
+        ));
+    }
+    let Some(tm) = &ex.time else {
+        return Ok(());
+    };
+    tm.input
+        .validate()
+        .map_err(|e| under(file, "fd.exact.time.input.", e))?;
+    Grid::new(
+        &s.params,
+        tm.cells,
+        [fd.spacing.x, fd.spacing.y, fd.spacing.z],
+    )
+    .map_err(|e| under(file, "fd.exact.time.", e))?;
+    if tm.dts.len() < 2 {
+        return Err(err(
+            "fd.exact.time.dts",
+            format!(
+                "{} steps: allowed at least 2 (an order needs two)",
+                tm.dts.len()
+            ),
+        ));
+    }
+    for (i, &dt) in tm.dts.iter().enumerate() {
+        if !(dt.is_finite() && dt > 0.0) || (i > 0 && dt >= tm.dts[i - 1]) {
+            return Err(err(
+                &format!("fd.exact.time.dts[{i}]"),
+                format!("{dt} is out of range: allowed finite, > 0 and decreasing"),
+            ));
+        }
+    }
+    if tm.times.is_empty() {
+        return Err(err(
+            "fd.exact.time.times",
+            "empty: give at least one comparison time".into(),
+        ));
+    }
+    let finest = tm.dts[tm.dts.len() - 1];
+    for (i, &t) in tm.times.iter().enumerate() {
+        let ok = t.is_finite() && t > 0.0 && tm.dts.iter().all(|&dt| on_step(t, dt));
+        if !ok || t / finest > MAX_STEPS {
+            return Err(err(
+                &format!("fd.exact.time.times[{i}]"),
+                format!("{t} is out of range: allowed > 0, a multiple of every dt, at most {MAX_STEPS:e} finest steps"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Most z modes `fd.exact.modes_z` may ask for (memory: one kernel per mode
+/// and Talbot node).
+pub(crate) const MAX_EXACT_MODES: usize = 20_001;
