@@ -339,7 +339,7 @@ pub fn heatmap(path: &Path, spec: &HeatmapSpec) -> Result<()> {
 
 /// The colour bar: a second chart of stacked rectangles on a log axis,
 /// with swatches for the ≤ 0 and non-finite colours and their counts below.
-fn colour_bar(
+pub(super) fn colour_bar(
     page: &Page,
     bar: &Page,
     lo: f64,

@@ -14,6 +14,7 @@
 //! | plot | entry point | spec |
 //! |---|---|---|
 //! | error map of a 2D slice | [`heatmap()`] | [`HeatmapSpec`] |
+//! | the same, electrode layers zoomed (graded grids) | [`heatmap_zoomed()`] | [`HeatmapSpec`], [`ElectrodeZoom`] |
 //! | lines: truncation, observed order, trajectories | [`lines()`] | [`LinesSpec`] |
 //! | error vs wall time | [`pareto()`] | [`ParetoSpec`] |
 //! | amplification factor vs K·dt | [`stability()`] | [`StabilitySpec`] |
@@ -32,6 +33,7 @@ mod heatmap;
 mod lines;
 mod pareto;
 mod stability;
+mod zoomed;
 
 pub use axis::Scale;
 pub use canvas::DEFAULT_SIZE;
@@ -40,3 +42,4 @@ pub use heatmap::{heatmap, HeatmapSpec, MAX_DECADES};
 pub use lines::{lines, LineSeries, LinesSpec, ReferenceSlope};
 pub use pareto::{pareto, pareto_front, ParetoPoint, ParetoSpec};
 pub use stability::{stability, StabilityCurve, StabilitySpec};
+pub use zoomed::{heatmap_zoomed, ElectrodeZoom};

@@ -484,3 +484,46 @@ fn plots_render_concurrently_from_threads() {
     assert_eq!(std::fs::read_dir(&*d).unwrap().count(), 4);
     assert_no_temps(&d);
 }
+
+/// The zoomed error map of a graded grid: full map plus two Debye-length
+/// panels at 1800×700, a bad zoom is a clear error, the max cell is named.
+#[test]
+fn heatmap_zoomed_renders_graded_grid_and_refuses_bad_zoom() {
+    let d = dir("zoomed");
+    // tanh-like grading toward both faces of [−1, 1], values peaked at the faces.
+    let n = 41;
+    let x: Vec<f64> = (0..n)
+        .map(|i| (2.5 * (2.0 * i as f64 / (n - 1) as f64 - 1.0)).tanh() / 2.5f64.tanh())
+        .collect();
+    let y: Vec<f64> = (0..9).map(|j| j as f64 / 8.0).collect();
+    let values: Vec<f64> = y
+        .iter()
+        .flat_map(|_| x.iter().map(|&x| (-(1.0 - x.abs()) / 0.02).exp() + 1e-6))
+        .collect();
+    let spec = HeatmapSpec {
+        title: "zoomed".into(),
+        x_label: "x [m]".into(),
+        y_label: "z [m]".into(),
+        value_label: "|Δφ| [V]".into(),
+        x: x.clone(),
+        y,
+        values,
+        ..Default::default()
+    };
+    let zoom = ElectrodeZoom {
+        length: 0.02,
+        length_name: "λ_D".into(),
+        electrodes: ["x = −h".into(), "x = +h".into()],
+        range: (0.05, 50.0),
+    };
+    let p = d.join("zoomed.png");
+    heatmap_zoomed(&p, &spec, &zoom).unwrap();
+    assert_png(&p, (1800, 700), 10_000);
+    let bad = ElectrodeZoom {
+        range: (0.0, 1.0),
+        ..zoom
+    };
+    let e = heatmap_zoomed(&d.join("bad.png"), &spec, &bad).unwrap_err();
+    assert!(plot_message(e).contains("0 < lo < hi"));
+    assert!(!d.join("bad.png").exists());
+}

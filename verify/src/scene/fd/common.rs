@@ -5,7 +5,7 @@
 use ndarray::Array3;
 
 use crate::error::Result;
-use crate::plot::{heatmap, HeatmapSpec};
+use crate::plot::{heatmap, heatmap_zoomed, ElectrodeZoom, HeatmapSpec};
 use crate::scene::ctx::Ctx;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::{interpolate, Grid, Solution};
@@ -68,6 +68,33 @@ pub(super) fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Mode
     Ok(())
 }
 
+/// The Debye-length zoom of a graded x-axis (node spacings differing by
+/// more than 1 %), `None` on a uniform one: distances from the first
+/// quarter of the first cell to min(h, 100 λ_D).
+fn electrode_zoom(ctx: &Ctx, xs: &[f64]) -> Option<ElectrodeZoom> {
+    let dx: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    let (lo, hi) = dx
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
+    if xs.len() < 3 || hi <= 1.01 * lo {
+        return None;
+    }
+    let p = &ctx.scene.params;
+    let debye = 1.0 / ipmc3d::params::Derived::new(p).a;
+    if !(debye.is_finite() && debye > 0.0) {
+        return None;
+    }
+    // A quarter of the first cell: the electrode node's half cell shows as a band.
+    let first = 0.25 * dx[0].min(dx[dx.len() - 1]) / debye;
+    let far = (p.h / debye).min(100.0);
+    (far > first).then(|| ElectrodeZoom {
+        length: debye,
+        length_name: "λ_D".into(),
+        electrodes: ["x = −h".into(), "x = +h".into()],
+        range: (first, far),
+    })
+}
+
 /// |a − b| on the x–z slice through the node nearest y, and the y–z slice nearest x.
 pub(super) fn error_maps(
     ctx: &mut Ctx,
@@ -88,6 +115,12 @@ pub(super) fn error_maps(
                 .total_cmp(&(b.1 - 0.5 * xs[xs.len() - 1]).abs())
         })
         .map_or(0, |v| v.0);
+    // µm for the paper's membrane; mm for a thick (dimensionless) one.
+    let (x_label, x_unit) = if ctx.scene.params.h > 1e-3 {
+        ("x [mm]", 1e3)
+    } else {
+        ("x [µm]", 1e6)
+    };
     let mut xz = Vec::with_capacity(xs.len() * zs.len());
     for k in 0..zs.len() {
         for i in 0..xs.len() {
@@ -105,10 +138,10 @@ pub(super) fn error_maps(
             "|φ_{reference} − φ_FD| on the x–z slice y = {:.3} mm ({tag})",
             ys[jy] * 1e3
         ),
-        x_label: "x [µm]".into(),
+        x_label: x_label.into(),
         y_label: "z [mm]".into(),
         value_label: format!("|φ_{reference} − φ_FD| [V]"),
-        x_unit: 1e6,
+        x_unit,
         y_unit: 1e3,
         x: xs.to_vec(),
         y: zs.to_vec(),
@@ -131,7 +164,10 @@ pub(super) fn error_maps(
         ..HeatmapSpec::default()
     };
     let p1 = ctx.plot(&format!("error_map_xz_{tag}.png"));
-    heatmap(&p1, &xz_spec)?;
+    match electrode_zoom(ctx, xs) {
+        Some(zoom) => heatmap_zoomed(&p1, &xz_spec, &zoom)?,
+        None => heatmap(&p1, &xz_spec)?,
+    }
     let p2 = ctx.plot(&format!("error_map_yz_{tag}.png"));
     heatmap(&p2, &yz_spec)?;
     ctx.series("fd", &format!("error_map_xz_{tag}"), &xz_spec)?;
