@@ -142,7 +142,13 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
                 .fd_cells
                 .iter()
                 .map(|&c| 2.0 * (c as f64 + 1.0).powi(3) * (2.5 * c as f64 + 1.0))
-                .sum();
+                .sum::<f64>()
+                // the physical FD against the exact solution: n×3×n, 30 steps
+                + pa
+                    .physical_cells
+                    .iter()
+                    .map(|&c| 4.0 * (c as f64 + 1.0).powi(2) * 31.0)
+                    .sum::<f64>();
             let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
             let series: f64 = pa
                 .harmonics

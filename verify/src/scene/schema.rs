@@ -362,6 +362,12 @@ pub struct ParetoConfig {
     pub fd_cells: Vec<usize>,
     /// Beam tolerances.
     pub beam_tolerances: Vec<f64>,
+    /// Physical FD cells n (grids n×3×n, linear attenuation) against the
+    /// exact 3D solution; empty = not run.
+    pub physical_cells: Vec<usize>,
+    /// z-mode counts of the exact engine, each against 2× the largest + 1
+    /// (at least 4001) on the finest physical grid; empty = not run.
+    pub exact_modes: Vec<usize>,
 }
 
 impl Default for ParetoConfig {
@@ -370,6 +376,8 @@ impl Default for ParetoConfig {
             harmonics: vec![2, 4, 8, 16, 32, 64],
             fd_cells: vec![8, 12, 16, 24, 32, 48],
             beam_tolerances: vec![1e-4, 1e-6, 1e-8, 1e-10, 1e-12],
+            physical_cells: vec![8, 16, 32, 64],
+            exact_modes: vec![17, 65, 257, 1025],
         }
     }
 }

@@ -118,6 +118,32 @@ fn validate_pareto(file: &Path, s: &Scene) -> Result<()> {
             ));
         }
     }
+    for (i, &c) in pa.physical_cells.iter().enumerate() {
+        if !(3..=256).contains(&c) {
+            return Err(scene_error(
+                file,
+                format!("pareto.physical_cells[{i}]"),
+                format!("{c} is out of range: allowed 3 ..= 256"),
+            ));
+        }
+    }
+    let max_modes = fd::MAX_EXACT_MODES / 2;
+    for (i, &m) in pa.exact_modes.iter().enumerate() {
+        if !(1..=max_modes).contains(&m) {
+            return Err(scene_error(
+                file,
+                format!("pareto.exact_modes[{i}]"),
+                format!("{m} is out of range: allowed 1 ..= {max_modes}"),
+            ));
+        }
+    }
+    if !pa.exact_modes.is_empty() && pa.physical_cells.is_empty() {
+        return Err(scene_error(
+            file,
+            "pareto.exact_modes",
+            "the exact engine is timed on the finest physical grid: give pareto.physical_cells too",
+        ));
+    }
     tolerance_list(file, "pareto.beam_tolerances", &pa.beam_tolerances)
 }
 
