@@ -85,9 +85,14 @@
 //! - Spatial modes are exact per mode; the truncation of a profile's cosine
 //!   series (Linear: E_0k ∝ 1/k²) is the caller's choice of [`ModeCounts`].
 //!
-//! Not provided: a time-domain current (its step response has a δ at t = 0,
-//! the displacement current; use [`ExactSolution::admittance_per_area`] in
-//! the frequency domain or differentiate the charge).
+//! Time-domain current ([`Quantity::CurrentRegular`]): after a step the
+//! current has a δ at t = 0, the displacement current that charges the
+//! geometric capacitance C_geo = κe W L E_00/(2h) at once
+//! ([`ExactSolution::geometric_capacitance`]; Î → s C_geo V̂ as s → ∞). It is
+//! split off analytically, I = C_geo dV_I/dt + I_reg with
+//! Î_reg = s(Q̂ − C_geo)V̂, and only I_reg is inverted; I_reg(0⁺) = E_00 ΔV/R_bulk.
+//! Tested: I_reg(0⁺) to 1.0e-6, I_reg = dQ/dt to 1.7e-7, Talbot vs de Hoog
+//! 2.7e-11, Q(0⁺) = C_geo ΔV to 1.0e-6.
 //!
 //! # References
 //!

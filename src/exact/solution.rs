@@ -221,6 +221,22 @@ impl ExactSolution {
         k.slope_h * e00 * (0.5 * self.ph.kappa_e * self.ph.w * self.ph.l)
     }
 
+    /// C_geo = lim_{s→∞} Q̂/V̂ = κe W L E_00/(2h) \[F\]: the geometric
+    /// (dielectric) capacitance of the strip, the weight of the current's δ
+    /// per volt of a step (see [`super::Quantity::CurrentRegular`]). 0 for the
+    /// sheet-resistance electrode: there E_00(s) = tanh(γL)/(γL) → 0, the
+    /// line delays the charge and the current has no δ (its step response
+    /// grows like t^(−1/2) at t → 0⁺, integrable).
+    pub fn geometric_capacitance(&self) -> f64 {
+        match self.profile {
+            ElectrodeProfile::SheetResistance { .. } => 0.0,
+            _ => {
+                let e00 = self.modes.coefficients(&self.ph, C64::new(1.0, 0.0))[0].re;
+                0.5 * self.ph.kappa_e * self.ph.w * self.ph.l * e00 / self.ph.h
+            }
+        }
+    }
+
     /// Y_a(s) = î/V̂ per area of the 1D problem (E = 1) \[S/m²\].
     pub fn admittance_per_area(&self, s: C64) -> C64 {
         admittance_per_area(&self.ph, s)

@@ -328,3 +328,57 @@ fn time_prbs_superposition_consistent() {
     );
     assert!((x - y).abs() <= 1e-14 * y.abs());
 }
+
+/// The time-domain current after a 1 V step, Table 1, with its δ split off:
+/// I = C_geo·δ(t) + I_reg. (1) I_reg(0⁺) = E_00/R_bulk (uniform and linear
+/// a_L = 0.5: E_00 = 0.75), at t = 1e-6/K; (2) I_reg = dQ/dt at t = τ/2, τ,
+/// 3τ against a central difference of the charge response (step τ·1e-3);
+/// (3) Talbot vs de Hoog; (4) Q(t) − C_geo at t → 0⁺ vanishes (the δ holds
+/// the whole initial charge).
+/// Seen: (1) 1.0e-6 (= K·t: the bulk current starts to decay), (2) 1.7e-7
+/// (the central difference's (1e-3)²/6), (3) ≤ 2.7e-11, (4) 1.0e-6.
+#[test]
+fn current_step_delta_split_table1() {
+    for (profile, e00) in [
+        (ElectrodeProfile::Uniform, 1.0),
+        (ElectrodeProfile::Linear { a_l: 0.5 }, 0.75),
+    ] {
+        let (p, ex) = table1(profile, 1);
+        let lf = ex.low_frequency();
+        let k = crate::params::Derived::new(&p).k;
+        let tau = ex.charging_time(0.0).unwrap().tau;
+        let v = VoltageInput::Constant { value: 1.0 };
+        let c_geo = ex.geometric_capacitance();
+        let want_cgeo = p.kappa_e * p.w * p.l * e00 / (2.0 * p.h);
+        assert!(
+            (c_geo / want_cgeo - 1.0).abs() < 1e-12,
+            "{c_geo} {want_cgeo}"
+        );
+        let t0 = 1e-6 / k;
+        let i0 = ex
+            .response(&Quantity::CurrentRegular, &v, t0, TALBOT)
+            .unwrap();
+        let e1 = (i0 * lf.r_bulk / e00 - 1.0).abs();
+        let q0 = ex.response(&Quantity::TotalCharge, &v, t0, TALBOT).unwrap();
+        let e4 = (q0 / c_geo - 1.0).abs();
+        let (mut e2, mut e3) = (0.0f64, 0.0f64);
+        for t in [0.5 * tau, tau, 3.0 * tau] {
+            let d = 1e-3 * tau;
+            let q = |t| ex.response(&Quantity::TotalCharge, &v, t, TALBOT).unwrap();
+            let dq = (q(t + d) - q(t - d)) / (2.0 * d);
+            let i = ex
+                .response(&Quantity::CurrentRegular, &v, t, TALBOT)
+                .unwrap();
+            let i2 = ex
+                .response(&Quantity::CurrentRegular, &v, t, DEHOOG)
+                .unwrap();
+            e2 = e2.max((i / dq - 1.0).abs());
+            e3 = e3.max((i2 / i - 1.0).abs());
+        }
+        println!("{profile:?}: I_reg(0+) {e1:e}, dQ/dt {e2:e}, Talbot/de Hoog {e3:e}, Q(0+)/C_geo {e4:e}");
+        assert!(e1 < 1e-4, "{e1}");
+        assert!(e2 < 1e-6, "{e2}");
+        assert!(e3 < 1e-8, "{e3}");
+        assert!(e4 < 1e-4, "{e4}");
+    }
+}

@@ -51,6 +51,15 @@ pub enum Quantity {
     },
     /// Total charge of the x = +h electrode \[C\].
     TotalCharge,
+    /// The regular part I_reg of the x = +h electrode's current \[A\]:
+    /// I(t) = C_geo·dV_I/dt + I_reg(t), with C_geo =
+    /// [`ExactSolution::geometric_capacitance`]. The first term is the
+    /// displacement current that charges the dielectric at once: for a step
+    /// of ΔV it is a δ of weight C_geo·ΔV (the charge C_geo·ΔV appears at
+    /// t = 0⁺), which no numerical inversion can return; it is split off
+    /// analytically, Î_reg = s(Q̂ − C_geo)V̂, and only I_reg is inverted.
+    /// I_reg(0⁺) = E_00·ΔV/R_bulk after a step (the bulk conducts at once).
+    CurrentRegular,
     /// Bending moment M_zy(z) \[paper Eq (51)\] \[N·m\].
     Moment {
         /// \[m\]
@@ -100,6 +109,9 @@ impl ExactSolution {
             Quantity::Rho { x, y, z } => Ok(self.field_hat(x, y, z, s)?.rho),
             Quantity::ElectrodeCharge { y, z } => self.electrode_charge_hat(y, z, s),
             Quantity::TotalCharge => Ok(self.total_charge_hat(s)),
+            Quantity::CurrentRegular => {
+                Ok((self.total_charge_hat(s) - self.geometric_capacitance()) * s)
+            }
             Quantity::Moment { z, coupling } => self.moment_hat(z, s, coupling),
             Quantity::Tip { coupling, beam } => self.tip_hat(s, coupling, &beam),
         }

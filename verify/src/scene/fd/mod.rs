@@ -34,6 +34,7 @@ pub const CHECKS: &[&str] = &[
     "fd_exact_error_max",
     "fd_exact_error_l2",
     "fd_exact_max_at_corner",
+    "fd_exact_current_initial_rel",
 ];
 
 /// Runs the stage.

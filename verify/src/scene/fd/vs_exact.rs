@@ -239,6 +239,25 @@ pub(super) fn run(ctx: &mut Ctx, cfg: &FdExactConfig) -> Result<()> {
     lines(&ctx.plot("fd_vs_exact_orders.png"), &spec)?;
     ctx.series("fd", "fd_vs_exact_space", &rows)?;
     error_maps(ctx, &grid, &phi, &exact, "exact", "exact")?;
+    // The electrode current after a step, δ split off: I_reg(0⁺) = E_00/R_bulk per volt.
+    let k = ipmc3d::params::Derived::new(p).k;
+    let t0 = 1e-6 / k;
+    let unit = VoltageInput::Constant { value: 1.0 };
+    let i0 = ex.response(
+        &ipmc3d::exact::Quantity::CurrentRegular,
+        &unit,
+        t0,
+        ipmc3d::exact::Inversion::Talbot {
+            nodes: cfg.talbot_nodes,
+        },
+    )?;
+    let e00 = if fd.attenuate { 0.5 * (1.0 + a_l) } else { 1.0 };
+    let r_bulk = ex.low_frequency().r_bulk;
+    ctx.check(
+        "fd_exact_current_initial_rel",
+        (i0 * r_bulk / e00 - 1.0).abs(),
+        format!("exact electrode current after a 1 V step with its δ (weight C_geo = {:.6e} F) split off: |I_reg(t)·R_bulk/E_00 − 1| at t = 1e-6/K (expected (2/√π)√(d t)/h + O(K t): the diffusion layers at the blocking electrodes)", ex.geometric_capacitance()),
+    );
     if let Some(tm) = &cfg.time {
         time_order(ctx, cfg, &ex, tm, fd_el)?;
     }
