@@ -115,6 +115,19 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
                     nodes * (fd_steps(s, i) + 1.0) * runs
                 })
                 .sum();
+            // fd.exact.time: one grid, one run per dt.
+            let w = w + fd
+                .exact
+                .as_ref()
+                .and_then(|e| e.time.as_ref())
+                .map_or(0.0, |tm| {
+                    let nodes: f64 = tm.cells.iter().map(|&c| c as f64 + 1.0).product();
+                    let t = tm.times.iter().copied().fold(0.0, f64::max);
+                    tm.dts
+                        .iter()
+                        .map(|dt| nodes * ((t / dt).ceil() + 1.0))
+                        .sum()
+                });
             // The verification family's model run evaluates the series at the
             // boundary nodes every step (the manufactured run is closed form).
             let boundary: f64 = match fd.boundary {
@@ -154,7 +167,13 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
                 .fd_cells
                 .iter()
                 .map(|&c| 2.0 * (c as f64 + 1.0).powi(3) * (2.5 * c as f64 + 1.0))
-                .sum();
+                .sum::<f64>()
+                // the physical FD against the exact solution: n×3×n, 30 steps
+                + pa
+                    .physical_cells
+                    .iter()
+                    .map(|&c| 4.0 * (c as f64 + 1.0).powi(2) * 31.0)
+                    .sum::<f64>();
             let n_ref = 2.0 * pa.harmonics.iter().copied().max().unwrap_or(8) as f64;
             let series: f64 = pa
                 .harmonics

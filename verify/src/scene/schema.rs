@@ -250,6 +250,10 @@ pub struct FdConfig {
     /// Verification family: the series-limit study (truncation × face data ×
     /// grid) instead of the single model comparison; absent = off.
     pub series_gap: Option<SeriesGapConfig>,
+    /// Physical family: compare with the exact 3D solution (`ipmc3d::exact`)
+    /// on every level instead of with the model (checks `fd_exact_*`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact: Option<FdExactConfig>,
 }
 
 /// `fd.series_gap`: the FD verification family run with the model's series
@@ -273,6 +277,44 @@ impl Default for SeriesGapConfig {
     }
 }
 
+/// `fd.exact`: the physical FD against the exact solution of the same
+/// linear blocking-electrode problem, on every refinement level.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FdExactConfig {
+    /// Cosine modes in z of the exact solution with attenuated electrodes
+    /// (odd modes carry the linear profile; its series decays as 1/k²).
+    pub modes_z: usize,
+    /// Fixed-Talbot contour nodes of the time inversion.
+    pub talbot_nodes: usize,
+    /// The temporal order check, if given.
+    pub time: Option<FdExactTime>,
+}
+
+impl Default for FdExactConfig {
+    fn default() -> Self {
+        FdExactConfig {
+            modes_z: 4001,
+            talbot_nodes: 24,
+            time: None,
+        }
+    }
+}
+
+/// `fd.exact.time`: one grid, a transient input, a sequence of time steps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FdExactTime {
+    /// Cells \[nx, ny, nz\] (spacing from `fd.spacing`).
+    pub cells: [usize; 3],
+    /// The input (its transient is what the steps resolve).
+    pub input: VoltageInput,
+    /// Time steps \[s\], decreasing, ≥ 2.
+    pub dts: Vec<f64>,
+    /// Comparison times \[s\], each a multiple of every dt.
+    pub times: Vec<f64>,
+}
+
 impl Default for FdConfig {
     fn default() -> Self {
         FdConfig {
@@ -290,6 +332,7 @@ impl Default for FdConfig {
             inputs: Vec::new(),
             manufactured: true,
             series_gap: None,
+            exact: None,
         }
     }
 }
@@ -415,6 +458,12 @@ pub struct ParetoConfig {
     pub fd_cells: Vec<usize>,
     /// Beam tolerances.
     pub beam_tolerances: Vec<f64>,
+    /// Physical FD cells n (grids n×3×n, linear attenuation) against the
+    /// exact 3D solution; empty = not run.
+    pub physical_cells: Vec<usize>,
+    /// z-mode counts of the exact engine, each against 2× the largest + 1
+    /// (at least 4001) on the finest physical grid; empty = not run.
+    pub exact_modes: Vec<usize>,
 }
 
 impl Default for ParetoConfig {
@@ -423,6 +472,8 @@ impl Default for ParetoConfig {
             harmonics: vec![2, 4, 8, 16, 32, 64],
             fd_cells: vec![8, 12, 16, 24, 32, 48],
             beam_tolerances: vec![1e-4, 1e-6, 1e-8, 1e-10, 1e-12],
+            physical_cells: vec![8, 16, 32, 64],
+            exact_modes: vec![17, 65, 257, 1025],
         }
     }
 }

@@ -52,9 +52,10 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // 12 scene files (linearisation, frequency-response and frequency-sheet
-    // added by issues 11 and 12, gap-decomposition by issue 10), each full and quick.
-    assert_eq!(n, 24);
+    // 14 scene files (linearisation, frequency-response and frequency-sheet
+    // added by issues 11 and 12; gap-decomposition, series-limit and
+    // fd-vs-exact by issues 10 and 11), each full and quick.
+    assert_eq!(n, 28);
 }
 
 #[test]
