@@ -161,7 +161,7 @@ pub fn fit_line(t: &[f64], y: &[f64]) -> Result<(f64, f64)> {
 ///
 /// ```
 /// use ipmc3d::fit::decay_time_backward_euler;
-/// let (dt, tau) = (0.01, 0.15);
+/// let (dt, tau) = (0.01f64, 0.15f64);
 /// let r = 1.0 / (1.0 + dt / tau);
 /// let q: Vec<f64> = (0..40).map(|n| 3.0 - 2.0 * r.powi(n)).collect();
 /// assert!((decay_time_backward_euler(&q, dt).unwrap() - tau).abs() < 1e-12);
