@@ -51,9 +51,9 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // 11 scene files (linearisation, frequency-response and frequency-sheet
-    // added by issues 11 and 12), each full and quick.
-    assert_eq!(n, 22);
+    // 12 scene files (linearisation, frequency-response and frequency-sheet
+    // added by issues 11 and 12, series-limit by issue 10), each full and quick.
+    assert_eq!(n, 24);
 }
 
 #[test]
