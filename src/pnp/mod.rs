@@ -1,5 +1,6 @@
 //! Nonlinear Poisson–Nernst–Planck ground truth, cations mobile, anions fixed
-//! (issue 12), in 1D across the thickness.
+//! (issue 12), in 1D across the thickness and in 3D on the box (see
+//! [3D driver](#3d-driver) below).
 //!
 //! ```text
 //! ∂tC⁺ = −∂xJ,   J = −d(∂xC⁺ + (F/RT) C⁺ ∂xφ)          [paper Eqs (5)–(9), ΔV = 0]
@@ -57,6 +58,64 @@
 //! Under V ↦ −V, x ↦ −x the problem maps to itself with c(x) ↦ c(−x), so
 //! q(V) is odd: q = q_lin·(1 + O(V²)), and the relative difference to the
 //! linear (Eq 12) charge vanishes at rate 2 in V (tested).
+//!
+//! # 3D driver
+//!
+//! [`Pnp3d`] solves the same problem on \[−h, h\] × \[0, W\] × \[0, L\]:
+//!
+//! ```text
+//! ∂tC⁺ = −∇·J,   J = −d(∇C⁺ + (F/RT) C⁺ ∇φ)                [paper Eq (9), ΔV = 0]
+//! −κe ∇²φ = F(C⁺ − C⁻)                                    [paper Eqs (4)–(5)]
+//! x = ±h:  φ = ±V_I(t)/2·A(z),  J·n = 0    A = 1 or 1 + (a_L − 1) z/L  [paper Eq (19)]
+//! y, z faces:  J·n = 0,  ∂nφ = 0;          C⁺(·, 0) = C⁻
+//! ```
+//!
+//! **Discretisation** (`grid3d.rs`). The tensor grid of [`crate::mesh::Grid`]
+//! (graded x, uniform or graded y, z) scaled by a, vertex-centred dual cells
+//! of volume V^x_i V^y_j V^z_k, a Scharfetter–Gummel flux through each of the
+//! six faces (area × the 1D flux of the face's axis), zero flux through the
+//! box faces, the conservative seven-point Poisson operator with Dirichlet
+//! rows on the electrode planes, lumped mass. The rows are divided by the
+//! in-plane area V^y_j V^z_k, so that a state constant in (y, z) has exactly
+//! the rows of the 1D operator: with uniform electrodes the 3D solution *is*
+//! the 1D one (tested: 3.6e-12 in c). Conservation: the face fluxes
+//! telescope; positivity: the M-matrix argument of the 1D scheme holds face
+//! by face (B > 0 on every axis).
+//!
+//! **Time stepping** (`driver3d.rs`). Given step sequences (fixed or e.g.
+//! geometric) with [`Scheme3d`]: backward Euler (order 1) or TR-BDF2,
+//! γ = 2 − √2 (order 2), both L-stable, the stage formulas of the 1D
+//! stepper; a step whose Newton solve fails is split in halves, recursively
+//! (at most 2¹⁰ pieces). No error-controlled step size in 3D yet.
+//!
+//! **Newton–Krylov** (`newton3d.rs`, `precond3d.rs`). Each stage is the 2N
+//! system R(c, ϕ) = 0, solved by the damped Newton of the 1D driver (the
+//! positivity cap and the natural monotonicity test \[Deuflhard2004\]). The
+//! correction J δ = −R is solved by restarted GMRES ([`crate::linalg::gmres`],
+//! right-preconditioned, to 1e-10 relative) with the exact Jacobian–vector
+//! product (face derivatives of B computed once per Newton iteration). The
+//! preconditioner P is the linearised operator with (y, z)-independent
+//! coefficients: the exact x-Jacobian averaged over each x-plane plus the
+//! lateral part linearised at a small lateral potential difference
+//! (dF ≈ −∇dc − c̄∇dϕ, c̄ the plane mean). P separates: the in-plane
+//! eigen-transforms of [`crate::linalg`] (the Neumann [`crate::linalg::Eigen1d`]
+//! of y and z that [`crate::linalg::Separable`] uses) turn it into one
+//! 2×2-block tridiagonal system in x per in-plane mode, the structure of the
+//! linear physical family's blocking-electrode stage (`fd/physical.rs`); at
+//! c = 1, ϕ = 0 it *is* that operator. Measured GMRES iterations per Newton
+//! iteration: 1 with uniform electrodes (P = J), 4–6 near the small-voltage
+//! limit with a_L = 0.5, 3 (max 3) in the first 2.3 V step on the physical
+//! 256×64×180 grid, 4–9 at 3 V early (t < 3 ms), up to 15 by 10 ms and up
+//! to 36 by 30 ms once the 3 V Debye layers are deep (the plane averages
+//! then miss the z-variation of the layers).
+//!
+//! Conservation under inexact solves: the Krylov residual η breaks Σ V δc = 0
+//! at order η, so each Newton update is followed by c ← c·N₀/Σ V c (exact to
+//! rounding; tested 3e-16 at 3 V). Updates below the Newton resolution
+//! tol·atol_c are clipped per node at c/10 instead of shortening the whole
+//! step (the Krylov error is absolute, and a depleted c is ~1e-33).
+//! Deterministic: node-local stencil sums and chunked dot products (bitwise
+//! identical for any thread count).
 //!
 //! # References
 //!

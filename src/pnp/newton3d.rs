@@ -1,6 +1,6 @@
 //! Inexact Newton–Krylov for one implicit 3D stage: GMRES on the exact
 //! Jacobian–vector product, right-preconditioned by the separable
-//! linearised operator ([`super::precond3d`]).
+//! linearised operator (`precond3d.rs`).
 //!
 //! The globalisation is the 1D one ([`super::newton`]): the step is
 //! shortened so that no cᵢ falls below a tenth of its value, then halved
