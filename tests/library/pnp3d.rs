@@ -196,3 +196,26 @@ fn pnp3d_bitwise_identical_across_thread_counts() {
         .all(|(x, y)| x.to_bits() == y.to_bits()));
     assert_eq!(a.stats, b.stats);
 }
+
+/// A Newton solve that cannot converge (one iteration allowed) ends, after
+/// the step halvings, in the typed error with its residual history.
+#[test]
+fn pnp3d_newton_failure_is_typed_with_history() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [40, 3, 4], 5e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let mut o = Options3d::default();
+    o.newton.max_iter = 1;
+    let input = VoltageInput::Constant { value: 3.0 };
+    match s3.run(&input, 1e-3, 1, Scheme3d::BackwardEuler, &o) {
+        Err(ipmc3d::Error::NewtonFailed {
+            residuals, step, ..
+        }) => {
+            assert_eq!(residuals.len(), 2);
+            assert!(residuals.iter().all(|r| r.is_finite()));
+            // The last attempt is the tenth halving of the step.
+            assert!((step / (1e-3 / 1024.0) - 1.0).abs() < 1e-12, "{step:e}");
+        }
+        other => panic!("expected NewtonFailed, got {other:?}"),
+    }
+}
