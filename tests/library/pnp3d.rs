@@ -168,7 +168,7 @@ fn pnp3d_conserves_cations_and_positivity_at_3v_attenuated() {
 fn pnp3d_bitwise_identical_across_thread_counts() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [60, 3, 5], 5e-9).unwrap();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
     let input = VoltageInput::Constant { value: 2.3 };
     let dts = [1e-6, 3e-6, 9e-6];
     let run = |threads: usize| {
@@ -203,7 +203,7 @@ fn pnp3d_bitwise_identical_across_thread_counts() {
 fn pnp3d_newton_failure_is_typed_with_history() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [40, 3, 4], 5e-9).unwrap();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
     let mut o = Options3d::default();
     o.newton.max_iter = 1;
     let input = VoltageInput::Constant { value: 3.0 };
