@@ -17,6 +17,7 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ipmc3d_verify::scene::resources::check_work;
+use ipmc3d_verify::scene::validity::summary_line;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
 
 /// Set by the SIGINT handler; polled between scenes.
@@ -150,6 +151,7 @@ fn main() -> ExitCode {
     let mut rows: Vec<(String, ipmc3d_verify::report::Check)> = Vec::new();
     let mut failed = false;
     let mut totals = Vec::new();
+    let mut validity_lines: Vec<String> = Vec::new();
     install_sigint();
     let mut interrupted = false;
     for (_, scene) in &scenes {
@@ -183,6 +185,7 @@ fn main() -> ExitCode {
                 if !o.report.all_pass() {
                     failed = true;
                 }
+                validity_lines.extend(summary_line(&scene.name, &o.report.validity));
                 for e in &o.report.errors {
                     eprintln!("{}: stage {} failed: {}", scene.name, e.stage, e.message);
                 }
@@ -220,6 +223,9 @@ fn main() -> ExitCode {
     println!();
     for (name, secs, file) in &totals {
         println!("{name:<18} {secs:>8.2} s  {file}");
+    }
+    for line in &validity_lines {
+        println!("{line}");
     }
     let fails = rows.iter().filter(|(_, c)| !c.pass).count();
     println!(

@@ -26,6 +26,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod finite;
+pub mod validity;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -275,6 +276,9 @@ pub struct Report {
     /// The `frequency` stage's rows (absent when empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub frequency_response: Vec<FrequencyRow>,
+    /// The regime of the linear results (issue 10; filled by the runner).
+    #[serde(default)]
+    pub validity: validity::Validity,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.

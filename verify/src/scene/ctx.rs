@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::schema::{Scene, Stage};
 use crate::error::Result;
+use crate::report::validity::{FieldMinimum, SampleAt};
 use crate::report::{Check, Report};
 
 /// The running scene.
@@ -20,6 +21,9 @@ pub struct Ctx<'a> {
     pub probes: BTreeMap<String, BTreeMap<String, f64>>,
     /// The stage now running and its check names (enforced by [`Ctx::check`]), if any.
     pub stage: Option<(Stage, &'static [&'static str])>,
+    /// The smallest C⁺ of each linear field a stage computed (read by
+    /// `validity::assess` after the stages).
+    pub c_plus: Vec<FieldMinimum>,
 }
 
 impl<'a> Ctx<'a> {
@@ -31,7 +35,27 @@ impl<'a> Ctx<'a> {
             report: Report::new(scene.name.clone(), scene.description.clone()),
             probes: BTreeMap::new(),
             stage: None,
+            c_plus: Vec::new(),
         }
+    }
+
+    /// Records the smallest C⁺ \[mol/m³\] of the linear field `source` of
+    /// the running stage, found at `(x, y, z, t)`; `sampled` says over what.
+    pub fn c_plus_min(&mut self, source: &str, c_plus: f64, at: [f64; 4], sampled: &str) {
+        let [x, y, z, t] = at;
+        self.c_plus.push(FieldMinimum {
+            c_plus_min: c_plus,
+            at: SampleAt {
+                scene: self.scene.name.clone(),
+                stage: self.stage.map_or("", |s| s.0.name()).into(),
+                source: source.into(),
+                x,
+                y,
+                z,
+                t,
+            },
+            sampled: sampled.into(),
+        });
     }
 
     /// Records the measurement `name` = `value`, judged by the scene's limit

@@ -19,6 +19,7 @@ pub mod schema;
 mod series;
 mod stability;
 pub mod validate;
+pub mod validity;
 
 pub use run::{load_scene, produces_check, run_scene, stage_checks, stage_emits, SceneOutcome};
 pub use schema::{Scene, Stage};

@@ -129,6 +129,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             "not computed (its stage failed or did not produce it)",
         );
     }
+    super::validity::assess(&mut ctx);
     for pr in &scene.probes {
         let values = ctx.probes.remove(&pr.name).unwrap_or_default();
         ctx.report.add_probe(

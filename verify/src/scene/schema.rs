@@ -475,6 +475,23 @@ pub struct Scene {
     /// A JSON merge patch applied under `--quick` (coarser grids, fewer harmonics).
     #[serde(default)]
     pub quick: Option<serde_json::Value>,
+    /// The expected regime of the scene's linear results (check `linear_validity`).
+    #[serde(default)]
+    pub validity: ValidityExpectation,
+}
+
+/// `validity`: a scene that runs the linear theory outside its validity on
+/// purpose declares it, so that the negative concentration is the expected
+/// outcome of `linear_validity` (and a scene that does not declare it fails).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidityExpectation {
+    /// The scene's linear fields are expected to have a negative C⁺.
+    #[serde(default)]
+    pub expect_invalid: bool,
+    /// Why (required when `expect_invalid`; printed in the check's note).
+    #[serde(default)]
+    pub reason: String,
 }
 
 /// The paper's operating voltage \[V\] (Figs 4–6).

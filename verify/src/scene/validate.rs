@@ -282,6 +282,13 @@ pub fn validate(
     s.params.validate().map_err(|e| under(file, "params.", e))?;
     s.input.validate().map_err(|e| under(file, "", e))?;
     check_memory(file, s)?;
+    if s.validity.expect_invalid && s.validity.reason.trim().is_empty() {
+        return Err(err(
+            "validity.reason",
+            "empty: a scene that declares `expect_invalid` must say why (a non-empty string)"
+                .into(),
+        ));
+    }
 
     let sc = &s.series;
     for (i, &n) in sc.harmonics.iter().enumerate() {

@@ -17,4 +17,5 @@ mod reliability_resources;
 mod reliability_runs;
 mod report_atomic;
 mod report_json;
+mod validity;
 mod verify_cli;

@@ -68,6 +68,45 @@ pub(super) fn fd_probes(ctx: &mut Ctx, grid: &Grid, sol: &Solution, model: &Mode
     Ok(())
 }
 
+/// Records the smallest C⁺ = C⁻ − κe ψ/F (Eq 40) of the FD field over every
+/// node and output time of `sol` as the linear field `source`.
+pub(super) fn record_c_plus(
+    ctx: &mut Ctx,
+    grid: &Grid,
+    sol: &Solution,
+    p: &ipmc3d::params::Params,
+    source: &str,
+) {
+    let mut best: Option<(f64, [f64; 4])> = None;
+    for (n, psi) in sol.psi.iter().enumerate() {
+        for ((i, j, k), &v) in psi.indexed_iter() {
+            let c = p.c_minus - p.kappa_e / p.faraday * v;
+            if c.is_finite() && !matches!(best, Some(b) if b.0 <= c) {
+                let at = [
+                    grid.x.nodes()[i],
+                    grid.y.nodes()[j],
+                    grid.z.nodes()[k],
+                    sol.times[n],
+                ];
+                best = Some((c, at));
+            }
+        }
+    }
+    if let Some((c, at)) = best {
+        let [nx, ny, nz] = [
+            grid.x.nodes().len(),
+            grid.y.nodes().len(),
+            grid.z.nodes().len(),
+        ];
+        ctx.c_plus_min(
+            source,
+            c,
+            at,
+            &format!("every node of the {nx}×{ny}×{nz}-node grid at every output time"),
+        );
+    }
+}
+
 /// |a − b| on the x–z slice through the node nearest y, and the y–z slice nearest x.
 pub(super) fn error_maps(
     ctx: &mut Ctx,

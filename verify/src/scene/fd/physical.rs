@@ -5,7 +5,7 @@
 use ndarray::Array3;
 use serde::Serialize;
 
-use super::common::error_maps as fd_error_maps;
+use super::common::{error_maps as fd_error_maps, record_c_plus};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
@@ -90,6 +90,7 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             o,
         )?;
         let name = input.kind_name().to_string();
+        record_c_plus(ctx, &grid, &sol, p, "fd");
         if which == 0 {
             // Compare at the output time of largest |V_I| (the field vanishes with V_I).
             let peak = (0..sol.times.len())

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::common::{error_maps, fd_probes, h_max, model_scale, order};
+use super::common::{error_maps, fd_probes, h_max, model_scale, order, record_c_plus};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
 use crate::scene::ctx::Ctx;
@@ -87,6 +87,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         });
         if i + 1 == fd.grids.len() {
             fd_probes(ctx, &grid, &sol, model)?;
+            record_c_plus(ctx, &grid, &sol, model.params(), "fd");
             finest = Some((grid, sol.phi[last].clone(), reference));
         }
     }
