@@ -11,7 +11,7 @@
 //!   them (the extreme of a linear Debye profile is on the face), at the
 //!   times the scene looks at (probe times, the `fd` output times, 65 times
 //!   over the run).
-//! - **What the stages record** with [`Ctx::c_plus_min`] (the FD field at
+//! - **What the stages record** with `Ctx::c_plus_min` (the FD field at
 //!   every node and output time).
 //! - **Every probe value** keyed `c_plus_<source>`, whatever stage filled it.
 //!
