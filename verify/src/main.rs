@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ipmc3d_verify::scene::outputs::list_entry;
 use ipmc3d_verify::scene::resources::check_work;
 use ipmc3d_verify::scene::validity::summary_line;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
@@ -51,7 +52,8 @@ struct Cli {
     /// Output directory; each scene writes DIR/SCENE/ (report.json and PNGs).
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
-    /// List the scenes (name, stages, file) and exit.
+    /// List the scenes (name, file, stages, estimated memory and time per
+    /// stage, the files each writes) and exit.
     #[arg(long)]
     list: bool,
     /// Worker threads for the parallel kernels (default: all cores).
@@ -143,8 +145,7 @@ fn main() -> ExitCode {
     }
     if cli.list {
         for (f, s) in &scenes {
-            let stages: Vec<&str> = s.stages.iter().map(|st| st.name()).collect();
-            println!("{:<20} {:<40} {}", s.name, stages.join(","), f.display());
+            print!("{}", list_entry(f, s, &cli.out));
         }
         return ExitCode::SUCCESS;
     }

@@ -10,6 +10,7 @@ mod fd;
 mod frequency;
 pub mod linearisation;
 pub mod load;
+pub mod outputs;
 mod pareto;
 pub mod plan;
 mod probes;

@@ -5,6 +5,7 @@ mod claims_ledger;
 mod fd_nothing_needed;
 mod frequency;
 mod linearisation;
+mod list_outputs;
 mod plot_deps;
 mod plot_render;
 mod regression;
