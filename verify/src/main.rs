@@ -16,9 +16,9 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ipmc3d_verify::report::validity::summary_line;
 use ipmc3d_verify::scene::outputs::list_entry;
 use ipmc3d_verify::scene::resources::check_work;
-use ipmc3d_verify::scene::validity::summary_line;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
 
 /// Set by the SIGINT handler; polled between scenes.
@@ -224,6 +224,14 @@ fn main() -> ExitCode {
     println!();
     for (name, secs, file) in &totals {
         println!("{name:<18} {secs:>8.2} s  {file}");
+    }
+    let ran: Vec<String> = totals.iter().map(|t| t.0.clone()).collect();
+    match ipmc3d_verify::report::html::write_index(&cli.out, &ran) {
+        Ok(p) => println!("{}", p.display()),
+        Err(e) => {
+            eprintln!("error: {e}");
+            failed = true;
+        }
     }
     for line in &validity_lines {
         println!("{line}");

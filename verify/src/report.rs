@@ -25,7 +25,9 @@
 // Units in brackets (`[m]`, `[V]`) and reference keys are text, not links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+pub mod captions;
 mod finite;
+pub mod html;
 pub mod validity;
 
 use std::collections::BTreeMap;

@@ -82,11 +82,41 @@ pub struct Validity {
     pub expect_invalid: bool,
     /// Why the results are outside validity (empty when valid).
     pub reasons: Vec<String>,
-    /// Warnings that do not make the results invalid (|V| above RT/F with
-    /// no concentration computed, an unresolved Debye layer).
+    /// Warnings that do not make the results invalid (an unresolved Debye
+    /// layer, a model that could not be sampled).
     pub warnings: Vec<String>,
     /// The minimum of each stage and source.
     pub fields: Vec<FieldMinimum>,
     /// The Debye resolution of each stage and source.
     pub resolution: Vec<DebyeResolution>,
+}
+
+/// `|V|/(RT/F) = 91, C⁺ min = −7504 mol/m³ at fd/model (x, y, z, t)`.
+pub fn describe(v: &Validity) -> String {
+    let mut s = format!("|V|/(RT/F) = {:.3}", v.v_over_vt);
+    if let (Some(c), Some(at)) = (v.c_plus_min, &v.c_plus_min_at) {
+        s += &format!(
+            ", C⁺ min = {c:.4e} mol/m³ at {}/{} (x = {:.4e} m, y = {:.4e} m, z = {:.4e} m, t = {:.4e} s)",
+            at.stage, at.source, at.x, at.y, at.z, at.t
+        );
+    }
+    s
+}
+
+/// The summary line of a report outside the validity of its engine, or `None`.
+///
+/// ```
+/// use ipmc3d_verify::report::validity::Validity;
+/// use ipmc3d_verify::report::validity::summary_line;
+/// let v = Validity { v_over_vt: 91.0, linear_valid: false, ..Validity::default() };
+/// assert!(summary_line("t", &v).unwrap().starts_with("t: linear theory outside validity"));
+/// ```
+pub fn summary_line(scene: &str, v: &Validity) -> Option<String> {
+    (!v.linear_valid).then(|| {
+        format!(
+            "{scene}: linear theory outside validity{}: {}",
+            if v.expect_invalid { " (declared)" } else { "" },
+            describe(v)
+        )
+    })
 }

@@ -33,7 +33,7 @@ use ipmc3d::signal::VoltageInput;
 use super::ctx::Ctx;
 use super::schema::{FdBoundary, FrequencySource, Scene, Stage};
 use crate::error::Result;
-use crate::report::validity::{DebyeResolution, FieldMinimum, SampleAt, Validity};
+use crate::report::validity::{describe, DebyeResolution, FieldMinimum, SampleAt, Validity};
 
 /// The check name (issue 10).
 pub const CHECK: &str = "linear_validity";
@@ -202,18 +202,6 @@ fn probe_minima(ctx: &Ctx) -> Vec<FieldMinimum> {
     out
 }
 
-/// `|V|/(RT/F) = 91, C⁺ min = −7504 mol/m³ at fd/model (x, y, z, t)`.
-fn describe(v: &Validity) -> String {
-    let mut s = format!("|V|/(RT/F) = {:.3}", v.v_over_vt);
-    if let (Some(c), Some(at)) = (v.c_plus_min, &v.c_plus_min_at) {
-        s += &format!(
-            ", C⁺ min = {c:.4e} mol/m³ at {}/{} (x = {:.4e} m, y = {:.4e} m, z = {:.4e} m, t = {:.4e} s)",
-            at.stage, at.source, at.x, at.y, at.z, at.t
-        );
-    }
-    s
-}
-
 /// Fills `ctx.report.validity` and emits `linear_validity` (call after the
 /// stages, before the probes are moved into the report).
 pub fn assess(ctx: &mut Ctx) {
@@ -254,12 +242,6 @@ pub fn assess(ctx: &mut Ctx) {
         ));
     }
     v.linear_valid = v.reasons.is_empty();
-    if fields.is_empty() && v.v_over_vt > 1.0 {
-        warnings.push(format!(
-            "|V|/(RT/F) = {:.3} > 1 but no stage of this scene computes a linear concentration field to test",
-            v.v_over_vt
-        ));
-    }
     for r in resolution.iter().filter(|r| r.first_cell_times_a > 1.0) {
         warnings.push(format!(
             "{}/{}: first cell × a = {:.3} > 1: the Debye layer (1/a = {:.3e} m) is not resolved",
@@ -310,24 +292,6 @@ pub fn assess(ctx: &mut Ctx) {
         }
     }
     ctx.report.validity = v;
-}
-
-/// The summary line of a report outside the validity of its engine, or `None`.
-///
-/// ```
-/// use ipmc3d_verify::report::validity::Validity;
-/// use ipmc3d_verify::scene::validity::summary_line;
-/// let v = Validity { v_over_vt: 91.0, linear_valid: false, ..Validity::default() };
-/// assert!(summary_line("t", &v).unwrap().starts_with("t: linear theory outside validity"));
-/// ```
-pub fn summary_line(scene: &str, v: &Validity) -> Option<String> {
-    (!v.linear_valid).then(|| {
-        format!(
-            "{scene}: linear theory outside validity{}: {}",
-            if v.expect_invalid { " (declared)" } else { "" },
-            describe(v)
-        )
-    })
 }
 
 #[cfg(test)]

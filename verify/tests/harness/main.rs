@@ -4,6 +4,7 @@
 mod claims_ledger;
 mod fd_nothing_needed;
 mod frequency;
+mod index_html;
 mod linearisation;
 mod list_outputs;
 mod plot_deps;

@@ -103,7 +103,7 @@ fn validity_beam_only_scene_has_regime_but_no_check() {
     let r = run_json(json);
     assert!(linear_validity(&r).is_none());
     assert!(r.validity.c_plus_min.is_none() && r.validity.linear_valid);
-    assert!(r.validity.warnings[0].contains("no stage of this scene computes"));
+    assert!(r.validity.warnings.is_empty());
 }
 
 #[test]

@@ -203,7 +203,8 @@ fn verify_refuses_duplicate_scene_names_and_runs_single_level_fd() {
             "params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3, "harmonics": 1},
             "input": {"kind": "constant", "value": 1.0},
             "model": {"z_factor": "corner_consistent"},
-            "fd": {"grids": [[8, 4, 4]], "dt": 1.0, "t_end": 2.0, "manufactured": false}}"#,
+            "fd": {"grids": [[8, 4, 4]], "dt": 1.0, "t_end": 2.0, "manufactured": false},
+            "validity": {"expect_invalid": true, "reason": "Eq 16 verified at 1 V = 40 RT/F"}}"#,
     )
     .unwrap();
     let st = verify()
