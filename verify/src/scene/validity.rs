@@ -78,7 +78,7 @@ fn sample_times(s: &Scene) -> Vec<f64> {
             ts.extend(level.options.output_times.iter().take(200));
         }
     }
-    if horizon == 0.0 {
+    if s.probes.is_empty() && !s.stages.contains(&Stage::Fd) {
         horizon = input_horizon(&s.input);
     }
     ts.extend((0..=64).map(|i| horizon * i as f64 / 64.0));

@@ -13,7 +13,8 @@ use serde_json::Value;
 /// A resolvable parameter set (a·h ≈ 5) shared by the FD scenes below.
 const PARAMS: &str = r#""params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3,
     "harmonics": 4, "Upsilon": [2000.0, 0, 0, 0, 5e6, 0, 0, 0]},
-  "input": {"kind": "constant", "value": 1.0}, "model": {"z_factor": "corner_consistent"}"#;
+  "input": {"kind": "constant", "value": 1.0}, "model": {"z_factor": "corner_consistent"},
+  "validity": {"expect_invalid": true, "reason": "1 V = 40 RT/F with C⁻ = 1e-3 mol/m³"}"#;
 
 /// An FD stage whose PCG is capped at 2 iterations (it cannot reach 1e-14),
 /// then a beam stage that must still run and pass.
@@ -51,6 +52,7 @@ const SLOW_SCENE: &str = r#"{"name": "c-slow", "stages": ["fd"],
   "params": {"h": 1e-4, "W": 2e-4, "L": 4e-4, "C_minus": 1e-3, "harmonics": 1},
   "input": {"kind": "constant", "value": 1.0}, "model": {"z_factor": "corner_consistent"},
   "fd": {"grids": [[64, 32, 32]], "dt": 1.0, "t_end": 400.0},
+  "validity": {"expect_invalid": true, "reason": "1 V = 40 RT/F with C⁻ = 1e-3 mol/m³"},
   "quick": {"fd": {"grids": [[8, 4, 4], [16, 8, 8]], "t_end": 2.0}}}"#;
 
 fn write_scenes(dir: &Path, scenes: &[(&str, String)]) {
