@@ -18,6 +18,8 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ipmc3d_verify::interrupt;
+use ipmc3d_verify::report::validity::summary_line;
+use ipmc3d_verify::scene::outputs::list_entry;
 use ipmc3d_verify::scene::resources::check_work;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};
 
@@ -49,7 +51,8 @@ struct Cli {
     /// Output directory; each scene writes DIR/SCENE/ (report.json and PNGs).
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
-    /// List the scenes (name, stages, file) and exit.
+    /// List the scenes (name, file, stages, estimated memory and time per
+    /// stage, the files each writes) and exit.
     #[arg(long)]
     list: bool,
     /// Worker threads for the parallel kernels (default: all cores).
@@ -141,14 +144,14 @@ fn main() -> ExitCode {
     }
     if cli.list {
         for (f, s) in &scenes {
-            let stages: Vec<&str> = s.stages.iter().map(|st| st.name()).collect();
-            println!("{:<20} {:<40} {}", s.name, stages.join(","), f.display());
+            print!("{}", list_entry(f, s, &cli.out));
         }
         return ExitCode::SUCCESS;
     }
     let mut rows: Vec<(String, ipmc3d_verify::report::Check)> = Vec::new();
     let mut failed = false;
     let mut totals = Vec::new();
+    let mut validity_lines: Vec<String> = Vec::new();
     install_sigint();
     let mut interrupted = false;
     for (_, scene) in &scenes {
@@ -186,6 +189,7 @@ fn main() -> ExitCode {
                 if !o.report.all_pass() {
                     failed = true;
                 }
+                validity_lines.extend(summary_line(&scene.name, &o.report.validity));
                 for e in &o.report.errors {
                     eprintln!("{}: stage {} failed: {}", scene.name, e.stage, e.message);
                 }
@@ -223,6 +227,17 @@ fn main() -> ExitCode {
     println!();
     for (name, secs, file) in &totals {
         println!("{name:<18} {secs:>8.2} s  {file}");
+    }
+    let ran: Vec<String> = totals.iter().map(|t| t.0.clone()).collect();
+    match ipmc3d_verify::report::html::write_index(&cli.out, &ran) {
+        Ok(p) => println!("{}", p.display()),
+        Err(e) => {
+            eprintln!("error: {e}");
+            failed = true;
+        }
+    }
+    for line in &validity_lines {
+        println!("{line}");
     }
     let fails = rows.iter().filter(|(_, c)| !c.pass).count();
     println!(

@@ -25,7 +25,10 @@
 // Units in brackets (`[m]`, `[V]`) and reference keys are text, not links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+pub mod captions;
 mod finite;
+pub mod html;
+pub mod validity;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -279,6 +282,9 @@ pub struct Report {
     /// tip_amplitude_ratio, tip_phase_lag_deg, share_…}` (absent when empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub gap_decomposition: Vec<serde_json::Value>,
+    /// The regime of the linear results (issue 10; filled by the runner).
+    #[serde(default)]
+    pub validity: validity::Validity,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.

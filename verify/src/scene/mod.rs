@@ -10,6 +10,7 @@ mod fd;
 mod frequency;
 pub mod linearisation;
 pub mod load;
+pub mod outputs;
 mod pareto;
 pub mod plan;
 mod probes;
@@ -19,6 +20,7 @@ pub mod schema;
 mod series;
 mod stability;
 pub mod validate;
+pub mod validity;
 
 pub use run::{load_scene, produces_check, run_scene, stage_checks, stage_emits, SceneOutcome};
 pub use schema::{Scene, Stage};

@@ -4,7 +4,9 @@
 mod claims_ledger;
 mod fd_nothing_needed;
 mod frequency;
+mod index_html;
 mod linearisation;
+mod list_outputs;
 mod plot_deps;
 mod plot_render;
 mod probes;
@@ -18,4 +20,5 @@ mod reliability_resources;
 mod reliability_runs;
 mod report_atomic;
 mod report_json;
+mod validity;
 mod verify_cli;
