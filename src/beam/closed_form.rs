@@ -23,7 +23,7 @@
 use crate::error::{Error, Result};
 use crate::params::Params;
 
-use super::moment::MomentProfile;
+use super::moment_profile::MomentProfile;
 
 /// What m(z, t) in Eq (67) stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]

@@ -10,7 +10,7 @@
 
 use crate::error::{finite, Result};
 
-use super::moment::{MomentCoordinate, MomentProfile};
+use super::moment_profile::{MomentCoordinate, MomentProfile};
 use super::rk::{self, Control, Stats, Trajectory};
 use super::{Beam, Tolerance};
 

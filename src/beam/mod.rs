@@ -36,7 +36,7 @@
 
 pub mod closed_form;
 pub mod elastica;
-pub mod moment;
+pub mod moment_profile;
 pub mod reference;
 pub mod rk;
 pub mod shooting;
@@ -44,7 +44,7 @@ pub mod tabulated;
 pub mod z_form;
 
 pub use elastica::{solve_arc_length, Shape, ShapeSample};
-pub use moment::{MomentCoordinate, MomentProfile, Polynomial, Uniform};
+pub use moment_profile::{MomentCoordinate, MomentProfile, Polynomial, Uniform};
 pub use rk::Stats;
 pub use shooting::{blocking_force, shoot_tip_load, BlockingForce, TipLoad};
 pub use tabulated::{Interpolation, Tabulated};

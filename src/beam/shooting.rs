@@ -15,7 +15,7 @@
 use crate::error::{Error, Result};
 
 use super::elastica::{integrate_with, Shape};
-use super::moment::{MomentCoordinate, MomentProfile};
+use super::moment_profile::{MomentCoordinate, MomentProfile};
 use super::rk::Stats;
 use super::{Beam, Tolerance};
 

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 
-use super::moment::MomentProfile;
+use super::moment_profile::MomentProfile;
 
 /// How a [`Tabulated`] profile interpolates between its nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

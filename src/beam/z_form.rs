@@ -15,7 +15,7 @@
 
 use crate::error::{finite, Error, Result};
 
-use super::moment::{MomentCoordinate, MomentProfile};
+use super::moment_profile::{MomentCoordinate, MomentProfile};
 use super::rk::{self, Control, Stats, Trajectory};
 use super::{Beam, Tolerance};
 

@@ -45,7 +45,7 @@
 //! the derivative of the corner-consistent z-factor carries (Eq 53 integrates
 //! the z-factor c3 sinh α̂3z, which does not meet Eq 19), and the factor
 //! k1e^{−λt} of Eq (20). It is [`Eq53Reading::Corrected`] through
-//! [`PaperMoment::with_time_factor`]; the library test
+//! [`PrintedMoment::with_time_factor`]; the library test
 //! `tests/library/corrected.rs` checks it against the Gauss quadrature of
 //! Eq (51) ([`Model::moment_quadrature`]). For a continued mode (α̂² < 0)
 //! the same formula holds with the ratio forms of
@@ -57,8 +57,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::coefficients::CoefficientReading;
-use super::paper_moment::{Eq53Reading, PaperMoment};
 use super::potential::{Model, ModelOptions};
+use super::printed_moment::{Eq53Reading, PrintedMoment};
 use super::psi::PsiReading;
 use super::reading::{StressReading, ZFactorReading};
 use crate::error::Result;
@@ -164,7 +164,7 @@ impl ModelReadings {
 /// series sum of the U2 part. Equals Eq (51) for a model built with
 /// [`ModelOptions::corrected`].
 pub fn moment(model: &Model, z: f64, t: f64) -> Result<f64> {
-    let pm = PaperMoment::new(model.params(), model.derived(), Eq53Reading::Corrected);
+    let pm = PrintedMoment::new(model.params(), model.derived(), Eq53Reading::Corrected);
     let u1 = pm.with_time_factor(z, t, model.input().at(t))?;
     Ok(u1 + model.moment_u2(z, t)?)
 }

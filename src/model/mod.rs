@@ -12,13 +12,13 @@ pub mod coefficients;
 pub mod corrected;
 pub mod face_limit;
 pub mod hyperbolic;
-pub mod moment;
-pub mod paper_moment;
 pub mod potential;
+pub mod printed_moment;
 pub mod psi;
 pub mod reading;
 pub mod series;
 pub mod stress;
+pub mod stress_moment;
 pub mod u1;
 pub mod wavenumbers;
 

@@ -13,7 +13,7 @@ use ndarray::Array3;
 use serde::{Deserialize, Serialize};
 
 use super::coefficients::{CoefficientReading, Coefficients};
-use super::paper_moment::Eq53Reading;
+use super::printed_moment::Eq53Reading;
 use super::psi::PsiReading;
 use super::reading::{StressReading, ZFactorReading};
 use super::series::{SeriesQuantity, U2Series};

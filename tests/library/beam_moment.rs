@@ -217,7 +217,7 @@ fn moment_readings_at_paper_2_3_volts() {
 /// argument (M + f)/YI is ≈ 2.2e4 at 600 s (Eq 67) and the Integrated reading has
 /// P(0) = 0 (Eq 65). Seen: Eq (66) for t = 0.01 … 556 s, then 67 / 65 at 600 and 1000 s.
 #[test]
-fn closed_form_with_paper_moment_is_never_defined() {
+fn closed_form_with_printed_moment_is_never_defined() {
     use ipmc3d::beam::closed_form::{MReading, PaperOmega};
     let p = Params::default();
     let yi = Beam::from_params(&p, InertiaReading::Standard).unwrap().yi;

@@ -7,8 +7,8 @@ use crate::series_common::*;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
 use ipmc3d::model::corrected::{self, ModelPreset, ModelReadings};
-use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
 use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
 use ipmc3d::model::psi::{Psi, PsiReading};
 use ipmc3d::model::series::{SeriesQuantity, U2Series};
 use ipmc3d::params::{InertiaReading, Params};
@@ -42,7 +42,7 @@ fn corrected_moment_matches_eq51_quadrature() {
             ModelOptions::corrected(),
         )
         .unwrap();
-        let pm = PaperMoment::new(&p, m.derived(), Eq53Reading::Corrected);
+        let pm = PrintedMoment::new(&p, m.derived(), Eq53Reading::Corrected);
         let mut worst: f64 = 0.0;
         for z in [0.0, 0.3 * p.l, 0.95 * p.l] {
             let t = 0.5;
@@ -82,10 +82,10 @@ fn corrected_moment_restores_the_dropped_term() {
     .unwrap();
     let z = 0.5 * p.l;
     let exact = m.moment_separable(z, 0.0).unwrap();
-    let with_h = PaperMoment::new(&p, m.derived(), Eq53Reading::WithH)
+    let with_h = PrintedMoment::new(&p, m.derived(), Eq53Reading::WithH)
         .with_time_factor(z, 0.0, 2.3)
         .unwrap();
-    let fixed = PaperMoment::new(&p, m.derived(), Eq53Reading::Corrected)
+    let fixed = PrintedMoment::new(&p, m.derived(), Eq53Reading::Corrected)
         .with_time_factor(z, 0.0, 2.3)
         .unwrap();
     assert!((fixed - exact).abs() < 1e-13 * exact.abs());

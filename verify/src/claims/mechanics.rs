@@ -3,8 +3,8 @@
 use super::{Claim, LedgerInputs, IDENTITY_TOL};
 use crate::error::Result;
 use ipmc3d::field::Point;
-use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
 use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
 use ipmc3d::model::reading::{StressReading, ZFactorReading};
 use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::quadrature::Rule;
@@ -38,7 +38,7 @@ fn eq53_error(p: &Params, v: f64, z_factor: ZFactorReading, reading: Eq53Reading
             ..ModelOptions::default()
         },
     )?;
-    let pm = PaperMoment::new(p, m.derived(), reading);
+    let pm = PrintedMoment::new(p, m.derived(), reading);
     let mut worst: f64 = 0.0;
     for z in [0.05 * p.l, 0.3 * p.l, 0.6 * p.l, 0.95 * p.l] {
         let exact = m.moment_separable(z, 0.0)?;
@@ -150,7 +150,7 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
         VoltageInput::Constant { value: v },
         ModelOptions::corrected(),
     )?;
-    let pc = PaperMoment::new(&shown, mc.derived(), Eq53Reading::Corrected);
+    let pc = PrintedMoment::new(&shown, mc.derived(), Eq53Reading::Corrected);
     let (mut worst_sep, mut worst_quad): (f64, f64) = (0.0, 0.0);
     let zs = [0.05 * p.l, 0.3 * p.l, 0.6 * p.l, 0.95 * p.l];
     for (i, z) in zs.into_iter().enumerate() {
@@ -195,7 +195,7 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
     ));
 
     // Eq (55)–(58) vs Eq (52).
-    let pm = PaperMoment::new(p, &p.derived()?, Eq53Reading::Printed);
+    let pm = PrintedMoment::new(p, &p.derived()?, Eq53Reading::Printed);
     let t = 2.0;
     let (a, b) = (pm.eq55(0.5 * p.l, t, v)?, pm.eq52(0.5 * p.l, v)?);
     out.push(Claim::measured(

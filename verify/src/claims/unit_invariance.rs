@@ -4,8 +4,8 @@
 
 use super::{Claim, LedgerInputs};
 use crate::error::Result;
-use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
 use ipmc3d::model::potential::{Model, ModelOptions};
+use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
 use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::model::wavenumbers::Wavenumbers;
 use ipmc3d::params::{InertiaReading, Params};
@@ -34,7 +34,7 @@ fn phi_eq20(p: &Params, v: f64) -> Result<f64> {
 }
 
 fn m_eq52(p: &Params, v: f64, r: Eq53Reading) -> Result<f64> {
-    Ok(PaperMoment::new(p, &p.derived()?, r).eq52(0.5 * p.l, v)?)
+    Ok(PrintedMoment::new(p, &p.derived()?, r).eq52(0.5 * p.l, v)?)
 }
 
 fn m_eq51(p: &Params, v: f64) -> Result<f64> {

@@ -16,8 +16,8 @@ use ipmc3d::beam::{
     shoot_tip_load, solve_arc_length, solve_z_form, Beam, Interpolation, MomentCoordinate,
     Tabulated, Tolerance, Uniform,
 };
-use ipmc3d::model::paper_moment::PaperMoment;
 use ipmc3d::model::potential::Model;
+use ipmc3d::model::printed_moment::PrintedMoment;
 use ipmc3d::signal::VoltageInput;
 
 /// Check names this stage produces.
@@ -202,7 +202,7 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     for input in &inputs {
         let name = input.kind_name().to_string();
         let model = Model::new(p, *input, s.model)?;
-        let printed = PaperMoment::new(p, model.derived(), s.model.eq53);
+        let printed = PrintedMoment::new(p, model.derived(), s.model.eq53);
         for &t in times {
             let v = input.at(t);
             let eq51: Vec<f64> = zs

@@ -63,16 +63,16 @@ impl Eq53Reading {
 
 /// Eqs (52)–(58) at given parameters.
 #[derive(Debug, Clone)]
-pub struct PaperMoment {
+pub struct PrintedMoment {
     p: Params,
     d: Derived,
     reading: Eq53Reading,
 }
 
-impl PaperMoment {
+impl PrintedMoment {
     /// The printed moment; `p` validated.
     pub fn new(p: &Params, d: &Derived, reading: Eq53Reading) -> Self {
-        PaperMoment {
+        PrintedMoment {
             p: p.clone(),
             d: *d,
             reading,
@@ -162,10 +162,10 @@ impl PaperMoment {
     /// M_zy(z) of Eq (52) at input voltage `v` \[N·m\].
     ///
     /// ```
-    /// use ipmc3d::model::paper_moment::{Eq53Reading, PaperMoment};
+    /// use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
     /// use ipmc3d::params::Params;
     /// let p = Params::default();
-    /// let m = PaperMoment::new(&p, &p.derived().unwrap(), Eq53Reading::Printed);
+    /// let m = PrintedMoment::new(&p, &p.derived().unwrap(), Eq53Reading::Printed);
     /// let (z, v) = (0.01, 2.3);
     /// let direct = -m.prefactor() * (m.m1(z, v).unwrap() + m.m2(z));
     /// assert_eq!(m.eq52(z, v).unwrap(), direct);
@@ -204,10 +204,10 @@ mod tests {
 
     /// Eq (55) equals Eq (52) times t, for every t: the factor t of Eqs (56)–(58).
     #[test]
-    fn paper_moment_eq55_is_t_times_eq52() {
+    fn printed_moment_eq55_is_t_times_eq52() {
         let p = Params::default();
         let d = p.derived().unwrap();
-        let m = PaperMoment::new(&p, &d, Eq53Reading::Printed);
+        let m = PrintedMoment::new(&p, &d, Eq53Reading::Printed);
         for &(z, t) in &[(0.0, 0.5), (0.014, 2.0), (0.028, 7.25)] {
             let v = 2.3;
             let r = m.eq55(z, t, v).unwrap() / m.eq52(z, v).unwrap();
@@ -216,13 +216,13 @@ mod tests {
     }
 
     #[test]
-    fn paper_moment_readings_differ_by_about_h() {
+    fn printed_moment_readings_differ_by_about_h() {
         let p = Params::default();
         let d = p.derived().unwrap();
-        let printed = PaperMoment::new(&p, &d, Eq53Reading::Printed)
+        let printed = PrintedMoment::new(&p, &d, Eq53Reading::Printed)
             .m1(0.01, 2.3)
             .unwrap();
-        let with_h = PaperMoment::new(&p, &d, Eq53Reading::WithH)
+        let with_h = PrintedMoment::new(&p, &d, Eq53Reading::WithH)
             .m1(0.01, 2.3)
             .unwrap();
         // (1 − α̂1 coth)/(1 − α̂1 h coth) → 1/h for α̂1h ≫ 1.
