@@ -13,6 +13,18 @@ pub fn stage_files(s: &Scene, stage: Stage) -> Vec<String> {
     match stage {
         Stage::Claims | Stage::Extremes => Vec::new(),
         Stage::Series => v(&["truncation.png"]),
+        // The fd stage's studies replace its per-level comparison plots.
+        Stage::Fd if s.fd.boundary == FdBoundary::Physical && s.fd.exact.is_some() => v(&[
+            "fd_vs_exact_orders.png",
+            "error_map_xz_exact.png",
+            "error_map_yz_exact.png",
+        ]),
+        Stage::Fd if s.fd.boundary == FdBoundary::Physical && s.fd.gap_decomposition => {
+            v(&["gap_decomposition_tips.png"])
+        }
+        Stage::Fd if s.fd.boundary == FdBoundary::Verification && s.fd.series_gap.is_some() => {
+            v(&["series_gap.png"])
+        }
         Stage::Fd => {
             let mut out = Vec::new();
             let tag = match s.fd.boundary {
