@@ -15,7 +15,7 @@ use super::rk::{self, Control, Stats, Trajectory};
 use super::{Beam, Tolerance};
 
 /// Number of evenly spaced points in [`Shape::samples`].
-pub const SAMPLES: usize = 101;
+pub(crate) const SAMPLES: usize = 101;
 
 /// One point of the deformed centre line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +39,7 @@ pub struct Shape {
     pub tip_z: f64,
     /// Tip slope θ(L) \[rad\].
     pub tip_theta: f64,
-    /// [`SAMPLES`] points evenly spaced in s ∈ \[0, L\], from the dense output.
+    /// 101 points (`SAMPLES`) evenly spaced in s ∈ \[0, L\], from the dense output.
     pub samples: Vec<ShapeSample>,
     /// Integrator work.
     pub stats: Stats,

@@ -53,7 +53,7 @@ pub use z_form::{solve_z_form, ZShape};
 use crate::error::{Error, Result};
 
 /// Smallest relative tolerance accepted (f64 round-off dominates below).
-pub const MIN_REL_TOL: f64 = 1e-13;
+pub(crate) const MIN_REL_TOL: f64 = 1e-13;
 
 /// Error control of the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]

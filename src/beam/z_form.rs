@@ -20,7 +20,7 @@ use super::rk::{self, Control, Stats, Trajectory};
 use super::{Beam, Tolerance};
 
 /// |ω′| above which the slope counts as vertical (within 1e-7 rad of 90°).
-pub const SLOPE_LIMIT: f64 = 1e7;
+pub(crate) const SLOPE_LIMIT: f64 = 1e7;
 
 /// A solved z form.
 #[derive(Debug, Clone, PartialEq)]

@@ -22,7 +22,7 @@ pub struct ModeCounts {
 }
 
 /// Upper limit on ny·nz (memory guard).
-pub const MAX_MODES: usize = 1 << 22;
+pub(crate) const MAX_MODES: usize = 1 << 22;
 
 /// Stress–charge coupling used for the bending moment \[paper Eq (51)\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -75,21 +75,21 @@ impl CoefficientReading {
 
 /// Condition numbers up to this are solved by Cholesky; above it the
 /// truncated eigen solve is used.
-pub const CHOLESKY_MAX_CONDITION: f64 = 1e10;
+pub(crate) const CHOLESKY_MAX_CONDITION: f64 = 1e10;
 
 /// Eigenvalues below this fraction of the largest are dropped by the
 /// truncated eigen solve (≈ 100 ε: below it they are rounding noise).
-pub const EIGEN_CUTOFF: f64 = 1e-14;
+pub(crate) const EIGEN_CUTOFF: f64 = 1e-14;
 
 /// How the x Gram system was solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GramSolve {
     /// Not solved: the Eq (27) diagonal normalisation 1/h.
     Diagonal,
-    /// Cholesky factorisation (condition ≤ [`CHOLESKY_MAX_CONDITION`]).
+    /// Cholesky factorisation (condition ≤ 10¹⁰, `CHOLESKY_MAX_CONDITION`).
     Cholesky,
     /// Truncated symmetric eigen solve keeping `kept` of the N modes
-    /// (eigenvalue > [`EIGEN_CUTOFF`]·λmax) \[Adcock2014\].
+    /// (eigenvalue > 10⁻¹⁴·λmax, `EIGEN_CUTOFF`) \[Adcock2014\].
     TruncatedEigen {
         /// Modes kept.
         kept: usize,

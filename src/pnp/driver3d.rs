@@ -23,7 +23,7 @@ use crate::signal::VoltageInput;
 const GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
 
 /// Levels of step halving after a Newton failure (a step may end as 2¹⁰ pieces).
-pub const MAX_SPLITS: usize = 10;
+pub(crate) const MAX_SPLITS: usize = 10;
 
 /// The time schemes of the 3D driver (a closed set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -130,16 +130,16 @@
 //! - `[HoseaShampine1996]` M. E. Hosea, L. F. Shampine, *Analysis and
 //!   implementation of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37.
 
-pub mod bernoulli;
+pub(crate) mod bernoulli;
 pub mod coupling;
 pub mod driver;
-pub mod driver3d;
+pub(crate) mod driver3d;
 pub mod equilibrium;
 pub(crate) mod grid3d;
 pub mod linear;
 pub mod mesh;
 pub mod newton;
-pub mod newton3d;
+pub(crate) mod newton3d;
 pub(crate) mod operator;
 pub(crate) mod precond3d;
 pub mod steady;
