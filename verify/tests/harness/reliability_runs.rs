@@ -349,3 +349,43 @@ fn killed_inside_a_write_keeps_previous_report_and_rerun_removes_temp() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// Every default scene (`--quick`): the reports of `--threads 1` and
+/// `--threads 2` are equal bit for bit, seconds and resources aside. The
+/// quick patches keep each scene's stages and solver paths (separable,
+/// PCG, the exact engine, PNP, the beam) and coarsen only grids and steps.
+/// Tolerance: none (fixed-order reductions everywhere).
+#[test]
+fn every_default_scene_bitwise_equal_threads_1_and_2() {
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = fresh_dir(&format!("det-all-{threads}"));
+        let o = run(&args(&["--threads", threads, "--quick"], &out));
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        outs.push(out);
+    }
+    let mut n = 0;
+    for e in std::fs::read_dir(root().join("verify/scenes")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "json") || p.ends_with("scene.schema.json") {
+            continue;
+        }
+        let name: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        let name = name["name"].as_str().unwrap();
+        let (a, b) = (
+            without_seconds(&report(&outs[0], name)),
+            without_seconds(&report(&outs[1], name)),
+        );
+        assert_eq!(a, b, "{name}: --threads 1 and 2 differ");
+        n += 1;
+    }
+    assert!(n >= 14, "{n} default scenes compared");
+    for d in outs {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
