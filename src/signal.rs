@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 
 /// An input voltage signal. JSON: `{"kind": "sine", "amplitude": 2.3, "frequency": 0.16}`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum VoltageInput {
     /// V(t) = value.

@@ -27,6 +27,7 @@ use super::moment_profile::MomentProfile;
 
 /// What m(z, t) in Eq (67) stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum MReading {
     /// m = M_zy(z, t) (the symbol taken as the moment itself; units N·m).

@@ -16,6 +16,7 @@ use crate::error::{Error, Result};
 /// arc length s. The two agree to first order in the deflection; the tests
 /// and reports give the difference.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum MomentCoordinate {
     /// M(s): the moment travels with the material (physical reading).

@@ -10,6 +10,7 @@ use crate::linalg::PcgParams;
 /// Which linear solver the verification family uses (the physical family
 /// always uses the monolithic separable block solver).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SolverChoice {
     /// Exact separable direct solver.

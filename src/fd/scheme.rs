@@ -31,6 +31,7 @@ use crate::error::Result;
 
 /// A time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Scheme {
     /// Backward Euler: order 1, L-stable.

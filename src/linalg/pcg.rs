@@ -18,6 +18,7 @@ use crate::mesh::Grid;
 
 /// PCG preconditioners.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Preconditioner {
     /// diag(A)⁻¹.
@@ -44,6 +45,7 @@ impl Preconditioner {
 /// JSON (under a scene's `fd.solver`): `{"pcg": {"preconditioner": "line",
 /// "tol": 1e-10, "max_iter": 1000}}`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct PcgParams {
     /// Preconditioner.

@@ -11,6 +11,7 @@ use crate::params::Params;
 
 /// Which face(s) a stretched axis refines toward.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
     /// The lower face (x = −h, y = 0, z = 0).
@@ -23,6 +24,7 @@ pub enum Side {
 
 /// How strong the stretching is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Stretch {
     /// Geometric: the growth ratio of consecutive cells (≥ 1). Tanh: the
@@ -34,6 +36,7 @@ pub enum Stretch {
 
 /// Node distribution along one axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Spacing {
     /// Equal cells.

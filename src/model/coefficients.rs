@@ -37,6 +37,7 @@ use crate::params::{Derived, Params, MAX_HARMONICS};
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum CoefficientReading {
     /// c = (8/(2hWL))·b, as printed in Eq (27) (diagonal normalisation).

@@ -66,6 +66,7 @@ use crate::params::InertiaReading;
 
 /// A named set of readings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ModelPreset {
     /// Every formula as printed (the [`ModelOptions::default`]).

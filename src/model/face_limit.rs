@@ -87,6 +87,7 @@ use crate::error::{finite, Result};
 
 /// Which ψ the FD verification family takes on the faces of the box.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum FaceData {
     /// The truncated series evaluated term by term on the face (the model's ψ_N).

@@ -25,6 +25,7 @@ use crate::signal::VoltageInput;
 
 /// Which reading of each ambiguous formula the model uses. Defaults: as printed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(default, deny_unknown_fields)]
 pub struct ModelOptions {
     /// The z-factor of Eq (21).

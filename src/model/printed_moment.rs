@@ -29,6 +29,7 @@ use crate::params::{Derived, Params};
 
 /// The x-factor of Eq (53).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Eq53Reading {
     /// (1 − α̂1 coth α̂1h), as printed (dimensionally inconsistent).

@@ -17,6 +17,7 @@ use crate::error::{Error, Result};
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum PsiReading {
     /// (γ3/2)·x·z², as printed.

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 /// (its M1zy carries `c3·cosh α̂3z` = d/dz(c3 sinh α̂3z)/α̂3) — check
 /// `eq53_vs_eq51` shows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ZFactorReading {
     /// c3·(sinh α̂3z + cosh α̂3z) = c3·e^{α̂3 z}, as printed.
@@ -47,6 +48,7 @@ impl ZFactorReading {
 /// without the k1·e^{−λt} of Eq (20). Alternative: σ = σ0·∇_A C⁺ from
 /// Eqs (39)–(40) with φ of Eq (20), which carries it — check `eq41_vs_eq39`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum StressReading {
     /// Eq (41)–(45) as printed.

@@ -13,6 +13,7 @@ use crate::error::{Error, Result};
 /// JSON: a bare number is a constant (`"a_L": 0.5`); the saturating law is
 /// `"a_L": {"a0": 0.8, "a_inf": 0.3, "v_ref": 1.0}`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(untagged, deny_unknown_fields)]
 pub enum Attenuation {
     /// a_L(V) = value for every V.

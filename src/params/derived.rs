@@ -12,6 +12,7 @@ use super::Params;
 /// W(2h)³/12 = (2/3)h³W — check `eq60_integral_vs_result` and the unit-invariance
 /// check show which one is dimensionally consistent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum InertiaReading {
     /// (2/3)h³WL — Eq (60)'s stated result.

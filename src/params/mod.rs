@@ -34,6 +34,7 @@ pub const MAX_HARMONICS: usize = 256;
 
 /// All model parameters, SI units. Keys are the paper's symbols.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
     /// Faraday constant F \[C/mol\] (Table 1).

@@ -68,6 +68,10 @@ struct Cli {
     /// Directory of scene files used when --scene is not given.
     #[arg(long, value_name = "DIR", default_value = "verify/scenes")]
     scenes: PathBuf,
+    /// Print the JSON Schema of scene files and exit (the committed copy is
+    /// verify/scenes/scene.schema.json).
+    #[arg(long)]
+    print_schema: bool,
 }
 
 fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
@@ -75,7 +79,7 @@ fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
         .map_err(|e| format!("{}: cannot list scenes: {e}", dir.display()))?;
     let mut files: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| ipmc3d_verify::scene::json_schema::is_scene_file(p))
         .collect();
     files.sort();
     if files.is_empty() {
@@ -86,6 +90,10 @@ fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if cli.print_schema {
+        print!("{}", ipmc3d_verify::scene::json_schema::scene_schema_text());
+        return ExitCode::SUCCESS;
+    }
     if let Some(n) = cli.threads {
         if n == 0 {
             eprintln!("error: --threads 0: allowed 1 or more");

@@ -28,7 +28,9 @@ use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
 /// What the recomputation says about a claim.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// The residual is within the threshold, as the paper states it.

@@ -18,7 +18,7 @@ pub const PIN_REL: f64 = 1e-2;
 pub const PIN_ABS: f64 = 1e-12;
 
 /// What the scene expects of one claim.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ClaimPin {
     /// The expected verdict.

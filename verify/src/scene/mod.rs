@@ -8,6 +8,7 @@ mod ctx;
 mod extremes;
 mod fd;
 mod frequency;
+pub mod json_schema;
 pub mod linearisation;
 pub mod load;
 pub mod outputs;

@@ -44,6 +44,8 @@ pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
 /// Reads, patches (`quick`) and validates a scene file.
 pub fn load_scene(file: &Path, quick: bool) -> Result<Scene> {
     let mut value = read_json(file)?;
+    super::json_schema::strip_schema_key(&mut value)
+        .map_err(|m| super::load::scene_error(file, super::json_schema::SCHEMA_KEY, m))?;
     if quick {
         if let Some(patch) = value.get("quick").cloned() {
             merge_patch(&mut value, &patch);

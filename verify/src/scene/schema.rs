@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use ipmc3d::beam::closed_form::MReading;
@@ -20,7 +21,7 @@ use ipmc3d::signal::VoltageInput;
 use super::plan::FdLevel;
 
 /// The `model` section as written: a preset and per-reading overrides.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct ModelSection {
     preset: Option<ModelPreset>,
@@ -48,7 +49,9 @@ fn model_section<'de, D: serde::Deserializer<'de>>(d: D) -> Result<ModelOptions,
 }
 
 /// A stage of a scene. Only the listed stages run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {
     /// The paper-claims ledger (model and beam claims).
@@ -102,7 +105,7 @@ impl Stage {
 }
 
 /// A tolerance on a named check: `{"max": 1e-8}` or `{"min": 1.9}`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Limit {
     /// The value must be ≤ max.
@@ -112,7 +115,7 @@ pub struct Limit {
 }
 
 /// A named probe point.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
     /// Name (a report key).
@@ -128,7 +131,7 @@ pub struct ProbeSpec {
 }
 
 /// The `series` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct SeriesConfig {
     /// Harmonics per axis to evaluate (truncation levels).
@@ -150,7 +153,7 @@ impl Default for SeriesConfig {
 }
 
 /// Which boundary family the FD stage uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum FdBoundary {
     /// φ, ψ on the faces and at t = 0 from the model.
@@ -162,7 +165,7 @@ pub enum FdBoundary {
 
 /// The scene key `fd.electrode`: the potential the physical family holds on
 /// the electrode planes x = ±h.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum FdElectrode {
     /// ±V_I(t)/2·A(z), A linear from 1 at z = 0 to a_L(V_I) at z = L \[paper Eq (19)\].
@@ -194,7 +197,7 @@ impl FdElectrode {
 }
 
 /// Per-axis node distribution of the FD grid.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpacingConfig {
     /// Across the thickness.
@@ -216,7 +219,7 @@ impl Default for SpacingConfig {
 }
 
 /// The `fd` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FdConfig {
     /// Boundary family.
@@ -259,7 +262,7 @@ pub struct FdConfig {
 /// `fd.series_gap`: the FD verification family run with the model's series
 /// truncated at each N, with each kind of face data for ψ (scene
 /// `series-limit`; [`ipmc3d::model::face_limit`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct SeriesGapConfig {
     /// Harmonics per axis N, strictly ascending, each 1 ..= 128.
@@ -279,7 +282,7 @@ impl Default for SeriesGapConfig {
 
 /// `fd.exact`: the physical FD against the exact solution of the same
 /// linear blocking-electrode problem, on every refinement level.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FdExactConfig {
     /// Cosine modes in z of the exact solution with attenuated electrodes
@@ -302,7 +305,7 @@ impl Default for FdExactConfig {
 }
 
 /// `fd.exact.time`: one grid, a transient input, a sequence of time steps.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FdExactTime {
     /// Cells \[nx, ny, nz\] (spacing from `fd.spacing`).
@@ -338,7 +341,7 @@ impl Default for FdConfig {
 }
 
 /// One beam case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum BeamCase {
     /// Uniform moments M = κ·YI against the exact circular arc.
@@ -375,7 +378,7 @@ pub enum BeamCase {
 }
 
 /// The `beam` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct BeamConfig {
     /// Moment of inertia reading (Eq 60).
@@ -403,7 +406,7 @@ impl Default for BeamConfig {
 }
 
 /// The `stability` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct StabilityConfig {
     /// K·dt values (log-spaced from 1e-2 to 1e6 by default).
@@ -424,7 +427,7 @@ impl Default for StabilityConfig {
 }
 
 /// One extreme case: parameter and input overrides on top of the scene's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ExtremeCase {
     /// Case name.
@@ -441,7 +444,7 @@ pub struct ExtremeCase {
 }
 
 /// The `extremes` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct ExtremesConfig {
     /// The cases.
@@ -449,7 +452,7 @@ pub struct ExtremesConfig {
 }
 
 /// The `pareto` stage: accuracy knobs swept per method.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct ParetoConfig {
     /// Series harmonics.
@@ -479,7 +482,7 @@ impl Default for ParetoConfig {
 }
 
 /// Electrode of the `frequency` stage.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum FrequencyElectrode {
     /// E = 1: ideal electrodes (every source applies).
@@ -492,7 +495,9 @@ pub enum FrequencyElectrode {
 }
 
 /// A source of the frequency response.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum FrequencySource {
     /// `ipmc3d::exact` (any electrode).
@@ -515,7 +520,7 @@ impl FrequencySource {
 }
 
 /// The `frequency` stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FrequencyConfig {
     /// Lowest frequency \[Hz\].
@@ -563,7 +568,7 @@ impl Default for FrequencyConfig {
 }
 
 /// A scene file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Name: the report directory `results/<name>/`.
@@ -582,6 +587,7 @@ pub struct Scene {
     /// Readings of the ambiguous formulas: an optional `preset` (`printed`,
     /// `corrected`) with per-reading overrides (see `model_section`).
     #[serde(default, deserialize_with = "model_section")]
+    #[schemars(with = "ModelSection")]
     pub model: ModelOptions,
     /// `series` stage.
     #[serde(default)]
@@ -631,7 +637,7 @@ pub struct Scene {
 /// `validity`: a scene that runs the linear theory outside its validity on
 /// purpose declares it, so that the negative concentration is the expected
 /// outcome of `linear_validity` (and a scene that does not declare it fails).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ValidityExpectation {
     /// The scene's linear fields are expected to have a negative C⁺.
@@ -646,7 +652,7 @@ pub struct ValidityExpectation {
 pub const PAPER_VOLTS: f64 = 2.3;
 
 /// The voltage step in time.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct LinearisationStep {
     /// Step height \[V\] in (0, 5\].
@@ -671,7 +677,7 @@ impl Default for LinearisationStep {
 }
 
 /// The `linearisation` section of a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct LinearisationConfig {
     /// Cells of the graded axis ([`ipmc3d::pnp::sweep_axis`]): 50 ..= 20000.

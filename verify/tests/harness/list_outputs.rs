@@ -10,7 +10,7 @@ fn default_scenes() -> Vec<std::path::PathBuf> {
     let mut files: Vec<_> = std::fs::read_dir(root().join("verify/scenes"))
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| ipmc3d_verify::scene::json_schema::is_scene_file(p))
         .collect();
     files.sort();
     files

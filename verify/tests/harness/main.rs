@@ -20,5 +20,6 @@ mod reliability_resources;
 mod reliability_runs;
 mod report_atomic;
 mod report_json;
+mod scene_schema;
 mod validity;
 mod verify_cli;

@@ -57,7 +57,7 @@ fn corpus() -> Vec<Value> {
         .unwrap()
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| ipmc3d_verify::scene::json_schema::is_scene_file(p))
         .map(|p| serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap())
         .collect();
     v.sort_by_key(|s| s["name"].to_string());

@@ -36,7 +36,7 @@ fn memory_estimate_default_scenes_within_budget() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap().flatten() {
-        if e.path().extension().is_none_or(|x| x != "json") {
+        if !ipmc3d_verify::scene::json_schema::is_scene_file(&e.path()) {
             continue;
         }
         for quick in [false, true] {
