@@ -24,7 +24,7 @@ fn scene_files() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| ipmc3d_verify::scene::json_schema::is_scene_file(p))
         .collect();
     v.sort();
     v
