@@ -3,6 +3,7 @@
 use super::{sample_points, Claim, LedgerInputs, IDENTITY_TOL};
 use crate::error::Result;
 use ipmc3d::field::Point;
+use ipmc3d::model::face_limit::representation_factor;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::model::u1::U1;
@@ -102,29 +103,86 @@ pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
                 p.harmonics
             ),
         ));
-        // The claim is about the series (N → ∞): does the residual fall with N?
+        // The claim is about the series (N → ∞). Termwise: does the residual
+        // dK̂·∇²S_N of the truncated series fall with N? (It cannot: ∇² of
+        // the k-th term carries k² against a 1/k decay of its coefficient.)
         let n = p.harmonics;
-        let r_at = |n: usize| -> Result<f64> {
+        let at = |n: usize| -> Result<(f64, Vec<f64>)> {
             let q = Params {
                 harmonics: n,
                 ..p.clone()
             };
             let m = Model::new(&q, constant, opts)?;
             let mut worst: f64 = 0.0;
+            let mut scales = Vec::new();
             for (x, y, z) in sample_points(&q, m.derived().debye_length()) {
-                worst = worst.max(m.eq16_residual(Point::new(x, y, z, 0.0))?.residual.abs());
+                let r = m.eq16_residual(Point::new(x, y, z, 0.0))?;
+                worst = worst.max(r.residual.abs());
+                scales.push(r.scale);
             }
-            Ok(worst)
+            Ok((worst, scales))
         };
-        let (r1, r2) = (r_at(n)?, r_at(2 * n)?);
+        let ((r1, _), (r2, scales)) = (at(n)?, at(2 * n)?);
         out.push(Claim::measured(
-            "eq16_by_eq20_with_u2_n_to_inf",
+            "eq16_by_eq20_with_u2_termwise_trend",
             "16, 20, 22, 27",
-            "φ of Eq (20) with the series U2 (N → ∞) solves Eq (16)",
+            "the termwise Eq (16) residual of the truncated series U2_N falls as N grows",
             r2 / r1,
             0.9,
             format!(
-                "convergence factor max|R_2N| / max|R_N| of the absolute Eq (16) residual over 45 interior points, N = {n}: {r1:.3e} → {r2:.3e}; the residual dK̂·∇²S_N must fall towards 0 for the limit to solve Eq (16)"
+                "convergence factor max|R_2N| / max|R_N| of the absolute Eq (16) residual dK̂·∇²S_N over 45 interior points, N = {n}: {r1:.3e} → {r2:.3e}"
+            ),
+        ));
+        // The limit: S_N → R (the function the x-series represents,
+        // `ipmc3d::model::face_limit`), so ∇²U2 = K̂(U2 − R) and Eq (16)
+        // leaves d·K̂·k1e^{−λt}·∇²R (with λ = K − dK̂; module docs of
+        // `claims::potential`). Ψ has powers ≤ 2, so ∇²R is exact.
+        let m = Model::new(p, constant, opts)?;
+        let k_hat = m.derived().k_hat;
+        let tau = m.time_factor(0.0);
+        let lap_r = |x: f64, y: f64, z: f64| -> f64 {
+            let psi = m.psi_polynomial();
+            let (c, terms) = match representation_factor(opts.coefficients) {
+                Some(c) => (c, psi.odd_in_x().terms().to_vec()),
+                None => (1.0, psi.terms().to_vec()),
+            };
+            c * terms
+                .iter()
+                .map(|t| {
+                    let v = |u: f64, k: u8| u.powi(k as i32);
+                    let mut l = 0.0;
+                    if t.px == 2 {
+                        l += 2.0 * v(y, t.py) * v(z, t.pz);
+                    }
+                    if t.py == 2 {
+                        l += 2.0 * v(x, t.px) * v(z, t.pz);
+                    }
+                    if t.pz == 2 {
+                        l += 2.0 * v(x, t.px) * v(y, t.py);
+                    }
+                    t.coef * l
+                })
+                .sum::<f64>()
+        };
+        let mut worst: f64 = 0.0;
+        for ((x, y, z), scale) in sample_points(p, m.derived().debye_length())
+            .into_iter()
+            .zip(&scales)
+        {
+            let r = p.d * k_hat * tau * lap_r(x, y, z);
+            if *scale > 0.0 {
+                worst = worst.max(r.abs() / scale);
+            }
+        }
+        out.push(Claim::measured(
+            "eq16_by_eq20_with_u2_n_to_inf",
+            "16, 20, 22, 27, 29",
+            "φ of Eq (20) with the series U2 (N → ∞) solves Eq (16)",
+            worst,
+            IDENTITY_TOL,
+            format!(
+                "the limit S_N → R = c_x·Ψ_odd (R = Ψ on the complete basis) leaves d·K̂·k1e^{{−λt}}·∇²R in Eq (16); max over 45 interior points of its size relative to the Eq (16) scale at N = {}; the FD confirms it (scene series-limit: with the limit's face data the gap falls as N^−1.7)",
+                2 * n
             ),
         ));
     }

@@ -129,13 +129,19 @@ pub const SCOPES: &[Scope] = &[
         id: "eq16_by_eq20_with_u2",
         paper: EQ16,
         regime: "the series U2 of Eq (22) has N → ∞ terms",
-        judgement: OutOfScope("a truncation (N = harmonics per axis) is tested; the truncated series is not the series — see eq16_by_eq20_with_u2_n_to_inf"),
+        judgement: OutOfScope("a truncation (N = harmonics per axis) is tested; the truncated series is not the series — see eq16_by_eq20_with_u2_n_to_inf (the limit) and eq16_by_eq20_with_u2_termwise_trend"),
     },
     Scope {
         id: "eq16_by_eq20_with_u2_n_to_inf",
         paper: EQ16,
-        regime: "N → ∞ (measured as the trend N → 2N at interior points), constant V",
-        judgement: InScope,
+        regime: "N → ∞: the limit S_N → R of the x-series, constant V, interior points",
+        judgement: HoldsIf("Ψ_odd harmonic (∇²R = 0): γ3 = 0 under the printed Eq (29), whose γ3·x·z²/2 is its only odd term with ∇² ≠ 0, or the symmetric γ3 reading"),
+    },
+    Scope {
+        id: "eq16_by_eq20_with_u2_termwise_trend",
+        paper: EQ16,
+        regime: "finite N, N → 2N, the truncated series differentiated term by term",
+        judgement: OutOfScope("the paper claims the limit (eq16_by_eq20_with_u2_n_to_inf), not that the termwise-differentiated truncation converges; ∇² of the k-th term grows as k² against its 1/k coefficient"),
     },
     Scope {
         id: "eq19_corners_printed",

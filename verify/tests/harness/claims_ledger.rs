@@ -137,7 +137,7 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
     assert_eq!(n.total(), l.len());
     assert_eq!(
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
-        (17, 12, 21, 4, 7) // 5 of the holds_if are the corrected formulas (issue 13)
+        (17, 13, 20, 4, 8) // 5 of the holds_if are the corrected formulas (issue 13)
     );
     // The residuals docs/ledger.md quotes for them, to 1 % (each would fail
     // its threshold if it were in scope).
@@ -146,12 +146,26 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
         ("eq16_by_eq20_with_u2", 1.0),
         ("evidence2_eq30_form", 0.847),
         ("eq41_vs_eq39", 0.176),
+        ("eq16_by_eq20_with_u2_termwise_trend", 1.32),
     ] {
         assert_eq!(find(&l, id).verdict, Verdict::OutOfScope, "{id}");
         let r = residual(&l, id);
         assert_relative_eq!(r, quoted, max_relative = 0.01);
         assert!(r > find(&l, id).threshold, "{id}");
     }
+}
+
+/// The N → ∞ claim is tested as the limit: Eq (16) leaves d·K̂·∇²R with R
+/// the represented function; the scene's Ψ = 1000x + 1 has a harmonic odd
+/// part, so the residual is exactly 0 (no rounding: ∇² of a linear
+/// polynomial is evaluated in closed form) and the claim holds under its
+/// stated condition.
+#[test]
+fn ledger_series_limit_claim_holds_if_odd_part_harmonic() {
+    let l = scene_ledger();
+    let c = find(&l, "eq16_by_eq20_with_u2_n_to_inf");
+    assert_eq!(c.verdict, Verdict::HoldsIf);
+    assert_eq!(residual(&l, "eq16_by_eq20_with_u2_n_to_inf"), 0.0);
 }
 
 #[test]
@@ -254,8 +268,8 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
     let (code, r) = run_edited("asis", |_| {});
     assert_eq!(code, 0);
     let n = &r["series"]["claims_by_verdict"];
-    assert_eq!(n["fails"], 21);
-    assert_eq!(n["out_of_scope"], 7);
+    assert_eq!(n["fails"], 20);
+    assert_eq!(n["out_of_scope"], 8);
     let c = check(&r, "claim_evidence3_linear_limit_kl_1");
     assert_eq!(c["pass"], true);
     assert!(c["note"].as_str().unwrap().contains("OUT_OF_SCOPE"));
@@ -264,7 +278,7 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
         .unwrap()
         .to_string();
     assert!(
-        note.contains("21 fails") && note.contains("7 out_of_scope"),
+        note.contains("20 fails") && note.contains("8 out_of_scope"),
         "{note}"
     );
 }

@@ -360,7 +360,17 @@ fn every_default_scene_bitwise_equal_threads_1_and_2() {
     let mut outs = Vec::new();
     for threads in ["1", "2"] {
         let out = fresh_dir(&format!("det-all-{threads}"));
-        let o = run(&args(&["--threads", threads, "--quick"], &out));
+        let scenes = root().join("verify/scenes");
+        let o = run(&args(
+            &[
+                "--threads",
+                threads,
+                "--quick",
+                "--scenes",
+                scenes.to_str().unwrap(),
+            ],
+            &out,
+        ));
         assert_eq!(
             o.status.code(),
             Some(0),
