@@ -168,14 +168,7 @@ fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<
                 return Err(Error::invalid("electrodes.volts", volts, "a finite number"));
             }
             let u1 = U1::new(p, &p.derived()?, reading, volts)?;
-            let fy: Vec<f64> = ys
-                .iter()
-                .map(|&y| u1.y_factor(y).map(|f| f.0))
-                .collect::<Result<_>>()?;
-            let fz: Vec<f64> = zs
-                .iter()
-                .map(|&z| u1.z_factor(z).map(|f| f.0))
-                .collect::<Result<_>>()?;
+            let [_, fy, fz] = u1.factor_tables(&[], ys, zs)?;
             Array2::from_shape_fn(shape, |(j, k)| fy[j] * fz[k])
         }
         ElectrodeProfile::Uniform | ElectrodeProfile::SheetResistance { .. } => Array2::ones(shape),

@@ -172,18 +172,7 @@ impl Model {
         laplacian: bool,
     ) -> Result<Array3<f64>> {
         let u1 = self.u1(t)?;
-        let fx: Vec<f64> = xs
-            .iter()
-            .map(|&x| u1.x_factor(x).map(|f| f.0))
-            .collect::<Result<_>>()?;
-        let fy: Vec<f64> = ys
-            .iter()
-            .map(|&y| u1.y_factor(y).map(|f| f.0))
-            .collect::<Result<_>>()?;
-        let fz: Vec<f64> = zs
-            .iter()
-            .map(|&z| u1.z_factor(z).map(|f| f.0))
-            .collect::<Result<_>>()?;
+        let [fx, fy, fz] = u1.factor_tables(xs, ys, zs)?;
         let q = if laplacian {
             SeriesQuantity::Laplacian
         } else {

@@ -14,6 +14,7 @@
 //!
 //! The two agree to quadrature accuracy (tested); route 2 is what the beam uses.
 
+use super::basis::SineBasis;
 use super::potential::Model;
 use super::reading::StressReading;
 use crate::error::{finite, Result};
@@ -107,12 +108,7 @@ impl Model {
         let coef = self.series().coefficients();
         let [bx, by, bz] = coef.bases();
         let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
-        let mx: Vec<f64> = (0..bx.len())
-            .map(|m| bx.moment(m, 1).unwrap_or(0.0))
-            .collect();
-        let iy: Vec<f64> = (0..by.len())
-            .map(|n| by.moment(n, 0).unwrap_or(0.0))
-            .collect();
+        let (mx, iy) = cross_section_moments(bx, by);
         let zv: Vec<f64> = (0..bz.len()).map(|q| bz.derivative(q, z, 0)).collect();
         let mut u2_part = 0.0;
         for ((m, n, q), a) in coef.a().indexed_iter() {
@@ -135,12 +131,7 @@ impl Model {
         let coef = self.series().coefficients();
         let [bx, by, bz] = coef.bases();
         let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
-        let mx: Vec<f64> = (0..bx.len())
-            .map(|m| bx.moment(m, 1).unwrap_or(0.0))
-            .collect();
-        let iy: Vec<f64> = (0..by.len())
-            .map(|n| by.moment(n, 0).unwrap_or(0.0))
-            .collect();
+        let (mx, iy) = cross_section_moments(bx, by);
         let mdx: Vec<f64> = (0..bx.len())
             .map(|m| {
                 h * (bx.derivative(m, h, 0) + bx.derivative(m, -h, 0))
@@ -158,6 +149,19 @@ impl Model {
         let m = self.sigma_prefactor(t) * (p.r_el * el + p.r_m * rm);
         finite("model.moment", "M_zy of U2 (Eq 51, separable)", m)
     }
+}
+
+/// ∫x·X_m dx over [−h, h] and ∫Y_n dy over [0, W] of the series bases (0
+/// where a basis has no closed-form moment): the cross-section integrals
+/// every U2 term of Eq (51) needs.
+fn cross_section_moments(bx: &SineBasis, by: &SineBasis) -> (Vec<f64>, Vec<f64>) {
+    let mx = (0..bx.len())
+        .map(|m| bx.moment(m, 1).unwrap_or(0.0))
+        .collect();
+    let iy = (0..by.len())
+        .map(|n| by.moment(n, 0).unwrap_or(0.0))
+        .collect();
+    (mx, iy)
 }
 
 #[cfg(test)]

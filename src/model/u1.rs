@@ -92,6 +92,24 @@ impl U1 {
         self.a_l
     }
 
+    /// The values of the x-, y- and z-factors of Eq (21) at the nodes `xs`,
+    /// `ys`, `zs` (a tensor grid's axes; the field there is their product).
+    pub(crate) fn factor_tables(
+        &self,
+        xs: &[f64],
+        ys: &[f64],
+        zs: &[f64],
+    ) -> Result<[Vec<f64>; 3]> {
+        let table = |c: &[f64], f: &dyn Fn(f64) -> Result<(f64, f64)>| -> Result<Vec<f64>> {
+            c.iter().map(|&v| f(v).map(|r| r.0)).collect()
+        };
+        Ok([
+            table(xs, &|x| self.x_factor(x))?,
+            table(ys, &|y| self.y_factor(y))?,
+            table(zs, &|z| self.z_factor(z))?,
+        ])
+    }
+
     /// X(x) = s(α̂1x)/s(α̂1h) and X′(x).
     pub(crate) fn x_factor(&self, x: f64) -> Result<(f64, f64)> {
         let (s, c) = self.waves.x.ratios(x, self.h, "21")?;
