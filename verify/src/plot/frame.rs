@@ -268,7 +268,7 @@ pub(crate) fn polyline(
         let at = |t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
         match dash {
             None => {
-                if pieces.last().map_or(true, |p| p.last() != Some(&a)) {
+                if pieces.last().is_none_or(|p| p.last() != Some(&a)) {
                     pieces.push(vec![a]);
                 }
                 if let Some(p) = pieces.last_mut() {
