@@ -8,7 +8,7 @@
 //! matrix.
 //!
 //! Deterministic: every inner product is summed in chunks of fixed length
-//! ([`DOT_CHUNK`], as [`super::Pcg`]) and the chunk sums in chunk order, so
+//! ([`super::dot`], as [`super::Pcg`]) and the chunk sums in chunk order, so
 //! the iterates are bitwise the same for any number of threads.
 //!
 //! # References
@@ -17,7 +17,7 @@
 
 use rayon::prelude::*;
 
-use super::pcg::DOT_CHUNK;
+use super::reduce::dot;
 use crate::error::{Error, Result};
 
 /// GMRES settings.
@@ -67,16 +67,6 @@ pub struct GmresInfo {
     pub residual: f64,
     /// Whether `residual ≤ tol`.
     pub converged: bool,
-}
-
-/// Σ aᵢbᵢ in a fixed order (chunk sums in parallel, summed in chunk order).
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let partial: Vec<f64> = a
-        .par_chunks(DOT_CHUNK)
-        .zip(b.par_chunks(DOT_CHUNK))
-        .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x * y).sum::<f64>())
-        .collect();
-    partial.iter().sum()
 }
 
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {

@@ -21,12 +21,14 @@ mod eigen1d;
 mod gmres;
 mod parity;
 mod pcg;
+mod reduce;
 mod separable;
 mod tridiag;
 
 pub use eigen1d::{Direction, Eigen1d};
-pub use gmres::{dot, gmres, GmresInfo, GmresParams};
+pub use gmres::{gmres, GmresInfo, GmresParams};
 pub use pcg::{Pcg, PcgParams, Preconditioner};
+pub use reduce::dot;
 pub use separable::{
     prolong_into, restrict, transform_plane, transform_x, transform_yz, Separable,
 };

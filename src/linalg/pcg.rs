@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use sprs::CsMat;
 
 use super::assemble;
+use super::reduce::dot;
 use super::{AxisBc, LinearSolver, SolveInfo};
 use crate::error::{Error, Result};
 use crate::mesh::Grid;
@@ -106,20 +107,6 @@ fn matvec(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
         }
         *yr = s;
     });
-}
-
-/// Entries per partial sum of [`dot`]: fixed, so the summation order does not
-/// depend on the number of threads.
-pub(crate) const DOT_CHUNK: usize = 4096;
-
-/// Σ a_i b_i in a fixed order: chunk sums in parallel, then summed in chunk order.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let partial: Vec<f64> = a
-        .par_chunks(DOT_CHUNK)
-        .zip(b.par_chunks(DOT_CHUNK))
-        .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x * y).sum::<f64>())
-        .collect();
-    partial.iter().sum()
 }
 
 impl Pcg {
