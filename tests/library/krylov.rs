@@ -52,6 +52,16 @@ fn exact(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The test system (n = 79, c = 40) and GMRES(restart) settings.
+fn case(restart: usize, tol: f64, max_iter: usize) -> (ConvDiff, GmresParams) {
+    let p = GmresParams {
+        restart,
+        tol,
+        max_iter,
+    };
+    (ConvDiff { n: 79, c: 40.0 }, p)
+}
+
 fn solve(op: &ConvDiff, p: &GmresParams) -> (Vec<f64>, ipmc3d::linalg::GmresInfo, Vec<f64>) {
     let xs = exact(op.n);
     let mut b = vec![0.0; xs.len()];
@@ -79,12 +89,7 @@ fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
 /// ≤ 4e-8, asserted as 1e-7.
 #[test]
 fn gmres_solves_nonsymmetric_system_to_its_residual_target() {
-    let op = ConvDiff { n: 79, c: 40.0 };
-    let p = GmresParams {
-        restart: 40,
-        tol: 1e-11,
-        max_iter: 4000,
-    };
+    let (op, p) = case(40, 1e-11, 4000);
     let (x, info, xs) = solve(&op, &p);
     assert!(info.converged, "{info:?}");
     assert!(info.residual <= 1e-11, "{info:?}");
@@ -105,12 +110,7 @@ fn gmres_solves_nonsymmetric_system_to_its_residual_target() {
 /// An iteration cap below what the system needs is reported, not hidden.
 #[test]
 fn gmres_reports_non_convergence_honestly() {
-    let op = ConvDiff { n: 79, c: 40.0 };
-    let p = GmresParams {
-        restart: 10,
-        tol: 1e-12,
-        max_iter: 20,
-    };
+    let (op, p) = case(10, 1e-12, 20);
     let (_, info, _) = solve(&op, &p);
     assert!(!info.converged);
     assert!(info.residual > 1e-12 && info.residual.is_finite());
@@ -120,12 +120,7 @@ fn gmres_reports_non_convergence_honestly() {
 /// Bitwise the same iterate on 1 and 2 threads (6241 unknowns > one dot chunk).
 #[test]
 fn gmres_is_bitwise_deterministic_across_threads() {
-    let op = ConvDiff { n: 79, c: 40.0 };
-    let p = GmresParams {
-        restart: 20,
-        tol: 1e-9,
-        max_iter: 500,
-    };
+    let (op, p) = case(20, 1e-9, 500);
     let run = |t: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(t)
