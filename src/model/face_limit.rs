@@ -75,6 +75,41 @@
 //! k1e^{−λt}(∇²U1 + K̂U2_N − K̂R) — the trace of the limit with U2_∞ replaced by
 //! its truncation, which converges to ψ_∞|face uniformly as N → ∞. The two
 //! differ by k1e^{−λt}K̂(S_N − R) on the faces.
+//!
+//! # What a truncation solves: the defect of Eq (16), term by term
+//!
+//! Every term of U2 carries the *common* time factor T = k1e^{−λt} of
+//! Eq (20), λ = K − dK̂. A single term φ = T·Ξ_mnp, ∇²Ξ = −k²Ξ, would solve
+//! Eq (16) only if ∂t∇²φ = d∇⁴φ − K∇²φ, i.e. λk² = dk⁴ + Kk², i.e.
+//! λ = K + dk² — its own time factor e^{−(dk² + K)t} (a decaying
+//! eigenmode of the homogeneous problem), never the common e^{−λt}, since
+//! K − dK̂ = K + dk² would need k² = −K̂ < 0. So no term and no truncation of
+//! U2 solves Eq (16); the claim can only be about the limit. Exactly, for a
+//! constant input (U1 static), with ψ_N = T(K̂U1 + ∇²U2_N) and
+//! (∇² − K̂)U2_N = −K̂S_N:
+//!
+//! ```text
+//! ∂tψ_N − d∇²ψ_N + Kψ_N = T[(K − λ − dK̂)(K̂U1 + ∇²U2_N) + d∇²(K̂U2_N − ∇²U2_N)]
+//!                       = (K − λ − dK̂)·ψ_N + d·K̂·T·∇²S_N,        ∇²S_N = −Σ c_mnp k² Ξ_mnp
+//! ```
+//!
+//! ([`Model::eq16_defect_grid`]; the first term is 0 for the λ of Eq 20).
+//! φ_N is therefore the exact solution of Eq (16) forced by that defect, with
+//! its own (termwise) traces on the faces: the FD run with this forcing must
+//! converge to φ_N at the FD's order for every N — the like-for-like check of
+//! the truncation. The defect does not vanish as N grows (‖∇²S_N‖ grows
+//! like N: S_N → Ψ only in L², ∇²S_N → ∇²Ψ only as a distribution in the
+//! open box), but its effect on φ does for a harmonic Ψ: that is the limit
+//! gap of the series-limit study.
+//!
+//! *The corrected basis* ([`CoefficientReading::CompleteSine`],
+//! X_m = sin((m+1)π(x + h)/2h)): every X_m, Y_n, Z_p vanishes on its pair of
+//! faces, so U2_N = S_N = 0 on all six faces for every N. The termwise face
+//! data are then ψ = T·K̂U1 (Ψ missing, an N-independent error: the termwise
+//! gap plateaus), while the one-sided limit is ψ = T·K̂(U1 − Ψ), exact and
+//! N-independent: the FD field with limit face data is one field for every N
+//! and converges to φ_∞ = T(U1 + U2_∞) at the FD's order; its distance to
+//! φ_N is the truncation of U2 alone.
 
 use ndarray::Array3;
 use serde::{Deserialize, Serialize};
@@ -178,6 +213,56 @@ impl Model {
     /// assert!(((lim[[2, 0, 1]] - tw[[2, 0, 1]]) / want - 1.0).abs() < 1e-12);
     /// assert_eq!(lim[[1, 1, 1]], tw[[1, 1, 1]]); // interior untouched
     /// ```
+    /// The residual of Eq (16) that φ_N of Eq (20) leaves on the tensor grid
+    /// xs × ys × zs at time t, for a constant input: (K − λ − dK̂)·ψ_N +
+    /// d·K̂·k1e^{−λt}·∇²S_N (module docs), \[V/(m²·s)\]. φ_N solves
+    /// ψ_t = d∇²ψ − Kψ + s exactly with s this grid.
+    ///
+    /// A varying input adds k1e^{−λt}K̂∂tU1 (see [`Model::eq16_residual`]);
+    /// it is refused with a typed error naming `input`.
+    ///
+    /// ```
+    /// use ipmc3d::field::Point;
+    /// use ipmc3d::model::potential::{Model, ModelOptions};
+    /// use ipmc3d::params::Params;
+    /// use ipmc3d::signal::VoltageInput;
+    /// let mut p = Params { h: 1e-4, w: 2e-4, l: 4e-4, c_minus: 1e-3, harmonics: 4, ..Params::default() };
+    /// p.upsilon[0] = 2e3;
+    /// let m = Model::new(&p, VoltageInput::Constant { value: 1.0 }, ModelOptions::corrected()).unwrap();
+    /// let s = m.eq16_defect_grid(&[3e-5], &[7e-5], &[1.1e-4], 0.0).unwrap()[[0, 0, 0]];
+    /// let r = m.eq16_residual(Point::new(3e-5, 7e-5, 1.1e-4, 0.0)).unwrap();
+    /// assert!((s - r.residual).abs() < 1e-9 * r.scale);
+    /// ```
+    pub fn eq16_defect_grid(
+        &self,
+        xs: &[f64],
+        ys: &[f64],
+        zs: &[f64],
+        t: f64,
+    ) -> Result<Array3<f64>> {
+        if self.input().derivative(t) != 0.0 {
+            return Err(crate::error::Error::Unsupported {
+                what: "input (Model::eq16_defect_grid)".into(),
+                value: self.input().derivative(t),
+                allowed: "a constant input (dV/dt = 0; a varying one adds k1e^{−λt}K̂∂tU1)".into(),
+            });
+        }
+        let d = self.derived();
+        let k_hat = self.series().coefficients().k_hat();
+        let psi = self.grid(xs, ys, zs, t, true)?;
+        let mut lap_s = self
+            .series()
+            .grid(xs, ys, zs, SeriesQuantity::SourceLaplacian)?;
+        let (a, b) = (
+            d.k - d.lambda - self.params().d * k_hat,
+            self.params().d * k_hat * self.time_factor(t),
+        );
+        for (v, &ps) in lap_s.iter_mut().zip(psi.iter()) {
+            *v = finite("model.eq16_defect", "s", a * ps + b * *v)?;
+        }
+        Ok(lap_s)
+    }
+
     pub fn grid_face_data(
         &self,
         xs: &[f64],

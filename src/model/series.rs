@@ -34,6 +34,10 @@ pub struct SeriesValue {
     pub grad_laplacian: [f64; 3],
     /// The projected source S_N = Σ c_mnp Ξ \[V\]; ∇²U2 − K̂U2 = −K̂·S_N.
     pub source: f64,
+    /// ∇²S_N = −Σ c_mnp |k|² Ξ \[V/m²\]: d·K̂·k1e^{−λt}·∇²S_N is the residual
+    /// of Eq (16) the truncated series leaves
+    /// ([`crate::model::face_limit`], [`crate::model::potential::Model::eq16_defect_grid`]).
+    pub source_laplacian: f64,
 }
 
 /// A field the grid evaluator can produce.
@@ -57,11 +61,13 @@ pub enum SeriesQuantity {
     DzLaplacian,
     /// S_N = Σ c_mnp Ξ.
     Source,
+    /// ∇²S_N = −Σ c_mnp |k|² Ξ.
+    SourceLaplacian,
 }
 
 impl SeriesQuantity {
     /// Every quantity.
-    pub const ALL: [SeriesQuantity; 9] = [
+    pub const ALL: [SeriesQuantity; 10] = [
         SeriesQuantity::Value,
         SeriesQuantity::Dx,
         SeriesQuantity::Dy,
@@ -71,6 +77,7 @@ impl SeriesQuantity {
         SeriesQuantity::DyLaplacian,
         SeriesQuantity::DzLaplacian,
         SeriesQuantity::Source,
+        SeriesQuantity::SourceLaplacian,
     ];
 
     /// Stable name for reports.
@@ -85,6 +92,7 @@ impl SeriesQuantity {
             SeriesQuantity::DyLaplacian => "lap_u2_y",
             SeriesQuantity::DzLaplacian => "lap_u2_z",
             SeriesQuantity::Source => "source",
+            SeriesQuantity::SourceLaplacian => "lap_source",
         }
     }
 
@@ -102,6 +110,7 @@ impl SeriesQuantity {
             DyLaplacian => ([0, 1, 0], Weight::LapA),
             DzLaplacian => ([0, 0, 1], Weight::LapA),
             Source => ([0, 0, 0], Weight::C),
+            SourceLaplacian => ([0, 0, 0], Weight::LapC),
         }
     }
 }
@@ -111,6 +120,7 @@ enum Weight {
     A,
     LapA,
     C,
+    LapC,
 }
 
 /// The series U2 of given coefficients, ready to evaluate.
@@ -118,6 +128,7 @@ enum Weight {
 pub struct U2Series {
     coef: Coefficients,
     lap_a: Array3<f64>,
+    lap_c: Array3<f64>,
 }
 
 fn check_finite(name: &str, s: &[f64]) -> Result<()> {
@@ -132,14 +143,18 @@ fn check_finite(name: &str, s: &[f64]) -> Result<()> {
 }
 
 impl U2Series {
-    /// Wraps coefficients (precomputes −|k|²·a_mnp).
+    /// Wraps coefficients (precomputes −|k|²·a_mnp and −|k|²·c_mnp).
     pub fn new(coef: Coefficients) -> Self {
         let [bx, by, bz] = coef.bases();
         let (kx, ky, kz) = (bx.wavenumbers(), by.wavenumbers(), bz.wavenumbers());
+        let k2 = |m: usize, n: usize, p: usize| kx[m] * kx[m] + ky[n] * ky[n] + kz[p] * kz[p];
         let lap_a = Array3::from_shape_fn(coef.a().dim(), |(m, n, p)| {
-            -(kx[m] * kx[m] + ky[n] * ky[n] + kz[p] * kz[p]) * coef.a()[[m, n, p]]
+            -k2(m, n, p) * coef.a()[[m, n, p]]
         });
-        U2Series { coef, lap_a }
+        let lap_c = Array3::from_shape_fn(coef.c().dim(), |(m, n, p)| {
+            -k2(m, n, p) * coef.c()[[m, n, p]]
+        });
+        U2Series { coef, lap_a, lap_c }
     }
 
     /// The coefficients.
@@ -177,6 +192,7 @@ impl U2Series {
             laplacian: 0.0,
             grad_laplacian: [0.0; 3],
             source: 0.0,
+            source_laplacian: 0.0,
         };
         for m in 0..n {
             for q in 0..n {
@@ -185,6 +201,7 @@ impl U2Series {
                     let f = |ox: usize, oy: usize, oz: usize| tx[ox][m] * ty[oy][q] * tz[oz][p];
                     v.value += am * f(0, 0, 0);
                     v.source += cm * f(0, 0, 0);
+                    v.source_laplacian += cm * (f(2, 0, 0) + f(0, 2, 0) + f(0, 0, 2));
                     v.grad[0] += am * f(1, 0, 0);
                     v.grad[1] += am * f(0, 1, 0);
                     v.grad[2] += am * f(0, 0, 1);
@@ -204,6 +221,7 @@ impl U2Series {
             Weight::A => self.coef.a(),
             Weight::LapA => &self.lap_a,
             Weight::C => self.coef.c(),
+            Weight::LapC => &self.lap_c,
         }
     }
 

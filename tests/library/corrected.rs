@@ -5,8 +5,11 @@
 use crate::series_common::*;
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
+use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::field::{Field, Point};
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
 use ipmc3d::model::corrected::{self, ModelPreset, ModelReadings};
+use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
 use ipmc3d::model::psi::{Psi, PsiReading};
@@ -367,4 +370,189 @@ fn corrected_tips_at_2v3_both_couplings() {
     println!("tip at 2.3 V: paper coupling {paper:.4e} m; charge eigenstress δ/α0 = {:.4e} m per Pa·m³/C", eig / alpha0);
     assert!(paper.abs() > 1e-8 && paper.abs() < 1e-5, "{paper}");
     assert!(eig.abs() > 1e3 * paper.abs() * alpha0, "{eig}");
+}
+
+/// The model's φ_N, ψ_N (with the chosen face data) and, optionally, its own
+/// Eq (16) defect tabulated on a grid's nodes: a static field for the FD
+/// verification family (the scene's parameters have λ = 0 and a constant
+/// input, so nothing depends on t).
+struct NodeField {
+    nodes: [Vec<f64>; 3],
+    phi: ndarray::Array3<f64>,
+    psi: ndarray::Array3<f64>,
+    forcing: Option<ndarray::Array3<f64>>,
+}
+
+impl NodeField {
+    fn new(m: &Model, g: &Grid, data: FaceData, forced: bool) -> Self {
+        let (xs, ys, zs) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
+        let (phi, psi) = m.grid_face_data(xs, ys, zs, 0.0, data).unwrap();
+        let forcing = forced.then(|| m.eq16_defect_grid(xs, ys, zs, 0.0).unwrap());
+        NodeField {
+            nodes: [xs.to_vec(), ys.to_vec(), zs.to_vec()],
+            phi,
+            psi,
+            forcing,
+        }
+    }
+
+    fn index(&self, p: Point) -> [usize; 3] {
+        let mut idx = [0; 3];
+        for (a, v) in [p.x, p.y, p.z].into_iter().enumerate() {
+            idx[a] = self.nodes[a].binary_search_by(|n| n.total_cmp(&v)).unwrap();
+        }
+        idx
+    }
+}
+
+impl Field for NodeField {
+    fn phi(&self, p: Point) -> ipmc3d::Result<f64> {
+        Ok(self.phi[self.index(p)])
+    }
+    fn psi(&self, p: Point) -> ipmc3d::Result<f64> {
+        Ok(self.psi[self.index(p)])
+    }
+    fn forcing(&self, p: Point) -> ipmc3d::Result<f64> {
+        Ok(self.forcing.as_ref().map_or(0.0, |f| f[self.index(p)]))
+    }
+}
+
+/// The series-limit parameters (a·h ≈ 5.3, harmonic Ψ = Υ1x + Υ5xz, λ = 0).
+fn fd_params(n: usize, psi: bool) -> Params {
+    let mut p = Params {
+        h: 1e-4,
+        w: 2e-4,
+        l: 4e-4,
+        c_minus: 1e-3,
+        harmonics: n,
+        ..Params::default()
+    };
+    if psi {
+        p.upsilon[0] = 2e3;
+        p.upsilon[4] = 5e6;
+    }
+    p
+}
+
+/// The steady FD field (backward Euler, dt ≫ 1/K) with the model as data,
+/// and max |φ_FD − φ_N| / max |φ_N|.
+fn fd_steady(
+    m: &Model,
+    p: &Params,
+    cells: [usize; 3],
+    data: FaceData,
+    forced: bool,
+) -> (ndarray::Array3<f64>, f64) {
+    let g = Grid::uniform(p, cells).unwrap();
+    let f = NodeField::new(m, &g, data, forced);
+    let o = RunOptions {
+        scheme: Scheme::BackwardEuler,
+        dt: 1e6,
+        output_times: vec![4e6],
+        probes: vec![],
+        solver: Default::default(),
+    };
+    let s = integrate(&g, p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
+    let phi_n = m
+        .grid(g.x.nodes(), g.y.nodes(), g.z.nodes(), 0.0, false)
+        .unwrap();
+    let scale = phi_n.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let err = s.phi[0]
+        .iter()
+        .zip(phi_n.iter())
+        .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+    (s.phi[0].clone(), err / scale)
+}
+
+fn gaps(m: &Model, p: &Params, data: FaceData, forced: bool) -> Vec<f64> {
+    FD_GRIDS
+        .iter()
+        .map(|&c| fd_steady(m, p, c, data, forced).1)
+        .collect()
+}
+
+fn log2_orders(e: &[f64]) -> Vec<f64> {
+    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+const FD_GRIDS: [[usize; 3]; 3] = [[8, 8, 16], [16, 16, 32], [32, 32, 64]];
+
+/// The corrected U2 against the FD verification family, like for like
+/// (`ipmc3d::model::face_limit`, "What a truncation solves"): no truncation
+/// solves Eq (16) (every term carries the common e^{−λt}), but φ_N is the
+/// exact solution of Eq (16) forced by its own defect d·K̂·k1e^{−λt}·∇²S_N
+/// with its own face traces, so the FD with that forcing converges to φ_N at
+/// order 2. Without the forcing it does not (termwise face data: the gap
+/// even grows). Seen (grids 8×8×16 → 32×32×64, max |φ_FD − φ_N|/max|φ_N|):
+/// N = 4 forced 0.0706, 0.0167, 0.00412 (orders 2.08, 2.02); N = 8 forced
+/// 0.124, 0.0314, 0.00767 (1.98, 2.03); N = 4 unforced termwise 0.394,
+/// 0.455, 0.461. U1 alone (Ψ = 0): 0.0159, 0.00447, 0.00123 (1.83, 1.86;
+/// the scene corrected-vs-fd, one level finer, sees 1.99).
+#[test]
+fn corrected_u2_fd_forced_by_its_defect_converges_at_order_2() {
+    for n in [4usize, 8] {
+        let p = fd_params(n, true);
+        let m = Model::new(
+            &p,
+            VoltageInput::Constant { value: 1.0 },
+            ModelOptions::corrected(),
+        )
+        .unwrap();
+        let e = gaps(&m, &p, FaceData::Termwise, true);
+        let q = log2_orders(&e);
+        println!("N = {n}: forced {e:?}, orders {q:?}");
+        assert!(e[2] < 0.01, "N = {n}: {e:?}");
+        assert!(
+            (q[1] - 2.0).abs() < 0.1,
+            "N = {n}: orders {q:?}, errors {e:?}"
+        );
+        if n == 4 {
+            let free = gaps(&m, &p, FaceData::Termwise, false);
+            assert!(free.iter().all(|&g| g > 0.35), "unforced termwise {free:?}");
+        }
+    }
+    let p = fd_params(1, false);
+    let m = Model::new(
+        &p,
+        VoltageInput::Constant { value: 1.0 },
+        ModelOptions::corrected(),
+    )
+    .unwrap();
+    let e = gaps(&m, &p, FaceData::Termwise, false);
+    let q = log2_orders(&e);
+    assert!(q[0] > 1.75 && q[1] > q[0] && q[1] < 2.1, "U1: {e:?}, {q:?}");
+}
+
+/// The N → ∞ claim on the corrected basis: U2_N = S_N = 0 on every face, so
+/// the one-sided limit face data ψ = k1e^{−λt}K̂(U1 − Ψ) do not depend on N
+/// and the FD field with them is one field (same to rounding for N = 4, 8,
+/// 16); its gap to φ_N falls with N. Seen on 32×32×64: 0.156, 0.0678, 0.0237
+/// (N = 4, 8, 16; rates 1.2, 1.5).
+#[test]
+fn corrected_u2_fd_limit_field_is_one_field() {
+    let cells = FD_GRIDS[2];
+    let mut fields = Vec::new();
+    let mut g = Vec::new();
+    for n in [4usize, 8, 16] {
+        let p = fd_params(n, true);
+        let m = Model::new(
+            &p,
+            VoltageInput::Constant { value: 1.0 },
+            ModelOptions::corrected(),
+        )
+        .unwrap();
+        let (phi, gap) = fd_steady(&m, &p, cells, FaceData::OneSidedLimit, false);
+        fields.push(phi);
+        g.push(gap);
+    }
+    println!("limit gaps {g:?}");
+    let scale = fields[0].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for f in &fields[1..] {
+        let d = f
+            .iter()
+            .zip(fields[0].iter())
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(d <= 1e-12 * scale, "{d:e} vs {scale:e}");
+    }
+    assert!(g[1] < 0.5 * g[0] && g[2] < 0.5 * g[1], "{g:?}");
 }

@@ -171,6 +171,7 @@ fn series_grid_matches_naive_and_point_graded() {
                 SeriesQuantity::DyLaplacian => v.grad_laplacian[1],
                 SeriesQuantity::DzLaplacian => v.grad_laplacian[2],
                 SeriesQuantity::Source => v.source,
+                SeriesQuantity::SourceLaplacian => v.source_laplacian,
             };
             // grid ∇² uses −|k|² weights, point sums the partials: 1e-12 of max is rounding
             assert!(

@@ -269,6 +269,12 @@ pub struct SeriesGapConfig {
     pub harmonics: Vec<usize>,
     /// Kinds of face data (`termwise`, `limit`), each once.
     pub face_data: Vec<FaceData>,
+    /// The corrected model's like-for-like checks (scene `corrected-vs-fd`):
+    /// U1 alone, and the truncated U2 at the first N with the model's own
+    /// Eq (16) defect as forcing, on every level (`corrected_u1_fd_*`,
+    /// `corrected_u2_fd_*`); needs `"model": {"preset": "corrected"}` and
+    /// `limit` among the face data.
+    pub corrected_checks: bool,
 }
 
 impl Default for SeriesGapConfig {
@@ -276,6 +282,7 @@ impl Default for SeriesGapConfig {
         SeriesGapConfig {
             harmonics: vec![4, 8, 16, 32],
             face_data: FaceData::ALL.to_vec(),
+            corrected_checks: false,
         }
     }
 }

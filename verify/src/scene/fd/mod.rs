@@ -34,6 +34,8 @@ pub const CHECKS: &[&str] = &[
     "fd_rc_time_*",
     "fd_gap_*",
     "fd_series_gap_*",
+    "corrected_u1_fd_*",
+    "corrected_u2_fd_*",
     "fd_exact_order_max",
     "fd_exact_order_max_interior",
     "fd_exact_order_l2",

@@ -10,6 +10,8 @@ use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
 use crate::scene::schema::{FdBoundary, FdElectrode, FdExactConfig, Scene, SeriesGapConfig, Stage};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::model::face_limit::FaceData;
+use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Attenuation;
 use ipmc3d::signal::VoltageInput;
 
@@ -122,6 +124,20 @@ fn series_gap(file: &Path, s: &Scene, sg: &SeriesGapConfig) -> Result<()> {
             return err(
                 &format!("fd.series_gap.face_data[{i}]"),
                 format!("`{}` is listed twice", f.name()),
+            );
+        }
+    }
+    if sg.corrected_checks {
+        if s.model != ModelOptions::corrected() {
+            return err(
+                "fd.series_gap.corrected_checks",
+                "true with a model that is not the corrected one: allowed with \"model\": {\"preset\": \"corrected\"} and no reading overridden (the checks are named corrected_*)".into(),
+            );
+        }
+        if !sg.face_data.contains(&FaceData::OneSidedLimit) {
+            return err(
+                "fd.series_gap.corrected_checks",
+                "true without \"limit\" in fd.series_gap.face_data: allowed only with it (the limit-data FD field is checked)".into(),
             );
         }
     }
