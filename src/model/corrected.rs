@@ -53,6 +53,21 @@
 //!
 //! The U2 part (Ψ ≠ 0) has no such closed form in Eq (54)'s shape; it is the
 //! exact series sum of [`Model::moment_separable`].
+//!
+//! # What the corrected U2 claims about Eq (16)
+//!
+//! Every term of U2 carries the common time factor k1e^{−λt} of Eq (20),
+//! λ = K − dK̂, so no term and no truncation solves Eq (16): a term T·Ξ with
+//! ∇²Ξ = −k²Ξ would need λ = K + dk² (its own e^{−(dk²+K)t}). Exactly, for a
+//! constant input, φ_N leaves the defect d·K̂·k1e^{−λt}·∇²S_N
+//! ([`Model::eq16_defect_grid`]; derivation in [`crate::model::face_limit`]),
+//! and the claim is the limit: with S_N → Ψ on the complete basis,
+//! ∇²(∇² − K̂)U2_∞ = −K̂∇²Ψ = 0 for a harmonic Ψ. Its like-for-like FD
+//! comparison: the FD with the defect as forcing converges to φ_N at order 2
+//! (the truncation is exactly that), and with the limit's face data — on this
+//! basis U2_N = S_N = 0 on every face, so ψ = k1e^{−λt}K̂(U1 − Ψ) there, for
+//! every N — the FD field is one field whose gap to φ_N falls with N (scene
+//! `corrected-vs-fd`, checks `corrected_u2_fd_*`, `fd_series_gap_limit_*`).
 
 use serde::{Deserialize, Serialize};
 
