@@ -10,6 +10,20 @@
 //!
 //! Derivatives are second order on nonuniform nodes: the three-point central
 //! difference inside and the three-point one-sided difference at the ends.
+//! The r_M ∂x term of the moment is integrated by parts instead,
+//!
+//! ```text
+//! ∫_{−h}^{h} x ∂xψ dx = [xψ]_{−h}^{h} − ∫ψ dx = h(ψ(h) + ψ(−h)) − Σ_i V_i ψ_i
+//! ```
+//!
+//! exact for the piecewise-linear interpolant of the nodal ψ (the trapezoid
+//! rule is Σ V_i ψ_i), as `pnp::coupling` does in 1D. The x-term of the
+//! Debye layers is ~a·L times the z-term that carries the moment, and with
+//! x·∂xψ each node's value entered with a weight x_i·(stencil)/Δ ~ h/Δ
+//! (≈ 5e4 in the 2 nm cells of the tanh grid), so node-level noise of ψ
+//! (solver rounding, not odd in x) came out as moment noise; by parts an
+//! interior node enters with its own V_i, and only the two electrode nodes
+//! with h.
 //! The electrode charge uses the half-cell Poisson balance of the physical
 //! family, ∂xφ|₀ = V₀\[(L_Nφ)₀ − ψ₀\] (second order, and the same discrete
 //! flux the integrator conserves), so for both electrodes
@@ -81,16 +95,20 @@ pub fn fd_moment(params: &Params, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<
     let (xs, ys, zs) = (grid.x.nodes(), grid.y.nodes(), grid.z.nodes());
     let (vx, vy) = (grid.x.volumes(), grid.y.volumes());
     let mut out = Vec::with_capacity(zs.len());
+    let n = xs.len() - 1;
     for k in 0..zs.len() {
         let mut m = 0.0;
         for (j, wy) in vy.iter().enumerate() {
+            // r_M: ∫x∂xψ dx by parts, [xψ] − Σ V ψ (module docs).
+            let trapezoid: f64 = vx.iter().enumerate().map(|(i, w)| w * psi[[i, j, k]]).sum();
+            let by_parts = xs[n] * psi[[n, j, k]] - xs[0] * psi[[0, j, k]] - trapezoid;
+            let mut rest = 0.0;
             for (i, (wx, x)) in vx.iter().zip(xs).enumerate() {
                 let q = [i, j, k];
-                let dot = p.r_m * derivative(psi, xs, 0, q)
-                    + p.r_ew * derivative(psi, ys, 1, q)
-                    + p.r_el * derivative(psi, zs, 2, q);
-                m += wx * wy * x * pre * dot; // Eq (51)
+                let dot = p.r_ew * derivative(psi, ys, 1, q) + p.r_el * derivative(psi, zs, 2, q);
+                rest += wx * x * dot;
             }
+            m += wy * pre * (p.r_m * by_parts + rest); // Eq (51)
         }
         out.push(finite("fd", "M_zy of the FD field", m)?);
     }
@@ -178,6 +196,67 @@ pub fn electrode_charge_density(
 mod tests {
     use super::*;
     use crate::fd::{Spacing, Stretch};
+
+    /// The r_M term of Eq (51) for an odd Debye-layer ψ on the
+    /// table1-physical x-grid (tanh toward both, 2 nm first cells, Table 1 h
+    /// and a), relative to the r_el term that carries the moment (ψ ∝
+    /// 1 − z/(2L)); exact: 0. By parts against Σ V x ∂xψ with the three-point
+    /// derivative, the form used before. Seen: clean ψ, by parts 3.2e-13,
+    /// derivative form 1.3e-8; with node noise at ψ's own rounding (1e-16
+    /// relative), 9.4e-12 against 1.3e-8. The derivative form's floor is the
+    /// rounding of ∂xψ in the 2 nm cells (nodes symmetric only to rounding),
+    /// weighted by x ~ h: a·L ≈ 1e6 times larger than the z-term's.
+    #[test]
+    fn moment_x_term_by_parts_drops_the_noise() {
+        let p = Params::default();
+        let a = p.derived().unwrap().a;
+        let sp = Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(2e-9),
+        };
+        let g = Grid::new(&p, [200, 3, 4], [sp, Spacing::Uniform, Spacing::Uniform]).unwrap();
+        let (xs, zs) = (g.x.nodes(), g.z.nodes());
+        let h = p.h;
+        // sinh(ax)/sinh(ah), overflow-safe for a·h ≈ 5e3.
+        let layer =
+            |x: f64| ((a * (x - h)).exp() - (-a * (x + h)).exp()) / (1.0 - (-2.0 * a * h).exp());
+        let mut seed = 12345u64;
+        let mut noise = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let psi = Array3::from_shape_fn(g.shape(), |(i, _, k)| {
+            a * a * layer(xs[i]) * (1.0 - 0.5 * zs[k] / p.l)
+        });
+        let noisy = psi.mapv(|v| v + 1e-16 * a * a * noise());
+        let (vx, n) = (g.x.volumes(), xs.len() - 1);
+        let (j, k) = (1, 2);
+        let by_parts = |u: &Array3<f64>| {
+            let t: f64 = vx.iter().enumerate().map(|(i, w)| w * u[[i, j, k]]).sum();
+            xs[n] * u[[n, j, k]] - xs[0] * u[[0, j, k]] - t
+        };
+        let derivative_form = |u: &Array3<f64>| -> f64 {
+            (0..=n)
+                .map(|i| vx[i] * xs[i] * derivative(u, xs, 0, [i, j, k]))
+                .sum()
+        };
+        let z_term: f64 = (0..=n)
+            .map(|i| vx[i] * xs[i] * derivative(&psi, zs, 2, [i, j, k]))
+            .sum::<f64>()
+            .abs()
+            * p.r_el;
+        let rel = |v: f64| (p.r_m * v).abs() / z_term;
+        for u in [&psi, &noisy] {
+            let (new, old) = (rel(by_parts(u)), rel(derivative_form(u)));
+            println!("x-term / z-term: by parts {new:e}, derivative form {old:e}");
+            assert!(
+                new < 1e-10 && new < 1e-2 * old,
+                "by parts {new:e}, derivative form {old:e}"
+            );
+        }
+    }
 
     /// The one-sided end stencils are exact for quadratics on graded nodes.
     #[test]
