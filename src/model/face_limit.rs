@@ -97,10 +97,10 @@
 //! φ_N is therefore the exact solution of Eq (16) forced by that defect, with
 //! its own (termwise) traces on the faces: the FD run with this forcing must
 //! converge to φ_N at the FD's order for every N — the like-for-like check of
-//! the truncation. The defect does not vanish as N grows (‖∇²S_N‖ grows
-//! like N: S_N → Ψ only in L², ∇²S_N → ∇²Ψ only as a distribution in the
-//! open box), but its effect on φ does for a harmonic Ψ: that is the limit
-//! gap of the series-limit study.
+//! the truncation. The defect does not vanish as N grows (c_mnp·k² does not
+//! decay, so ‖∇²S_N‖ grows: S_N → Ψ only in L², ∇²S_N → ∇²Ψ only as a
+//! distribution in the open box), but its effect on φ does for a harmonic
+//! Ψ: that is the limit gap of the series-limit study.
 //!
 //! *The corrected basis* ([`CoefficientReading::CompleteSine`],
 //! X_m = sin((m+1)π(x + h)/2h)): every X_m, Y_n, Z_p vanishes on its pair of
