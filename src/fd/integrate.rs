@@ -10,6 +10,7 @@ use super::options::{RunOptions, SolverChoice};
 use super::physical::{ElectrodeData, Physical};
 use super::scheme::step;
 use super::stepper::{Problem, State};
+use super::traced::PhysicalTraces;
 use super::verification::Verification;
 use super::Grid;
 pub use crate::electrode::ElectrodeProfile;
@@ -45,6 +46,19 @@ pub enum BoundaryFamily<'a> {
         /// like-for-like comparisons). Ignored for the other profiles.
         electrode_field: Option<&'a dyn Field>,
     },
+    /// The physical family with `field`'s traces on all six faces: blocking
+    /// ions everywhere, φ(x, y, z, t) of `field` held on the electrodes
+    /// x = ±h *and* on the side faces y = 0, W and z = 0, L (instead of the
+    /// insulating ∂nφ = 0 there). The FD of the model's own problem when
+    /// `field` is the closed form. Start: ψ = 0 and φ harmonic with the face
+    /// data at t = 0. The stage is not separable (φ wants sine, ψ cosine
+    /// transforms in y, z): CG on the Schur complement in χ = ψ − a²φ with
+    /// separable solves inside (derivation in the module `traced`); the
+    /// run's `solver` option is not used.
+    PhysicalTraces {
+        /// The field whose φ is held on every face.
+        field: &'a dyn Field,
+    },
 }
 
 impl BoundaryFamily<'_> {
@@ -53,6 +67,7 @@ impl BoundaryFamily<'_> {
         match self {
             BoundaryFamily::Verification { .. } => "verification",
             BoundaryFamily::Physical { .. } => "physical",
+            BoundaryFamily::PhysicalTraces { .. } => "physical_traces",
         }
     }
 }
@@ -260,6 +275,9 @@ pub fn integrate_cancellable(
                 (profile, _) => ElectrodeData::Static(static_profile(grid, params, profile)?),
             };
             Box::new(Physical::new(grid, params.d, dv.k, dv.a, input, data))
+        }
+        BoundaryFamily::PhysicalTraces { field } => {
+            Box::new(PhysicalTraces::new(grid, params.d, dv.k, dv.a, field)?)
         }
     };
     let (nx, ny, nz) = grid.shape();

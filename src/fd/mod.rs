@@ -56,6 +56,12 @@
 //!   ψ − θ f(ψ, φ) = r together with the Poisson rows is solved monolithically:
 //!   in (y, z)-cosine space one 2×2-block tridiagonal system per mode across x,
 //!   in the unknowns (ψ, a²φ).
+//! - physical with traces on every face ([`BoundaryFamily::PhysicalTraces`]):
+//!   as physical, but φ is held at a field's trace on the side faces
+//!   y = 0, W, z = 0, L too (ions still blocking there): the FD of the model's
+//!   own problem. Discretisation, conservation and the Schur-complement CG
+//!   stage (the coupled stage no longer separates) are derived in the
+//!   module doc of `traced`.
 
 pub mod diagnostics;
 pub mod exact;
@@ -69,6 +75,7 @@ mod options;
 mod physical;
 mod scheme;
 mod stepper;
+mod traced;
 mod verification;
 
 pub use crate::mesh::{Axis, Grid, Side, Spacing, Stretch};

@@ -17,6 +17,7 @@ mod fd_physical;
 mod fd_solvers;
 mod fd_stiffness;
 mod fd_time;
+mod fd_traces;
 mod pnp3d;
 mod series_common;
 mod series_derivatives;

@@ -1,0 +1,356 @@
+//! Physical family with a field's traces on every face
+//! ([`super::BoundaryFamily::PhysicalTraces`]): blocking ions everywhere, φ
+//! Dirichlet on all six faces (the electrodes x = ±h *and* the side faces
+//! y = 0, W and z = 0, L) equal to the trace of a field, e.g. the closed-form
+//! model. It is the FD of the model's own problem: the physical family of
+//! [`super::physical`] holds the model's trace on the electrodes only and
+//! closes the side faces with ∂nφ = 0, which the model's φ does not satisfy.
+//!
+//! ## Continuum problem
+//!
+//! ```text
+//! ψ_t = d∇²ψ − Kψ,   ∇²φ = ψ                      in the box      [paper Eq (16)]
+//! φ = g(t)                                         on all six faces
+//! ∂n(ψ − a²φ) = 0                                  on all six faces (zero cation flux)
+//! ```
+//!
+//! With χ = ψ − a²φ (the linearised electrochemical potential, J ∝ −∇χ) and
+//! K = d a² (Eq 18) the first line is ψ_t = d∇²χ: conservative, and at a
+//! steady state ∇²χ = 0 with ∂nχ = 0, so χ = c and (∇² − a²)φ = c. The
+//! model's U1 obeys ∇²U1 = K̂·U1 with K̂ = a² (Eq 26 and the default K̂), so
+//! ψ = a²U1, χ = 0: U1 with its own traces is a steady state of this problem
+//! exactly — which the insulating side faces are not (∂yU1 ≠ 0 on y = 0, W).
+//!
+//! ## Discretisation
+//!
+//! Only φ takes Dirichlet data; ψ is an unknown on every node, as on the
+//! electrodes of [`super::physical`]. At a node on a face the ψ flux through
+//! its boundary faces is a² times the φ flux, and the φ flux is read off the
+//! node's half-cell Poisson balance, F_φ/V = ψ − (L_Nφ) (L_N: zero-flux
+//! closed operator; at an edge or corner node F_φ is the sum over its faces,
+//! and the blocking condition holds face by face, so the same sum). Hence on
+//! every face node
+//!
+//! ```text
+//! f = d L_N ψ + (d a² − K) ψ − d a² L_N φ,      interior nodes: f = d L_N ψ − K ψ,  L_N φ = ψ
+//! ```
+//!
+//! and, using the interior Poisson rows, f = d L_N χ + κ0 ψ on every node
+//! (κ0 = d a² − K, zero up to round-off). Σ V f = κ0 Σ V ψ: the discrete
+//! charge is conserved exactly, as in [`super::physical`].
+//!
+//! ## The implicit stage
+//!
+//! ψ − θ f = r with φ = g on the faces. The ψ rows want the cosine transform
+//! (Neumann in y, z), the φ rows the sine transform (Dirichlet in y, z): the
+//! coupled 2×2-block system no longer separates by in-plane modes, so the
+//! monolithic solver of [`super::physical`] does not apply. Eliminate instead:
+//! write ψ = χ + a²φ, split φ = Eφ_I + g (E extends the interior unknowns by
+//! zero, g the face data extended by zero) and let R = (L_D − a²)⁻¹ on the
+//! interior nodes (L_D: Dirichlet-closed operator), B g = (L_N g)_I the lifting.
+//! The Poisson rows give φ_I = R(χ_I − Bg), and the ψ rows become one equation
+//! for χ on every node,
+//!
+//! ```text
+//! S χ = r − c1 a² (g − E R B g),     S = c1 I − θ d L_N + c1 a² E R Eᵀ,   c1 = 1 − θ κ0
+//! ```
+//!
+//! M S is symmetric (M = diag V; M L_N and M_D R are symmetric) and positive
+//! definite: on the interior the M_D-eigenvalues of I + a² R are λ/(λ − a²) > 0
+//! (λ < 0 the eigenvalues of L_D), c1 > 0 on the face nodes and −θ d L_N ≥ 0.
+//! So CG in the M inner product applies; each application of S costs one
+//! exact separable Dirichlet solve ([`crate::linalg::Separable`] with
+//! Dirichlet closure on all three axes: sine transforms in y, z, Thomas in x).
+//! The preconditioner is the separable Neumann solve of α − β L_N with
+//! β = θd + c1/a² (S's symbol c1 k²/(k² + a²) + θ d k² has this slope at
+//! k ≪ a and is ≈ c1 + θ d k² ≈ βk² where θ d ≫ 1/a²) and α the Rayleigh
+//! quotient of S at the constant (which S does not annihilate: φ is held on
+//! every face). Then φ_I = R(χ_I − Bg), φ = Eφ_I + g, ψ = χ + a²φ; the
+//! interior Poisson rows hold to round-off whatever the CG residual.
+//!
+//! The start state (ions not moved): ψ = 0 and L_Dφ_I = −Bg, one separable
+//! Dirichlet Laplace solve.
+
+use std::collections::HashMap;
+
+use ndarray::{Array3, Zip};
+
+use super::stepper::{Problem, State};
+use super::{laplacian, Grid};
+use crate::error::{Error, Result};
+use crate::field::{Field, Point};
+use crate::linalg::{dot, prolong_into, restrict, AxisBc, LinearSolver, Separable};
+
+/// CG tolerance on ‖b − Sχ‖_M/‖b‖_M of the stage.
+const CG_TOL: f64 = 1e-12;
+/// CG iteration cap per stage.
+const CG_MAX: usize = 500;
+
+const DIR: [AxisBc; 3] = [AxisBc::Dirichlet; 3];
+const NEU: [AxisBc; 3] = [AxisBc::Neumann; 3];
+
+struct Stage {
+    precond: Separable,
+}
+
+pub(crate) struct PhysicalTraces<'a> {
+    grid: &'a Grid,
+    d: f64,
+    k: f64,
+    a2: f64,
+    field: &'a dyn Field,
+    /// (a² I − L_D) on the interior nodes: R v = −solve(v).
+    screened: Separable,
+    /// Dual-cell volumes V on every node (the M inner product).
+    vol: Array3<f64>,
+    stages: HashMap<u64, Stage>,
+    /// The last stage's χ (warm start).
+    last_chi: Option<Array3<f64>>,
+    stats: (usize, usize),
+}
+
+/// Whether node (i, j, k) of an (nx, ny, nz) grid lies on a face.
+fn on_face(i: usize, j: usize, k: usize, (nx, ny, nz): (usize, usize, usize)) -> bool {
+    i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1
+}
+
+impl<'a> PhysicalTraces<'a> {
+    pub fn new(grid: &'a Grid, d: f64, k: f64, a: f64, field: &'a dyn Field) -> Result<Self> {
+        let a2 = a * a;
+        let screened = Separable::new(grid, DIR, a2, 1.0)?;
+        let (vx, vy, vz) = (grid.x.volumes(), grid.y.volumes(), grid.z.volumes());
+        let vol = Array3::from_shape_fn(grid.shape(), |(i, j, k)| vx[i] * vy[j] * vz[k]);
+        Ok(PhysicalTraces {
+            grid,
+            d,
+            k,
+            a2,
+            field,
+            screened,
+            vol,
+            stages: HashMap::new(),
+            last_chi: None,
+            stats: (0, 0),
+        })
+    }
+
+    /// g: the field's φ on the face nodes at time t, zero inside.
+    fn traces(&self, t: f64) -> Result<Array3<f64>> {
+        let shape = self.grid.shape();
+        let (xs, ys, zs) = (
+            self.grid.x.nodes(),
+            self.grid.y.nodes(),
+            self.grid.z.nodes(),
+        );
+        let mut g = Array3::zeros(shape);
+        for ((i, j, k), v) in g.indexed_iter_mut() {
+            if on_face(i, j, k, shape) {
+                let x = self.field.phi(Point::new(xs[i], ys[j], zs[k], t))?;
+                if !x.is_finite() {
+                    return Err(Error::NonFinite {
+                        stage: "physical traces face data".into(),
+                        quantity: "phi on the faces".into(),
+                        value: x,
+                    });
+                }
+                *v = x;
+            }
+        }
+        Ok(g)
+    }
+
+    /// B g = (L_N g) on the interior nodes.
+    fn lifting(&self, g: &Array3<f64>) -> Array3<f64> {
+        let mut lg = Array3::zeros(g.dim());
+        laplacian::apply(self.grid, g, &mut lg);
+        restrict(&lg, DIR)
+    }
+
+    /// E R Eᵀ v on every node (zero on the faces).
+    fn resolvent(&self, v: &Array3<f64>) -> Result<Array3<f64>> {
+        let (u, _) = self.screened.solve(&restrict(v, DIR))?;
+        let mut out = Array3::zeros(v.dim());
+        prolong_into(&(-u), &mut out, DIR);
+        Ok(out)
+    }
+
+    /// S v = c1 v − θ d L_N v + c1 a² E R Eᵀ v.
+    fn apply_s(&self, theta: f64, c1: f64, v: &Array3<f64>) -> Result<Array3<f64>> {
+        let mut lv = Array3::zeros(v.dim());
+        laplacian::apply(self.grid, v, &mut lv);
+        let rv = self.resolvent(v)?;
+        let (td, ca2) = (theta * self.d, c1 * self.a2);
+        let mut out = Array3::zeros(v.dim());
+        Zip::from(&mut out)
+            .and(v)
+            .and(&lv)
+            .and(&rv)
+            .par_for_each(|o, &v, &lv, &rv| *o = c1 * v - td * lv + ca2 * rv);
+        Ok(out)
+    }
+
+    fn mdot(&self, a: &Array3<f64>, b: &Array3<f64>) -> f64 {
+        let w: Array3<f64> = a * &self.vol;
+        dot(
+            w.as_slice().expect("standard layout"),
+            b.as_slice().expect("standard layout"),
+        )
+    }
+
+    fn stage(&mut self, theta: f64, c1: f64) -> Result<()> {
+        let key = theta.to_bits();
+        if self.stages.contains_key(&key) {
+            return Ok(());
+        }
+        let ones = Array3::ones(self.grid.shape());
+        let s1 = self.apply_s(theta, c1, &ones)?;
+        let alpha = self.mdot(&ones, &s1) / self.mdot(&ones, &ones);
+        let beta = theta * self.d + c1 / self.a2;
+        let precond = Separable::new(self.grid, NEU, alpha, beta)?;
+        self.stages.insert(key, Stage { precond });
+        Ok(())
+    }
+
+    /// CG in the M inner product for S χ = b, from `x0`.
+    fn cg(
+        &self,
+        theta: f64,
+        c1: f64,
+        b: &Array3<f64>,
+        x0: Array3<f64>,
+    ) -> Result<(Array3<f64>, usize)> {
+        let pre = &self.stages[&theta.to_bits()].precond;
+        let bn = self.mdot(b, b).sqrt();
+        if bn == 0.0 {
+            return Ok((Array3::zeros(b.dim()), 0));
+        }
+        let mut x = x0;
+        let mut res = b - &self.apply_s(theta, c1, &x)?;
+        let mut z = pre.solve(&res)?.0;
+        let mut p = z.clone();
+        let mut rz = self.mdot(&res, &z);
+        for it in 0..=CG_MAX {
+            let rn = self.mdot(&res, &res).sqrt();
+            if rn <= CG_TOL * bn {
+                return Ok((x, it));
+            }
+            if it == CG_MAX {
+                return Err(Error::NoConvergence {
+                    solver: "physical traces stage (CG on the Schur complement in χ)".into(),
+                    iterations: it,
+                    residual: rn / bn,
+                    tolerance: CG_TOL,
+                });
+            }
+            let sp = self.apply_s(theta, c1, &p)?;
+            let alpha = rz / self.mdot(&p, &sp);
+            x.scaled_add(alpha, &p);
+            res.scaled_add(-alpha, &sp);
+            z = pre.solve(&res)?.0;
+            let rz_new = self.mdot(&res, &z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            p *= beta;
+            p += &z;
+        }
+        unreachable!("the loop returns at it == CG_MAX")
+    }
+
+    fn finish(&self, chi: &Array3<f64>, phi_i: Array3<f64>, g: Array3<f64>) -> Result<State> {
+        let mut phi = g;
+        prolong_into(&phi_i, &mut phi, DIR);
+        let psi = chi + &(&phi * self.a2);
+        if let Some(v) = psi.iter().chain(phi.iter()).find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "physical traces stage".into(),
+                quantity: "psi/phi".into(),
+                value: *v,
+            });
+        }
+        Ok(State {
+            psi,
+            phi: Some(phi),
+        })
+    }
+}
+
+impl Problem for PhysicalTraces<'_> {
+    fn rhs(&mut self, _t: f64, u: &State) -> Result<Array3<f64>> {
+        let shape = u.psi.dim();
+        let mut f = Array3::zeros(shape);
+        laplacian::apply(self.grid, &u.psi, &mut f);
+        let mut lq = Array3::zeros(shape);
+        if let Some(phi) = &u.phi {
+            laplacian::apply(self.grid, &(phi * self.a2), &mut lq);
+        }
+        let (d, k, kd) = (self.d, self.k, self.d * self.a2 - self.k);
+        Zip::indexed(&mut f)
+            .and(&u.psi)
+            .and(&lq)
+            .par_for_each(|(i, j, kk), f, &ps, &lq| {
+                *f = if on_face(i, j, kk, shape) {
+                    d * *f + kd * ps - d * lq
+                } else {
+                    d * *f - k * ps
+                };
+            });
+        Ok(f)
+    }
+
+    fn solve(&mut self, t: f64, theta: f64, r: &Array3<f64>) -> Result<State> {
+        let c1 = 1.0 - theta * (self.d * self.a2 - self.k);
+        self.stage(theta, c1)?;
+        let g = self.traces(t)?;
+        let lift = self.lifting(&g);
+        // φ_I of the face data alone: R(−Bg) = solve(Bg).
+        let (phi_g, _) = self.screened.solve(&lift)?;
+        let mut gext = g.clone();
+        prolong_into(&phi_g, &mut gext, DIR);
+        let b = r - &(&gext * (c1 * self.a2));
+        let x0 = match &self.last_chi {
+            Some(c) => c.clone(),
+            None => Array3::zeros(r.dim()),
+        };
+        let (chi, iters) = self.cg(theta, c1, &b, x0)?;
+        self.stats.0 += 1;
+        self.stats.1 += iters;
+        // φ_I = R(χ_I − Bg) = −solve(χ_I) + solve(Bg).
+        let (u, _) = self.screened.solve(&restrict(&chi, DIR))?;
+        let phi_i = phi_g - u;
+        let st = self.finish(&chi, phi_i, g)?;
+        self.last_chi = Some(chi);
+        Ok(st)
+    }
+
+    fn phi(&mut self, _t: f64, u: &State) -> Result<Array3<f64>> {
+        Ok(u.phi.clone().unwrap_or_else(|| Array3::zeros(u.psi.dim())))
+    }
+
+    /// ψ = 0 and φ harmonic with the face data: L_D φ_I = −Bg.
+    fn initial(&mut self) -> Result<State> {
+        let g = self.traces(0.0)?;
+        let z = Array3::zeros(self.grid.shape());
+        if g.iter().all(|&v| v == 0.0) {
+            return Ok(State {
+                psi: z.clone(),
+                phi: Some(z),
+            });
+        }
+        let laplace = Separable::new(self.grid, DIR, 0.0, 1.0)?;
+        let (phi_i, _) = laplace.solve(&self.lifting(&g))?;
+        let mut phi = g;
+        prolong_into(&phi_i, &mut phi, DIR);
+        Ok(State {
+            psi: z,
+            phi: Some(phi),
+        })
+    }
+
+    fn solver_stats(&self) -> (usize, usize) {
+        self.stats
+    }
+
+    fn solver_name(&self) -> &'static str {
+        "schur_cg_separable"
+    }
+}
