@@ -85,3 +85,4 @@ pub use integrate::{
 };
 pub use options::{ProbePoint, RunOptions, SolverChoice};
 pub use scheme::{Scheme, TRBDF2_GAMMA};
+pub use traced::steady_state_traces;

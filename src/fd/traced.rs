@@ -70,6 +70,21 @@
 //!
 //! The start state (ions not moved): ψ = 0 and L_Dφ_I = −Bg, one separable
 //! Dirichlet Laplace solve.
+//!
+//! ## The face nodes relax by diffusion alone
+//!
+//! On a face node φ is held, so its ψ has no migration to follow: it changes
+//! only by d L_N χ, i.e. by diffusion along the face (across the thickness:
+//! time (2h)²/(π²d), ≈ 370 s at Table 1 values) and through the first cell
+//! normal to the face (Δ²/d, ≈ 6e5 s for Δy = W/4), while the interior
+//! charges in the double-layer time (≈ 0.15 s). The discrete steady state
+//! and its order-2 convergence are unaffected (tests), but a run in time on
+//! coarse y, z cells carries a lagging sheet of face charge, and a steady
+//! state by time stepping needs t ≫ those times. [`steady_state_traces`]
+//! computes the discrete steady state directly: f = d L_N χ + κ0 ψ = 0 gives
+//! χ = c on every node (κ0 = 0), so (L_D − a²)φ_I = c − Bg, ψ = a²φ + c, with
+//! c fixed by the conserved charge Σ Vψ = 0 of the consistent start; φ_I is
+//! linear in c, so two screened separable solves and one scalar equation.
 
 use std::collections::HashMap;
 
@@ -80,6 +95,7 @@ use super::{laplacian, Grid};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
 use crate::linalg::{dot, prolong_into, restrict, AxisBc, LinearSolver, Separable};
+use crate::params::Params;
 
 /// CG tolerance on ‖b − Sχ‖_M/‖b‖_M of the stage.
 const CG_TOL: f64 = 1e-12;
@@ -272,6 +288,68 @@ impl<'a> PhysicalTraces<'a> {
             phi: Some(phi),
         })
     }
+}
+
+/// The discrete steady state (φ, ψ) on every node of the physical family
+/// with `field`'s φ held on all six faces at time `t`
+/// ([`super::BoundaryFamily::PhysicalTraces`]), for zero total charge Σ Vψ
+/// (what a run from the consistent start conserves): χ = ψ − a²φ = c
+/// everywhere, (L_D − a²)φ = c on the interior nodes, c from the charge.
+/// The fixed point a run in time reaches only after the slow diffusion of
+/// the face charge (module doc); here directly, by two separable solves.
+///
+/// ```
+/// use ipmc3d::fd::{steady_state_traces, Grid};
+/// use ipmc3d::field::{Field, Point};
+/// use ipmc3d::model::potential::{Model, ModelOptions};
+/// use ipmc3d::params::Params;
+/// use ipmc3d::signal::VoltageInput;
+/// let p = Params { h: 1e-4, w: 2e-4, l: 4e-4, c_minus: 1e-3, harmonics: 1, ..Params::default() };
+/// let m = Model::new(&p, VoltageInput::Constant { value: 1.0 }, ModelOptions::default()).unwrap();
+/// let g = Grid::uniform(&p, [24, 12, 24]).unwrap();
+/// let (phi, _psi) = steady_state_traces(&g, &p, &m, 0.0).unwrap();
+/// // U1 is that steady state in the continuum (∇²U1 = a²U1): 2nd-order close.
+/// let (x, y, z) = (g.x.nodes()[18], g.y.nodes()[6], g.z.nodes()[12]);
+/// let ex = m.phi(Point::new(x, y, z, 0.0)).unwrap();
+/// assert!((phi[[18, 6, 12]] - ex).abs() < 3e-3 * 0.5);
+/// ```
+pub fn steady_state_traces(
+    grid: &Grid,
+    params: &Params,
+    field: &dyn Field,
+    t: f64,
+) -> Result<(Array3<f64>, Array3<f64>)> {
+    grid.check_box(params)?;
+    let dv = params.derived()?;
+    let pt = PhysicalTraces::new(grid, params.d, dv.k, dv.a, field)?;
+    let g = pt.traces(t)?;
+    let lift = pt.lifting(&g);
+    let (phi0, _) = pt.screened.solve(&lift)?;
+    let (phi1, _) = pt.screened.solve(&Array3::ones(lift.dim()))?;
+    // φ_I = φ0 − c φ1; Σ V(a²φ + c) = 0.
+    let mut full0 = g.clone();
+    prolong_into(&phi0, &mut full0, DIR);
+    let mut full1 = Array3::zeros(g.dim());
+    prolong_into(&phi1, &mut full1, DIR);
+    let ones = Array3::ones(g.dim());
+    let (s0, s1, vt) = (
+        pt.mdot(&ones, &full0),
+        pt.mdot(&ones, &full1),
+        pt.mdot(&ones, &ones),
+    );
+    let den = pt.a2 * s1 - vt;
+    if !(den.is_finite() && den != 0.0) {
+        return Err(Error::NonFinite {
+            stage: "physical traces steady state".into(),
+            quantity: "charge constraint a²Σ Vφ1 − Σ V".into(),
+            value: den,
+        });
+    }
+    let c = pt.a2 * s0 / den;
+    let phi = full0 - &(full1 * c);
+    let chi = Array3::from_elem(g.dim(), c);
+    let st = pt.finish(&chi, restrict(&phi, DIR), g)?;
+    Ok((st.phi.unwrap_or_default(), st.psi))
 }
 
 impl Problem for PhysicalTraces<'_> {

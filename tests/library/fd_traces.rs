@@ -4,7 +4,7 @@
 //! so ψ − a²φ = 0: no ion flux anywhere), so the FD steady state converges
 //! to it at the order of the operator, 2; the discrete charge is conserved.
 
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;
@@ -25,8 +25,10 @@ fn params() -> Params {
 }
 
 /// max |φ_FD − U1|/(V/2) over the nodes at the FD steady state, the
-/// relative charge |Σ Vψ|/Σ V|ψ|, and the CG iterations per stage.
-fn steady_error(cells: [usize; 3]) -> (f64, f64, f64) {
+/// relative charge |Σ Vψ|/Σ V|ψ|, the CG iterations per stage, and the
+/// largest difference of the run's end state from the direct steady state
+/// (`steady_state_traces`), φ over V/2 and ψ over max |ψ|.
+fn steady_error(cells: [usize; 3]) -> (f64, f64, f64, f64) {
     let p = params();
     let dv = p.derived().unwrap();
     let v = 1.0;
@@ -66,7 +68,16 @@ fn steady_error(cells: [usize; 3]) -> (f64, f64, f64) {
         qa += w * ps.abs();
     }
     let per_stage = s.stats.linear_iterations as f64 / s.stats.linear_solves as f64;
-    (err / (0.5 * v), q.abs() / qa, per_stage)
+    let (phi_d, psi_d) = steady_state_traces(&g, &p, &model, 0.0).unwrap();
+    let psi_max = psi_d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut direct = 0.0f64;
+    for (a, b) in phi_d.iter().zip(s.phi[0].iter()) {
+        direct = direct.max((a - b).abs() / (0.5 * v));
+    }
+    for (a, b) in psi_d.iter().zip(s.psi[0].iter()) {
+        direct = direct.max((a - b).abs() / psi_max);
+    }
+    (err / (0.5 * v), q.abs() / qa, per_stage, direct)
 }
 
 /// Three levels, h halved each time: observed order 2 of the steady state
@@ -79,8 +90,11 @@ fn steady_state_converges_to_u1_at_order_2() {
     let levels = [[12, 6, 12], [24, 12, 24], [48, 24, 48]];
     let mut e = Vec::new();
     for c in levels {
-        let (err, charge, iters) = steady_error(c);
-        eprintln!("cells {c:?}: max|φ_FD − U1|/(V/2) = {err:e}, |ΣVψ|/ΣV|ψ| = {charge:e}, CG iterations/stage {iters:.1}");
+        let (err, charge, iters, direct) = steady_error(c);
+        eprintln!("cells {c:?}: max|φ_FD − U1|/(V/2) = {err:e}, |ΣVψ|/ΣV|ψ| = {charge:e}, CG iterations/stage {iters:.1}, run vs direct steady state {direct:e}");
+        // The run's end state is the direct steady state: both solve the same
+        // discrete equations (CG to 1e-12, 21^−12 of the slowest mode left).
+        assert!(direct < 1e-9, "{c:?}: run vs direct {direct:e}");
         // Σ V f = (d a² − K) Σ V ψ with K = d a² (Eq 18): the charge stays at its
         // start value 0 up to the CG's and the solves' round-off.
         assert!(charge < 1e-9, "{c:?}: charge {charge:e}");

@@ -196,6 +196,35 @@ impl FdElectrode {
     }
 }
 
+/// The scene key `fd.side_faces`: what the physical family holds on the
+/// side faces y = 0, W and z = 0, L (ions blocking there either way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FdSideFaces {
+    /// ∂nφ = 0 (and no ion flux): the insulating faces of the physical family.
+    #[default]
+    Insulating,
+    /// φ = the closed form's trace φ_model(x, y, z, t) on the side faces too,
+    /// for the scene's `model` readings and input (with `fd.electrode =
+    /// "model"`: the FD of the model's own problem, `ipmc3d::fd::BoundaryFamily::PhysicalTraces`).
+    Model,
+}
+
+impl FdSideFaces {
+    /// The JSON spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            FdSideFaces::Insulating => "insulating",
+            FdSideFaces::Model => "model",
+        }
+    }
+
+    /// The default (not serialised, so reports of scenes without the key are unchanged).
+    pub fn is_insulating(&self) -> bool {
+        *self == FdSideFaces::Insulating
+    }
+}
+
 /// Per-axis node distribution of the FD grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -243,6 +272,11 @@ pub struct FdConfig {
     pub solver: SolverChoice,
     /// Physical family: the potential held on the electrodes x = ±h.
     pub electrode: FdElectrode,
+    /// Physical family: the side faces y = 0, W, z = 0, L — `insulating`
+    /// (∂nφ = 0) or `model` (φ held at the closed form's trace; needs
+    /// `electrode = "model"`).
+    #[serde(skip_serializing_if = "FdSideFaces::is_insulating")]
+    pub side_faces: FdSideFaces,
     /// Physical family: run the chain of comparisons that takes the
     /// model–FD gap apart (`scene/fd/gap.rs`) instead of the per-input runs.
     pub gap_decomposition: bool,
@@ -331,6 +365,7 @@ impl Default for FdConfig {
             output_times: Vec::new(),
             solver: SolverChoice::Separable,
             electrode: FdElectrode::Uniform,
+            side_faces: FdSideFaces::Insulating,
             gap_decomposition: false,
             inputs: Vec::new(),
             manufactured: true,

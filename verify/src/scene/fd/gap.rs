@@ -3,9 +3,12 @@
 //!
 //! ```text
 //! model           the closed form φ_model, its moment (Eq 51) and tip (reference)
-//! quasi_static    + the FD's field equations on the grid, insulating side faces, no charging:
-//!                   the FD steady state with the model's electrode trace at V0 = amplitude,
-//!                   scaled by V_I(t)/V0 (the trace is ∝ V_I for a constant a_L and λ = 0)
+//! grid            + the FD of the model's own problem on the grid, no charging: the FD
+//!                   steady state with the model's trace on all six faces at V0 = amplitude
+//!                   (`BoundaryFamily::PhysicalTraces`), scaled by V_I(t)/V0 (the trace is
+//!                   ∝ V_I for a constant a_L and λ = 0)
+//! side_faces      + insulating side faces (∂nφ = 0 on y = 0, W, z = 0, L; the model's
+//!                   trace on the electrodes only): the physical family's steady state
 //! dynamics        + the double-layer charging: the FD run in time with the same electrode data
 //! start_state     + the FD's consistent start instead of the model's state at t = 0
 //!                   (identical, φ = ψ = 0, when V_I(0) = 0: nothing to run)
@@ -48,7 +51,10 @@ use ipmc3d::beam::Beam;
 use ipmc3d::exact::{ElectrodeProfile as ExactProfile, ExactSolution, ModeCounts};
 use ipmc3d::fd::diagnostics::electrode_charge_density;
 use ipmc3d::fd::frequency::slowest_pole_1d;
-use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side};
+use ipmc3d::fd::{
+    integrate, steady_state_traces, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme,
+    Side,
+};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::fit::{decay_time_backward_euler, fit_sinusoid, phase_lag_deg, Sinusoid};
 use ipmc3d::model::potential::Model;
@@ -179,7 +185,8 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         reading: s.model.z_factor,
         volts: amplitude,
     };
-    // Row 1: the quasi-static FD (steady state with the model's trace at V0, scaled).
+    // Row 2: the quasi-static FD (steady state with the model's trace at V0 on
+    // the electrodes, insulating side faces, scaled).
     let v0 = amplitude;
     let model_c = Model::new(p, VoltageInput::Constant { value: v0 }, s.model)?;
     let t_probe = times[times.len() / 3];
@@ -217,20 +224,27 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             solver: level.options.solver,
         },
     )?;
-    let m_steady = fd_moment(model, &grid, &steady.psi[0])?;
-    let qs = Trace {
-        phi: times
-            .iter()
-            .map(|&t| &steady.phi[0] * (s.input.at(t) / v0))
-            .collect(),
-        tip: {
-            let m: Vec<Vec<f64>> = times
-                .iter()
-                .map(|&t| m_steady.iter().map(|m| m * s.input.at(t) / v0).collect())
-                .collect();
-            tips(ctx, &beam, &zs, m, "fd_quasi_static", &times)
-        },
-    };
+    // Row 1: the discrete steady state with the model's trace on all six faces
+    // (the FD of the model's own problem), solved directly: by time stepping
+    // the face nodes, where φ is held, relax by diffusion alone (~1e5 s on
+    // this grid; ipmc3d::fd::steady_state_traces).
+    let steady_traces = steady_state_traces(&grid, p, &model_c, 0.0)?;
+    let quasi_static =
+        |ctx: &mut Ctx, (phi, psi): (&Array3<f64>, &Array3<f64>), what: &str| -> Result<Trace> {
+            let m_steady = fd_moment(model, &grid, psi)?;
+            Ok(Trace {
+                phi: times.iter().map(|&t| phi * (s.input.at(t) / v0)).collect(),
+                tip: {
+                    let m: Vec<Vec<f64>> = times
+                        .iter()
+                        .map(|&t| m_steady.iter().map(|m| m * s.input.at(t) / v0).collect())
+                        .collect();
+                    tips(ctx, &beam, &zs, m, what, &times)
+                },
+            })
+        };
+    let qs_grid = quasi_static(ctx, (&steady_traces.0, &steady_traces.1), "fd_grid")?;
+    let qs = quasi_static(ctx, (&steady.phi[0], &steady.psi[0]), "fd_side_faces")?;
 
     // Rows 2, 4, 5: the FD in time.
     let run_fd = |ctx: &mut Ctx, e: ElectrodeProfile, what: &str| -> Result<Trace> {
@@ -294,8 +308,15 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     }
     let chain = [
         Link {
-            step: "quasi_static",
-            changed: "closed form → the FD's field equations on the grid with insulating side faces (the model's own side-face flux is not imposed), no charging: the FD steady state with the model's electrode trace, scaled by V_I(t)",
+            step: "grid",
+            changed: "closed form → the FD of the model's own problem on the grid, no charging: the FD steady state with the model's trace φ_model on all six faces (ions blocking), scaled by V_I(t)",
+            trace: Some(&qs_grid),
+            predicted_ratio: 1.0,
+            predicted_lag: Some(0.0),
+        },
+        Link {
+            step: "side_faces",
+            changed: "side faces y = 0, W, z = 0, L: the model's trace → insulating (∂nφ = 0; the model's trace on the electrodes only): the physical family's steady state, scaled by V_I(t)",
             trace: Some(&qs),
             predicted_ratio: 1.0,
             predicted_lag: Some(0.0),
@@ -406,11 +427,29 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
             prev_lag = l;
         }
     }
-    ctx.check(
-        "fd_gap_tip_ratio_quasi_static",
-        rows[1].tip_amplitude_ratio,
-        "tip amplitude of the quasi-static FD (model trace, no charging) over the model's: the side faces and the grid's moment quadrature",
-    );
+    let row = |step: &str| {
+        rows.iter()
+            .find(|r| r.step == step)
+            .expect("every step of the chain has its row")
+    };
+    for (step, what) in [
+        ("grid", "model trace on all six faces, no charging: the grid and its moment quadrature alone"),
+        ("side_faces", "model trace on the electrodes, insulating side faces, no charging: the grid and the side faces"),
+    ] {
+        let r = row(step);
+        ctx.check(
+            &format!("fd_gap_tip_ratio_{step}"),
+            r.tip_amplitude_ratio,
+            format!("tip amplitude of the quasi-static FD ({what}) over the model's"),
+        );
+        if let Some(l) = r.tip_phase_lag_deg {
+            ctx.check(
+                &format!("fd_gap_tip_phase_lag_deg_{step}"),
+                l,
+                format!("phase lag [deg] of the quasi-static FD tip ({what}) behind the model's: 0 up to the fit's round-off (both follow V_I(t) at once)"),
+            );
+        }
+    }
     for r in &rows[1..] {
         ctx.check(
             &format!("fd_gap_phi_diff_max_{}", r.step),
@@ -422,9 +461,9 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         );
     }
     for (e, r) in [
-        (FdElectrode::Model, &rows[2]),
-        (FdElectrode::Uniform, &rows[4]),
-        (FdElectrode::Linear, &rows[5]),
+        (FdElectrode::Model, row("dynamics")),
+        (FdElectrode::Uniform, row("uniform")),
+        (FdElectrode::Linear, row("linear")),
     ] {
         let name = e.name();
         ctx.check(
@@ -453,7 +492,8 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         model_tip.clone(),
     )];
     for (label, tr) in [
-        ("FD quasi-static, model trace", &qs),
+        ("FD quasi-static, model trace on all faces", &qs_grid),
+        ("FD quasi-static, model trace, insulating sides", &qs),
         ("FD, model trace", &dynamic),
         ("FD, uniform", &uniform),
         ("FD, linear A(z)", &linear),

@@ -9,7 +9,7 @@ use super::common::{error_maps as fd_error_maps, fd_probes, record_c_plus};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
-use crate::scene::schema::FdElectrode;
+use crate::scene::schema::{FdElectrode, FdSideFaces};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
 use ipmc3d::model::potential::Model;
@@ -83,10 +83,10 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         } else {
             Model::new(p, *input, s.model)?
         };
-        let sol = integrate_cancellable(
-            &grid,
-            p,
-            BoundaryFamily::Physical {
+        let family = match fd.side_faces {
+            // The model's trace on all six faces (electrode = model, checked at load).
+            FdSideFaces::Model => BoundaryFamily::PhysicalTraces { field: &model },
+            FdSideFaces::Insulating => BoundaryFamily::Physical {
                 input: *input,
                 electrodes: match fd.electrode {
                     // a_L constant (checked at load).
@@ -102,9 +102,8 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
                 },
                 electrode_field: Some(&model),
             },
-            o,
-            &crate::interrupt::requested,
-        )?;
+        };
+        let sol = integrate_cancellable(&grid, p, family, o, &crate::interrupt::requested)?;
         let name = input.kind_name().to_string();
         record_c_plus(ctx, &grid, &sol, p, "fd");
         if which == 0 {

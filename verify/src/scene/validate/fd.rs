@@ -8,7 +8,9 @@ use super::{grid_error, under, MAX_STEPS};
 use crate::error::Result;
 use crate::scene::load::scene_error;
 use crate::scene::plan::FdLevel;
-use crate::scene::schema::{FdBoundary, FdElectrode, FdExactConfig, Scene, SeriesGapConfig, Stage};
+use crate::scene::schema::{
+    FdBoundary, FdElectrode, FdExactConfig, FdSideFaces, Scene, SeriesGapConfig, Stage,
+};
 use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
 use ipmc3d::params::Attenuation;
 use ipmc3d::signal::VoltageInput;
@@ -185,6 +187,9 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
             "the physical family solves each stage with the monolithic separable block solver: allowed \"separable\"".into(),
         ));
     }
+    if fd.side_faces == FdSideFaces::Model {
+        side_faces_checks(file, s)?;
+    }
     if fd.gap_decomposition {
         gap_checks(file, s)?;
     }
@@ -261,6 +266,44 @@ pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
         });
     }
     Ok(plan)
+}
+
+/// `fd.side_faces = "model"`: the physical family (the verification family
+/// holds the model on every face already), the model's electrode trace (the
+/// model's side traces with other electrode data disagree on the edges),
+/// neither the exact engine (its side faces are insulating) nor the gap
+/// decomposition (which runs both side-face conditions itself).
+fn side_faces_checks(file: &Path, s: &Scene) -> Result<()> {
+    let err = |key: &str, msg: String| Err(scene_error(file, key, msg));
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return err(
+            "fd.side_faces",
+            "\"model\" applies to the physical family only: allowed with fd.boundary = \"physical\" (the verification family holds the model on every face already)".into(),
+        );
+    }
+    if fd.electrode != FdElectrode::Model {
+        return err(
+            "fd.side_faces",
+            format!(
+                "\"model\" with fd.electrode = \"{}\": allowed only with fd.electrode = \"model\" (the model's side-face traces and other electrode data disagree on the edges x = ±h)",
+                fd.electrode.name()
+            ),
+        );
+    }
+    if fd.exact.is_some() {
+        return err(
+            "fd.side_faces",
+            "\"model\" with fd.exact: allowed \"insulating\" (the exact engine's side faces are insulating)".into(),
+        );
+    }
+    if fd.gap_decomposition {
+        return err(
+            "fd.side_faces",
+            "\"model\" with fd.gap_decomposition: allowed \"insulating\" (the decomposition runs both side-face conditions itself, rows grid and side_faces)".into(),
+        );
+    }
+    Ok(())
 }
 
 /// What the gap decomposition (`scene/fd/gap.rs`) needs: the physical
