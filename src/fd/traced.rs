@@ -302,16 +302,23 @@ impl<'a> PhysicalTraces<'a> {
 /// use ipmc3d::fd::{steady_state_traces, Grid};
 /// use ipmc3d::field::{Field, Point};
 /// use ipmc3d::model::potential::{Model, ModelOptions};
+/// use ipmc3d::model::reading::ZFactorReading;
 /// use ipmc3d::params::Params;
 /// use ipmc3d::signal::VoltageInput;
 /// let p = Params { h: 1e-4, w: 2e-4, l: 4e-4, c_minus: 1e-3, harmonics: 1, ..Params::default() };
-/// let m = Model::new(&p, VoltageInput::Constant { value: 1.0 }, ModelOptions::default()).unwrap();
+/// let o = ModelOptions { z_factor: ZFactorReading::CornerConsistent, ..ModelOptions::default() };
+/// let m = Model::new(&p, VoltageInput::Constant { value: 1.0 }, o).unwrap();
 /// let g = Grid::uniform(&p, [24, 12, 24]).unwrap();
 /// let (phi, _psi) = steady_state_traces(&g, &p, &m, 0.0).unwrap();
-/// // U1 is that steady state in the continuum (∇²U1 = a²U1): 2nd-order close.
-/// let (x, y, z) = (g.x.nodes()[18], g.y.nodes()[6], g.z.nodes()[12]);
-/// let ex = m.phi(Point::new(x, y, z, 0.0)).unwrap();
-/// assert!((phi[[18, 6, 12]] - ex).abs() < 3e-3 * 0.5);
+/// // U1 is that steady state in the continuum (∇²U1 = a²U1): 2nd-order close
+/// // (max 2.13e-3 of V/2 on this grid, 5.5e-4 at twice the cells).
+/// let (xs, ys, zs) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
+/// let mut err = 0.0f64;
+/// for ((i, j, k), v) in phi.indexed_iter() {
+///     let ex = m.phi(Point::new(xs[i], ys[j], zs[k], 0.0)).unwrap();
+///     err = err.max((v - ex).abs() / 0.5);
+/// }
+/// assert!(err < 2.5e-3, "{err}");
 /// ```
 pub fn steady_state_traces(
     grid: &Grid,
