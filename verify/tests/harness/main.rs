@@ -3,6 +3,7 @@
 
 mod claims_ledger;
 mod fd_nothing_needed;
+mod fd_side_faces;
 mod frequency;
 mod index_html;
 mod linearisation;
