@@ -75,8 +75,8 @@
 //!
 //! On a face node φ is held, so its ψ has no migration to follow: it changes
 //! only by d L_N χ, i.e. by diffusion along the face (across the thickness:
-//! time (2h)²/(π²d), ≈ 370 s at Table 1 values) and through the first cell
-//! normal to the face (Δ²/d, ≈ 6e5 s for Δy = W/4), while the interior
+//! time (2h)²/(π²d), ≈ 310 s at Table 1 values) and through the first cell
+//! normal to the face (Δ²/d, ≈ 2e5 s for Δy = W/4), while the interior
 //! charges in the double-layer time (≈ 0.15 s). The discrete steady state
 //! and its order-2 convergence are unaffected (tests), but a run in time on
 //! coarse y, z cells carries a lagging sheet of face charge, and a steady

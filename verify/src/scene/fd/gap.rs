@@ -226,7 +226,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     )?;
     // Row 1: the discrete steady state with the model's trace on all six faces
     // (the FD of the model's own problem), solved directly: by time stepping
-    // the face nodes, where φ is held, relax by diffusion alone (~1e5 s on
+    // the face nodes, where φ is held, relax by diffusion alone (~2e5 s on
     // this grid; ipmc3d::fd::steady_state_traces).
     let steady_traces = steady_state_traces(&grid, p, &model_c, 0.0)?;
     let quasi_static =
@@ -246,7 +246,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let qs_grid = quasi_static(ctx, (&steady_traces.0, &steady_traces.1), "fd_grid")?;
     let qs = quasi_static(ctx, (&steady.phi[0], &steady.psi[0]), "fd_side_faces")?;
 
-    // Rows 2, 4, 5: the FD in time.
+    // Rows 3, 5, 6: the FD in time.
     let run_fd = |ctx: &mut Ctx, e: ElectrodeProfile, what: &str| -> Result<Trace> {
         let sol = integrate(
             &grid,
