@@ -25,11 +25,15 @@ pub struct ModeCounts {
 pub(crate) const MAX_MODES: usize = 1 << 22;
 
 /// Stress–charge coupling used for the bending moment \[paper Eq (51)\].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// JSON (the scene key `coupling`): `{"kind": "paper_eq39"}` (the default)
+/// or `{"kind": "charge_eigenstress", "alpha0": …}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Coupling {
     /// σ = σ0 ∇_A C⁺, C⁺ = C⁻ − (κe/F)ψ \[paper Eqs (37), (39), (40)\] — the
     /// model's `StressReading::FromEq39`, with σ0, r_M, r_ew, r_el from `Params`.
+    #[default]
     PaperEq39,
     /// σ = α0·ρ (Nemat-Nasser's eigenstress \[paper Eq (31)\]): M = α0 ∬ x ρ dA.
     ChargeEigenstress {

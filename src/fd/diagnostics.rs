@@ -6,6 +6,7 @@
 //! σ = −(κe σ0/(F r̂)) (r_M ∂x + r_ew ∂y + r_el ∂z) ψ        [paper Eqs (37), (39), (40)]
 //! M_zy(z_k) = Σ_ij V_i V_j x_i σ_ijk                          [paper Eq (51)], dual-cell volumes
 //! q_e(y, z) = −κe ∂n φ,   n the normal into the polymer       (charge per area on the electrode)
+//! M_ce(z_k) = α0 Σ_ij V_i V_j x_i ρ_ijk,  ρ = −κe ψ             (charge eigenstress σ = α0ρ)
 //! ```
 //!
 //! Derivatives are second order on nonuniform nodes: the three-point central
@@ -93,6 +94,64 @@ pub fn fd_moment(params: &Params, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<
             }
         }
         out.push(finite("fd", "M_zy of the FD field", m)?);
+    }
+    Ok(out)
+}
+
+/// M_zy(z_k) \[N·m\] at every z node of the FD field ψ for the
+/// charge-eigenstress coupling σ = α0·ρ (Nemat-Nasser & Li 2000; Chen & Tan
+/// 2008): M = α0 ∬ x ρ dA with ρ = −κe ψ \[paper Eq (15)\], the section
+/// integral by the dual-cell volumes (the same quadrature as [`fd_moment`]).
+/// `alpha0` \[Pa·m³/C\] has no default (finite, ≠ 0).
+///
+/// ```
+/// use ipmc3d::fd::{diagnostics::fd_moment_charge_eigenstress, Grid};
+/// use ipmc3d::params::Params;
+/// let p = Params { h: 0.5, w: 1.0, l: 1.0, kappa_e: 1.0, ..Params::default() };
+/// let g = Grid::uniform(&p, [4, 2, 2]).unwrap();
+/// // ψ = −x (ρ = κe x): M = α0·W·Σ V_i x_i² = 2·(2·0.125·0.25 + 2·0.25·0.0625) = 0.1875
+/// // (nodes 0, ±0.25, ±0.5 with dual volumes 0.25 and 0.125; W = 1).
+/// let psi = ndarray::Array3::from_shape_fn(g.shape(), |(i, _, _)| -g.x.nodes()[i]);
+/// let m = fd_moment_charge_eigenstress(&p, &g, &psi, 2.0).unwrap();
+/// assert!((m[0] - 0.1875).abs() < 1e-12);
+/// ```
+pub fn fd_moment_charge_eigenstress(
+    params: &Params,
+    grid: &Grid,
+    psi: &Array3<f64>,
+    alpha0: f64,
+) -> Result<Vec<f64>> {
+    if !(alpha0.is_finite() && alpha0 != 0.0) {
+        return Err(Error::invalid(
+            "alpha0",
+            alpha0,
+            "finite and ≠ 0 Pa·m³/C (required: no default value is taken from the literature)",
+        ));
+    }
+    if psi.dim() != grid.shape() {
+        return Err(Error::invalid(
+            "fd_moment_charge_eigenstress: psi shape",
+            format!("{:?}", psi.dim()),
+            &format!("{:?} (the grid's nodes)", grid.shape()),
+        ));
+    }
+    let pre = -alpha0 * params.kappa_e;
+    let xs = grid.x.nodes();
+    let (vx, vy) = (grid.x.volumes(), grid.y.volumes());
+    let nz = grid.z.nodes().len();
+    let mut out = Vec::with_capacity(nz);
+    for k in 0..nz {
+        let mut m = 0.0;
+        for (j, wy) in vy.iter().enumerate() {
+            for (i, (wx, x)) in vx.iter().zip(xs).enumerate() {
+                m += wx * wy * x * psi[[i, j, k]];
+            }
+        }
+        out.push(finite(
+            "fd",
+            "M_zy of the FD field (charge eigenstress)",
+            pre * m,
+        )?);
     }
     Ok(out)
 }

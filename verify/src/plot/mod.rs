@@ -16,6 +16,7 @@
 //! | error map of a 2D slice | [`heatmap()`] | [`HeatmapSpec`] |
 //! | the same, electrode layers zoomed (graded grids) | [`heatmap_zoomed()`] | [`HeatmapSpec`], [`ElectrodeZoom`] |
 //! | lines: truncation, observed order, trajectories | [`lines()`] | [`LinesSpec`] |
+//! | several line panels on one page (curves of different magnitude) | [`panels()`] | [`PanelsSpec`] |
 //! | error vs wall time | [`pareto()`] | [`ParetoSpec`] |
 //! | amplification factor vs K·dt | [`stability()`] | [`StabilitySpec`] |
 //!
@@ -31,6 +32,7 @@ mod font;
 mod frame;
 mod heatmap;
 mod lines;
+mod panels;
 mod pareto;
 mod stability;
 mod zoomed;
@@ -40,6 +42,7 @@ pub use canvas::DEFAULT_SIZE;
 pub use font::{ensure_font, FAMILY};
 pub use heatmap::{heatmap, HeatmapSpec, MAX_DECADES};
 pub use lines::{lines, LineSeries, LinesSpec, ReferenceSlope};
+pub use panels::{panels, Panel, PanelsSpec};
 pub use pareto::{pareto, pareto_front, ParetoPoint, ParetoSpec};
 pub use stability::{stability, StabilityCurve, StabilitySpec};
 pub use zoomed::{heatmap_zoomed, ElectrodeZoom};

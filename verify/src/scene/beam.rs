@@ -7,9 +7,10 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::ctx::Ctx;
+use super::moments::model_moments;
 use super::schema::BeamCase;
 use crate::error::Result;
-use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use crate::plot::{lines, panels, LineSeries, LinesSpec, Panel, PanelsSpec, Scale};
 use ipmc3d::beam::closed_form::PaperOmega;
 use ipmc3d::beam::reference::{circular_arc_tip, tip_load_elastica};
 use ipmc3d::beam::{
@@ -63,7 +64,9 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
             BeamCase::TipLoad { alpha } => tip_load(ctx, alpha, &tol)?,
             BeamCase::ToleranceSweep { tolerances } => sweep(ctx, tolerances)?,
             BeamCase::ClosedForm { times, moment } => closed_form(ctx, &beam, times, *moment)?,
-            BeamCase::Trajectory { times, inputs } => trajectory(ctx, &beam, times, inputs)?,
+            BeamCase::Trajectory { times, inputs, dt } => {
+                trajectory(ctx, &beam, &sample_times(times, *dt), inputs)?
+            }
         }
     }
     Ok(())
@@ -187,6 +190,29 @@ fn closed_form(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result
     ctx.series("beam", "closed_form", &rows)
 }
 
+/// `times` and, with `dt`, every k·dt up to the largest of them (sorted, unique).
+fn sample_times(times: &[f64], dt: Option<f64>) -> Vec<f64> {
+    let mut ts = times.to_vec();
+    if let Some(dt) = dt {
+        let t_max = times.iter().copied().fold(0.0, f64::max);
+        let n = (t_max / dt + 1e-9).floor() as usize;
+        ts.extend((0..=n).map(|k| k as f64 * dt));
+    }
+    ts.sort_by(f64::total_cmp);
+    ts.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * a.abs().max(1.0));
+    ts
+}
+
+/// The moment's name for the scene's coupling.
+fn coupling_label(c: ipmc3d::exact::Coupling) -> String {
+    match c {
+        ipmc3d::exact::Coupling::PaperEq39 => "M of Eq 51 (σ of Eq 39)".into(),
+        ipmc3d::exact::Coupling::ChargeEigenstress { alpha0 } => {
+            format!("M = α0∬xρ dA (α0 = {alpha0:e} Pa·m³/C)")
+        }
+    }
+}
+
 fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
@@ -197,24 +223,20 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     };
     let tol = Tolerance::new(s.beam.tolerance)?;
     let zs: Vec<f64> = (0..=32).map(|i| p.l * i as f64 / 32.0).collect();
+    let m_label = coupling_label(s.coupling);
     let mut rows = Vec::new();
-    let mut lines_out = Vec::new();
+    // One panel per moment (their tips differ by orders of magnitude), one line per input.
+    let mut p51 = Vec::new();
+    let mut p52 = Vec::new();
+    let mut p71 = Vec::new();
+    let mut notes = Vec::new();
     for input in &inputs {
         let name = input.kind_name().to_string();
         let model = Model::new(p, *input, s.model)?;
         let printed = PrintedMoment::new(p, model.derived(), s.model.eq53);
         for &t in times {
             let v = input.at(t);
-            let eq51: Vec<f64> = zs
-                .iter()
-                .map(|&z| model.moment_separable(z, t))
-                .collect::<ipmc3d::Result<_>>()?;
-            let tip51 = Tabulated::new(zs.clone(), eq51, Interpolation::CubicNatural)
-                .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
-                .map(|sh| sh.tip_x)
-                .ok();
-            let eq52: ipmc3d::Result<Vec<f64>> = zs.iter().map(|&z| printed.eq52(z, v)).collect();
-            let tip52 = eq52
+            let tip51 = model_moments(&model, s.coupling, &zs, t)
                 .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural))
                 .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, &tol))
                 .map(|sh| sh.tip_x)
@@ -224,6 +246,11 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
                 .map(|&z| printed.eq52(z, v))
                 .collect::<ipmc3d::Result<Vec<f64>>>()
                 .and_then(|m| Tabulated::new(zs.clone(), m, Interpolation::CubicNatural));
+            let tip52 = eq52_table
+                .as_ref()
+                .ok()
+                .and_then(|m| solve_arc_length(beam, m, s.beam.coordinate, &tol).ok())
+                .map(|sh| sh.tip_x);
             let (tip71, refusal) = match eq52_table.and_then(|m| {
                 PaperOmega::new(p, beam.yi, &m, s.beam.m_reading, t)
                     .and_then(|w| w.tip_eq71(beam.length))
@@ -248,25 +275,41 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
                 .map(|x| f(x).unwrap_or(f64::NAN))
                 .collect::<Vec<f64>>()
         };
-        let mut a = LineSeries::new(
-            format!("{name}: shooting, M of Eq 51"),
-            tt.clone(),
-            pick(|x| x.tip_eq51),
-        );
-        a.markers = false;
-        let mut b = LineSeries::new(
-            format!("{name}: shooting, M of Eq 52 (printed)"),
-            tt.clone(),
-            pick(|x| x.tip_eq52),
-        );
-        b.markers = false;
-        b.dashed = true;
-        let c = LineSeries::new(
-            format!("{name}: closed form Eqs 64–72"),
-            tt,
-            pick(|x| x.tip_eq71),
-        );
-        lines_out.extend([a, b, c]);
+        for (panel, f, what) in [
+            (
+                &mut p51,
+                (|x: &TrajRow| x.tip_eq51) as fn(&TrajRow) -> Option<f64>,
+                m_label.as_str(),
+            ),
+            (&mut p52, |x: &TrajRow| x.tip_eq52, "M of Eq 52 (printed)"),
+            (&mut p71, |x: &TrajRow| x.tip_eq71, "Eqs 64–72"),
+        ] {
+            let y = pick(f);
+            let undefined = y.iter().filter(|v| v.is_nan()).count();
+            if undefined == y.len() {
+                let why = if what == "Eqs 64–72" {
+                    r.iter()
+                        .find_map(|x| x.refusal_eq71.clone())
+                        .unwrap_or_default()
+                } else {
+                    "the elastica refused every sample (see the report's errors)".into()
+                };
+                notes.push(format!(
+                    "{name}, {what}: undefined at all {} samples — {why}",
+                    y.len()
+                ));
+                continue;
+            }
+            if undefined > 0 {
+                notes.push(format!(
+                    "{name}, {what}: undefined at {undefined} of {} samples (gaps in the line)",
+                    y.len()
+                ));
+            }
+            let mut ls = LineSeries::new(name.clone(), tt.clone(), y);
+            ls.markers = tt.len() <= 60;
+            panel.push(ls);
+        }
         let refused = r.iter().filter(|x| x.refusal_eq71.is_some()).count();
         ctx.check(
             &format!("beam_trajectory_{name}_closed_form_refused"),
@@ -286,23 +329,42 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
         ctx.check(
             &format!("beam_trajectory_{name}_peak_tip_eq51"),
             peak,
-            "peak |tip deflection| [m] driven by the model's moment (Eq 51)",
+            format!("peak |tip deflection| [m] driven by the model's moment ({m_label})"),
         );
     }
-    let spec = LinesSpec {
+    let mut ps = vec![
+        Panel {
+            title: format!("shooting (Eq 63), {m_label}"),
+            y_label: "tip deflection x(L) [m]".into(),
+            series: p51,
+        },
+        Panel {
+            title: "shooting (Eq 63), M of Eq 52 as printed".into(),
+            y_label: "tip deflection x(L) [m]".into(),
+            series: p52,
+        },
+    ];
+    if !p71.is_empty() {
+        ps.push(Panel {
+            title: "the paper's closed form, Eqs 64–72".into(),
+            y_label: "tip deflection [m]".into(),
+            series: p71,
+        });
+    }
+    let columns = ps.len();
+    let spec = PanelsSpec {
         title: format!(
-            "Tip trajectories ({}; YI = {:.3e})",
+            "Tip trajectories ({}; YI = {:.3e} N·m²), one panel per moment (their tips differ by orders of magnitude)",
             s.beam.coordinate.name(),
             beam.yi
         ),
         x_label: "t [s]".into(),
-        y_label: "tip deflection [m]".into(),
-        x_scale: Scale::Linear,
-        y_scale: Scale::Linear,
-        series: lines_out,
-        ..LinesSpec::default()
+        panels: ps,
+        columns,
+        notes,
+        size: Some((800 * columns as u32, 560)),
     };
     let path = ctx.plot("tip_trajectories.png");
-    lines(&path, &spec)?;
+    panels(&path, &spec)?;
     ctx.series("beam", "tip_trajectories", &rows)
 }

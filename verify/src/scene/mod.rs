@@ -4,6 +4,7 @@
 
 mod beam;
 mod claims;
+mod coupling_tips;
 mod ctx;
 mod extremes;
 mod fd;
@@ -11,6 +12,7 @@ mod frequency;
 pub mod json_schema;
 pub mod linearisation;
 pub mod load;
+pub mod moments;
 pub mod outputs;
 mod pareto;
 pub mod plan;

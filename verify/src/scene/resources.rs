@@ -203,6 +203,26 @@ pub fn stage_work(s: &Scene, stage: Stage) -> (f64, &'static str, f64) {
             // (2.3e-6 s each); 1e-6 s each idle.
             (w, "1D node-solves", w * SECONDS_PER_SMALL_UNIT)
         }
+        Stage::CouplingTips => {
+            let c = &s.coupling_tips;
+            let inputs = c.inputs.len().max(3) as f64;
+            let nodes: f64 = c.fd_cells.iter().map(|&n| n as f64 + 1.0).product();
+            let steps = (c.t_end / c.dt).round() + 1.0;
+            // FD cell-steps; exact: modes × Talbot nodes per sample (a
+            // chirp's Duhamel sum ~640 pieces per strided sample); PNP and
+            // model: a fixed cost per sample.
+            let fd = nodes * steps * inputs;
+            let exact = c.exact_modes_z as f64
+                * c.talbot_nodes as f64
+                * steps
+                * (2.0 + 640.0 / c.chirp_exact_stride as f64);
+            let other = steps * inputs * (c.pnp_cells as f64 * 40.0 + 2e3);
+            (
+                fd + exact + other,
+                "cell-steps + mode-inversions + 1D node-steps",
+                fd * SECONDS_PER_CELL_STEP + (exact + other) * SECONDS_PER_SMALL_UNIT * 0.2,
+            )
+        }
         Stage::Extremes => {
             let w: f64 = s
                 .extremes

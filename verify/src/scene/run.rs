@@ -8,7 +8,9 @@ use super::ctx::{emits, Ctx};
 use super::load::{merge_patch, read_json, typed};
 use super::schema::{Scene, Stage};
 use super::validate::validate;
-use super::{beam, claims, extremes, fd, frequency, linearisation, pareto, series, stability};
+use super::{
+    beam, claims, coupling_tips, extremes, fd, frequency, linearisation, pareto, series, stability,
+};
 use crate::atomic::remove_stale_temps;
 use crate::error::{Error, Result};
 use crate::interrupt;
@@ -28,6 +30,7 @@ pub fn stage_checks(stage: Stage) -> &'static [&'static str] {
         Stage::Pareto => pareto::CHECKS,
         Stage::Linearisation => linearisation::CHECKS,
         Stage::Frequency => frequency::CHECKS,
+        Stage::CouplingTips => coupling_tips::CHECKS,
     }
 }
 
@@ -102,6 +105,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             Stage::Pareto => pareto::run(&mut ctx),
             Stage::Linearisation => linearisation::run(&mut ctx),
             Stage::Frequency => frequency::run(&mut ctx),
+            Stage::CouplingTips => coupling_tips::run(&mut ctx),
         };
         // Interrupted inside (or at the end of) the stage: the scene stops
         // here and writes no report, so its previous report stays whole.

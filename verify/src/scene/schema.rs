@@ -72,11 +72,14 @@ pub enum Stage {
     Linearisation,
     /// Frequency response (impedance, tip): exact, FD, model (issue 11).
     Frequency,
+    /// Tip trajectories of both couplings from the model, FD, exact and
+    /// nonlinear PNP engines (issue 13).
+    CouplingTips,
 }
 
 impl Stage {
     /// Every stage, in run order.
-    pub const ALL: [Stage; 9] = [
+    pub const ALL: [Stage; 10] = [
         Stage::Claims,
         Stage::Series,
         Stage::Fd,
@@ -86,6 +89,7 @@ impl Stage {
         Stage::Pareto,
         Stage::Linearisation,
         Stage::Frequency,
+        Stage::CouplingTips,
     ];
 
     /// Stable name (the JSON spelling).
@@ -100,6 +104,7 @@ impl Stage {
             Stage::Pareto => "pareto",
             Stage::Linearisation => "linearisation",
             Stage::Frequency => "frequency",
+            Stage::CouplingTips => "coupling_tips",
         }
     }
 }
@@ -367,6 +372,11 @@ pub enum BeamCase {
         /// Inputs to drive (empty = the scene's input).
         #[serde(default)]
         inputs: Vec<VoltageInput>,
+        /// Sample step \[s\]: when given, t = 0, dt, 2dt, … up to the largest
+        /// of `times` are sampled too (a PRBS needs ≥ 20 samples per bit to
+        /// look like steps); (0, ∞), at most 1e5 samples.
+        #[serde(default)]
+        dt: Option<f64>,
     },
     /// The paper's closed form against Eq (63) at given times.
     ClosedForm {
@@ -613,6 +623,17 @@ pub struct Scene {
     /// `frequency` stage.
     #[serde(default)]
     pub frequency: FrequencyConfig,
+    /// The stress–charge coupling of the bending moment: `{"kind":
+    /// "paper_eq39"}` (default, σ ∝ ∇C⁺ of Eq 39) or `{"kind":
+    /// "charge_eigenstress", "alpha0": …}` (σ = α0ρ; α0 \[Pa·m³/C\] required,
+    /// finite, 0 < |α0| ≤ 1e12 — no default is taken from the literature).
+    /// Used by the `beam` trajectory case and the `fd` physical tips; the
+    /// `coupling_tips` stage needs `charge_eigenstress` (it runs both).
+    #[serde(default)]
+    pub coupling: ipmc3d::exact::Coupling,
+    /// `coupling_tips` stage.
+    #[serde(default)]
+    pub coupling_tips: CouplingTipsConfig,
     /// Tolerances by check name; checks without one are recorded for information.
     #[serde(default)]
     pub checks: BTreeMap<String, Limit>,
@@ -698,6 +719,50 @@ impl Default for LinearisationConfig {
             voltages: ipmc3d::pnp::sweep_voltages(),
             alpha0: None,
             step: LinearisationStep::default(),
+        }
+    }
+}
+
+/// The `coupling_tips` section: tip trajectories of both couplings from the
+/// model, the physical FD, the exact engine and the 1D nonlinear PNP, on one
+/// time grid (`dt` the FD step and the sampling step), for each input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct CouplingTipsConfig {
+    /// Inputs (empty = the paper's sine, chirp and PRBS at 2.3 V).
+    pub inputs: Vec<VoltageInput>,
+    /// End time \[s\] in (0, 100\], a multiple of `dt`.
+    pub t_end: f64,
+    /// Sampling step and FD time step \[s\] (at most 1/20 of a PRBS bit).
+    pub dt: f64,
+    /// FD cells \[nx, ny, nz\] (tanh-graded x toward both electrodes).
+    pub fd_cells: [usize; 3],
+    /// First FD cell at each electrode \[m\] (below the Debye length to resolve the layer).
+    pub fd_first_cell_m: f64,
+    /// Cosine modes in z of the exact engine, 1 ..= 4096 (one mode in y is
+    /// exact for both moments: the U1 y-factor is symmetric about W/2).
+    pub exact_modes_z: usize,
+    /// Fixed-Talbot nodes of the exact engine's time inversion, 8 ..= 64.
+    pub talbot_nodes: usize,
+    /// The exact engine is evaluated at every n-th sample of a chirp (its
+    /// Duhamel integral costs ~10³ inversions per sample), 1 ..= 100.
+    pub chirp_exact_stride: usize,
+    /// Cells of the 1D PNP axis ([`ipmc3d::pnp::sweep_axis`]), 50 ..= 20000.
+    pub pnp_cells: usize,
+}
+
+impl Default for CouplingTipsConfig {
+    fn default() -> Self {
+        CouplingTipsConfig {
+            inputs: Vec::new(),
+            t_end: 6.25,
+            dt: 0.025,
+            fd_cells: [96, 3, 16],
+            fd_first_cell_m: 2e-9,
+            exact_modes_z: 64,
+            talbot_nodes: 24,
+            chirp_exact_stride: 10,
+            pnp_cells: 400,
         }
     }
 }

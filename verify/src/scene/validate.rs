@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use ipmc3d::params::MAX_HARMONICS;
 use ipmc3d::Error as LibError;
 
+mod coupling;
 mod fd;
 mod linearisation;
 mod memory;
@@ -308,6 +309,7 @@ pub fn validate(
     }
     s.params.validate().map_err(|e| under(file, "params.", e))?;
     s.input.validate().map_err(|e| under(file, "", e))?;
+    coupling::validate(file, s)?;
     check_memory(file, s)?;
     if s.validity.expect_invalid && s.validity.reason.trim().is_empty() {
         return Err(err(
@@ -381,7 +383,16 @@ pub fn validate(
                         format!("{t} is out of range: allowed finite and >= 0 s"),
                     ));
                 }
-                if let BeamCase::Trajectory { inputs, .. } = c {
+                if let BeamCase::Trajectory { inputs, dt, .. } = c {
+                    let t_max = times.iter().copied().fold(0.0, f64::max);
+                    if let Some(dt) = *dt {
+                        if !(dt.is_finite() && dt > 0.0 && t_max / dt <= 1e5) {
+                            return Err(err(
+                                &key("dt"),
+                                format!("{dt} is out of range: allowed finite, > 0 s and max(times)/dt <= 1e5"),
+                            ));
+                        }
+                    }
                     for (k, inp) in inputs.iter().enumerate() {
                         inp.validate().map_err(|e| {
                             under(file, &format!("beam.cases[{i}].inputs[{k}]."), e)

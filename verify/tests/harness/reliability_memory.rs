@@ -52,10 +52,11 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // 14 scene files (linearisation, frequency-response and frequency-sheet
+    // 15 scene files (linearisation, frequency-response and frequency-sheet
     // added by issues 11 and 12; gap-decomposition, series-limit and
-    // fd-vs-exact by issues 10 and 11), each full and quick.
-    assert_eq!(n, 28);
+    // fd-vs-exact by issues 10 and 11; coupling-tips by issue 13), each full
+    // and quick.
+    assert_eq!(n, 30);
 }
 
 #[test]

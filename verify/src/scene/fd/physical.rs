@@ -9,6 +9,7 @@ use super::common::{error_maps as fd_error_maps, fd_probes, record_c_plus};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
+use crate::scene::moments::{fd_moments, model_moments};
 use crate::scene::schema::FdElectrode;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
@@ -139,11 +140,9 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             if a > 0.0 {
                 drift = drift.max(q.abs() / a);
             }
-            let m_fd = fd_moment(&model, &grid, &sol.psi[n])?;
-            let m_model: Vec<f64> = zs
-                .iter()
-                .map(|&z| model.moment_separable(z, t))
-                .collect::<ipmc3d::Result<_>>()?;
+            // The scene's coupling (default the paper's Eq 39).
+            let m_fd = fd_moments(p, &grid, &sol.psi[n], s.coupling)?;
+            let m_model = model_moments(&model, s.coupling, &zs, t)?;
             let tip_fd = tip(ctx, &beam, &zs, m_fd, "fd", t);
             let tip_model = tip(ctx, &beam, &zs, m_model, "model", t);
             rows.push(TipRow {
@@ -158,12 +157,12 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         let r = &rows[first..];
         let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
         series.push(LineSeries::new(
-            format!("{name}: FD moment (Eq 51 on ψ_FD)"),
+            format!("{name}: FD moment (Eq 51 on ψ_FD, {})", s.coupling.name()),
             tt.clone(),
             r.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
         ));
         let mut m = LineSeries::new(
-            format!("{name}: model moment (Eq 51)"),
+            format!("{name}: model moment (Eq 51, {})", s.coupling.name()),
             tt,
             r.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect(),
         );

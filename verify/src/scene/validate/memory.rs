@@ -140,6 +140,17 @@ pub fn stage_memory(s: &Scene, stage: Stage) -> (f64, String) {
             16.0 * 24.0 * (s.frequency.fd_cells_x as f64 + 1.0),
             "frequency.fd_cells_x".into(),
         ),
+        Stage::CouplingTips => {
+            // The FD fields at every sample time (ψ, φ), the PNP fields, and
+            // the 1600×900 page of panels (twice the default bitmap).
+            let c = &s.coupling_tips;
+            let samples = ((c.t_end / c.dt).round() as usize).saturating_add(1);
+            let pnp = 16.0 * (c.pnp_cells as f64 + 1.0) * samples as f64;
+            consider(
+                fd_bytes(c.fd_cells, samples, false) + pnp + PLOT_BYTES,
+                "coupling_tips.fd_cells".into(),
+            );
+        }
         Stage::Beam => {}
     }
     let plots = match stage {

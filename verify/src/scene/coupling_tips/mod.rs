@@ -1,0 +1,191 @@
+//! The `coupling_tips` stage (issue 13): tip trajectories for both
+//! stress–charge couplings — the paper's σ ∝ ∇C⁺ (Eq 39) and the charge
+//! eigenstress σ = α0ρ — from the model, the physical FD, the exact engine
+//! and the 1D nonlinear PNP, for each input (the paper's sine, chirp, PRBS).
+//!
+//! What differs between the engines (named in every check's note):
+//! - model ↔ FD: same electrode data (the FD holds the model's trace
+//!   φ_model(±h, y, z, t)); the FD has the charging dynamics and insulating
+//!   side faces the closed form lacks, and its grid error;
+//! - model ↔ exact: the exact electrode data are E = Y·Z of U1 only (no U2
+//!   trace), the exact tip is small-deflection (Eq 59; the tips here are
+//!   ≲ 1e-3 L, so the elastica differs by ~(tip/L)²), and it carries the
+//!   charging dynamics (RC ≈ 0.148 s at Table 1);
+//! - PNP: nonlinear, but 1D — its field is uniform in y and z, so its
+//!   electrodes are uniform (no z-profile): for the paper coupling it has no
+//!   z-gradient term, and its moment comes from the nonlinear asymmetry of
+//!   the layers alone; `linear_1d` (the exact solution with the same uniform
+//!   electrodes) is its linear counterpart.
+//!
+//! Engines: [`engines`]; the plot: [`plot`].
+
+mod engines;
+mod plot;
+
+use super::ctx::Ctx;
+use crate::error::Result;
+use engines::{run_input, InputRun};
+use ipmc3d::exact::Coupling;
+use ipmc3d::signal::VoltageInput;
+
+/// Check names this stage produces.
+pub const CHECKS: &[&str] = &[
+    "coupling_tip_peak_*",
+    "coupling_tip_ratio_*",
+    "coupling_tip_gap_*",
+    "coupling_pnp_linear_ratio_*",
+    "coupling_electrode_profile_ratio_*",
+    "coupling_volts_over_thermal",
+];
+
+/// The paper's three inputs at 2.3 V (table1-physical): sine 0.16 Hz,
+/// chirp 0.05–1 Hz over 6.25 s, PRBS of 0.5 s bits (seed 7).
+pub fn paper_inputs() -> Vec<VoltageInput> {
+    vec![
+        VoltageInput::Sine {
+            amplitude: 2.3,
+            frequency: 0.16,
+            phase: 0.0,
+        },
+        VoltageInput::Chirp {
+            amplitude: 2.3,
+            f0: 0.05,
+            f1: 1.0,
+            duration: 6.25,
+        },
+        VoltageInput::Prbs {
+            amplitude: 2.3,
+            bit_time: 0.5,
+            seed: 7,
+        },
+    ]
+}
+
+/// What each engine is, for the check notes.
+fn engine_note(engine: &str) -> &'static str {
+    match engine {
+        "model" => "closed form, its own electrode trace, elastica (Eq 63 in arc length)",
+        "fd" => "physical FD holding the model's electrode trace, elastica",
+        "exact" => "exact linear solution, E = Y·Z of U1 (no U2 trace), small-deflection tip (Eq 59), Talbot",
+        "pnp" => "1D nonlinear PNP: uniform in y, z — uniform electrodes, no z-profile; tip M L²/(2YI)",
+        _ => "exact linear 1D solution, uniform electrodes (the PNP's linear counterpart)",
+    }
+}
+
+/// Runs the stage.
+pub fn run(ctx: &mut Ctx) -> Result<()> {
+    let s = ctx.scene;
+    // Checked at load: the stage needs the charge-eigenstress α0.
+    let eig = s.coupling;
+    let inputs = if s.coupling_tips.inputs.is_empty() {
+        paper_inputs()
+    } else {
+        s.coupling_tips.inputs.clone()
+    };
+    let vt = ipmc3d::pnp::Pnp1d::new(&s.params, &ipmc3d::pnp::sweep_axis(&s.params, 50)?)?
+        .scales()
+        .thermal_voltage;
+    let vmax = inputs.iter().map(|i| i.peak()).fold(0.0, f64::max);
+    ctx.check(
+        "coupling_volts_over_thermal",
+        vmax / vt,
+        format!("largest |V_I| / (RT/F) over the inputs (RT/F = {vt:.5} V): the linear engines (model, FD, exact) are far outside Eq (12)'s validity above ~2; the PNP is the nonlinear ground truth"),
+    );
+    let mut rows = Vec::new();
+    for input in &inputs {
+        let name = input.kind_name();
+        let r = run_input(ctx, input, eig)?;
+        if let Some((c, at)) = r.fd_c_plus_min {
+            let [nx, ny, nz] = r.fd_cells;
+            ctx.c_plus_min(
+                "fd",
+                c,
+                at,
+                &format!("the physical FD ({name} input) at every node ({nx}×{ny}×{nz} cells) and sample time"),
+            );
+        }
+        emit_checks(ctx, name, &r, eig);
+        plot::draw(ctx, name, input, &r)?;
+        rows.push(serde_json::json!({"input": name, "trajectories": r.trajectories}));
+    }
+    ctx.series("coupling_tips", "tip_trajectories", &rows)
+}
+
+fn emit_checks(ctx: &mut Ctx, input: &str, r: &InputRun, eig: Coupling) {
+    let l = ctx.scene.params.l;
+    let alpha = match eig {
+        Coupling::ChargeEigenstress { alpha0 } => format!(" (α0 = {alpha0:e} Pa·m³/C)"),
+        Coupling::PaperEq39 => String::new(),
+    };
+    for cp in ["paper_eq39", "charge_eigenstress"] {
+        let Some(model) = r.get("model", cp) else {
+            continue;
+        };
+        let (m_peak, m_t) = model.peak();
+        for engine in ["model", "fd", "exact", "pnp", "linear_1d"] {
+            let Some(tr) = r.get(engine, cp) else {
+                continue;
+            };
+            let (peak, tp) = tr.peak();
+            let what = if cp == "paper_eq39" {
+                "paper coupling σ ∝ ∇C⁺ (Eq 39)".to_string()
+            } else {
+                format!("charge eigenstress σ = α0ρ{alpha}")
+            };
+            let range = if engine == "pnp" && peak.abs() > 0.1 * l {
+                format!(" — outside the small-deflection formula's range (|tip| > 0.1 L, L = {l} m): the number measures the moment, not a shape")
+            } else {
+                String::new()
+            };
+            ctx.check(
+                &format!("coupling_tip_peak_{input}_{cp}_{engine}"),
+                peak.abs(),
+                format!("largest |tip| [m] (signed {peak:.4e} at t = {tp} s), {input} input, {what}; {}{range}", engine_note(engine)),
+            );
+            if engine == "model" || engine == "linear_1d" || m_peak == 0.0 {
+                continue;
+            }
+            ctx.check(
+                &format!("coupling_tip_ratio_{input}_{cp}_{engine}"),
+                peak.abs() / m_peak.abs(),
+                format!("peak |tip| {engine} / model ({input}, {cp}; model peak {m_peak:.4e} m at t = {m_t} s); differences: {}", engine_note(engine)),
+            );
+            if engine == "pnp" {
+                continue;
+            }
+            // The engine's samples are a subset of the model's (same dt grid).
+            let gap =
+                tr.t.iter()
+                    .zip(&tr.tip_m)
+                    .filter_map(|(t, v)| {
+                        let k = model.t.iter().position(|mt| (mt - t).abs() < 1e-9)?;
+                        Some((v - model.tip_m[k]).abs())
+                    })
+                    .fold(0.0f64, f64::max);
+            ctx.check(
+                &format!("coupling_tip_gap_{input}_{cp}_{engine}"),
+                gap / m_peak.abs(),
+                format!("max over the samples of |tip_{engine} − tip_model| / peak |tip_model| ({input}, {cp}): charging dynamics (RC ≈ 0.15 s) and {}", engine_note(engine)),
+            );
+        }
+    }
+    let peak = |e: &str| r.get(e, "charge_eigenstress").map(|t| t.peak().0.abs());
+    if let (Some(pnp), Some(lin)) = (peak("pnp"), peak("linear_1d")) {
+        if lin > 0.0 {
+            ctx.check(
+                &format!("coupling_pnp_linear_ratio_{input}"),
+                pnp / lin,
+                format!("peak |tip| nonlinear PNP / its linear counterpart (same 1D geometry, uniform electrodes), charge eigenstress{alpha}, {input} input: the nonlinearity at the scene's voltage (the paper coupling's linear 1D tip is 0 exactly, so no ratio)"),
+            );
+        }
+    }
+    if let (Some(ex), Some(lin)) = (peak("exact"), peak("linear_1d")) {
+        if ex > 0.0 {
+            ctx.check(
+                &format!("coupling_electrode_profile_ratio_{input}"),
+                lin / ex,
+                format!("peak |tip| exact with uniform electrodes (1D) / exact with the model's E = Y·Z profile, charge eigenstress, {input} input: what the PNP's missing electrode profile changes"),
+            );
+        }
+    }
+}
