@@ -7,6 +7,7 @@ mod beam_moment;
 mod beam_reference;
 mod beam_z_form;
 mod corrected;
+mod coupling;
 mod fd_axes;
 mod fd_charging;
 mod fd_diagnostics;

@@ -2,6 +2,7 @@
 //! plots, the `verify` binary and its reliability).
 
 mod claims_ledger;
+mod coupling;
 mod fd_nothing_needed;
 mod frequency;
 mod index_html;
