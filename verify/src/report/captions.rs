@@ -94,6 +94,14 @@ Solid and dashed lines distinguish sources; no markers, as the series are
 long. Agreement shows as overlapping curves; a phase lag as a horizontal
 shift; an amplitude error as a vertical scaling.
 
+- Curves that differ by orders of magnitude are on **separate panels**, each
+  with its own axis (`tip_trajectories.png`: one panel per moment;
+  `coupling_tips_<input>.png`: one per coupling and 3D/1D engines). Inside a
+  panel whose curves' peaks differ by more than 10×, each curve is divided
+  by its peak, and the legend gives the peak in metres.
+- What is undefined (a closed form refused at every time, a tip that is 0
+  exactly) is a **note under the plot**, not a legend entry.
+
 ## Error vs wall time (Pareto)
 
 Every method and setting of a scene on one log–log scatter: x is the wall
@@ -138,7 +146,8 @@ pub fn caption(file: &str) -> (&'static str, &'static str) {
         ("error_map_yz", "error-map-heatmap", "Error map on the y–z slice nearest mid-thickness: log10 |φ_model − φ_FD| over the width and length (same colour rules as the x–z map). Uniform colour means the difference does not depend on y."),
         ("order", "observed-order-of-accuracy-lines-loglog-reference-slopes", "Observed order of accuracy: error against grid spacing h on log–log axes, one line per norm, with grey dashed reference slopes of the declared order. A method at its declared order runs parallel to its reference line; a flat line is a defect that does not shrink with the grid."),
         ("truncation", "truncation-vs-accuracy-lines-loglog", "Truncation vs accuracy: error of the truncated series against the reference, against the number of harmonics N (log–log). A straight line is algebraic convergence (slope = −order); a line that flattens has hit the reference's or round-off's floor."),
-        ("tip_trajectories", "tip-trajectories-lines-linear-axes", "Tip trajectories: tip deflection against time, one line per source (closed form, elastica driven by the model's moment, by the printed moment). Overlapping curves agree; a horizontal shift is a phase lag, a vertical scaling an amplitude error."),
+        ("tip_trajectories", "tip-trajectories-lines-linear-axes", "Tip trajectories: tip deflection against time, one panel per moment (the model's, with the scene's coupling; the printed Eq 52 — they differ by ~10⁴), one line per input; the paper's closed form Eqs 64–72 is a panel only where it is defined, else a note. Overlapping curves agree; a horizontal shift is a phase lag, a vertical scaling an amplitude error."),
+        ("coupling_tips", "tip-trajectories-lines-linear-axes", "Tip trajectories of one input for both couplings (paper Eq 39; charge eigenstress σ = α0ρ): per coupling, the 3D linear engines (model, FD, exact) and the 1D engines (nonlinear PNP, its linear counterpart) on their own panels. The engines' lag behind the model is the charging the closed form lacks; the PNP/linear gap is the nonlinearity at the input's voltage."),
         ("tip_fd_vs_model", "tip-trajectories-lines-linear-axes", "Tip deflection from the physical FD field's moment (solid) and from the model's moment (dashed) against time, for each input. The gap mixes the electrode-profile difference with the double-layer charging the closed form lacks."),
         ("pareto", "error-vs-wall-time-pareto", "Error against wall time: every method and setting on one log–log scatter; the solid line joins each method's Pareto front, faded points are beaten in both time and error by another setting. Lower-left is better."),
         ("stability", "stability-map", "Stability map: the per-step amplification |g| (upper panel, log) and g (lower panel, signed) of each scheme against K·dt. Above |g| = 1 is unstable; L-stable schemes go to 0 as K·dt → ∞, Crank–Nicolson to −1 (ringing)."),

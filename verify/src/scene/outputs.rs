@@ -71,17 +71,12 @@ pub fn stage_files(s: &Scene, stage: Stage) -> Vec<String> {
             "bode_tip_abs.png",
             "bode_tip_phase.png",
         ]),
-        Stage::CouplingTips => {
-            let inputs = if s.coupling_tips.inputs.is_empty() {
-                super::coupling_tips::paper_inputs()
-            } else {
-                s.coupling_tips.inputs.clone()
-            };
-            inputs
-                .iter()
-                .map(|i| format!("coupling_tips_{}.png", i.kind_name()))
-                .collect()
-        }
+        Stage::CouplingTips => s
+            .coupling_tips
+            .inputs_or_paper()
+            .iter()
+            .map(|i| format!("coupling_tips_{}.png", i.kind_name()))
+            .collect(),
     }
 }
 

@@ -751,6 +751,35 @@ pub struct CouplingTipsConfig {
     pub pnp_cells: usize,
 }
 
+impl CouplingTipsConfig {
+    /// The inputs to run: `inputs`, or if empty the paper's three at 2.3 V
+    /// (as scene `table1-physical`): sine 0.16 Hz, chirp 0.05–1 Hz over
+    /// 6.25 s, PRBS of 0.5 s bits (seed 7).
+    pub fn inputs_or_paper(&self) -> Vec<VoltageInput> {
+        if !self.inputs.is_empty() {
+            return self.inputs.clone();
+        }
+        vec![
+            VoltageInput::Sine {
+                amplitude: PAPER_VOLTS,
+                frequency: 0.16,
+                phase: 0.0,
+            },
+            VoltageInput::Chirp {
+                amplitude: PAPER_VOLTS,
+                f0: 0.05,
+                f1: 1.0,
+                duration: 6.25,
+            },
+            VoltageInput::Prbs {
+                amplitude: PAPER_VOLTS,
+                bit_time: 0.5,
+                seed: 7,
+            },
+        ]
+    }
+}
+
 impl Default for CouplingTipsConfig {
     fn default() -> Self {
         CouplingTipsConfig {

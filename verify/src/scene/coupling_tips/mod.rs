@@ -26,7 +26,6 @@ use super::ctx::Ctx;
 use crate::error::Result;
 use engines::{run_input, InputRun};
 use ipmc3d::exact::Coupling;
-use ipmc3d::signal::VoltageInput;
 
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &[
@@ -37,29 +36,6 @@ pub const CHECKS: &[&str] = &[
     "coupling_electrode_profile_ratio_*",
     "coupling_volts_over_thermal",
 ];
-
-/// The paper's three inputs at 2.3 V (table1-physical): sine 0.16 Hz,
-/// chirp 0.05–1 Hz over 6.25 s, PRBS of 0.5 s bits (seed 7).
-pub fn paper_inputs() -> Vec<VoltageInput> {
-    vec![
-        VoltageInput::Sine {
-            amplitude: 2.3,
-            frequency: 0.16,
-            phase: 0.0,
-        },
-        VoltageInput::Chirp {
-            amplitude: 2.3,
-            f0: 0.05,
-            f1: 1.0,
-            duration: 6.25,
-        },
-        VoltageInput::Prbs {
-            amplitude: 2.3,
-            bit_time: 0.5,
-            seed: 7,
-        },
-    ]
-}
 
 /// What each engine is, for the check notes.
 fn engine_note(engine: &str) -> &'static str {
@@ -77,11 +53,7 @@ pub fn run(ctx: &mut Ctx) -> Result<()> {
     let s = ctx.scene;
     // Checked at load: the stage needs the charge-eigenstress α0.
     let eig = s.coupling;
-    let inputs = if s.coupling_tips.inputs.is_empty() {
-        paper_inputs()
-    } else {
-        s.coupling_tips.inputs.clone()
-    };
+    let inputs = s.coupling_tips.inputs_or_paper();
     let vt = ipmc3d::pnp::Pnp1d::new(&s.params, &ipmc3d::pnp::sweep_axis(&s.params, 50)?)?
         .scales()
         .thermal_voltage;

@@ -71,7 +71,8 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
             ),
         );
     }
-    for (i, input) in c.inputs.iter().enumerate() {
+    // The defaults too: the paper's PRBS (0.5 s bits) needs dt ≤ 0.025 s.
+    for (i, input) in c.inputs_or_paper().iter().enumerate() {
         input
             .validate()
             .map_err(|e| super::under(file, &format!("coupling_tips.inputs[{i}]."), e))?;
@@ -79,7 +80,7 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
             if c.dt > bit_time / 20.0 {
                 return err(
                     &key("dt"),
-                    format!("{} is out of range for the PRBS of inputs[{i}] (bit {bit_time} s): allowed <= bit/20 = {} s (20 samples per bit)", c.dt, bit_time / 20.0),
+                    format!("{} is out of range for the PRBS of inputs[{i}] (bit {bit_time} s; the paper's when `inputs` is empty): allowed <= bit/20 = {} s (20 samples per bit)", c.dt, bit_time / 20.0),
                 );
             }
         }
