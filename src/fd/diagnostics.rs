@@ -108,7 +108,7 @@ pub fn fd_moment(params: &Params, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<
 /// use ipmc3d::fd::{diagnostics::fd_moment_charge_eigenstress, Grid};
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, kappa_e: 1.0, ..Params::default() };
-/// let g = Grid::uniform(&p, [4, 2, 2]).unwrap();
+/// let g = Grid::uniform(&p, [4, 3, 3]).unwrap();
 /// // ψ = −x (ρ = κe x): M = α0·W·Σ V_i x_i² = 2·(2·0.125·0.25 + 2·0.25·0.0625) = 0.1875
 /// // (nodes 0, ±0.25, ±0.5 with dual volumes 0.25 and 0.125; W = 1).
 /// let psi = ndarray::Array3::from_shape_fn(g.shape(), |(i, _, _)| -g.x.nodes()[i]);
