@@ -230,6 +230,7 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
     let mut p52 = Vec::new();
     let mut p71 = Vec::new();
     let mut notes = Vec::new();
+    let mut undefined_all: Vec<(Vec<String>, String)> = Vec::new();
     for input in &inputs {
         let name = input.kind_name().to_string();
         let model = Model::new(p, *input, s.model)?;
@@ -294,10 +295,12 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
                 } else {
                     "the elastica refused every sample (see the report's errors)".into()
                 };
-                notes.push(format!(
-                    "{name}, {what}: undefined at all {} samples — {why}",
-                    y.len()
-                ));
+                let text = format!("{what}: undefined at all {} samples — {why}", y.len());
+                // One note for every input refused for the same reason.
+                match undefined_all.iter_mut().find(|(_, t)| *t == text) {
+                    Some((names, _)) => names.push(name.clone()),
+                    None => undefined_all.push((vec![name.clone()], text)),
+                }
                 continue;
             }
             if undefined > 0 {
@@ -332,6 +335,11 @@ fn trajectory(ctx: &mut Ctx, beam: &Beam, times: &[f64], inputs: &[VoltageInput]
             format!("peak |tip deflection| [m] driven by the model's moment ({m_label})"),
         );
     }
+    notes.extend(
+        undefined_all
+            .into_iter()
+            .map(|(names, text)| format!("{}: {text}", names.join(", "))),
+    );
     let mut ps = vec![
         Panel {
             title: format!("shooting (Eq 63), {m_label}"),
