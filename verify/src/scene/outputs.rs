@@ -71,6 +71,12 @@ pub fn stage_files(s: &Scene, stage: Stage) -> Vec<String> {
             "bode_tip_abs.png",
             "bode_tip_phase.png",
         ]),
+        Stage::CouplingTips => s
+            .coupling_tips
+            .inputs_or_paper()
+            .iter()
+            .map(|i| format!("coupling_tips_{}.png", i.kind_name()))
+            .collect(),
     }
 }
 
