@@ -270,6 +270,17 @@ impl Eigen1d {
         match &self.fast {
             None => return false,
             Some(Fast::Dst1(t)) => {
+                // rustdct 0.7.1's `Dst1ConvertToFft` writes the odd extension
+                // into the head of `scratch` but never its two zero entries
+                // (FFT slots 0 and m + 1): it reads whatever the previous
+                // line's FFT left there. That residue (the FFT of the
+                // extension at those slots, ~1e-16 of the data) is fed back
+                // and roughly doubles from line to line, so after a few
+                // hundred lines of one plane the transform overflows (the NaN
+                // of `peer_export --grid 8 384 384`). Zeroing the scratch per
+                // line restores the documented contract (scratch contents do
+                // not matter); DCT-I writes its whole buffer and needs nothing.
+                scratch.clear();
                 scratch.resize(t.get_scratch_len(), 0.0);
                 t.process_dst1_with_scratch(x, scratch);
                 if dir == Direction::Forward {

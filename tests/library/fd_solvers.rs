@@ -172,6 +172,58 @@ fn separable_vs_pcg_agree_physical_box() {
     }
 }
 
+/// Issue 16's NaN (`peer_export --grid 8 384 384`): with a DST-I on *both*
+/// in-plane axes, rustdct 0.7.1 read two stale scratch entries per line, a
+/// residue that grew from line to line of a plane (round trip off by 1e125 on
+/// 3×120×120 cells, inf on 8×384×384). Lengths whose FFT is not a power of two
+/// showed it, so a small grid suffices: y 105 cells (FFT 210), z 120 (FFT 240),
+/// both fast. Seen before the fix: round trip off by 3.4e15; after: round trip
+/// 1.4e-15 (both closures), residual 6.3e-15 (Dirichlet), 6.9e-15 (Neumann).
+#[test]
+fn separable_exact_with_dst_on_both_in_plane_axes() {
+    use ipmc3d::linalg::{transform_yz, Direction, Eigen1d};
+    let p = Mms::unit_params(1.0, 1.0);
+    let g = Grid::uniform(&p, [4, 105, 120]).unwrap();
+    let n = AxisBc::Neumann;
+    for bc in [[AxisBc::Dirichlet; 3], [AxisBc::Dirichlet, n, n]] {
+        let (ey, ez) = (Eigen1d::new(&g.y, bc[1]), Eigen1d::new(&g.z, bc[2]));
+        assert!(
+            ey.is_fast() && ez.is_fast(),
+            "{bc:?}: both axes on the DST/DCT path"
+        );
+        let r = restrict(&noise(g.shape(), 11), bc);
+        let back = transform_yz(
+            &transform_yz(&r, &ey, &ez, Direction::Forward),
+            &ey,
+            &ez,
+            Direction::Inverse,
+        );
+        let trip = (&back - &r).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        println!("{bc:?}: round trip {trip:e}");
+        assert!(trip < 1e-12, "{bc:?}: round trip {trip:e}");
+        let (alpha, beta) = (1.0, 0.01);
+        let (us, _) = Separable::new(&g, bc, alpha, beta)
+            .unwrap()
+            .solve(&r)
+            .unwrap();
+        let a = assemble::assemble(&g, bc, alpha, beta);
+        let w = assemble::volumes(&g, bc);
+        let au = matvec(&a, us.as_slice().unwrap());
+        let b: Vec<f64> = r.iter().zip(&w).map(|(r, w)| r * w).collect();
+        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let res = au
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / bn;
+        println!("{bc:?}: separable residual {res:e}");
+        // A direct solve: rounding only (the other separable tests see ~1e-15).
+        assert!(res < 1e-11, "{bc:?}: separable residual {res:e}");
+    }
+}
+
 /// The PCG path through `integrate` reproduces the separable run's MMS error.
 /// Seen: 2.1320165113e-3 both (relative difference 3e-12); PCG-line took 847
 /// iterations over 21 solves.
