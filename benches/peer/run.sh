@@ -8,7 +8,7 @@
 #   PEER_SKIP_FIPY=1 bash benches/peer/run.sh   # keeps the previous run's FiPy section
 #   PEER_FIPY_LONG=1 bash benches/peer/run.sh   # + the FiPy run that reaches 1e-4 (~6 min more)
 #   PEER_ROUNDS=3                       # interleaved ipmc3d / PETSc rounds
-#   PEER_SCALING_MAX=320                # largest cube edge of the cost-growth sweep (384: NaN, see README)
+#   PEER_SCALING_MAX=384                # largest cube edge of the cost-growth sweep (default 384)
 #   PEER_REUSE=1                        # keep target/peer/data's export and scipy.json if present
 #   PEER_MUMPS_GRADED=1                 # also try MUMPS on the 2.9 M graded matrix (fails at 2000 MB/rank)
 #
@@ -86,7 +86,7 @@ for k in $(seq 1 "$ROUNDS"); do
 done
 
 # Cost growth of the separable stage, the DMDA program, 1 -> 2 thread kernels.
-"$COST" scaling --max-cells "${PEER_SCALING_MAX:-320}" --mem-gib 6 > "$DATA/scaling.json"
+"$COST" scaling --max-cells "${PEER_SCALING_MAX:-384}" --mem-gib 6 > "$DATA/scaling.json"
 "${MPIRUN[@]}" benches/peer/petsc_dmda.py "$DATA/uniform_64x64x64" "$DATA/graded_256x64x181" --json "$DATA/mpi.json"
 "$COST" kernels --rounds 3 > "$DATA/kernels.json"
 LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)

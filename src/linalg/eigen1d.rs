@@ -11,7 +11,10 @@
 //! Neumann   (N nodes):           S_rk = cos(π r k/(N−1)),        λ_k = −(4/Δ²) sin²(π k/(2(N−1)))
 //! ```
 //!
-//! so û = S⁻¹u is one DST-I (resp. DCT-I) of `rustdct`, O(N log N) per line.
+//! so û = S⁻¹u is one DST-I (resp. DCT-I), O(N log N) per line, done as one
+//! complex FFT (rustfft) per *pair* of lines: the FFT of the odd (even)
+//! extension of a real line is purely imaginary (real), so two lines packed as
+//! real and imaginary part separate without post-processing (`pair_transform`).
 //!
 //! # References
 //! - `[Lynch1964]` R. E. Lynch, J. R. Rice, D. H. Thomas, *Direct solution of
@@ -23,7 +26,11 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, SymmetricEigen};
 use ndarray::linalg::general_mat_mul;
 use ndarray::{Array2, ArrayViewMut2};
-use rustdct::{Dct1, DctPlanner, Dst1};
+// rustdct's own `Dst1ConvertToFft` (0.7.1) reads two FFT slots it never
+// writes from the caller's scratch (the line-to-line residue behind issue 16's
+// NaN); the type-1 transforms here are done on its re-exported rustfft.
+use rustdct::num_complex::Complex;
+use rustdct::rustfft::{Fft, FftPlanner};
 
 use super::parity::{split_eigen, Parity};
 use crate::mesh::Axis;
@@ -38,18 +45,24 @@ pub enum Direction {
     Inverse,
 }
 
-#[derive(Clone)]
+/// Which type-1 transform diagonalises a uniform axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Fast {
-    Dst1(Arc<dyn Dst1<f64>>),
-    Dct1(Arc<dyn Dct1<f64>>),
+    /// Dirichlet: sines, DST-I.
+    Dst1,
+    /// Neumann: cosines, DCT-I.
+    Dct1,
 }
 
-impl std::fmt::Debug for Fast {
+/// The complex FFT of the odd (DST-I) or even (DCT-I) extension, length
+/// 2(m + 1) resp. 2(N − 1), through which `pair_transform` transforms two
+/// real lines per FFT.
+#[derive(Clone)]
+struct PairFft(Arc<dyn Fft<f64>>);
+
+impl std::fmt::Debug for PairFft {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Fast::Dst1(_) => write!(f, "Dst1"),
-            Fast::Dct1(_) => write!(f, "Dct1"),
-        }
+        write!(f, "PairFft({})", self.0.len())
     }
 }
 
@@ -63,13 +76,16 @@ pub struct Eigen1d {
     /// S⁻¹ = Sᵀ M (û = S⁻¹ u).
     pub forward: Array2<f64>,
     fast: Option<Fast>,
+    pair: Option<PairFft>,
     parity: Option<Parity>,
 }
 
 /// Below this many cells a uniform axis is transformed by the even/odd half
-/// GEMMs even when a DST/DCT applies: measured on 256×64×181 (y: 64 cells),
-/// the GEMM path took 0.100 s per in-plane transform against 0.110 s with the
-/// DST; the dense cost grows as m², the DST's as m log m, crossing near 100.
+/// GEMMs even when a DST/DCT applies. Measured (CPU time of one solve on one
+/// thread, 256×64×180 graded stage, z on the paired-FFT DST): y = 64 cells
+/// by GEMM 0.067 s, by the paired-FFT DST 0.076 s. The dense cost grows as
+/// m², the FFT's as m log m; the GEMM kernel runs at ~40 GFlop/s on one core,
+/// the FFT well below, so the crossing is near 100 cells.
 const FAST_MIN_CELLS: usize = 100;
 
 fn smooth(mut n: usize) -> bool {
@@ -104,9 +120,10 @@ impl Eigen1d {
     /// the FFT length behind the type-1 transform (2(m+1) resp. 2(N−1)) is
     /// 2·3·5·7-smooth; otherwise GEMMs (batched over all lines of a plane)
     /// with the analytic eigenvectors (uniform) or nalgebra's (graded), on
-    /// half-length vectors when the axis is mirror-symmetric. rustdct's
-    /// DST-I of prime-factor length 362 (z: 181 cells) took 0.173 s per
-    /// in-plane transform of 256×64×181 against 0.101 s by GEMM.
+    /// half-length vectors when the axis is mirror-symmetric. On the
+    /// 256×64×n_z graded stage (CPU time per solve, one thread) n_z = 181
+    /// (FFT length 362 = 2·181, dense) took 0.070 s and n_z = 180 (FFT 360,
+    /// paired-FFT DST) 0.067 s: the fast length saves ~4 % there.
     pub fn new(axis: &Axis, bc: AxisBc) -> Eigen1d {
         let fft_len = 2 * axis.cells();
         if !is_uniform(axis) {
@@ -117,6 +134,7 @@ impl Eigen1d {
             // Exact analytic eigenvectors, applied as even/odd half GEMMs.
             let mut e = Eigen1d::uniform(axis, bc);
             e.fast = None;
+            e.pair = None;
             e.with_parity()
         } else {
             Eigen1d::dense(axis, bc)
@@ -126,7 +144,6 @@ impl Eigen1d {
     fn uniform(axis: &Axis, bc: AxisBc) -> Eigen1d {
         let n = axis.cells();
         let dx = (axis.nodes()[n] - axis.nodes()[0]) / n as f64;
-        let mut planner = DctPlanner::new();
         let (m, values, s, f, fast) = match bc {
             AxisBc::Dirichlet => {
                 let m = n - 1;
@@ -140,7 +157,7 @@ impl Eigen1d {
                 let s = Array2::from_shape_fn((m, m), |(r, k)| arg(r, k).sin());
                 let f =
                     Array2::from_shape_fn((m, m), |(k, r)| 2.0 / (m + 1) as f64 * arg(r, k).sin());
-                (m, vals, s, f, Fast::Dst1(planner.plan_dst1(m)))
+                (m, vals, s, f, Fast::Dst1)
             }
             AxisBc::Neumann => {
                 let nn = n + 1;
@@ -153,15 +170,17 @@ impl Eigen1d {
                 let f = Array2::from_shape_fn((nn, nn), |(k, r)| {
                     2.0 / n as f64 * w(k) * w(r) * arg(r, k).cos()
                 });
-                (nn, vals, s, f, Fast::Dct1(planner.plan_dct1(nn)))
+                (nn, vals, s, f, Fast::Dct1)
             }
         };
         debug_assert_eq!(s.nrows(), m);
+        let pair = PairFft(FftPlanner::new().plan_fft_forward(2 * n));
         Eigen1d {
             values,
             inverse: s,
             forward: f,
             fast: Some(fast),
+            pair: Some(pair),
             parity: None,
         }
     }
@@ -207,6 +226,7 @@ impl Eigen1d {
             inverse,
             forward,
             fast: None,
+            pair: None,
             parity: None,
         };
         e.with_parity()
@@ -221,6 +241,7 @@ impl Eigen1d {
                 inverse,
                 forward,
                 fast: None,
+                pair: None,
                 parity: Some(parity),
             },
             None => self,
@@ -239,15 +260,8 @@ impl Eigen1d {
     /// q ← T q for the transform T of direction `dir` — per line by DST/DCT,
     /// or as GEMMs over all n lines at once (half-size when parity applies).
     pub(crate) fn apply_axis0(&self, dir: Direction, mut q: ArrayViewMut2<f64>) {
-        if self.fast.is_some() {
-            let mut t = q.t().as_standard_layout().into_owned();
-            let mut scratch = Vec::new();
-            for mut row in t.rows_mut() {
-                if let Some(sl) = row.as_slice_mut() {
-                    self.line(dir, sl, &mut scratch);
-                }
-            }
-            q.assign(&t.t());
+        if let (Some(fast), Some(pair)) = (&self.fast, &self.pair) {
+            pair_transform(*fast, &pair.0, dir, q);
             return;
         }
         if let Some(par) = &self.parity {
@@ -263,49 +277,6 @@ impl Eigen1d {
         self.fast.is_some()
     }
 
-    /// Transforms one contiguous line in place (fast path only; returns false
-    /// when this axis has no fast path). `scratch` must be long enough.
-    pub(crate) fn line(&self, dir: Direction, x: &mut [f64], scratch: &mut Vec<f64>) -> bool {
-        let n = x.len();
-        match &self.fast {
-            None => return false,
-            Some(Fast::Dst1(t)) => {
-                // rustdct 0.7.1's `Dst1ConvertToFft` writes the odd extension
-                // into the head of `scratch` but never its two zero entries
-                // (FFT slots 0 and m + 1): it reads whatever the previous
-                // line's FFT left there. That residue (the FFT of the
-                // extension at those slots, ~1e-16 of the data) is fed back
-                // and roughly doubles from line to line, so after a few
-                // hundred lines of one plane the transform overflows (the NaN
-                // of `peer_export --grid 8 384 384`). Zeroing the scratch per
-                // line restores the documented contract (scratch contents do
-                // not matter); DCT-I writes its whole buffer and needs nothing.
-                scratch.clear();
-                scratch.resize(t.get_scratch_len(), 0.0);
-                t.process_dst1_with_scratch(x, scratch);
-                if dir == Direction::Forward {
-                    let c = 2.0 / (n + 1) as f64;
-                    x.iter_mut().for_each(|v| *v *= c);
-                }
-            }
-            Some(Fast::Dct1(t)) => {
-                scratch.resize(t.get_scratch_len(), 0.0);
-                if dir == Direction::Inverse {
-                    x[0] *= 2.0;
-                    x[n - 1] *= 2.0;
-                }
-                t.process_dct1_with_scratch(x, scratch);
-                if dir == Direction::Forward {
-                    let c = 2.0 / (n - 1) as f64;
-                    x.iter_mut().for_each(|v| *v *= c);
-                    x[0] *= 0.5;
-                    x[n - 1] *= 0.5;
-                }
-            }
-        }
-        true
-    }
-
     /// The dense matrix of direction `dir`.
     pub fn matrix(&self, dir: Direction) -> &Array2<f64> {
         match dir {
@@ -313,6 +284,111 @@ impl Eigen1d {
             Direction::Inverse => &self.inverse,
         }
     }
+}
+
+/// DST-I / DCT-I of every column of `q` (m × n, any strides), two columns
+/// per complex FFT, all pairs of `q` in one batched FFT call.
+///
+/// The type-1 transforms are FFTs of the extension y of a line x, odd for
+/// the DST-I (y = \[0, x, 0, −x reversed\], length L = 2(m + 1)) and even
+/// for the DCT-I (y = \[x, x(N−2..1) reversed\], L = 2(N − 1)). The FFT of
+/// a real odd sequence is imaginary, Y_k = −2i Σ_n x_n sin(π(n+1)k/(m+1)),
+/// and that of a real even one real, Y_k = 2(DCT-I x)_k. So the FFT of
+/// z = y_a + i·y_b for two lines a, b separates without post-processing:
+///
+/// ```text
+/// DST-I:  X_a,j = −Im Z_{j+1} / 2,   X_b,j = Re Z_{j+1} / 2
+/// DCT-I:  X_a,k =  Re Z_k / 2,       X_b,k = Im Z_k / 2
+/// ```
+///
+/// half the FFTs of one per line, and none of rustdct's per-line
+/// copy-in/copy-out. The direction's normalisation is that of
+/// the analytic S and S⁻¹ of [`Eigen1d::new`] (S⁻¹ = (2/L)·(the type-1 transform), with the DCT-I's
+/// end weights).
+fn pair_transform(fast: Fast, fft: &Arc<dyn Fft<f64>>, dir: Direction, mut q: ArrayViewMut2<f64>) {
+    let (m, n) = q.dim();
+    if m < 2 || n == 0 {
+        // Fast axes have at least FAST_MIN_CELLS cells; nothing to do for
+        // an empty batch.
+        debug_assert!(n == 0, "pair_transform: {m} nodes per line");
+        return;
+    }
+    let len = fft.len();
+    let dst = fast == Fast::Dst1;
+    // Lines as contiguous rows (a copy unless q's columns are contiguous).
+    let lines = q.t().as_standard_layout().into_owned();
+    let zero = Complex::new(0.0, 0.0);
+    let mut buf = vec![zero; n.div_ceil(2) * len];
+    for (p, chunk) in buf.chunks_exact_mut(len).enumerate() {
+        let a = lines.row(2 * p);
+        let b = (2 * p + 1 < n).then(|| lines.row(2 * p + 1));
+        let a = a.as_slice().expect("standard layout");
+        let b = b.as_ref().map(|b| b.as_slice().expect("standard layout"));
+        let z = |r: usize| Complex::new(a[r], b.map_or(0.0, |b| b[r]));
+        if dst {
+            // y = [0, x, 0, −x reversed].
+            for r in 0..m {
+                let v = z(r);
+                chunk[r + 1] = v;
+                chunk[len - 1 - r] = -v;
+            }
+        } else {
+            // y = [x, x(N−2..1) reversed]; the inverse DCT-I counts the end
+            // samples twice (S = the cosines, the transform halves them).
+            for (r, c) in chunk[..m].iter_mut().enumerate() {
+                *c = z(r);
+            }
+            for r in 1..m - 1 {
+                chunk[len - r] = chunk[r];
+            }
+            if dir == Direction::Inverse {
+                chunk[0] *= 2.0;
+                chunk[m - 1] *= 2.0;
+            }
+        }
+    }
+    let mut scratch = vec![zero; fft.get_inplace_scratch_len()];
+    fft.process_with_scratch(&mut buf, &mut scratch);
+    let scale = 0.5
+        * match (dir, dst) {
+            (Direction::Inverse, _) => 1.0,
+            (Direction::Forward, true) => 2.0 / (m + 1) as f64,
+            (Direction::Forward, false) => 2.0 / (m - 1) as f64,
+        };
+    let mut out = Array2::<f64>::zeros((n, m));
+    for (p, chunk) in buf.chunks_exact(len).enumerate() {
+        let (mut head, mut tail) = out
+            .view_mut()
+            .split_at(ndarray::Axis(0), (2 * p + 1).min(n));
+        let mut a = head.row_mut(2 * p);
+        if dst {
+            for (o, z) in a.iter_mut().zip(&chunk[1..=m]) {
+                *o = -z.im * scale;
+            }
+        } else {
+            for (o, z) in a.iter_mut().zip(&chunk[..m]) {
+                *o = z.re * scale;
+            }
+        }
+        if 2 * p + 1 < n {
+            let mut b = tail.row_mut(0);
+            if dst {
+                for (o, z) in b.iter_mut().zip(&chunk[1..=m]) {
+                    *o = z.re * scale;
+                }
+            } else {
+                for (o, z) in b.iter_mut().zip(&chunk[..m]) {
+                    *o = z.im * scale;
+                }
+            }
+        }
+    }
+    if !dst && dir == Direction::Forward {
+        // Forward DCT-I: the end modes carry half weight (the w(k) of S⁻¹).
+        out.column_mut(0).mapv_inplace(|v| 0.5 * v);
+        out.column_mut(m - 1).mapv_inplace(|v| 0.5 * v);
+    }
+    q.assign(&out.t());
 }
 
 #[cfg(test)]
@@ -365,14 +441,16 @@ mod tests {
             assert!(fast.is_fast(), "{bc:?}");
             let dense = Eigen1d::dense(&a, bc);
             let m = fast.values.len();
-            let x: Vec<f64> = (0..m).map(|i| ((i * 7 + 3) % 5) as f64 - 2.0).collect();
-            let mut scratch = vec![];
-            for dir in [Direction::Forward, Direction::Inverse] {
-                let mut y = x.clone();
-                assert!(fast.line(dir, &mut y, &mut scratch));
-                let want = fast.matrix(dir).dot(&ndarray::Array1::from(x.clone()));
-                for (a, b) in y.iter().zip(want.iter()) {
-                    assert!((a - b).abs() < 1e-12, "{bc:?} {dir:?}: {a} vs {b}");
+            // 1, 2 and 7 lines (an unpaired last line), as rows of p.
+            for lines in [1, 2, 7] {
+                let p = Array2::from_shape_fn((lines, m), |(i, j)| {
+                    ((i * 5 + j * 7 + 3) % 11) as f64 - 5.0
+                });
+                for dir in [Direction::Forward, Direction::Inverse] {
+                    let got = fast.right_apply(dir, p.view());
+                    let want = p.dot(&fast.matrix(dir).t());
+                    let d = (&got - &want).iter().fold(0.0f64, |x, v| x.max(v.abs()));
+                    assert!(d < 1e-12, "{bc:?} {dir:?} {lines} lines: {d}");
                 }
             }
             let id = fast.forward.dot(&fast.inverse);

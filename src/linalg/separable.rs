@@ -166,18 +166,21 @@ impl Separable {
     /// substitution u_r = d′_r − c′_r u_{r+1}.
     fn sweep(&self, mut f: ArrayViewMut2<f64>, cp: ArrayView2<f64>, pinv: ArrayView2<f64>) {
         let mx = f.nrows();
-        let mut prev = vec![0.0; f.ncols()];
-        for r in 0..mx {
-            let sub = if r > 0 { self.sub[r] } else { 0.0 };
+        if mx == 0 {
+            return;
+        }
+        // Row 0 without the branch in the inner loop (same arithmetic).
+        Zip::from(f.row_mut(0))
+            .and(pinv.row(0))
+            .for_each(|c, &piv| *c *= piv);
+        let mut prev = f.row(0).to_vec();
+        for r in 1..mx {
+            let sub = self.sub[r];
             Zip::from(f.row_mut(r))
                 .and(&mut prev)
                 .and(pinv.row(r))
                 .for_each(|c, pv, &piv| {
-                    *c = if r > 0 {
-                        (*c - sub * *pv) * piv
-                    } else {
-                        *c * piv
-                    };
+                    *c = (*c - sub * *pv) * piv;
                     *pv = *c;
                 });
         }
