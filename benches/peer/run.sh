@@ -95,7 +95,7 @@ LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)
   ${PEER_SKIP_FIPY:+--no-fipy} --fipy "$DATA/fipy.json" --previous "$OUT/results.json" \
   --petsc-rounds "${PETSC_ROUNDS[@]}" --ipmc3d-rounds "${IPMC_ROUNDS[@]}" \
   --scaling "$DATA/scaling.json" --mpi "$DATA/mpi.json" --kernels "$DATA/kernels.json" \
-  --nproc "$(nproc)" --lscpu "$(lscpu | head -n 15)" --date "$(date -u +%Y-%m-%dT%H:%MZ)" \
+  --nproc "$(nproc --all)" --lscpu "$(lscpu | head -n 15)" --date "$(date -u +%Y-%m-%dT%H:%MZ)" \
   --load "start $LOAD_START / end $LOAD_END" --commit "$(git rev-parse --short HEAD)" \
   --out "$OUT"
 /usr/bin/python3 benches/peer/petsc_report.py plot "$OUT/results.json" "$OUT/scaling.png"
