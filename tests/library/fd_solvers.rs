@@ -49,6 +49,34 @@ fn matvec(a: &sprs::CsMat<f64>, x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The separable solution of (αI − βL)u = r and its relative residual
+/// ‖A u − W r‖/‖W r‖ in the `sprs`-assembled system (W the node volumes).
+fn separable_residual(
+    g: &Grid,
+    bc: [AxisBc; 3],
+    alpha: f64,
+    beta: f64,
+    r: &Array3<f64>,
+) -> (Array3<f64>, f64) {
+    let (us, _) = Separable::new(g, bc, alpha, beta)
+        .unwrap()
+        .solve(r)
+        .unwrap();
+    let a = assemble::assemble(g, bc, alpha, beta);
+    let w = assemble::volumes(g, bc);
+    let au = matvec(&a, us.as_slice().unwrap());
+    let b: Vec<f64> = r.iter().zip(&w).map(|(r, w)| r * w).collect();
+    let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let res = au
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / bn;
+    (us, res)
+}
+
 /// Seen: max relative difference 3.2e-16 (Neumann, all nodes) and 2.4e-16
 /// (Dirichlet stage operator): rounding only.
 #[test]
@@ -112,21 +140,8 @@ fn separable_vs_pcg_agree_physical_box() {
     let cases = [("stage", 1.0 + th * k, th * p.d), ("poisson", 0.0, 1.0)];
     let r = restrict(&noise(g.shape(), 7), bc);
     for (name, alpha, beta) in cases {
-        let sep = Separable::new(&g, bc, alpha, beta).unwrap();
-        let (us, _) = sep.solve(&r).unwrap();
         // The direct solution is exact: residual of the assembled system.
-        let a = assemble::assemble(&g, bc, alpha, beta);
-        let w = assemble::volumes(&g, bc);
-        let au = matvec(&a, us.as_slice().unwrap());
-        let b: Vec<f64> = r.iter().zip(&w).map(|(r, w)| r * w).collect();
-        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let res = au
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x - y).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / bn;
+        let (us, res) = separable_residual(&g, bc, alpha, beta, &r);
         println!("{name}: separable residual {res:e}");
         assert!(res < 1e-11, "{name}: separable residual {res:e}");
         let mut iters = vec![];
@@ -202,22 +217,7 @@ fn separable_exact_with_dst_on_both_in_plane_axes() {
         println!("{bc:?}: round trip {trip:e}");
         assert!(trip < 1e-12, "{bc:?}: round trip {trip:e}");
         let (alpha, beta) = (1.0, 0.01);
-        let (us, _) = Separable::new(&g, bc, alpha, beta)
-            .unwrap()
-            .solve(&r)
-            .unwrap();
-        let a = assemble::assemble(&g, bc, alpha, beta);
-        let w = assemble::volumes(&g, bc);
-        let au = matvec(&a, us.as_slice().unwrap());
-        let b: Vec<f64> = r.iter().zip(&w).map(|(r, w)| r * w).collect();
-        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let res = au
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x - y).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / bn;
+        let (_, res) = separable_residual(&g, bc, alpha, beta, &r);
         println!("{bc:?}: separable residual {res:e}");
         // A direct solve: rounding only (the other separable tests see ~1e-15).
         assert!(res < 1e-11, "{bc:?}: separable residual {res:e}");
