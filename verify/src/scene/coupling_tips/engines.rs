@@ -5,7 +5,7 @@
 //! | `model` | closed form (scene's readings) | its own U1 + U2 trace | M(z) at 33 points → elastica |
 //! | `fd` | physical FD family, tanh-graded x | the model's trace φ_model(±h, y, z, t) | M(z_k) at the FD's z nodes → elastica |
 //! | `exact` | exact linear blocking-electrode solution | E = Y·Z of U1 (no U2 trace) | small-deflection tip, Eq (59), Talbot |
-//! | `pnp` | 1D nonlinear PNP (uniform in y, z) | uniform ±V_I/2 (no z-profile) | uniform M → M L²/(2YI) |
+//! | `pnp` | 1D nonlinear PNP (uniform in y, z) | uniform ±V_I/2 (no z-profile) | uniform M → the exact circular arc of Eq (63), κ = M/(YI) |
 //! | `linear_1d` | exact solution, uniform electrodes, 1 mode | uniform ±V_I/2 | small-deflection tip |
 //!
 //! `linear_1d` is the PNP's linear counterpart (same electrode data, same
@@ -17,6 +17,7 @@ use serde::Serialize;
 use super::super::ctx::Ctx;
 use super::super::moments::{elastica_tip, fd_moments, model_moments};
 use crate::error::Result;
+use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
 use ipmc3d::fd::{
@@ -24,7 +25,7 @@ use ipmc3d::fd::{
     Stretch,
 };
 use ipmc3d::model::potential::Model;
-use ipmc3d::pnp::{sweep_axis, tip_small_deflection, Pnp1d, StepOptions};
+use ipmc3d::pnp::{sweep_axis, Pnp1d, StepOptions};
 use ipmc3d::signal::VoltageInput;
 
 /// Model samples along z for the elastica (the FD uses its own z nodes).
@@ -70,6 +71,8 @@ pub(super) struct InputRun {
     pub fd_c_plus_min: Option<(f64, [f64; 4])>,
     /// FD cells, for the descriptions.
     pub fd_cells: [usize; 3],
+    /// Largest |κL| = |M|L/(YI) of the PNP's uniform moment, per coupling name.
+    pub pnp_kappa_l_max: Vec<(&'static str, f64)>,
 }
 
 impl InputRun {
@@ -225,18 +228,27 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         Coupling::ChargeEigenstress { alpha0 } => alpha0,
         Coupling::PaperEq39 => 0.0,
     };
+    // A moment uniform along z bends the strip into a circular arc of
+    // curvature κ = M/(YI): Eq (63) solved exactly for any κL, so the tip
+    // stays a shape even where the small-deflection M L²/(2YI) would exceed L.
+    let mut pnp_kappa_l_max = Vec::new();
     for cp in couplings {
-        let tips = run
+        let moments = run
             .fields
             .iter()
-            .map(|f| {
-                let m = match cp {
-                    Coupling::PaperEq39 => pnp.moment_eq39(f, p)?,
-                    Coupling::ChargeEigenstress { .. } => pnp.moment_eigenstress(f, alpha0)?,
-                };
-                tip_small_deflection(p, m)
+            .map(|f| match cp {
+                Coupling::PaperEq39 => pnp.moment_eq39(f, p),
+                Coupling::ChargeEigenstress { .. } => pnp.moment_eigenstress(f, alpha0),
             })
             .collect::<ipmc3d::Result<Vec<f64>>>()?;
+        let tips = moments
+            .iter()
+            .map(|m| circular_arc_tip(m / beam.yi, beam.length).0)
+            .collect();
+        let kl = moments
+            .iter()
+            .fold(0.0f64, |a, m| a.max((m / beam.yi * beam.length).abs()));
+        pnp_kappa_l_max.push((cp.name(), kl));
         out.push(Trajectory {
             engine: "pnp",
             coupling: cp.name(),
@@ -248,5 +260,6 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         trajectories: out,
         fd_c_plus_min: c_min,
         fd_cells: c.fd_cells,
+        pnp_kappa_l_max,
     })
 }

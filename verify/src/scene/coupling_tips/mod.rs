@@ -43,7 +43,7 @@ fn engine_note(engine: &str) -> &'static str {
         "model" => "closed form, its own electrode trace, elastica (Eq 63 in arc length)",
         "fd" => "physical FD holding the model's electrode trace, elastica",
         "exact" => "exact linear solution, E = Y·Z of U1 (no U2 trace), small-deflection tip (Eq 59), Talbot",
-        "pnp" => "1D nonlinear PNP: uniform in y, z — uniform electrodes, no z-profile; tip M L²/(2YI)",
+        "pnp" => "1D nonlinear PNP: uniform in y, z — uniform electrodes, no z-profile; uniform moment → exact circular arc (κ = M/(YI))",
         _ => "exact linear 1D solution, uniform electrodes (the PNP's linear counterpart)",
     }
 }
@@ -104,8 +104,13 @@ fn emit_checks(ctx: &mut Ctx, input: &str, r: &InputRun, eig: Coupling) {
             } else {
                 format!("charge eigenstress σ = α0ρ{alpha}")
             };
-            let range = if engine == "pnp" && peak.abs() > 0.1 * l {
-                format!(" — outside the small-deflection formula's range (|tip| > 0.1 L, L = {l} m): the number measures the moment, not a shape")
+            let kl = r
+                .pnp_kappa_l_max
+                .iter()
+                .find(|(c, _)| *c == cp)
+                .map_or(0.0, |(_, k)| *k);
+            let range = if engine == "pnp" && kl > 1.0 {
+                format!(" — the moment curls the strip: max κL = {kl:.3} rad (L = {l} m), far beyond any IPMC's range and beyond the small-deflection limit (κL ≪ 1); the arc's tip is ≤ 2/κ")
             } else {
                 String::new()
             };

@@ -104,12 +104,10 @@ pub(super) fn draw(ctx: &mut Ctx, name: &str, input: &VoltageInput, r: &InputRun
             &mut notes,
         ));
     }
-    if let Some(t) = r.get("pnp", "paper_eq39") {
-        let pk = t.peak().0;
-        if pk.abs() > 0.1 * s.params.l {
+    if let Some((_, kl)) = r.pnp_kappa_l_max.iter().find(|(c, _)| *c == "paper_eq39") {
+        if *kl > 1.0 {
             notes.push(format!(
-                "paper_eq39, PNP: the small-deflection tip M L²/(2YI) reaches {pk:.3} m > 0.1 L (L = {} m): the r_M term weighs C⁺ at the electrodes, h·(C⁺(h) + C⁺(−h) − 2C⁻), which the nonlinear accumulation layer makes large and even in V",
-                s.params.l
+                "paper_eq39, PNP: the uniform moment curls the strip (max κL = {kl:.1} rad; tip = the circular arc's, ≤ 2/κ): the r_M term weighs C⁺ at the electrodes, h·(C⁺(h) + C⁺(−h) − 2C⁻), which the nonlinear accumulation layer makes large and even in V"
             ));
         }
     }
