@@ -9,10 +9,11 @@ use serde::{Deserialize, Serialize};
 
 use super::axis::{Axis, Scale};
 use super::canvas::{
-    font, layout, no_data, plot_error, render, series_color, LegendSample, Marker, LEGEND_PX,
+    font, layout, no_data, plot_error, render, series_color, DrawResult, LegendSample, Marker,
+    LEGEND_PX,
 };
 use super::frame::{
-    cap_notes, frame, from_plot, in_frame, legend, place_legend, polyline, runs, skip_reason,
+    cap_notes, frame, from_plot, in_frame, legend, place_legend, polyline, runs, skip_reason, Chart,
 };
 use crate::error::Result;
 
@@ -178,37 +179,53 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
             draw_slope(&mut chart, spec, &x, &y, r)?;
         }
         for (i, (s, rs)) in spec.series.iter().zip(&all_runs).enumerate() {
-            let color = series_color(i);
-            let marker = s.markers.then(|| Marker::nth(i));
-            let style = color.stroke_width(2);
-            for run in rs {
-                polyline(&mut chart, run, style, s.dashed.then_some((10.0, 6.0)))?;
-                if let Some(m) = marker {
-                    chart.draw_series(
-                        run.iter()
-                            .filter(|p| in_frame(p, &x, &y))
-                            .map(|p| m.at(*p, 5, color)),
-                    )?;
-                }
-            }
-            let (dashed, name) = (s.dashed, s.name.clone());
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                .label(if rs.is_empty() {
-                    format!("{name} (no data)")
-                } else {
-                    name
-                })
-                .legend(move |at| LegendSample {
-                    at,
-                    color,
-                    dashed,
-                    marker,
-                });
+            let label = if rs.is_empty() {
+                format!("{} (no data)", s.name)
+            } else {
+                s.name.clone()
+            };
+            draw_line_series(&mut chart, i, s, rs, (&x, &y), 5, label)?;
         }
         legend(&mut chart, pos)?;
         Ok(())
     })
+}
+
+/// Draws series `i` of a chart — its runs (dashed if asked), a marker of
+/// `marker_px` on every visible point if asked — and its legend entry `label`.
+pub(super) fn draw_line_series(
+    chart: &mut Chart,
+    i: usize,
+    s: &LineSeries,
+    rs: &[Vec<(f64, f64)>],
+    (x, y): (&Axis, &Axis),
+    marker_px: i32,
+    label: String,
+) -> DrawResult {
+    let color = series_color(i);
+    let marker = s.markers.then(|| Marker::nth(i));
+    let style = color.stroke_width(2);
+    for run in rs {
+        polyline(chart, run, style, s.dashed.then_some((10.0, 6.0)))?;
+        if let Some(m) = marker {
+            chart.draw_series(
+                run.iter()
+                    .filter(|p| in_frame(p, x, y))
+                    .map(|p| m.at(*p, marker_px, color)),
+            )?;
+        }
+    }
+    let dashed = s.dashed;
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+        .label(label)
+        .legend(move |at| LegendSample {
+            at,
+            color,
+            dashed,
+            marker,
+        });
+    Ok(())
 }
 
 /// Draws one dashed grey reference slope, tagged "order p" near the right

@@ -9,11 +9,9 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::axis::{Axis, Scale};
-use super::canvas::{
-    font, layout, plot_error, render, series_color, DrawResult, LegendSample, Marker, Page, DESC_PX,
-};
-use super::frame::{cap_notes, frame, in_frame, legend, place_legend, polyline, runs};
-use super::lines::LineSeries;
+use super::canvas::{font, layout, plot_error, render, DrawResult, Page, DESC_PX};
+use super::frame::{cap_notes, frame, legend, place_legend, runs};
+use super::lines::{draw_line_series, LineSeries};
 use crate::error::Result;
 
 /// One panel: its own title, y description and lines (linear axes).
@@ -164,33 +162,7 @@ fn draw_panel(
     );
     let mut chart = frame(&rest, &x, &y, x_label, &p.y_label)?;
     for (i, (s, rs)) in p.series.iter().zip(pr).enumerate() {
-        let color = series_color(i);
-        let marker = s.markers.then(|| Marker::nth(i));
-        for run in rs {
-            polyline(
-                &mut chart,
-                run,
-                color.stroke_width(2),
-                s.dashed.then_some((10.0, 6.0)),
-            )?;
-            if let Some(m) = marker {
-                chart.draw_series(
-                    run.iter()
-                        .filter(|q| in_frame(q, &x, &y))
-                        .map(|q| m.at(*q, 4, color)),
-                )?;
-            }
-        }
-        let dashed = s.dashed;
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label(s.name.clone())
-            .legend(move |at| LegendSample {
-                at,
-                color,
-                dashed,
-                marker,
-            });
+        draw_line_series(&mut chart, i, s, rs, (&x, &y), 4, s.name.clone())?;
     }
     legend(&mut chart, pos)?;
     Ok(())
