@@ -162,6 +162,26 @@ fn solve_1d(
     Ok(u)
 }
 
+/// The node count of `xs`, an axis that must span the thickness \[−h, h\] of
+/// `p` with ≥ 3 nodes (both 1D physical operators below are built on it).
+fn check_thickness_axis(xs: &[f64], p: &Params) -> Result<usize> {
+    let n = xs.len();
+    let eps = 1e-9 * p.h;
+    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
+        return Err(Error::invalid(
+            "axis",
+            format!(
+                "{} nodes on [{:e}, {:e}]",
+                n,
+                xs.first().unwrap_or(&f64::NAN),
+                xs.last().unwrap_or(&f64::NAN)
+            ),
+            "≥ 3 nodes spanning [−h, h] of the parameters",
+        ));
+    }
+    Ok(n)
+}
+
 /// The discrete frequency response of the 1D physical family on `axis`
 /// (nodes on \[−h, h\] of `p`) at Laplace variable `s` (Re s ≥ 0, s ≠ 0).
 ///
@@ -182,15 +202,7 @@ fn solve_1d(
 pub fn physical_1d_response(axis: &Axis, p: &Params, s: C64) -> Result<Response1d> {
     let dv = p.derived()?;
     let xs = axis.nodes();
-    let n = xs.len();
-    let eps = 1e-9 * p.h;
-    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
-        return Err(Error::invalid(
-            "axis",
-            format!("{} nodes on [{:e}, {:e}]", n, xs[0], xs[n - 1]),
-            "≥ 3 nodes spanning [−h, h] of the parameters",
-        ));
-    }
+    let n = check_thickness_axis(xs, p)?;
     if !(s.re.is_finite() && s.im.is_finite() && s.re >= 0.0 && s.norm() > 0.0) {
         return Err(Error::invalid("s", s, "finite, Re s ≥ 0, s ≠ 0"));
     }
@@ -268,15 +280,7 @@ pub struct ChargingPole {
 pub fn slowest_pole_1d(axis: &Axis, p: &Params) -> Result<ChargingPole> {
     let dv = p.derived()?;
     let xs = axis.nodes();
-    let n = xs.len();
-    let eps = 1e-9 * p.h;
-    if n < 3 || (xs[0] + p.h).abs() > eps || (xs[n - 1] - p.h).abs() > eps {
-        return Err(Error::invalid(
-            "axis",
-            format!("{} nodes on [{:e}, {:e}]", n, xs[0], xs[n - 1]),
-            "≥ 3 nodes spanning [−h, h] of the parameters",
-        ));
-    }
+    check_thickness_axis(xs, p)?;
     let ah = dv.a * p.h;
     let tau_rc = ah / ah.tanh() / dv.k;
     let sigma = -1.0 / tau_rc;

@@ -4,6 +4,11 @@
 
 use crate::series_common::*;
 
+/// The model of `p` driven by `input` under the corrected preset.
+fn corrected_model(p: &Params, input: VoltageInput) -> Model {
+    Model::new(p, input, ModelOptions::corrected()).unwrap()
+}
+
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
@@ -39,12 +44,7 @@ fn corrected_moment_matches_eq51_quadrature() {
         ..base.clone()
     };
     for p in [base, forced] {
-        let m = Model::new(
-            &p,
-            VoltageInput::Constant { value: 2.3 },
-            ModelOptions::corrected(),
-        )
-        .unwrap();
+        let m = corrected_model(&p, VoltageInput::Constant { value: 2.3 });
         let pm = PrintedMoment::new(&p, m.derived(), Eq53Reading::Corrected);
         let mut worst: f64 = 0.0;
         for z in [0.0, 0.3 * p.l, 0.95 * p.l] {
@@ -77,12 +77,7 @@ fn corrected_moment_matches_eq51_quadrature() {
 #[test]
 fn corrected_moment_restores_the_dropped_term() {
     let p = Params::default();
-    let m = Model::new(
-        &p,
-        VoltageInput::Constant { value: 2.3 },
-        ModelOptions::corrected(),
-    )
-    .unwrap();
+    let m = corrected_model(&p, VoltageInput::Constant { value: 2.3 });
     let z = 0.5 * p.l;
     let exact = m.moment_separable(z, 0.0).unwrap();
     let with_h = PrintedMoment::new(&p, m.derived(), Eq53Reading::WithH)
@@ -211,7 +206,7 @@ fn corrected_model_against_exact_engine() {
     };
     let v = 2.3;
     let step = VoltageInput::Step { value: v, t0: 0.0 };
-    let model = Model::new(&p, step, ModelOptions::corrected()).unwrap();
+    let model = corrected_model(&p, step);
     let prof = ElectrodeProfile::Model {
         reading: ZFactorReading::CornerConsistent,
         volts: v,
@@ -293,7 +288,7 @@ fn charge_eigenstress_moment_model_exact_quadrature() {
     };
     let v = 2.3;
     let step = VoltageInput::Step { value: v, t0: 0.0 };
-    let model = Model::new(&p, step, ModelOptions::corrected()).unwrap();
+    let model = corrected_model(&p, step);
     let z = 0.5 * p.l;
     let m = model.moment_charge_eigenstress(z, 20.0, 1.0).unwrap();
     // quadrature of x·ρ over the section, graded on the Debye layer
@@ -343,12 +338,7 @@ fn corrected_tips_at_2v3_both_couplings() {
         harmonics: 1,
         ..Params::default()
     };
-    let model = Model::new(
-        &p,
-        VoltageInput::Constant { value: 2.3 },
-        ModelOptions::corrected(),
-    )
-    .unwrap();
+    let model = corrected_model(&p, VoltageInput::Constant { value: 2.3 });
     let beam = Beam::from_params(&p, ModelReadings::corrected().inertia).unwrap();
     let tol = Tolerance::new(1e-10).unwrap();
     let zs: Vec<f64> = (0..=64).map(|i| p.l * i as f64 / 64.0).collect();
@@ -492,12 +482,7 @@ const FD_GRIDS: [[usize; 3]; 3] = [[8, 8, 16], [16, 16, 32], [32, 32, 64]];
 fn corrected_u2_fd_forced_by_its_defect_converges_at_order_2() {
     for n in [4usize, 8] {
         let p = fd_params(n, true);
-        let m = Model::new(
-            &p,
-            VoltageInput::Constant { value: 1.0 },
-            ModelOptions::corrected(),
-        )
-        .unwrap();
+        let m = corrected_model(&p, VoltageInput::Constant { value: 1.0 });
         let e = gaps(&m, &p, FaceData::Termwise, true);
         let q = log2_orders(&e);
         println!("N = {n}: forced {e:?}, orders {q:?}");
@@ -512,12 +497,7 @@ fn corrected_u2_fd_forced_by_its_defect_converges_at_order_2() {
         }
     }
     let p = fd_params(1, false);
-    let m = Model::new(
-        &p,
-        VoltageInput::Constant { value: 1.0 },
-        ModelOptions::corrected(),
-    )
-    .unwrap();
+    let m = corrected_model(&p, VoltageInput::Constant { value: 1.0 });
     let e = gaps(&m, &p, FaceData::Termwise, false);
     let q = log2_orders(&e);
     assert!(q[0] > 1.75 && q[1] > q[0] && q[1] < 2.1, "U1: {e:?}, {q:?}");
@@ -535,12 +515,7 @@ fn corrected_u2_fd_limit_field_is_one_field() {
     let mut g = Vec::new();
     for n in [4usize, 8, 16] {
         let p = fd_params(n, true);
-        let m = Model::new(
-            &p,
-            VoltageInput::Constant { value: 1.0 },
-            ModelOptions::corrected(),
-        )
-        .unwrap();
+        let m = corrected_model(&p, VoltageInput::Constant { value: 1.0 });
         let (phi, gap) = fd_steady(&m, &p, cells, FaceData::OneSidedLimit, false);
         fields.push(phi);
         g.push(gap);

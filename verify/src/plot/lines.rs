@@ -105,19 +105,7 @@ pub struct LinesSpec {
 /// # std::fs::remove_file(&p).unwrap();
 /// ```
 pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
-    for s in &spec.series {
-        if s.x.len() != s.y.len() {
-            return Err(plot_error(
-                path,
-                format!(
-                    "series `{}`: x has {} values, y has {}",
-                    s.name,
-                    s.x.len(),
-                    s.y.len()
-                ),
-            ));
-        }
-    }
+    check_lengths(path, &spec.series)?;
     let mut notes = Vec::new();
     let mut all_runs = Vec::new();
     for s in &spec.series {
@@ -189,6 +177,27 @@ pub fn lines(path: &Path, spec: &LinesSpec) -> Result<()> {
         legend(&mut chart, pos)?;
         Ok(())
     })
+}
+
+/// Refuses a series whose x and y differ in length (before anything is drawn).
+pub(super) fn check_lengths<'a>(
+    path: &Path,
+    series: impl IntoIterator<Item = &'a LineSeries>,
+) -> Result<()> {
+    for s in series {
+        if s.x.len() != s.y.len() {
+            return Err(plot_error(
+                path,
+                format!(
+                    "series `{}`: x has {} values, y has {}",
+                    s.name,
+                    s.x.len(),
+                    s.y.len()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Draws series `i` of a chart — its runs (dashed if asked), a marker of

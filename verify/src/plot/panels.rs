@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::axis::{Axis, Scale};
 use super::canvas::{font, layout, plot_error, render, DrawResult, Page, DESC_PX};
 use super::frame::{cap_notes, frame, legend, place_legend, runs};
-use super::lines::{draw_line_series, LineSeries};
+use super::lines::{check_lengths, draw_line_series, LineSeries};
 use crate::error::Result;
 
 /// One panel: its own title, y description and lines (linear axes).
@@ -73,19 +73,7 @@ pub fn panels(path: &Path, spec: &PanelsSpec) -> Result<()> {
     if spec.columns == 0 {
         return Err(plot_error(path, "columns = 0: need at least one per row"));
     }
-    for s in spec.panels.iter().flat_map(|p| &p.series) {
-        if s.x.len() != s.y.len() {
-            return Err(plot_error(
-                path,
-                format!(
-                    "series `{}`: x has {} values, y has {}",
-                    s.name,
-                    s.x.len(),
-                    s.y.len()
-                ),
-            ));
-        }
-    }
+    check_lengths(path, spec.panels.iter().flat_map(|p| &p.series))?;
     let rows = spec.panels.len().div_ceil(spec.columns).max(1);
     let size = spec.size.unwrap_or((1600, 450 * rows as u32));
     let mut notes = spec.notes.clone();

@@ -148,22 +148,7 @@ fn report_numbers_bitwise_equal_threads_1_and_2() {
         let out = fresh_dir(&format!("det-out-{threads}"));
         dirs.push(out.clone());
         for scene in [scenes.join("fd.json"), series_vs_fd.clone()] {
-            let o = run(&args(
-                &[
-                    "--threads",
-                    threads,
-                    "--quick",
-                    "--scene",
-                    scene.to_str().unwrap(),
-                ],
-                &out,
-            ));
-            assert_eq!(
-                o.status.code(),
-                Some(0),
-                "{}",
-                String::from_utf8_lossy(&o.stderr)
-            );
+            run_quick_ok(threads, "--scene", &scene, &out);
         }
         reports.push((report(&out, "det-fd"), report(&out, "series-vs-fd")));
     }
@@ -355,28 +340,33 @@ fn killed_inside_a_write_keeps_previous_report_and_rerun_removes_temp() {
 /// quick patches keep each scene's stages and solver paths (separable,
 /// PCG, the exact engine, PNP, the beam) and coarsen only grids and steps.
 /// Tolerance: none (fixed-order reductions everywhere).
+/// `verify --threads <threads> --quick <flag> <path>` into `out`, which must exit 0.
+fn run_quick_ok(threads: &str, flag: &str, path: &Path, out: &Path) {
+    let o = run(&args(
+        &[
+            "--threads",
+            threads,
+            "--quick",
+            flag,
+            path.to_str().unwrap(),
+        ],
+        out,
+    ));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 #[test]
 fn every_default_scene_bitwise_equal_threads_1_and_2() {
     let mut outs = Vec::new();
     for threads in ["1", "2"] {
         let out = fresh_dir(&format!("det-all-{threads}"));
         let scenes = root().join("verify/scenes");
-        let o = run(&args(
-            &[
-                "--threads",
-                threads,
-                "--quick",
-                "--scenes",
-                scenes.to_str().unwrap(),
-            ],
-            &out,
-        ));
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        run_quick_ok(threads, "--scenes", &scenes, &out);
         outs.push(out);
     }
     let mut n = 0;
