@@ -62,3 +62,17 @@ impl Error {
 pub fn finite(stage: &str, quantity: &str, value: f64) -> Result<f64> {
     Ok(ipmc3d::error::finite(stage, quantity, value)?)
 }
+
+/// Builds a [`Error::Scene`]: `key` of `file` is wrong, `message` says how
+/// and what is allowed.
+pub fn scene_error(
+    file: &std::path::Path,
+    key: impl Into<String>,
+    message: impl Into<String>,
+) -> Error {
+    Error::Scene {
+        file: file.to_path_buf(),
+        key: key.into(),
+        message: message.into(),
+    }
+}

@@ -11,8 +11,10 @@ pub mod atomic;
 pub mod claims;
 pub mod error;
 pub mod interrupt;
+pub mod json_patch;
 pub mod plot;
 pub mod report;
 pub mod scene;
+pub mod stages;
 
 pub use error::{Error, Result};

@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ipmc3d_verify::interrupt;
-use ipmc3d_verify::report::validity::summary_line;
+use ipmc3d_verify::report::regime::summary_line;
 use ipmc3d_verify::scene::outputs::list_entry;
 use ipmc3d_verify::scene::resources::check_work;
 use ipmc3d_verify::scene::{load_scene, run_scene, Scene};

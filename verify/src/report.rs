@@ -28,7 +28,7 @@
 pub mod captions;
 mod finite;
 pub mod html;
-pub mod validity;
+pub mod regime;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -284,7 +284,7 @@ pub struct Report {
     pub gap_decomposition: Vec<serde_json::Value>,
     /// The regime of the linear results (issue 10; filled by the runner).
     #[serde(default)]
-    pub validity: validity::Validity,
+    pub validity: regime::Validity,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.

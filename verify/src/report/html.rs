@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::captions::{caption, GUIDE};
-use super::validity::summary_line;
+use super::regime::summary_line;
 use super::{Check, Comparison, Report};
 use crate::atomic::write_atomic;
 use crate::error::{Error, Result};

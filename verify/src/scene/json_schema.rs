@@ -15,7 +15,7 @@
 
 use serde_json::Value;
 
-use super::schema::Scene;
+use crate::stages::Scene;
 
 /// The key a scene file may use to name its schema.
 pub const SCHEMA_KEY: &str = "$schema";

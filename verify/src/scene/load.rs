@@ -7,16 +7,7 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use crate::error::{Error, Result};
-
-/// Builds a scene error.
-pub fn scene_error(file: &Path, key: impl Into<String>, message: impl Into<String>) -> Error {
-    Error::Scene {
-        file: file.to_path_buf(),
-        key: key.into(),
-        message: message.into(),
-    }
-}
+use crate::error::{scene_error, Result};
 
 /// Reads `file` as a JSON object.
 pub fn read_json(file: &Path) -> Result<Value> {
@@ -58,22 +49,6 @@ pub fn read_json(file: &Path) -> Result<Value> {
         ));
     }
     Ok(value)
-}
-
-/// JSON merge patch \[RFC7386\]: objects merge key by key, anything else replaces.
-pub fn merge_patch(target: &mut Value, patch: &Value) {
-    match (target, patch) {
-        (Value::Object(t), Value::Object(p)) => {
-            for (k, v) in p {
-                if v.is_null() {
-                    t.remove(k);
-                } else {
-                    merge_patch(t.entry(k.clone()).or_insert(Value::Null), v);
-                }
-            }
-        }
-        (t, p) => *t = p.clone(),
-    }
 }
 
 /// Deserializes `value` into `T`, reporting the JSON path of the first
@@ -122,15 +97,5 @@ mod tests {
         );
         let err = typed::<Outer>(f, serde_json::json!({"params": {"h": 1.0}})).unwrap_err();
         assert!(err.to_string().contains("missing field `name`"), "{err}");
-    }
-
-    #[test]
-    fn merge_patch_follows_rfc7386() {
-        let mut a = serde_json::json!({"a": 1, "b": {"c": 2, "d": 3}});
-        merge_patch(
-            &mut a,
-            &serde_json::json!({"b": {"c": 5, "d": null}, "e": [1]}),
-        );
-        assert_eq!(a, serde_json::json!({"a": 1, "b": {"c": 5}, "e": [1]}));
     }
 }

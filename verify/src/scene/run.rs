@@ -4,43 +4,22 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::ctx::{emits, Ctx};
-use super::load::{merge_patch, read_json, typed};
-use super::schema::{Scene, Stage};
+use super::load::{read_json, typed};
 use super::validate::validate;
-use super::{
-    beam, claims, coupling_tips, extremes, fd, frequency, linearisation, pareto, series, stability,
-};
 use crate::atomic::remove_stale_temps;
-use crate::error::{Error, Result};
+use crate::error::{scene_error, Error, Result};
 use crate::interrupt;
+use crate::json_patch::merge_patch;
 use crate::report::{ProbeResult, Report};
-
-/// The check names (a trailing `*` is a prefix pattern) `stage` emits: the
-/// one list that the emitting sites are held to (`Ctx::check`) and that a
-/// scene's limits are validated against.
-pub fn stage_checks(stage: Stage) -> &'static [&'static str] {
-    match stage {
-        Stage::Claims => claims::CHECKS,
-        Stage::Series => series::CHECKS,
-        Stage::Fd => fd::CHECKS,
-        Stage::Beam => beam::CHECKS,
-        Stage::Stability => stability::CHECKS,
-        Stage::Extremes => extremes::CHECKS,
-        Stage::Pareto => pareto::CHECKS,
-        Stage::Linearisation => linearisation::CHECKS,
-        Stage::Frequency => frequency::CHECKS,
-        Stage::CouplingTips => coupling_tips::CHECKS,
-    }
-}
+use crate::stages::{emits, Ctx, Scene, StageId};
 
 /// Does `stage` emit a check called `name`?
-pub fn stage_emits(stage: Stage, name: &str) -> bool {
-    emits(stage, stage_checks(stage), name)
+pub fn stage_emits(stage: StageId, name: &str) -> bool {
+    emits(stage.name(), stage.stage().checks(), name)
 }
 
 /// Can a stage of `scene` produce a check called `name`?
-pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
+pub fn produces_check(scene_stages: &[StageId], name: &str) -> bool {
     scene_stages.iter().any(|&s| stage_emits(s, name))
 }
 
@@ -48,14 +27,15 @@ pub fn produces_check(scene_stages: &[Stage], name: &str) -> bool {
 pub fn load_scene(file: &Path, quick: bool) -> Result<Scene> {
     let mut value = read_json(file)?;
     super::json_schema::strip_schema_key(&mut value)
-        .map_err(|m| super::load::scene_error(file, super::json_schema::SCHEMA_KEY, m))?;
+        .map_err(|m| scene_error(file, super::json_schema::SCHEMA_KEY, m))?;
     if quick {
         if let Some(patch) = value.get("quick").cloned() {
             merge_patch(&mut value, &patch);
         }
     }
     let mut scene: Scene = typed(file, value)?;
-    scene.fd_levels = validate(file, &scene, &|n| produces_check(&scene.stages, n))?;
+    let stages = scene.stages.clone();
+    validate(file, &mut scene, &|n| produces_check(&stages, n))?;
     Ok(scene)
 }
 
@@ -92,21 +72,10 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             i,
         )?;
         progress(stage.name());
-        ctx.stage = Some((stage, stage_checks(stage)));
+        ctx.stage = Some((stage, stage.stage().checks()));
         let rss = super::resources::PeakRss::start();
         let t0 = Instant::now();
-        let outcome = match stage {
-            Stage::Claims => claims::run(&mut ctx),
-            Stage::Series => series::run(&mut ctx),
-            Stage::Fd => fd::run(&mut ctx),
-            Stage::Beam => beam::run(&mut ctx),
-            Stage::Stability => stability::run(&mut ctx),
-            Stage::Extremes => extremes::run(&mut ctx),
-            Stage::Pareto => pareto::run(&mut ctx),
-            Stage::Linearisation => linearisation::run(&mut ctx),
-            Stage::Frequency => frequency::run(&mut ctx),
-            Stage::CouplingTips => coupling_tips::run(&mut ctx),
-        };
+        let outcome = stage.stage().run(&mut ctx);
         // Interrupted inside (or at the end of) the stage: the scene stops
         // here and writes no report, so its previous report stays whole.
         let outcome = match outcome {
@@ -154,7 +123,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: &dyn Fn(&str)) -> Result<S
             "not computed (its stage failed or did not produce it)",
         );
     }
-    super::validity::assess(&mut ctx);
+    super::regime::assess(&mut ctx);
     for pr in &scene.probes {
         let values = ctx.probes.remove(&pr.name).unwrap_or_default();
         ctx.report.add_probe(

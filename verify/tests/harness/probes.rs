@@ -1,8 +1,8 @@
 //! Probes everywhere: every key a stage fills is the one declared at load
-//! (`scene::validate::probes::probe_keys`), and the electrode-charge and
+//! (`scene::probe_keys::probe_keys`), and the electrode-charge and
 //! moment probes agree with known values.
 
-use ipmc3d_verify::scene::validate::probes::probe_keys;
+use ipmc3d_verify::scene::probe_keys::probe_keys;
 use ipmc3d_verify::scene::{load_scene, run_scene};
 use serde_json::Value;
 

@@ -12,7 +12,7 @@ use approx::assert_abs_diff_eq;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use ipmc3d_verify::scene::validate::{memory_estimate, MEMORY_BUDGET};
+use ipmc3d_verify::scene::resources::{memory_estimate, MEMORY_BUDGET};
 use ipmc3d_verify::scene::{load_scene, Scene};
 use serde_json::{json, Value};
 

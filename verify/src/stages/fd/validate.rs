@@ -1,0 +1,481 @@
+//! The `fd` section: checked once, at load, by building what the stage runs
+//! with — the cells and [`RunOptions`] of every level. The plan is kept in
+//! the loaded [`Scene`] and the stage runs exactly it; nothing is checked twice.
+
+use std::path::Path;
+
+use super::config::{FdBoundary, FdElectrode, FdExactConfig, FdSideFaces, SeriesGapConfig};
+use super::plan::FdLevel;
+use crate::error::{scene_error, Error, Result};
+use crate::stages::ranges::under;
+use crate::stages::{Scene, StageId};
+use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::model::face_limit::FaceData;
+use ipmc3d::model::potential::ModelOptions;
+use ipmc3d::params::Attenuation;
+use ipmc3d::signal::VoltageInput;
+use ipmc3d::Error as LibError;
+
+/// Most time steps an FD run may take (a run-time guard: 1e8 steps of the
+/// smallest grid already take hours).
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Re-keys a grid error of level `i`: a cell count under `fd.grids[i][axis]`,
+/// a grading problem under `fd.spacing.<axis>` (naming the level).
+fn grid_error(file: &Path, i: usize, cells: [usize; 3], e: LibError) -> Error {
+    match e {
+        LibError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let rest = name.strip_prefix("grid.").unwrap_or(&name);
+            let (axis, what) = rest.split_once('.').unwrap_or((rest, ""));
+            let k = ["x", "y", "z"].iter().position(|a| *a == axis);
+            let key = match (k, what) {
+                (Some(k), "cells") => format!("fd.grids[{i}][{k}]"),
+                (Some(_), _) => format!("fd.spacing.{axis}"),
+                _ => format!("fd.grids[{i}]"),
+            };
+            scene_error(
+                file,
+                key,
+                format!("{what} {value} is out of range on fd.grids[{i}] = {cells:?}: allowed {allowed}"),
+            )
+        }
+        other => scene_error(file, format!("fd.grids[{i}]"), other.to_string()),
+    }
+}
+
+/// Most z modes `fd.exact.modes_z` may ask for (memory: one kernel per mode
+/// and Talbot node).
+pub(crate) const MAX_EXACT_MODES: usize = 20_001;
+
+/// The dt refinement factor of level `i`: the level's x cells over the
+/// coarsest level's (≥ 1), when `refine_dt`.
+fn refinement(s: &Scene, i: usize) -> f64 {
+    let fd = &s.fd;
+    if fd.refine_dt {
+        (fd.grids[i][0] as f64 / fd.grids[0][0] as f64).max(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// Output times of the stage: the probe times up to t_end, t_end, and for
+/// the physical family also `fd.output_times`.
+fn output_times(s: &Scene) -> Vec<f64> {
+    let fd = &s.fd;
+    let mut t: Vec<f64> = s
+        .probes
+        .iter()
+        .map(|p| p.t)
+        .filter(|&t| t <= fd.t_end)
+        .collect();
+    if fd.boundary == FdBoundary::Physical {
+        t.extend_from_slice(&fd.output_times);
+    }
+    t.push(fd.t_end);
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
+
+/// Is `t` a whole number of steps `dt`?
+fn on_step(t: f64, dt: f64) -> bool {
+    let k = t / dt;
+    (k - k.round()).abs() <= 1e-9 * k.max(1.0)
+}
+
+/// Most harmonics per axis of the series-limit study (its cost is the FD,
+/// not the series; beyond 128 the face data of a 3D grid no longer resolve
+/// the harmonics anyway).
+pub const MAX_SERIES_GAP_HARMONICS: usize = 128;
+
+/// `fd.series_gap`: the verification family, a static field (constant
+/// input), t_end ≥ 2 dt (the gap is also read one step before t_end to show
+/// it has relaxed), harmonics strictly ascending in 1 ..= 128, face-data
+/// kinds listed once each.
+fn series_gap(file: &Path, s: &Scene, sg: &SeriesGapConfig) -> Result<()> {
+    let err = |key: &str, msg: String| Err(scene_error(file, key, msg));
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Verification {
+        return err(
+            "fd.series_gap",
+            "applies to the verification family only: allowed with fd.boundary = \"verification\""
+                .into(),
+        );
+    }
+    if !matches!(s.input, VoltageInput::Constant { .. }) {
+        return err(
+            "input.kind",
+            format!(
+                "`{}` with fd.series_gap: allowed \"constant\" (the study tabulates a static model field)",
+                s.input.kind_name()
+            ),
+        );
+    }
+    if fd.t_end < 2.0 * fd.dt * (1.0 - 1e-12) {
+        return err(
+            "fd.t_end",
+            format!(
+                "{} s with fd.series_gap: allowed >= 2 dt = {} s (the gap is also read at t_end − dt)",
+                fd.t_end,
+                2.0 * fd.dt
+            ),
+        );
+    }
+    if sg.harmonics.is_empty() {
+        return err(
+            "fd.series_gap.harmonics",
+            "empty: give at least one N".into(),
+        );
+    }
+    for (i, &n) in sg.harmonics.iter().enumerate() {
+        if n == 0 || n > MAX_SERIES_GAP_HARMONICS {
+            return err(
+                &format!("fd.series_gap.harmonics[{i}]"),
+                format!("{n} is out of range: allowed 1 ..= {MAX_SERIES_GAP_HARMONICS}"),
+            );
+        }
+        if i > 0 && n <= sg.harmonics[i - 1] {
+            return err(
+                &format!("fd.series_gap.harmonics[{i}]"),
+                format!("{n} is not above the entry before it: allowed strictly ascending"),
+            );
+        }
+    }
+    if sg.face_data.is_empty() {
+        return err(
+            "fd.series_gap.face_data",
+            "empty: list at least one of [\"termwise\", \"limit\"]".into(),
+        );
+    }
+    for (i, f) in sg.face_data.iter().enumerate() {
+        if sg.face_data[..i].contains(f) {
+            return err(
+                &format!("fd.series_gap.face_data[{i}]"),
+                format!("`{}` is listed twice", f.name()),
+            );
+        }
+    }
+    if sg.corrected_checks {
+        if s.model != ModelOptions::corrected() {
+            return err(
+                "fd.series_gap.corrected_checks",
+                "true with a model that is not the corrected one: allowed with \"model\": {\"preset\": \"corrected\"} and no reading overridden (the checks are named corrected_*)".into(),
+            );
+        }
+        if !sg.face_data.contains(&FaceData::OneSidedLimit) {
+            return err(
+                "fd.series_gap.corrected_checks",
+                "true without \"limit\" in fd.series_gap.face_data: allowed only with it (the limit-data FD field is checked)".into(),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The levels the `fd` stage runs (the physical family runs the finest
+/// only), each with the options it runs with; every range checked here.
+pub(crate) fn fd_plan(file: &Path, s: &Scene) -> Result<Vec<FdLevel>> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if !(fd.dt.is_finite() && fd.dt > 0.0) {
+        return Err(err(
+            "fd.dt",
+            format!("{} is out of range: allowed finite and > 0 s", fd.dt),
+        ));
+    }
+    if !(fd.t_end.is_finite() && fd.t_end >= 0.0) {
+        return Err(err(
+            "fd.t_end",
+            format!("{} is out of range: allowed finite and >= 0 s", fd.t_end),
+        ));
+    }
+    for (i, &t) in fd.output_times.iter().enumerate() {
+        if !(t.is_finite() && (0.0..=fd.t_end).contains(&t) && on_step(t, fd.dt)) {
+            return Err(err(
+                &format!("fd.output_times[{i}]"),
+                format!(
+                    "{t} is out of range: allowed multiples of dt = {} s in [0, t_end = {}] s",
+                    fd.dt, fd.t_end
+                ),
+            ));
+        }
+    }
+    for (i, inp) in fd.inputs.iter().enumerate() {
+        inp.validate()
+            .map_err(|e| under(file, &format!("fd.inputs[{i}]."), e))?;
+    }
+    if let SolverChoice::Pcg(pcg) = fd.solver {
+        // The library's one check of the PCG parameters, re-keyed under `fd.`.
+        pcg.validate().map_err(|e| under(file, "fd.", e))?;
+    }
+    if !s.stages.contains(&StageId::Fd) {
+        return Ok(Vec::new());
+    }
+    if !on_step(fd.t_end, fd.dt) {
+        return Err(err(
+            "fd.t_end",
+            format!("{} is not a multiple of dt = {} s", fd.t_end, fd.dt),
+        ));
+    }
+    if fd.grids.is_empty() {
+        return Err(err(
+            "fd.grids",
+            "empty: give at least one [nx, ny, nz]".into(),
+        ));
+    }
+    if fd.boundary == FdBoundary::Physical && fd.solver != SolverChoice::Separable {
+        return Err(err(
+            "fd.solver",
+            "the physical family solves each stage with the monolithic separable block solver: allowed \"separable\"".into(),
+        ));
+    }
+    if fd.side_faces == FdSideFaces::Model {
+        side_faces_checks(file, s)?;
+    }
+    if fd.gap_decomposition {
+        gap_checks(file, s)?;
+    }
+    if fd.boundary == FdBoundary::Physical
+        && fd.electrode == FdElectrode::Linear
+        && !matches!(s.params.a_l, Attenuation::Constant(_))
+    {
+        return Err(err(
+            "fd.electrode",
+            "\"linear\" holds a fixed a_L, but params.a_L is voltage-dependent: allowed with a constant a_L (or use \"model\", whose trace follows a_L(V_I))".into(),
+        ));
+    }
+    if let Some(sg) = &fd.series_gap {
+        series_gap(file, s, sg)?;
+    }
+    for (i, g) in fd.grids.iter().enumerate() {
+        Grid::new(&s.params, *g, [fd.spacing.x, fd.spacing.y, fd.spacing.z])
+            .map_err(|e| grid_error(file, i, *g, e))?;
+    }
+    if let Some(ex) = &fd.exact {
+        validate_exact(file, s, ex)?;
+    }
+    // Against the exact solution the physical family runs every level.
+    let all_levels = fd.boundary == FdBoundary::Verification || fd.exact.is_some();
+    let finest_refinement = match all_levels {
+        true => (0..fd.grids.len())
+            .map(|i| refinement(s, i))
+            .fold(1.0, f64::max),
+        false => 1.0,
+    };
+    let steps = fd.t_end / fd.dt * finest_refinement;
+    if steps > MAX_STEPS {
+        return Err(err(
+            "fd.dt",
+            format!("t_end / dt = {steps:e} steps on the finest level: allowed <= {MAX_STEPS:e} (raise dt or lower t_end)"),
+        ));
+    }
+    let times = output_times(s);
+    let levels: Vec<usize> = match all_levels {
+        true => (0..fd.grids.len()).collect(),
+        false => vec![fd.grids.len() - 1],
+    };
+    let mut plan = Vec::with_capacity(levels.len());
+    for i in levels {
+        let dt = match all_levels {
+            true => fd.dt / refinement(s, i),
+            false => fd.dt,
+        };
+        // Every output time must be a whole number of this level's steps.
+        if let Some(&t) = times.iter().find(|&&t| !on_step(t, dt)) {
+            let key = if s.probes.iter().any(|p| p.t == t) {
+                let k = s.probes.iter().position(|p| p.t == t).unwrap_or(0);
+                format!("probes[{k}].t")
+            } else {
+                "fd.dt".to_string()
+            };
+            return Err(err(
+                &key,
+                format!(
+                    "output time {t} s is not a multiple of level {i}'s dt = {dt:e} s (fd.dt / refinement {}): allowed multiples of every level's dt",
+                    refinement(s, i)
+                ),
+            ));
+        }
+        plan.push(FdLevel {
+            cells: fd.grids[i],
+            options: RunOptions {
+                scheme: fd.scheme,
+                dt,
+                output_times: times.clone(),
+                probes: vec![],
+                solver: fd.solver,
+            },
+        });
+    }
+    Ok(plan)
+}
+
+/// `fd.side_faces = "model"`: the physical family (the verification family
+/// holds the model on every face already), the model's electrode trace (the
+/// model's side traces with other electrode data disagree on the edges),
+/// neither the exact engine (its side faces are insulating) nor the gap
+/// decomposition (which runs both side-face conditions itself).
+fn side_faces_checks(file: &Path, s: &Scene) -> Result<()> {
+    let err = |key: &str, msg: String| Err(scene_error(file, key, msg));
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return err(
+            "fd.side_faces",
+            "\"model\" applies to the physical family only: allowed with fd.boundary = \"physical\" (the verification family holds the model on every face already)".into(),
+        );
+    }
+    if fd.electrode != FdElectrode::Model {
+        return err(
+            "fd.side_faces",
+            format!(
+                "\"model\" with fd.electrode = \"{}\": allowed only with fd.electrode = \"model\" (the model's side-face traces and other electrode data disagree on the edges x = ±h)",
+                fd.electrode.name()
+            ),
+        );
+    }
+    if fd.exact.is_some() {
+        return err(
+            "fd.side_faces",
+            "\"model\" with fd.exact: allowed \"insulating\" (the exact engine's side faces are insulating)".into(),
+        );
+    }
+    if fd.gap_decomposition {
+        return err(
+            "fd.side_faces",
+            "\"model\" with fd.gap_decomposition: allowed \"insulating\" (the decomposition runs both side-face conditions itself, rows grid and side_faces)".into(),
+        );
+    }
+    Ok(())
+}
+
+/// What the gap decomposition (`scene/fd/gap.rs`) needs: the physical
+/// family, a sine input (it fits sinusoids) run over at least two periods
+/// (the fit uses the whole periods after the first), and a constant a_L (the
+/// quasi-static row scales one steady state with V_I(t)).
+fn gap_checks(file: &Path, s: &Scene) -> Result<()> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return Err(err(
+            "fd.gap_decomposition",
+            "true needs the physical family: allowed with boundary = \"physical\"".into(),
+        ));
+    }
+    let VoltageInput::Sine { frequency, .. } = s.input else {
+        return Err(err(
+            "input.kind",
+            format!(
+                "\"{}\" with fd.gap_decomposition: allowed \"sine\" (the decomposition fits sinusoids to the tip)",
+                s.input.kind_name()
+            ),
+        ));
+    };
+    if fd.t_end < 2.0 / frequency * (1.0 - 1e-12) {
+        return Err(err(
+            "fd.t_end",
+            format!(
+                "{} s with fd.gap_decomposition: allowed >= 2 periods of the input = {} s (the fit uses the whole periods after the first)",
+                fd.t_end,
+                2.0 / frequency
+            ),
+        ));
+    }
+    if !matches!(s.params.a_l, Attenuation::Constant(_)) {
+        return Err(err(
+            "params.a_L",
+            "a voltage-dependent a_L with fd.gap_decomposition: allowed a constant a_L (the quasi-static row scales one steady state with V_I(t))".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// `fd.exact`: the physical family only, a constant a_L (the FD takes
+/// a_L(V_I(t)) at every step; the exact solution is linear in V_I), mode and
+/// node counts in range, and a temporal sequence whose times every dt divides.
+fn validate_exact(file: &Path, s: &Scene, ex: &FdExactConfig) -> Result<()> {
+    let err = |key: &str, msg: String| scene_error(file, key, msg);
+    let fd = &s.fd;
+    if fd.boundary != FdBoundary::Physical {
+        return Err(err(
+            "fd.exact",
+            "the exact solution has blocking electrodes: allowed only with fd.boundary = \"physical\"".into(),
+        ));
+    }
+    if fd.electrode == FdElectrode::Model {
+        return Err(err(
+            "fd.electrode",
+            "\"model\" with fd.exact: allowed \"uniform\" or \"linear\" (the exact engine is compared on electrode data it shares with the FD)".into(),
+        ));
+    }
+    if fd.electrode == FdElectrode::Linear && !matches!(s.params.a_l, Attenuation::Constant(_)) {
+        return Err(err(
+            "params.a_L",
+            "fd.exact with fd.electrode = \"linear\" needs a constant a_L (the FD's a_L(V_I(t)) makes the problem nonlinear in V_I): allowed a number in (0, 1]".into(),
+        ));
+    }
+    if !(1..=MAX_EXACT_MODES).contains(&ex.modes_z) {
+        return Err(err(
+            "fd.exact.modes_z",
+            format!(
+                "{} is out of range: allowed 1..={MAX_EXACT_MODES}",
+                ex.modes_z
+            ),
+        ));
+    }
+    if !(8..=64).contains(&ex.talbot_nodes) {
+        return Err(err(
+            "fd.exact.talbot_nodes",
+            format!("{} is out of range: allowed 8..=64", ex.talbot_nodes),
+        ));
+    }
+    let Some(tm) = &ex.time else {
+        return Ok(());
+    };
+    tm.input
+        .validate()
+        .map_err(|e| under(file, "fd.exact.time.input.", e))?;
+    Grid::new(
+        &s.params,
+        tm.cells,
+        [fd.spacing.x, fd.spacing.y, fd.spacing.z],
+    )
+    .map_err(|e| under(file, "fd.exact.time.", e))?;
+    if tm.dts.len() < 2 {
+        return Err(err(
+            "fd.exact.time.dts",
+            format!(
+                "{} steps: allowed at least 2 (an order needs two)",
+                tm.dts.len()
+            ),
+        ));
+    }
+    for (i, &dt) in tm.dts.iter().enumerate() {
+        if !(dt.is_finite() && dt > 0.0) || (i > 0 && dt >= tm.dts[i - 1]) {
+            return Err(err(
+                &format!("fd.exact.time.dts[{i}]"),
+                format!("{dt} is out of range: allowed finite, > 0 and decreasing"),
+            ));
+        }
+    }
+    if tm.times.is_empty() {
+        return Err(err(
+            "fd.exact.time.times",
+            "empty: give at least one comparison time".into(),
+        ));
+    }
+    let finest = tm.dts[tm.dts.len() - 1];
+    for (i, &t) in tm.times.iter().enumerate() {
+        let ok = t.is_finite() && t > 0.0 && tm.dts.iter().all(|&dt| on_step(t, dt));
+        if !ok || t / finest > MAX_STEPS {
+            return Err(err(
+                &format!("fd.exact.time.times[{i}]"),
+                format!("{t} is out of range: allowed > 0, a multiple of every dt, at most {MAX_STEPS:e} finest steps"),
+            ));
+        }
+    }
+    Ok(())
+}
