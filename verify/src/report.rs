@@ -282,7 +282,7 @@ pub struct Report {
     /// tip_amplitude_ratio, tip_phase_lag_deg, share_…}` (absent when empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub gap_decomposition: Vec<serde_json::Value>,
-    /// The regime of the linear results (issue 10; filled by the runner).
+    /// The regime of the linear results (filled by the runner).
     #[serde(default)]
     pub validity: regime::Validity,
 }

@@ -1,6 +1,5 @@
 //! Several line plots on one page, one per panel, each with its own y-axis
-//! (issue 13: curves that differ by orders of magnitude go on separate
-//! panels), a shared x description, and notes under the page for what is
+//! (curves that differ by orders of magnitude go on separate panels), a shared x description, and notes under the page for what is
 //! not drawn and why (undefined curves are a note, never a legend entry).
 
 use std::path::Path;

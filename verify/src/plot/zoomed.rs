@@ -1,4 +1,4 @@
-//! Error map of a graded grid with its electrode layers zoomed (issue 17):
+//! Error map of a graded grid with its electrode layers zoomed:
 //! the full-thickness map beside two panels whose abscissa is the distance
 //! from each electrode (x = first and last grid point) in a given length
 //! unit (the Debye length), log10-mapped, so a layer a few lengths thick

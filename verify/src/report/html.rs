@@ -1,4 +1,4 @@
-//! `results/index.html`: one static page of the whole run (issue 17).
+//! `results/index.html`: one static page of the whole run.
 //!
 //! Built from the reports in the output directory, not from any scene
 //! list: every `<out>/<scene>/report.json` found is a section, so scenes

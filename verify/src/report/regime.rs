@@ -1,5 +1,5 @@
 //! The report's `validity` block: in which regime the scene's linear
-//! results were computed (issue 10, "Validity of linear results").
+//! results were computed.
 //!
 //! Every engine but the nonlinear PNP is linear (Eq 12, the linearisation of
 //! Eq 10 about C⁺ = C⁻): the closed form, the FD ground truth and the exact

@@ -1,5 +1,4 @@
-//! The regime of a scene's linear results (issue 10, "Validity of linear
-//! results"): |V|/(RT/F), the smallest C⁺ of every linear field the scene
+//! The regime of a scene's linear results: |V|/(RT/F), the smallest C⁺ of every linear field the scene
 //! computed, the Debye resolution, and the check `linear_validity`.
 //!
 //! # What is sampled
@@ -35,7 +34,7 @@ use crate::report::regime::{describe, DebyeResolution, FieldMinimum, SampleAt, V
 use crate::stages::Ctx;
 use crate::stages::{FdBoundary, FrequencySource, Scene, StageId};
 
-/// The check name (issue 10).
+/// The check name.
 pub const CHECK: &str = "linear_validity";
 
 /// x nodes of the model sample: uniform plus points 0.5 … 8 Debye lengths
