@@ -94,30 +94,67 @@ fn main() -> ExitCode {
         print!("{}", ipmc3d_verify::scene::json_schema::scene_schema_text());
         return ExitCode::SUCCESS;
     }
-    if let Some(n) = cli.threads {
-        if n == 0 {
-            eprintln!("error: --threads 0: allowed 1 or more");
-            return ExitCode::from(2);
-        }
-        if let Err(e) = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-        {
-            eprintln!("error: --threads {n}: {e}");
-            return ExitCode::from(2);
-        }
+    if let Err(e) = configure_threads(cli.threads) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
     }
+    let Some(scenes) = load_all(&cli) else {
+        return ExitCode::from(2);
+    };
+    if cli.list {
+        for (f, s) in &scenes {
+            print!("{}", list_entry(f, s, &cli.out));
+        }
+        return ExitCode::SUCCESS;
+    }
+    install_sigint();
+    let mut run = run_all(&scenes, &cli.out);
+    print_summary(&mut run, &cli.out);
+    if run.interrupted {
+        eprintln!(
+            "interrupted (SIGINT): kept {} finished scene report(s){}",
+            run.totals.len(),
+            run.totals
+                .iter()
+                .map(|(_, _, f)| format!("\n  {f}"))
+                .collect::<String>()
+        );
+        return ExitCode::from(130);
+    }
+    if run.failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// `--threads N`: the global rayon pool (N ≥ 1).
+fn configure_threads(threads: Option<usize>) -> Result<(), String> {
+    let Some(n) = threads else {
+        return Ok(());
+    };
+    if n == 0 {
+        return Err("--threads 0: allowed 1 or more".into());
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| format!("--threads {n}: {e}"))
+}
+
+/// Loads and validates every scene before running any (bad input writes
+/// nothing): `None` after printing every refusal.
+fn load_all(cli: &Cli) -> Option<Vec<(PathBuf, Scene)>> {
     let files = match &cli.scene {
         Some(f) => vec![f.clone()],
         None => match scene_files(&cli.scenes) {
             Ok(f) => f,
             Err(e) => {
                 eprintln!("error: {e}");
-                return ExitCode::from(2);
+                return None;
             }
         },
     };
-    // Load and validate every scene before running any: bad input writes nothing.
     let mut scenes: Vec<(PathBuf, Scene)> = Vec::new();
     let mut bad = false;
     for f in &files {
@@ -147,24 +184,30 @@ fn main() -> ExitCode {
             bad = true;
         }
     }
-    if bad {
-        return ExitCode::from(2);
-    }
-    if cli.list {
-        for (f, s) in &scenes {
-            print!("{}", list_entry(f, s, &cli.out));
-        }
-        return ExitCode::SUCCESS;
-    }
-    let mut rows: Vec<(String, ipmc3d_verify::report::Check)> = Vec::new();
-    let mut failed = false;
-    let mut totals = Vec::new();
-    let mut validity_lines: Vec<String> = Vec::new();
-    install_sigint();
-    let mut interrupted = false;
-    for (_, scene) in &scenes {
+    (!bad).then_some(scenes)
+}
+
+/// What the run of every scene left for the summary.
+#[derive(Default)]
+struct RunSummary {
+    /// (scene, check) of every finished scene.
+    rows: Vec<(String, ipmc3d_verify::report::Check)>,
+    /// (scene, wall seconds, report file) of every finished scene.
+    totals: Vec<(String, f64, String)>,
+    /// The scenes' regime lines.
+    validity_lines: Vec<String>,
+    /// A check failed, a scene errored or the page could not be written.
+    failed: bool,
+    /// SIGINT stopped the run.
+    interrupted: bool,
+}
+
+/// Runs the scenes in order, with a progress bar each, until done or interrupted.
+fn run_all(scenes: &[(PathBuf, Scene)], out: &Path) -> RunSummary {
+    let mut run = RunSummary::default();
+    for (_, scene) in scenes {
         if interrupt::requested() {
-            interrupted = true;
+            run.interrupted = true;
             break;
         }
         let bar = ProgressBar::with_draw_target(
@@ -178,7 +221,7 @@ fn main() -> ExitCode {
         bar.set_prefix(scene.name.clone());
         bar.enable_steady_tick(Duration::from_millis(200));
         let t0 = Instant::now();
-        let outcome = run_scene(scene, &cli.out, &|stage| {
+        let outcome = run_scene(scene, out, &|stage| {
             bar.set_message(stage.to_string());
             bar.inc(if bar.message().is_empty() { 0 } else { 1 });
         });
@@ -188,39 +231,45 @@ fn main() -> ExitCode {
                 eprintln!(
                     "{}: {e}; no report written (a previous {} is kept untouched)",
                     scene.name,
-                    cli.out.join(&scene.name).join("report.json").display()
+                    out.join(&scene.name).join("report.json").display()
                 );
-                interrupted = true;
+                run.interrupted = true;
                 break;
             }
             Ok(o) => {
                 if !o.report.all_pass() {
-                    failed = true;
+                    run.failed = true;
                 }
-                validity_lines.extend(summary_line(&scene.name, &o.report.validity));
+                run.validity_lines
+                    .extend(summary_line(&scene.name, &o.report.validity));
                 for e in &o.report.errors {
                     eprintln!("{}: stage {} failed: {}", scene.name, e.stage, e.message);
                 }
-                totals.push((
+                run.totals.push((
                     scene.name.clone(),
                     t0.elapsed().as_secs_f64(),
                     o.report_file.display().to_string(),
                 ));
                 for c in o.report.checks {
-                    rows.push((scene.name.clone(), c));
+                    run.rows.push((scene.name.clone(), c));
                 }
             }
             Err(e) => {
                 eprintln!("{}: {e}", scene.name);
-                failed = true;
+                run.failed = true;
             }
         }
     }
+    run
+}
+
+/// The check table, the scene times, the results page and the counts.
+fn print_summary(run: &mut RunSummary, out: &Path) {
     println!(
         "{:<18} {:<52} {:>12} {:>12} {:>5}",
         "scene", "check", "value", "limit", "pass"
     );
-    for (scene, c) in &rows {
+    for (scene, c) in &run.rows {
         let v = c.value.map_or("-".to_string(), |v| format!("{v:.4e}"));
         let l = c.limit.map_or("-".to_string(), |v| format!("{v:.1e}"));
         println!(
@@ -233,43 +282,27 @@ fn main() -> ExitCode {
         );
     }
     println!();
-    for (name, secs, file) in &totals {
+    for (name, secs, file) in &run.totals {
         println!("{name:<18} {secs:>8.2} s  {file}");
     }
-    let ran: Vec<String> = totals.iter().map(|t| t.0.clone()).collect();
-    match ipmc3d_verify::report::html::write_index(&cli.out, &ran) {
+    let ran: Vec<String> = run.totals.iter().map(|t| t.0.clone()).collect();
+    match ipmc3d_verify::report::html::write_index(out, &ran) {
         Ok(p) => println!("{}", p.display()),
         Err(e) => {
             eprintln!("error: {e}");
-            failed = true;
+            run.failed = true;
         }
     }
-    for line in &validity_lines {
+    for line in &run.validity_lines {
         println!("{line}");
     }
-    let fails = rows.iter().filter(|(_, c)| !c.pass).count();
+    let fails = run.rows.iter().filter(|(_, c)| !c.pass).count();
     println!(
         "{} checks, {} passed, {} failed",
-        rows.len(),
-        rows.len() - fails,
+        run.rows.len(),
+        run.rows.len() - fails,
         fails
     );
-    if interrupted {
-        eprintln!(
-            "interrupted (SIGINT): kept {} finished scene report(s){}",
-            totals.len(),
-            totals
-                .iter()
-                .map(|(_, _, f)| format!("\n  {f}"))
-                .collect::<String>()
-        );
-        return ExitCode::from(130);
-    }
-    if failed {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    }
 }
 
 fn truncate(s: &str, n: usize) -> String {

@@ -1,6 +1,7 @@
 //! The harness's integration tests: one test binary (scenes, the ledger, reports,
 //! plots, the `verify` binary and its reliability).
 
+mod architecture;
 mod claims_ledger;
 mod coupling;
 mod fd_nothing_needed;
