@@ -8,9 +8,9 @@
 //! crate only calls them.
 
 pub mod atomic;
-pub mod claims;
 pub mod error;
 pub mod interrupt;
+pub mod ledger;
 pub mod plot;
 pub mod report;
 pub mod scene;

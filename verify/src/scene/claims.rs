@@ -1,4 +1,4 @@
-//! The `claims` stage: the paper-claims ledger ([`crate::claims`]).
+//! The `claims` stage: the paper-claims ledger ([`crate::ledger`]).
 //!
 //! Each claim becomes a check `claim_<id>` whose value is the residual and
 //! whose limit is the pinned residual (`claims_expected` in the scene): it
@@ -8,9 +8,9 @@
 //! `claims` series is the ledger table; `claims_by_verdict` counts it.
 
 use super::ctx::Ctx;
-use crate::claims::pin::compare;
-use crate::claims::{ledger, LedgerInputs, VerdictCounts};
 use crate::error::Result;
+use crate::ledger::pin::compare;
+use crate::ledger::{ledger, LedgerInputs, VerdictCounts};
 use crate::report::{Check, Comparison};
 use ipmc3d::model::potential::Model;
 

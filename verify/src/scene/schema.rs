@@ -688,7 +688,7 @@ pub struct Scene {
     /// `claims` stage: the expected verdict (and residual) per claim id; a
     /// claim without one, or a change, fails the run.
     #[serde(default)]
-    pub claims_expected: BTreeMap<String, crate::claims::ClaimPin>,
+    pub claims_expected: BTreeMap<String, crate::ledger::ClaimPin>,
     /// A JSON merge patch applied under `--quick` (coarser grids, fewer harmonics).
     #[serde(default)]
     pub quick: Option<serde_json::Value>,

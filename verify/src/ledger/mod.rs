@@ -2,22 +2,32 @@
 //! recomputed independently, with its residual and a verdict.
 //!
 //! A claim that fails is a *result*, not a harness failure. Each claim is
-//! judged in the regime the paper states ([`scope`]): beyond it the result is
-//! `out_of_scope` information, never a fail. The scene pins every claim's
-//! verdict and residual ([`pin`]); the run fails when one changes.
+//! one declaration ([`ClaimDecl`]) in its topic file: the paper's statement
+//! and where it is, the regime, the equations, the judgement in that regime
+//! (beyond it the result is `out_of_scope` information, never a fail), the
+//! pinned verdict and residual ([`pin`]; the run fails when one changes) and
+//! the evaluation. `docs/ledger.md` and the pins of
+//! `verify/scenes/paper-claims.json` are generated from the declarations
+//! ([`generate`]).
+//!
+//! To add a claim: add a [`ClaimDecl`] to its topic's `claims` list (a new
+//! topic: a [`Topic`] in a new file, listed in [`TOPICS`]), then run
+//! `cargo run --release -p ipmc3d-verify --example write_ledger`.
 
 mod beam;
+pub mod decl;
 mod derivation;
 mod evidence2;
+pub mod generate;
 mod linearisation;
 mod mechanics;
 pub mod pin;
 mod potential;
-pub mod scope;
 mod series;
 mod transport;
 mod unit_invariance;
 
+pub use decl::{AnyTopic, ClaimDecl, Declared, Judgement, Outcome, Topic};
 pub use pin::ClaimPin;
 
 use serde::{Deserialize, Serialize};
@@ -132,7 +142,7 @@ pub struct Claim {
     /// What is tested, in one sentence.
     pub statement: String,
     /// The paper's statement, quoted or closely paraphrased, with where it is
-    /// in the paper ([`scope`]).
+    /// in the paper.
     pub paper: String,
     /// The regime the paper claims it in (e.g. "small deflection", "N → ∞").
     pub regime: String,
@@ -150,54 +160,12 @@ pub struct Claim {
     pub detail: String,
 }
 
-impl Claim {
-    /// A claim measured by `residual` against `threshold`.
-    pub fn measured(
-        id: &str,
-        equation: &str,
-        statement: &str,
-        residual: f64,
-        threshold: f64,
-        detail: impl Into<String>,
-    ) -> Claim {
-        Claim {
-            id: id.to_string(),
-            equation: equation.to_string(),
-            statement: statement.to_string(),
-            residual: Some(residual),
-            threshold,
-            verdict: if residual <= threshold {
-                Verdict::Holds
-            } else {
-                Verdict::Fails
-            },
-            detail: detail.into(),
-            paper: String::new(),
-            regime: String::new(),
-            condition: None,
-        }
-    }
-
-    /// A claim whose formula has no real value here.
-    pub fn undefined(id: &str, equation: &str, statement: &str, why: impl Into<String>) -> Claim {
-        Claim {
-            id: id.to_string(),
-            equation: equation.to_string(),
-            statement: statement.to_string(),
-            residual: None,
-            threshold: 0.0,
-            verdict: Verdict::Undefined,
-            detail: why.into(),
-            paper: String::new(),
-            regime: String::new(),
-            condition: None,
-        }
-    }
-}
-
 /// Relative threshold for identities evaluated in f64 with analytic
 /// derivatives: a few hundred ulps of the largest term.
 pub const IDENTITY_TOL: f64 = 1e-10;
+
+/// The regime of the claims about the linearised transport.
+const LINEAR: &str = "linearised transport (Eq 12), Table 1 values, ΔV = 0";
 
 /// What the ledger needs: parameters, the input, readings.
 #[derive(Debug, Clone)]
@@ -210,28 +178,37 @@ pub struct LedgerInputs {
     pub options: ModelOptions,
 }
 
-/// Every claim of the ledger, each judged in the paper's regime
-/// ([`scope::judge`]).
+/// The topics, in report order.
+pub const TOPICS: [&dyn AnyTopic; 9] = [
+    &transport::TOPIC,
+    &derivation::TOPIC,
+    &potential::TOPIC,
+    &series::TOPIC,
+    &evidence2::TOPIC,
+    &mechanics::TOPIC,
+    &unit_invariance::TOPIC,
+    &beam::TOPIC,
+    &linearisation::TOPIC,
+];
+
+/// Every declaration, in report order (pure data: no evaluation runs).
+pub fn declarations() -> Vec<Declared> {
+    TOPICS.iter().flat_map(|t| t.declared()).collect()
+}
+
+/// Every claim of the ledger, each judged in the paper's regime: each
+/// topic's context is computed once and its claims evaluated against it.
 pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
-    type Topic = fn(&LedgerInputs) -> Result<Vec<Claim>>;
-    let topics: [(&str, Topic); 9] = [
-        ("transport", transport::claims),
-        ("derivation", derivation::claims),
-        ("potential", potential::claims),
-        ("series", series::claims),
-        ("evidence2", evidence2::claims),
-        ("mechanics", mechanics::claims),
-        ("unit_invariance", unit_invariance::claims),
-        ("beam", beam::claims),
-        ("linearisation", linearisation::claims),
-    ];
     let mut out = Vec::new();
-    for (i, (name, topic)) in topics.into_iter().enumerate() {
+    for (i, topic) in TOPICS.iter().enumerate() {
         // A safe point between topics (the series topic is the long one).
-        crate::interrupt::check(&format!("the claims ledger (next topic: {name})"), i)?;
-        out.extend(topic(inputs)?);
+        crate::interrupt::check(
+            &format!("the claims ledger (next topic: {})", topic.name()),
+            i,
+        )?;
+        out.extend(topic.evaluate(inputs)?);
     }
-    out.into_iter().map(scope::judge).collect()
+    Ok(out)
 }
 
 /// Sample points inside the box for residual maxima: a fixed 5×3×3 set,
@@ -255,4 +232,17 @@ pub fn sample_points(p: &Params, debye: f64) -> Vec<(f64, f64, f64)> {
         }
     }
     pts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn every_claim_is_declared_once() {
+        let all = declarations();
+        let ids: BTreeSet<&str> = all.iter().map(|d| d.id).collect();
+        assert_eq!(ids.len(), all.len(), "a claim id is declared twice");
+    }
 }

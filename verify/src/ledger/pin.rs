@@ -88,7 +88,22 @@ mod tests {
     use super::*;
 
     fn claim(residual: f64) -> Claim {
-        Claim::measured("c", "1", "s", residual, 1.0, "d")
+        Claim {
+            id: "c".into(),
+            equation: "1".into(),
+            statement: "s".into(),
+            paper: String::new(),
+            regime: String::new(),
+            condition: None,
+            residual: Some(residual),
+            threshold: 1.0,
+            verdict: if residual <= 1.0 {
+                Verdict::Holds
+            } else {
+                Verdict::Fails
+            },
+            detail: "d".into(),
+        }
     }
 
     fn pin(verdict: Verdict, residual: f64) -> ClaimPin {

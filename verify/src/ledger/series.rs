@@ -4,7 +4,12 @@ use ndarray::linalg::general_mat_mul;
 use ndarray::{Array1, Array2, Array3, Axis};
 use rayon::prelude::*;
 
-use super::{Claim, LedgerInputs, IDENTITY_TOL};
+use super::decl::{
+    pin, ClaimDecl,
+    Judgement::{HoldsIf, InScope},
+    Outcome, Topic,
+};
+use super::{LedgerInputs, Verdict, IDENTITY_TOL};
 use crate::error::{Error, Result};
 use ipmc3d::model::basis::{gram_matrix, max_off_diagonal_ratio, SineBasis};
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients};
@@ -74,7 +79,7 @@ impl AxisQuad {
 /// ```
 ///
 /// with Q the quadrature Gram matrices and u the quadrature moments. Same
-/// nodes and weights as the point-wise sum it replaces (issue 15): the
+/// nodes and weights as the point-wise sum over the (8N)³ grid: the
 /// default ledger (N = 8, 16) agrees with it to rounding; memory is three
 /// N³ arrays (the coefficients, and two contraction temporaries), time
 /// O(N⁴), instead of (8N)³ points.
@@ -152,79 +157,171 @@ fn trilinear_form(c: &Array3<f64>, u: &[Array1<f64>; 3]) -> f64 {
         .sum()
 }
 
-pub(super) fn claims(inp: &LedgerInputs) -> Result<Vec<Claim>> {
+/// What the series claims share: the parameters and Ψ with its two parities.
+pub(super) struct Ctx {
+    p: Params,
+    psi: Psi,
+    odd: Psi,
+    even: Psi,
+}
+
+fn context(inp: &LedgerInputs) -> Result<Ctx> {
     let p = &inp.params;
-    let n = p.harmonics;
-    let mut out = Vec::new();
-    let g = gram_matrix(&SineBasis::x(p.h, n.max(2)));
-    out.push(Claim::measured(
-        "eq22_x_basis_orthogonal",
-        "22, 27",
-        "the basis sin((m+1)πx/2h) of Eq (22) is orthogonal on [−h, h], as the normalisation 8/(2hWL) of Eq (27) assumes",
-        max_off_diagonal_ratio(&g),
-        IDENTITY_TOL,
-        format!("max |G_jk|/√(G_jj G_kk), j ≠ k, of the x Gram matrix, N = {}: non-zero for j, k of different parity", n.max(2)),
-    ));
-
     let psi = Psi::from_constants(&p.upsilon, &p.gamma, inp.options.psi);
-    let (odd, even) = (psi.odd_in_x(), psi.even_in_x());
-    let nonzero = |q: &Psi| q.terms().iter().any(|t| t.coef != 0.0);
-    if nonzero(&even) {
-        out.push(Claim::measured(
-            "eq22_even_part_of_psi",
-            "22, 29",
-            "U2 of Eq (22) can represent Ψ of Eq (29)",
-            source_error(p, &even, &even, n, CoefficientReading::Eq27)?,
-            0.05,
-            "‖S_N − Ψ_even‖/‖Ψ_even‖: every X_m is odd in x, so the even-in-x terms of Ψ (Υ2y, Υ3z, Υ6yz, Υ8, γ1x², γ2y²) project to exactly 0",
-        ));
-    }
-    if nonzero(&odd) {
-        for reading in CoefficientReading::ODD_X_BASIS {
-            let e1 = source_error(p, &psi, &odd, n, reading)?;
-            let e2 = source_error(p, &psi, &odd, 2 * n, reading)?;
-            out.push(Claim::measured(
-                &format!("eq27_source_converges_{}", reading.name()),
-                "22, 27, 28",
-                "with a_mnp of Eq (27), ∇²U2 − K̂U2 = −K̂Ψ: the truncated source S_N converges to (the odd part of) Ψ",
-                e2 / e1,
-                0.9,
-                format!(
-                    "convergence factor ‖S_2N − Ψ_odd‖/‖S_N − Ψ_odd‖ with N = {n}: errors {e1:.3e} → {e2:.3e} (Eq 27 as printed normalises a frame of two orthogonal bases by one norm and converges to 2Ψ_odd)"
-                ),
-            ));
-        }
-    }
+    Ok(Ctx {
+        p: p.clone(),
+        odd: psi.odd_in_x(),
+        even: psi.even_in_x(),
+        psi,
+    })
+}
 
-    // The corrected x-basis (model::basis, `complete_sine`): orthogonal, and
-    // S_N → Ψ itself at the N^(−1/2) rate of sine series.
-    let gc = gram_matrix(&SineBasis::x_complete(p.h, n.max(2)));
-    out.push(Claim::measured(
-        "corrected_x_basis_orthogonal",
-        "22, 27",
-        "the corrected x-basis sin((m+1)π(x + h)/2h) is orthogonal on [−h, h] with the norm h that the normalisation 8/(2hWL) of Eq (27) assumes",
-        max_off_diagonal_ratio(&gc),
-        IDENTITY_TOL,
-        format!("max |G_jk|/√(G_jj G_kk), j ≠ k, N = {}; G_jj = {:.6e} = h", n.max(2), gc[(0, 0)]),
-    ));
-    if nonzero(&psi) {
-        let r = CoefficientReading::CompleteSine;
-        let (e1, e2) = (
-            source_error(p, &psi, &psi, n, r)?,
-            source_error(p, &psi, &psi, 2 * n, r)?,
-        );
-        out.push(Claim::measured(
-            "corrected_series_converges_to_psi",
-            "22, 27, 28, 29",
-            "with the corrected x-basis and a_mnp of Eq (27) as printed, the truncated source S_N converges to Ψ itself (both parities)",
-            e2 / e1,
-            0.9,
-            format!(
-                "convergence factor ‖S_2N − Ψ‖/‖S_N − Ψ‖ with N = {n}: errors {e1:.3e} → {e2:.3e}; 2^(−1/2) = 0.707 is the N^(−1/2) rate of sine series of a Ψ that does not vanish on the faces"
-            ),
-        ));
+/// Whether `q` has a non-zero term.
+fn nonzero(q: &Psi) -> bool {
+    q.terms().iter().any(|t| t.coef != 0.0)
+}
+
+const SOURCE_CONVERGES: &str = "with a_mnp of Eq (27), ∇²U2 − K̂U2 = −K̂Ψ: the truncated source S_N converges to (the odd part of) Ψ";
+const N_TO_INF: &str = "N → ∞ (measured as the convergence factor N → 2N)";
+
+pub(super) const TOPIC: Topic<Ctx> = Topic {
+    name: "series",
+    context,
+    claims: &[
+        ClaimDecl {
+            id: "eq22_x_basis_orthogonal",
+            equations: "22, 27",
+            statement: "the basis sin((m+1)πx/2h) of Eq (22) is orthogonal on [−h, h], as the normalisation 8/(2hWL) of Eq (27) assumes",
+            paper: "§II.B, Eqs (22), (27): the normalisation 8/(2hWL) of a_mnp presumes an orthogonal basis",
+            regime: "every N (a property of the basis)",
+            judgement: InScope,
+            threshold: IDENTITY_TOL,
+            pin: pin(Verdict::Fails, 0.848826),
+            eval: eq22_x_basis_orthogonal,
+        },
+        ClaimDecl {
+            id: "eq22_even_part_of_psi",
+            equations: "22, 29",
+            statement: "U2 of Eq (22) can represent Ψ of Eq (29)",
+            paper: "§II.B, Eqs (22), (27)–(29): U2 with a_mnp of Eq (27) carries the source Ψ of Eq (29)",
+            regime: "every N, hence N → ∞ (each projection is exactly 0)",
+            judgement: InScope,
+            threshold: 0.05,
+            pin: pin(Verdict::Fails, 1.0),
+            eval: eq22_even_part_of_psi,
+        },
+        ClaimDecl {
+            id: "eq27_source_converges_eq27",
+            equations: "22, 27, 28",
+            statement: SOURCE_CONVERGES,
+            paper: "§II.B, Eq (27): a_mnp as printed",
+            regime: N_TO_INF,
+            judgement: InScope,
+            threshold: 0.9,
+            pin: pin(Verdict::Fails, 1.02642),
+            eval: |c| source_converges(c, CoefficientReading::Eq27),
+        },
+        ClaimDecl {
+            id: "eq27_source_converges_gram_projection",
+            equations: "22, 27, 28",
+            statement: SOURCE_CONVERGES,
+            paper: "§II.B, Eq (27): a_mnp",
+            regime: N_TO_INF,
+            judgement: HoldsIf("a_mnp read as the true L² projection in x (the printed normalisation does not converge), to the odd-in-x part of Ψ"),
+            threshold: 0.9,
+            pin: pin(Verdict::HoldsIf, 0.713004),
+            eval: |c| source_converges(c, CoefficientReading::GramProjection),
+        },
+        ClaimDecl {
+            id: "corrected_x_basis_orthogonal",
+            equations: "22, 27",
+            statement: "the corrected x-basis sin((m+1)π(x + h)/2h) is orthogonal on [−h, h] with the norm h that the normalisation 8/(2hWL) of Eq (27) assumes",
+            paper: "§II.B, Eqs (22), (27): a_mnp = (8K̂/(2hWL))∫∫∫ΨΞ/(…) — the normalisation of an orthogonal basis with norms h, W/2, L/2",
+            regime: "the corrected x-basis sin((m+1)π(x + h)/2h), any N",
+            judgement: HoldsIf("the corrected x-basis of Eq (22): the argument shifted by h (ipmc3d::model::basis::SineBasis::x_complete)"),
+            threshold: IDENTITY_TOL,
+            pin: pin(Verdict::HoldsIf, 0.0),
+            eval: corrected_x_basis_orthogonal,
+        },
+        ClaimDecl {
+            id: "corrected_series_converges_to_psi",
+            equations: "22, 27, 28, 29",
+            statement: "with the corrected x-basis and a_mnp of Eq (27) as printed, the truncated source S_N converges to Ψ itself (both parities)",
+            paper: "§II.B, Eqs (22), (27)–(29): U2 is the series whose source is Ψ of Eq (29)",
+            regime: "the ledger's Ψ (Υ1 = 1000 V/m, Υ8 = 1 V), N = 8 → 16",
+            judgement: HoldsIf("the corrected x-basis of Eq (22) with Eq (27) as printed"),
+            threshold: 0.9,
+            pin: pin(Verdict::HoldsIf, 0.717581),
+            eval: corrected_series_converges_to_psi,
+        },
+    ],
+};
+
+fn eq22_x_basis_orthogonal(c: &Ctx) -> Result<Outcome> {
+    let n = c.p.harmonics;
+    let g = gram_matrix(&SineBasis::x(c.p.h, n.max(2)));
+    Ok(Outcome::measured(
+        max_off_diagonal_ratio(&g),
+        format!("max |G_jk|/√(G_jj G_kk), j ≠ k, of the x Gram matrix, N = {}: non-zero for j, k of different parity", n.max(2)),
+    ))
+}
+
+fn eq22_even_part_of_psi(c: &Ctx) -> Result<Outcome> {
+    if !nonzero(&c.even) {
+        return Ok(Outcome::Absent);
     }
-    Ok(out)
+    Ok(Outcome::measured(
+        source_error(&c.p, &c.even, &c.even, c.p.harmonics, CoefficientReading::Eq27)?,
+        "‖S_N − Ψ_even‖/‖Ψ_even‖: every X_m is odd in x, so the even-in-x terms of Ψ (Υ2y, Υ3z, Υ6yz, Υ8, γ1x², γ2y²) project to exactly 0",
+    ))
+}
+
+/// The convergence factor N → 2N of S_N to Ψ_odd, for one reading of Eq (27).
+fn source_converges(c: &Ctx, reading: CoefficientReading) -> Result<Outcome> {
+    if !nonzero(&c.odd) {
+        return Ok(Outcome::Absent);
+    }
+    let (p, n) = (&c.p, c.p.harmonics);
+    let e1 = source_error(p, &c.psi, &c.odd, n, reading)?;
+    let e2 = source_error(p, &c.psi, &c.odd, 2 * n, reading)?;
+    Ok(Outcome::measured(
+        e2 / e1,
+        format!(
+            "convergence factor ‖S_2N − Ψ_odd‖/‖S_N − Ψ_odd‖ with N = {n}: errors {e1:.3e} → {e2:.3e} (Eq 27 as printed normalises a frame of two orthogonal bases by one norm and converges to 2Ψ_odd)"
+        ),
+    ))
+}
+
+/// The corrected x-basis (model::basis, `complete_sine`): orthogonal.
+fn corrected_x_basis_orthogonal(c: &Ctx) -> Result<Outcome> {
+    let n = c.p.harmonics;
+    let gc = gram_matrix(&SineBasis::x_complete(c.p.h, n.max(2)));
+    Ok(Outcome::measured(
+        max_off_diagonal_ratio(&gc),
+        format!(
+            "max |G_jk|/√(G_jj G_kk), j ≠ k, N = {}; G_jj = {:.6e} = h",
+            n.max(2),
+            gc[(0, 0)]
+        ),
+    ))
+}
+
+/// On the corrected x-basis S_N → Ψ itself, at the N^(−1/2) rate of sine series.
+fn corrected_series_converges_to_psi(c: &Ctx) -> Result<Outcome> {
+    if !nonzero(&c.psi) {
+        return Ok(Outcome::Absent);
+    }
+    let (p, n, r) = (&c.p, c.p.harmonics, CoefficientReading::CompleteSine);
+    let (e1, e2) = (
+        source_error(p, &c.psi, &c.psi, n, r)?,
+        source_error(p, &c.psi, &c.psi, 2 * n, r)?,
+    );
+    Ok(Outcome::measured(
+        e2 / e1,
+        format!(
+            "convergence factor ‖S_2N − Ψ‖/‖S_N − Ψ‖ with N = {n}: errors {e1:.3e} → {e2:.3e}; 2^(−1/2) = 0.707 is the N^(−1/2) rate of sine series of a Ψ that does not vanish on the faces"
+        ),
+    ))
 }
 
 #[cfg(test)]
@@ -232,7 +329,7 @@ mod tests {
     use super::*;
     use ipmc3d::model::series::{SeriesQuantity, U2Series};
 
-    /// The point-wise quadrature the separable form replaced (issue 15).
+    /// The point-wise quadrature over the tensor grid, for comparison.
     fn source_error_pointwise(p: &Params, psi: &Psi, target: &Psi, n: usize) -> f64 {
         let d = p.derived().unwrap();
         let coef = Coefficients::from_psi(p.h, p.w, p.l, n, d.k_hat, psi, CoefficientReading::Eq27)
