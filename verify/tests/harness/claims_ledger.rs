@@ -1,7 +1,8 @@
 //! The paper-claims ledger at the scene's values (Table 1/2, V = 2.3 V,
 //! Ψ = 1e3·x + 1 V, N = 8): every verdict and residual as pinned in
-//! `verify/scenes/paper-claims.json`, the scope rules, and the `verify` run
-//! failing when a pin changes. Numbers seen: eq10 term ratio 1.10e-2
+//! `verify/scenes/paper-claims.json`, the judgement rules, the generated
+//! files (pins, `docs/ledger.md`) current with the declarations, and the
+//! `verify` run failing when a pin changes. Numbers seen: eq10 term ratio 1.10e-2
 //! (= RT/FV); Eq 16 with λ = 1/s 1.4e-5 (= λ/(λ + 2K)); sine input 3.9e-6;
 //! with U2 (N = 8) 1.0, N → 2N factor 1.32; printed Eq 19 corners 18.2;
 //! Gram off-diagonal 0.85; Eq 27 factors 1.03 (printed), 0.71 (projection);
@@ -18,9 +19,11 @@ use crate::reliability_common::check;
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
-use ipmc3d_verify::claims::pin::compare;
-use ipmc3d_verify::claims::scope::{judge, SCOPES};
-use ipmc3d_verify::claims::{ledger, Claim, LedgerInputs, Verdict, VerdictCounts};
+use ipmc3d_verify::ledger::generate::generated;
+use ipmc3d_verify::ledger::pin::compare;
+use ipmc3d_verify::ledger::{
+    declarations, ledger, Claim, Declared, Judgement, LedgerInputs, Outcome, Verdict, VerdictCounts,
+};
 use ipmc3d_verify::scene::load_scene;
 
 fn root() -> PathBuf {
@@ -102,28 +105,88 @@ fn ledger_verdicts_follow_threshold_and_scope() {
     }
 }
 
+fn declared(id: &str) -> Declared {
+    declarations()
+        .into_iter()
+        .find(|d| d.id == id)
+        .unwrap_or_else(|| panic!("no declaration {id}"))
+}
+
+/// Every claim the ledger produces at the scene's inputs is declared once,
+/// and the scene's pins are the declared ones.
 #[test]
-fn ledger_scope_table_has_exactly_the_claims() {
-    let ids: BTreeSet<String> = scene_ledger().into_iter().map(|c| c.id).collect();
-    let scoped: BTreeSet<String> = SCOPES.iter().map(|s| s.id.to_string()).collect();
-    assert_eq!(ids, scoped);
-    let unknown = Claim::measured("no_such_claim", "1", "s", 0.0, 1.0, "d");
-    let e = judge(unknown).unwrap_err().to_string();
-    assert!(e.contains("no_such_claim"), "{e}");
+fn ledger_every_claim_is_declared_once_and_pinned() {
+    let all = declarations();
+    let ids: BTreeSet<&str> = all.iter().map(|d| d.id).collect();
+    assert_eq!(ids.len(), all.len(), "a claim id is declared twice");
+    let produced: Vec<String> = scene_ledger().into_iter().map(|c| c.id).collect();
+    let declared: Vec<String> = all.iter().map(|d| d.id.to_string()).collect();
+    assert_eq!(produced, declared, "the ledger's claims, in order");
+    let s = load_scene(&scene_file(), false).unwrap();
+    for d in &all {
+        assert_eq!(s.claims_expected.get(d.id), Some(&d.pin), "{}", d.id);
+    }
+    assert_eq!(s.claims_expected.len(), all.len());
+}
+
+/// Pure data: each declared pin agrees with its judgement and threshold.
+#[test]
+fn ledger_declared_pins_agree_with_judgement_and_threshold() {
+    for d in declarations() {
+        let v = d.pin.verdict;
+        let allowed: &[Verdict] = match d.judgement {
+            Judgement::InScope => &[Verdict::Holds, Verdict::Fails, Verdict::Undefined],
+            Judgement::HoldsIf(_) => &[Verdict::HoldsIf, Verdict::Fails, Verdict::Undefined],
+            Judgement::OutOfScope(_) => &[Verdict::OutOfScope],
+        };
+        assert!(allowed.contains(&v), "{}: pinned {}", d.id, v.name());
+        assert!(!d.paper.is_empty() && !d.regime.is_empty(), "{}", d.id);
+        assert_eq!(
+            d.pin.residual.is_none(),
+            v == Verdict::Undefined,
+            "{}",
+            d.id
+        );
+        if let Some(r) = d.pin.residual {
+            match v {
+                Verdict::Holds | Verdict::HoldsIf => assert!(r <= d.threshold, "{}", d.id),
+                Verdict::Fails => assert!(r > d.threshold, "{}", d.id),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// The pins of paper-claims.json and the tables of docs/ledger.md are what
+/// the declarations generate.
+#[test]
+fn ledger_generated_files_are_current() {
+    for (path, want) in generated(&root()).unwrap() {
+        let have = std::fs::read_to_string(&path).unwrap();
+        if have == want {
+            continue;
+        }
+        let (n, (h, w)) = have
+            .lines()
+            .chain(std::iter::repeat(""))
+            .zip(want.lines().chain(std::iter::repeat("")))
+            .enumerate()
+            .find(|(_, (h, w))| h != w)
+            .unwrap_or((0, ("", "")));
+        panic!(
+            "{} differs from what the ledger's declarations generate, first at line {}:\n  committed: {h}\n  generated: {w}\nregenerate with `cargo run --release -p ipmc3d-verify --example write_ledger`",
+            path.display(),
+            n + 1
+        );
+    }
 }
 
 #[test]
 fn ledger_out_of_scope_never_counts_as_a_fail() {
     // A measurement far over its threshold, judged beyond the claim.
-    let c = judge(Claim::measured(
-        "evidence3_linear_limit_kl_1",
-        "59, 63",
-        "s",
-        0.5,
-        1e-3,
-        "d",
-    ))
-    .unwrap();
+    let c = declared("evidence3_linear_limit_kl_1")
+        .claim(Outcome::measured(0.5, "d"))
+        .unwrap();
     assert_eq!(c.verdict, Verdict::OutOfScope);
     assert!(c.detail.contains("would be `fails`"), "{}", c.detail);
     let n = VerdictCounts::of(std::slice::from_ref(&c));
@@ -137,7 +200,7 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
     assert_eq!(n.total(), l.len());
     assert_eq!(
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
-        (17, 13, 20, 4, 8) // 5 of the holds_if are the corrected formulas (issue 13)
+        (17, 13, 20, 4, 8) // 5 of the holds_if are the corrected formulas
     );
     // The residuals docs/ledger.md quotes for them, to 1 % (each would fail
     // its threshold if it were in scope).
