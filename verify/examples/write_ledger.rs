@@ -13,7 +13,7 @@ fn main() -> ExitCode {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .unwrap_or(Path::new("."));
-    let files = match generated(&root) {
+    let files = match generated(root) {
         Ok(f) => f,
         Err(e) => {
             eprintln!("write_ledger: {e}");
