@@ -1,6 +1,7 @@
 //! Pinned verdicts: the scene's expectation per claim (`claims_expected` in
-//! `verify/scenes/paper-claims.json`), and the comparison that turns a changed
-//! verdict or residual into a failing check.
+//! `verify/scenes/paper-claims.json`, generated from each declaration's
+//! `pin`), and the comparison that turns a changed verdict or residual into a
+//! failing check.
 //!
 //! A claim the ledger produces without a pin is reported as a failing check
 //! (`claim_<id>`, note "no pin"), as is a pin naming no claim: the scene file
