@@ -8,10 +8,10 @@
 //! crate only calls them.
 
 pub mod atomic;
-pub mod claims;
 pub mod error;
 pub mod interrupt;
 pub mod json_patch;
+pub mod ledger;
 pub mod plot;
 pub mod report;
 pub mod scene;

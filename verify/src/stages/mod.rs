@@ -198,7 +198,7 @@ registry::registry! {
         Claims = "claims" => claims::ClaimsStage, section
             /// `claims` stage: the expected verdict (and residual) per claim id; a
             /// claim without one, or a change, fails the run.
-            claims_expected: BTreeMap<String, crate::claims::ClaimPin>;
+            claims_expected: BTreeMap<String, crate::ledger::ClaimPin>;
         /// Truncation vs accuracy of the series U2 (Eq 22).
         Series = "series" => series::SeriesStage, section
             /// `series` stage.

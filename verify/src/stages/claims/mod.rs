@@ -1,4 +1,4 @@
-//! The `claims` stage: the paper-claims ledger ([`crate::claims`]).
+//! The `claims` stage: the paper-claims ledger ([`crate::ledger`]).
 //!
 //! Each claim becomes a check `claim_<id>` whose value is the residual and
 //! whose limit is the pinned residual (`claims_expected` in the scene): it
@@ -12,9 +12,9 @@ use std::path::Path;
 use super::cost::{LEDGER_POINTS, SECONDS_PER_LEDGER_TERM};
 use super::probes::MODEL_KEYS;
 use super::{Ctx, Memory, ProbeSpec, Scene, Stage, StageId, Work};
-use crate::claims::pin::compare;
-use crate::claims::{ledger, LedgerInputs, VerdictCounts};
 use crate::error::{scene_error, Result};
+use crate::ledger::pin::compare;
+use crate::ledger::{ledger, LedgerInputs, VerdictCounts};
 use crate::report::{Check, Comparison};
 use ipmc3d::model::potential::Model;
 

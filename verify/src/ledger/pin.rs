@@ -1,6 +1,7 @@
 //! Pinned verdicts: the scene's expectation per claim (`claims_expected` in
-//! `verify/scenes/paper-claims.json`), and the comparison that turns a changed
-//! verdict or residual into a failing check.
+//! `verify/scenes/paper-claims.json`, generated from each declaration's
+//! `pin`), and the comparison that turns a changed verdict or residual into a
+//! failing check.
 //!
 //! A claim the ledger produces without a pin is reported as a failing check
 //! (`claim_<id>`, note "no pin"), as is a pin naming no claim: the scene file
@@ -88,7 +89,22 @@ mod tests {
     use super::*;
 
     fn claim(residual: f64) -> Claim {
-        Claim::measured("c", "1", "s", residual, 1.0, "d")
+        Claim {
+            id: "c".into(),
+            equation: "1".into(),
+            statement: "s".into(),
+            paper: String::new(),
+            regime: String::new(),
+            condition: None,
+            residual: Some(residual),
+            threshold: 1.0,
+            verdict: if residual <= 1.0 {
+                Verdict::Holds
+            } else {
+                Verdict::Fails
+            },
+            detail: "d".into(),
+        }
     }
 
     fn pin(verdict: Verdict, residual: f64) -> ClaimPin {
