@@ -1,5 +1,5 @@
 //! Reading a scene file: bytes → UTF-8 → JSON → (optional `quick` patch) →
-//! typed scene, every failure a [`Error::Scene`] naming the file, the JSON
+//! typed scene, every failure a [`crate::Error::Scene`] naming the file, the JSON
 //! path of the key and what is allowed.
 
 use std::path::Path;
