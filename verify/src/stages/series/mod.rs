@@ -146,37 +146,61 @@ fn rel(a: &ndarray::Array3<f64>, b: &ndarray::Array3<f64>) -> (f64, f64) {
     (safe(num.sqrt(), den.sqrt()), safe(mx, scale))
 }
 
-/// Runs the stage.
+/// The tensor grid of the evaluations (cell centres).
+struct SeriesGrid {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
+}
+
+impl SeriesGrid {
+    fn new(s: &Scene) -> SeriesGrid {
+        let (p, g) = (&s.params, s.series.grid);
+        SeriesGrid {
+            xs: linspace(-p.h, p.h, g[0]),
+            ys: linspace(0.0, p.w, g[1]),
+            zs: linspace(0.0, p.l, g[2]),
+        }
+    }
+}
+
+/// Runs the stage: the model probes, the harness self-check, the
+/// truncation rows and their checks, the plot and the series.
 fn run(ctx: &mut Ctx) -> Result<()> {
     let s = ctx.scene;
-    let p = &s.params;
-    let d = p.derived()?;
-    let cfg = &s.series;
     if !s.probes.is_empty() {
-        let model = ipmc3d::model::potential::Model::new(p, s.input, s.model)?;
+        let model = ipmc3d::model::potential::Model::new(&s.params, s.input, s.model)?;
         super::probes::model_probes(ctx, &model)?;
     }
-    let (xs, ys, zs) = (
-        linspace(-p.h, p.h, cfg.grid[0]),
-        linspace(0.0, p.w, cfg.grid[1]),
-        linspace(0.0, p.l, cfg.grid[2]),
+    let grid = SeriesGrid::new(s);
+    let psi = Psi::from_constants(&s.params.upsilon, &s.params.gamma, s.model.psi);
+    let dmax = separable_vs_naive(s, &grid, &psi)?;
+    ctx.check(
+        "series_separable_vs_naive",
+        dmax,
+        "max |separable − naive| / max |naive|, N = 6 on ≤ 10³ points",
     );
-    let psi = Psi::from_constants(&p.upsilon, &p.gamma, s.model.psi);
-    let odd = psi.odd_in_x();
-    let odd_grid = ndarray::Array3::from_shape_fn((xs.len(), ys.len(), zs.len()), |(i, j, k)| {
-        odd.value(xs[i], ys[j], zs[k])
-    });
+    let rows = truncation_rows(s, &grid, &psi)?;
+    emit_error_checks(ctx, &grid, &rows);
+    plot(ctx, &rows)?;
+    ctx.series("series", "truncation", &rows)
+}
 
-    // Harness self-check: the separable contraction equals the naive triple loop.
+/// Harness self-check: the separable contraction against the naive triple
+/// loop, N = 6 on at most 10 points per axis (relative max difference).
+fn separable_vs_naive(s: &Scene, grid: &SeriesGrid, psi: &Psi) -> Result<f64> {
+    let p = &s.params;
+    let d = p.derived()?;
     let small = U2Series::new(Coefficients::from_psi(
         p.h,
         p.w,
         p.l,
         6,
         d.k_hat,
-        &psi,
+        psi,
         s.model.coefficients,
     )?);
+    let (xs, ys, zs) = (&grid.xs, &grid.ys, &grid.zs);
     let (sx, sy, sz) = (
         &xs[..xs.len().min(10)],
         &ys[..ys.len().min(10)],
@@ -185,12 +209,21 @@ fn run(ctx: &mut Ctx) -> Result<()> {
     let fast = small.grid(sx, sy, sz, SeriesQuantity::Value)?;
     let naive = small.grid_naive(sx, sy, sz, SeriesQuantity::Value)?;
     let (_, dmax) = rel(&fast, &naive);
-    ctx.check(
-        "series_separable_vs_naive",
-        dmax,
-        "max |separable − naive| / max |naive|, N = 6 on ≤ 10³ points",
-    );
+    Ok(dmax)
+}
 
+/// For each coefficient reading and truncation N: the errors against the
+/// reference truncation and of the source against the odd part of Ψ, and
+/// the evaluation's wall time.
+fn truncation_rows(s: &Scene, grid: &SeriesGrid, psi: &Psi) -> Result<Vec<Row>> {
+    let p = &s.params;
+    let d = p.derived()?;
+    let cfg = &s.series;
+    let (xs, ys, zs) = (&grid.xs, &grid.ys, &grid.zs);
+    let odd = psi.odd_in_x();
+    let odd_grid = ndarray::Array3::from_shape_fn((xs.len(), ys.len(), zs.len()), |(i, j, k)| {
+        odd.value(xs[i], ys[j], zs[k])
+    });
     let mut rows = Vec::new();
     for reading in CoefficientReading::ODD_X_BASIS {
         let reference = U2Series::new(Coefficients::from_psi(
@@ -199,18 +232,18 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             p.l,
             cfg.reference_harmonics,
             d.k_hat,
-            &psi,
+            psi,
             reading,
         )?)
-        .grid(&xs, &ys, &zs, SeriesQuantity::Value)?;
+        .grid(xs, ys, zs, SeriesQuantity::Value)?;
         for &n in &cfg.harmonics {
             let t0 = Instant::now();
             let series = U2Series::new(Coefficients::from_psi(
-                p.h, p.w, p.l, n, d.k_hat, &psi, reading,
+                p.h, p.w, p.l, n, d.k_hat, psi, reading,
             )?);
-            let u = series.grid(&xs, &ys, &zs, SeriesQuantity::Value)?;
+            let u = series.grid(xs, ys, zs, SeriesQuantity::Value)?;
             let seconds = t0.elapsed().as_secs_f64();
-            let src = series.grid(&xs, &ys, &zs, SeriesQuantity::Source)?;
+            let src = series.grid(xs, ys, zs, SeriesQuantity::Source)?;
             let (rel_l2, rel_max) = rel(&u, &reference);
             let (source_rel_l2, _) = rel(&src, &odd_grid);
             rows.push(Row {
@@ -221,20 +254,31 @@ fn run(ctx: &mut Ctx) -> Result<()> {
                 source_rel_l2,
                 seconds,
             });
-            ctx.check(
-                &format!("series_error_{}_n{n}", reading.name()),
-                rel_l2,
-                format!(
-                    "‖U2_N − U2_{}‖₂/‖U2_{}‖₂ on the {}×{}×{} grid",
-                    cfg.reference_harmonics,
-                    cfg.reference_harmonics,
-                    xs.len(),
-                    ys.len(),
-                    zs.len()
-                ),
-            );
         }
     }
+    Ok(rows)
+}
+
+/// One check per row: its relative L2 error against the reference.
+fn emit_error_checks(ctx: &mut Ctx, grid: &SeriesGrid, rows: &[Row]) {
+    let n_ref = ctx.scene.series.reference_harmonics;
+    for r in rows {
+        ctx.check(
+            &format!("series_error_{}_n{}", r.reading, r.harmonics),
+            r.rel_l2,
+            format!(
+                "‖U2_N − U2_{n_ref}‖₂/‖U2_{n_ref}‖₂ on the {}×{}×{} grid",
+                grid.xs.len(),
+                grid.ys.len(),
+                grid.zs.len()
+            ),
+        );
+    }
+}
+
+/// Relative L2 and max errors and the source error against N, per reading.
+fn plot(ctx: &mut Ctx, rows: &[Row]) -> Result<()> {
+    let n_ref = ctx.scene.series.reference_harmonics;
     let mut series = Vec::new();
     for reading in CoefficientReading::ODD_X_BASIS {
         let r: Vec<&Row> = rows
@@ -243,20 +287,12 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             .collect();
         let n: Vec<f64> = r.iter().map(|r| r.harmonics as f64).collect();
         series.push(LineSeries::new(
-            format!(
-                "{}: rel L2 vs N={}",
-                reading.name(),
-                cfg.reference_harmonics
-            ),
+            format!("{}: rel L2 vs N={n_ref}", reading.name()),
             n.clone(),
             r.iter().map(|r| r.rel_l2).collect(),
         ));
         series.push(LineSeries::new(
-            format!(
-                "{}: rel max vs N={}",
-                reading.name(),
-                cfg.reference_harmonics
-            ),
+            format!("{}: rel max vs N={n_ref}", reading.name()),
             n.clone(),
             r.iter().map(|r| r.rel_max).collect(),
         ));
@@ -278,6 +314,5 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         ..LinesSpec::default()
     };
     let path = ctx.plot("truncation.png");
-    lines(&path, &spec)?;
-    ctx.series("series", "truncation", &rows)
+    lines(&path, &spec)
 }
