@@ -21,19 +21,15 @@
 pub mod config;
 mod validate;
 
-use serde::Serialize;
+mod step;
+mod sweep;
 
 use std::path::Path;
 
 use super::cost::SECONDS_PER_SMALL_UNIT;
 use super::{Ctx, Memory, Scene, Stage, Work, PAPER_VOLTS};
 use crate::error::Result;
-use crate::plot::{lines, LineSeries, LinesSpec, Scale};
-use ipmc3d::exact::{ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
-use ipmc3d::pnp::{
-    linearisation_sweep_cancellable, sweep_axis, LinearisationRow, Pnp1d, StepOptions,
-};
-use ipmc3d::signal::VoltageInput;
+use sweep::Sweep;
 use validate::index_of;
 
 /// Check names this stage produces.
@@ -96,34 +92,10 @@ impl Stage for LinearisationStage {
     }
 }
 
-/// The extra per-voltage columns (series `linearisation_extra`).
-#[derive(Serialize)]
-struct Extra {
-    #[serde(rename = "V")]
-    v: f64,
-    v_over_rt_f: f64,
-    c_plus_min_linear: f64,
-    c_plus_max_linear: f64,
-    q_equilibrium: f64,
-    q_linear_same_grid: f64,
-    layer_upper_m: f64,
-    layer_lower_m: f64,
-    moment_eq39_nonlinear: f64,
-    moment_coupling: &'static str,
-}
-
-/// A time series of the electrode charge \[C/m²\].
-#[derive(Serialize)]
-struct TimeSeries {
-    input: VoltageInput,
-    t_s: Vec<f64>,
-    voltage: Vec<f64>,
-    q_nonlinear: Vec<f64>,
-    q_linear: Vec<f64>,
-    linear_source: &'static str,
-}
-
 /// Observed rate log(e₂/e₁)/log(v₂/v₁), least squares over the points.
+///
+/// A least-squares slope over every point (three in the default scenes),
+/// not a rate between two levels: `ConvergenceTable` has no such formula.
 fn log_slope(v: &[f64], e: &[f64]) -> f64 {
     let n = v.len() as f64;
     let (x, y): (Vec<f64>, Vec<f64>) = v.iter().zip(e).map(|(a, b)| (a.ln(), b.ln())).unzip();
@@ -133,56 +105,23 @@ fn log_slope(v: &[f64], e: &[f64]) -> f64 {
     sxy / sxx
 }
 
-/// Talbot nodes of the linear time responses.
-const TALBOT_NODES: usize = 24;
-
-/// Runs the stage.
+/// Runs the stage: the steady sweep, its checks, the report rows and the
+/// ratio plot, then the time runs and their plot.
 fn run(ctx: &mut Ctx) -> Result<()> {
-    let scene = ctx.scene;
-    let cfg = &scene.linearisation;
-    let p = &scene.params;
-    let axis = sweep_axis(p, cfg.cells)?;
-    let pnp = Pnp1d::new(p, &axis)?;
-    let vt = pnp.scales().thermal_voltage;
-    let mut points = linearisation_sweep_cancellable(
-        p,
-        &axis,
-        &cfg.voltages,
-        cfg.alpha0.unwrap_or(1.0),
-        &crate::interrupt::requested,
-    )?;
-    let coupling = if cfg.alpha0.is_some() {
-        "charge eigenstress sigma = alpha0 rho (alpha0 from the scene)"
-    } else {
-        "paper Eq (39) sigma = sigma0 grad_A C+ (zero for the linear solution)"
-    };
-    if cfg.alpha0.is_none() {
-        for pt in &mut points {
-            pt.row.moment_nonlinear = pt.moment_eq39_nonlinear;
-            pt.row.moment_linear = 0.0;
-            pt.row.tip_nonlinear_m = ipmc3d::pnp::tip_small_deflection(p, pt.row.moment_nonlinear)?;
-            pt.row.tip_linear_m = 0.0;
-        }
-    }
-    let rows: Vec<LinearisationRow> = points.iter().map(|pt| pt.row).collect();
-    let mut extra = Vec::with_capacity(points.len());
-    for pt in &points {
-        let v = pt.row.v;
-        extra.push(Extra {
-            v,
-            v_over_rt_f: v / vt,
-            c_plus_min_linear: pt.c_plus_min_linear,
-            c_plus_max_linear: pt.c_plus_max_linear,
-            q_equilibrium: pt.q_equilibrium,
-            q_linear_same_grid: pnp.sample(&pnp.steady_linear(v)).q_upper,
-            layer_upper_m: pt.layer_upper_m,
-            layer_lower_m: pt.layer_lower_m,
-            moment_eq39_nonlinear: pt.moment_eq39_nonlinear,
-            moment_coupling: coupling,
-        });
-    }
+    let sweep = sweep::compute(ctx.scene)?;
+    emit_checks(ctx, &sweep);
+    ctx.report.set_linearisation(&sweep.rows)?;
+    ctx.series("linearisation", "linearisation_extra", &sweep.extra)?;
+    sweep::ratio_plot(ctx, &sweep.rows, sweep.vt)?;
+    let runs = step::compute(ctx.scene, &sweep.pnp)?;
+    step::plot(ctx, &runs)?;
+    ctx.series("linearisation", "linearisation_step", &runs)
+}
 
-    // Checks.
+/// The stage's checks on the steady sweep.
+fn emit_checks(ctx: &mut Ctx, sw: &Sweep) {
+    let cfg = &ctx.scene.linearisation;
+    let (rows, extra, vt) = (&sw.rows, &sw.extra, sw.vt);
     if let Some(i) = index_of(&cfg.voltages, PAPER_VOLTS) {
         let r = &rows[i];
         ctx.check(
@@ -199,7 +138,7 @@ fn run(ctx: &mut Ctx) -> Result<()> {
     }
     let small: Vec<(f64, f64)> = rows
         .iter()
-        .zip(&extra)
+        .zip(extra)
         .take(3)
         .map(|(r, x)| (r.v, (r.q_nonlinear / x.q_linear_same_grid - 1.0).abs()))
         .collect();
@@ -223,9 +162,10 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             extra.last().map_or(0.0, |x| x.c_plus_min_linear)
         ),
     );
-    let eq_rel = points
+    let eq_rel = rows
         .iter()
-        .map(|pt| (pt.row.q_nonlinear - pt.q_equilibrium).abs() / pt.q_equilibrium)
+        .zip(extra)
+        .map(|(r, x)| (r.q_nonlinear - x.q_equilibrium).abs() / x.q_equilibrium)
         .fold(0.0, f64::max);
     ctx.check(
         "linearisation_equilibrium_rel",
@@ -235,155 +175,15 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             cfg.cells
         ),
     );
-    // Linear min C⁺ is linear in V: interpolate the zero crossing.
-    let neg = extra.iter().position(|x| x.c_plus_min_linear < 0.0);
-    let crossing = match neg {
-        Some(0) | None => extra.get(neg.unwrap_or(0)).map_or(f64::NAN, |x| x.v),
-        Some(k) => {
-            let (a, b) = (&extra[k - 1], &extra[k]);
-            a.v + (b.v - a.v) * a.c_plus_min_linear / (a.c_plus_min_linear - b.c_plus_min_linear)
-        }
-    };
-    if neg.is_some() {
+    if let Some((k, crossing)) = sweep::linear_c_plus_zero(extra) {
         ctx.check(
             "linearisation_linear_c_plus_negative_above_v",
             crossing,
             format!(
                 "V [V] above which the linear min C⁺ < 0 (interpolated between sweep points; linear in V); 2RT/F = {:.4e} V; first negative sweep point {:.4e} V",
                 2.0 * vt,
-                neg.map_or(0.0, |k| extra[k].v)
+                extra[k].v
             ),
         );
     }
-
-    ctx.report.set_linearisation(&rows)?;
-    ctx.series("linearisation", "linearisation_extra", &extra)?;
-    ratio_plot(ctx, &rows, vt)?;
-    time_plot(ctx, &pnp)
-}
-
-fn ratio_plot(ctx: &mut Ctx, rows: &[LinearisationRow], vt: f64) -> Result<()> {
-    let x: Vec<f64> = rows.iter().map(|r| r.v / vt).collect();
-    let mut series = vec![LineSeries::new(
-        "q_nonlinear / q_linear",
-        x.clone(),
-        rows.iter().map(|r| r.q_nonlinear / r.q_linear).collect(),
-    )];
-    if ctx.scene.linearisation.alpha0.is_some() {
-        series.push(LineSeries::new(
-            "moment_nonlinear / moment_linear (σ = α0ρ)",
-            x,
-            rows.iter()
-                .map(|r| r.moment_nonlinear / r.moment_linear)
-                .collect(),
-        ));
-    }
-    let spec = LinesSpec {
-        title: "Nonlinear PNP / linearised (Eq 12), steady state".into(),
-        x_label: "V/(RT/F)".into(),
-        y_label: "ratio nonlinear / linear [-]".into(),
-        x_scale: Scale::Log,
-        y_scale: Scale::Linear,
-        series,
-        ..Default::default()
-    };
-    let path = ctx.plot("linearisation_ratio.png");
-    lines(&path, &spec)
-}
-
-fn time_series(
-    pnp: &Pnp1d,
-    exact: &ExactSolution,
-    input: VoltageInput,
-    times: &[f64],
-) -> Result<TimeSeries> {
-    let run = pnp.run(&input, times, &StepOptions::default())?;
-    let q = Quantity::ElectrodeCharge { y: 0.0, z: 0.0 };
-    let inv = Inversion::Talbot {
-        nodes: TALBOT_NODES,
-    };
-    let q_linear = times
-        .iter()
-        .map(|&t| Ok(exact.response(&q, &input, t, inv)?))
-        .collect::<Result<Vec<f64>>>()?;
-    Ok(TimeSeries {
-        input,
-        t_s: times.to_vec(),
-        voltage: run.samples.iter().map(|s| s.voltage).collect(),
-        q_nonlinear: run.samples.iter().map(|s| s.q_upper).collect(),
-        q_linear,
-        linear_source:
-            "exact 1D linear blocking-electrode solution (uniform electrodes, Talbot 24 nodes)",
-    })
-}
-
-fn time_plot(ctx: &mut Ctx, pnp: &Pnp1d) -> Result<()> {
-    let st = &ctx.scene.linearisation.step;
-    let exact = ExactSolution::new(
-        &ctx.scene.params,
-        ElectrodeProfile::Uniform,
-        ModeCounts { ny: 1, nz: 1 },
-    )?;
-    let n = st.outputs;
-    let times: Vec<f64> = (0..n)
-        .map(|i| st.t_end * 10f64.powf(-6.0 * (1.0 - i as f64 / (n - 1) as f64)))
-        .collect();
-    let step = time_series(
-        pnp,
-        &exact,
-        VoltageInput::Step {
-            value: st.volts,
-            t0: 0.0,
-        },
-        &times,
-    )?;
-    let mut series = vec![
-        LineSeries::new(
-            format!("nonlinear PNP, {} V step", st.volts),
-            step.t_s.clone(),
-            step.q_nonlinear.clone(),
-        ),
-        LineSeries::new(
-            "linear (exact 1D), step",
-            step.t_s.clone(),
-            step.q_linear.clone(),
-        ),
-    ];
-    series[1].dashed = true;
-    let mut all = vec![step];
-    if let (VoltageInput::Sine { frequency, .. }, true) = (ctx.scene.input, st.sine_periods > 0.0) {
-        let m = 60;
-        let t_end = st.sine_periods / frequency;
-        let ts: Vec<f64> = (1..=m).map(|i| t_end * i as f64 / m as f64).collect();
-        let sine = time_series(pnp, &exact, ctx.scene.input, &ts)?;
-        for (name, y, dashed) in [
-            (
-                "nonlinear PNP, scene's sine",
-                sine.q_nonlinear.clone(),
-                false,
-            ),
-            ("linear (exact 1D), sine", sine.q_linear.clone(), true),
-        ] {
-            let mut s = LineSeries::new(name, ts.clone(), y);
-            s.markers = false;
-            s.dashed = dashed;
-            series.push(s);
-        }
-        all.push(sine);
-    }
-    let spec = LinesSpec {
-        title: format!(
-            "Electrode charge in time: {} V step (and the scene's sine)",
-            st.volts
-        ),
-        x_label: "t [s]".into(),
-        y_label: "q on x = +h [C/m²]".into(),
-        x_scale: Scale::Log,
-        y_scale: Scale::Linear,
-        series,
-        ..Default::default()
-    };
-    let path = ctx.plot("linearisation_step.png");
-    lines(&path, &spec)?;
-    ctx.series("linearisation", "linearisation_step", &all)
 }
