@@ -16,7 +16,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::stages::moments::{elastica_tip, fd_moments, model_moments};
-use crate::stages::Ctx;
+use crate::stages::{Ctx, Scene};
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
@@ -90,37 +90,81 @@ pub(super) fn sample_times(t_end: f64, dt: f64) -> Vec<f64> {
     (0..=n).map(|k| k as f64 * dt).collect()
 }
 
+/// What every engine of one input shares.
+struct Setup<'a> {
+    scene: &'a Scene,
+    input: &'a VoltageInput,
+    /// The paper's coupling and the scene's charge eigenstress.
+    couplings: [Coupling; 2],
+    /// Sample times \[s\].
+    ts: Vec<f64>,
+    beam: Beam,
+}
+
 /// Runs every engine for `input`; `eig` is the scene's charge-eigenstress coupling.
 pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Result<InputRun> {
     let s = ctx.scene;
-    let p = &s.params;
     let c = &s.coupling_tips;
-    let couplings = [Coupling::PaperEq39, eig];
-    let ts = sample_times(c.t_end, c.dt);
-    let beam = Beam::from_params(p, s.beam.inertia)?;
-    let (coord, tol) = (s.beam.coordinate, s.beam.tolerance);
-    let model = Model::new(p, *input, s.model)?;
-    let mut out = Vec::new();
+    let setup = Setup {
+        scene: s,
+        input,
+        couplings: [Coupling::PaperEq39, eig],
+        ts: sample_times(c.t_end, c.dt),
+        beam: Beam::from_params(&s.params, s.beam.inertia)?,
+    };
+    let model = Model::new(&s.params, *input, s.model)?;
+    let mut trajectories = model_trajectories(&setup, &model)?;
+    let fd = fd_trajectories(&setup, &model)?;
+    trajectories.extend(fd.trajectories);
+    trajectories.extend(exact_trajectories(&setup)?);
+    let pnp = pnp_trajectories(&setup, eig)?;
+    trajectories.extend(pnp.trajectories);
+    Ok(InputRun {
+        trajectories,
+        fd_c_plus_min: fd.c_plus_min,
+        fd_cells: c.fd_cells,
+        pnp_kappa_l_max: pnp.kappa_l_max,
+    })
+}
 
-    // The closed form.
+/// The closed form: its moment at 33 points along z, then the elastica.
+fn model_trajectories(st: &Setup, model: &Model) -> Result<Vec<Trajectory>> {
+    let s = st.scene;
+    let p = &s.params;
+    let (coord, tol) = (s.beam.coordinate, s.beam.tolerance);
     let zs: Vec<f64> = (0..=MODEL_Z_SAMPLES)
         .map(|i| p.l * i as f64 / MODEL_Z_SAMPLES as f64)
         .collect();
-    for cp in couplings {
-        let mut tips = Vec::with_capacity(ts.len());
-        for &t in &ts {
-            let m = model_moments(&model, cp, &zs, t)?;
-            tips.push(elastica_tip(&beam, &zs, m, coord, tol)?);
+    let mut out = Vec::new();
+    for cp in st.couplings {
+        let mut tips = Vec::with_capacity(st.ts.len());
+        for &t in &st.ts {
+            let m = model_moments(model, cp, &zs, t)?;
+            tips.push(elastica_tip(&st.beam, &zs, m, coord, tol)?);
         }
         out.push(Trajectory {
             engine: "model",
             coupling: cp.name(),
-            t: ts.clone(),
+            t: st.ts.clone(),
             tip_m: tips,
         });
     }
+    Ok(out)
+}
 
-    // The physical FD holding the model's electrode trace.
+/// The FD's trajectories and its smallest C⁺.
+struct FdRun {
+    trajectories: Vec<Trajectory>,
+    c_plus_min: Option<(f64, [f64; 4])>,
+}
+
+/// The physical FD holding the model's electrode trace (its fields are
+/// dropped on return, before the next engine runs).
+fn fd_trajectories(st: &Setup, model: &Model) -> Result<FdRun> {
+    let s = st.scene;
+    let p = &s.params;
+    let c = &s.coupling_tips;
+    let (coord, tol) = (s.beam.coordinate, s.beam.tolerance);
     let sp = Spacing::Tanh {
         toward: Side::Both,
         stretch: Stretch::FirstCell(c.fd_first_cell_m),
@@ -129,7 +173,7 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
     let o = RunOptions {
         scheme: Scheme::TrBdf2,
         dt: c.dt,
-        output_times: ts.clone(),
+        output_times: st.ts.clone(),
         probes: vec![],
         solver: SolverChoice::Separable,
     };
@@ -137,24 +181,25 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         &grid,
         p,
         BoundaryFamily::Physical {
-            input: *input,
+            input: *st.input,
             electrodes: ipmc3d::fd::ElectrodeProfile::Model {
                 reading: s.model.z_factor,
-                volts: input.peak(),
+                volts: st.input.peak(),
             },
-            electrode_field: Some(&model),
+            electrode_field: Some(model),
         },
         &o,
         &crate::interrupt::requested,
     )?;
     let fz = grid.z.nodes().to_vec();
-    for cp in couplings {
-        let mut tips = Vec::with_capacity(ts.len());
+    let mut trajectories = Vec::new();
+    for cp in st.couplings {
+        let mut tips = Vec::with_capacity(st.ts.len());
         for psi in &sol.psi {
             let m = fd_moments(p, &grid, psi, cp)?;
-            tips.push(elastica_tip(&beam, &fz, m, coord, tol)?);
+            tips.push(elastica_tip(&st.beam, &fz, m, coord, tol)?);
         }
-        out.push(Trajectory {
+        trajectories.push(Trajectory {
             engine: "fd",
             coupling: cp.name(),
             t: sol.times.clone(),
@@ -176,21 +221,30 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
             }
         }
     }
-    drop(sol);
+    Ok(FdRun {
+        trajectories,
+        c_plus_min: c_min,
+    })
+}
 
-    // The exact engine with the model's U1 electrode profile, and with
-    // uniform electrodes in 1D (the PNP's linear counterpart).
+/// The exact engine with the model's U1 electrode profile (both
+/// couplings), and with uniform electrodes in 1D (the PNP's linear
+/// counterpart, charge eigenstress only).
+fn exact_trajectories(st: &Setup) -> Result<Vec<Trajectory>> {
+    let s = st.scene;
+    let p = &s.params;
+    let c = &s.coupling_tips;
     let inv = Inversion::Talbot {
         nodes: c.talbot_nodes,
     };
-    let stride = match input {
+    let stride = match st.input {
         VoltageInput::Chirp { .. } => c.chirp_exact_stride,
         _ => 1,
     };
-    let ex_ts: Vec<f64> = ts.iter().copied().step_by(stride).collect();
+    let ex_ts: Vec<f64> = st.ts.iter().copied().step_by(stride).collect();
     let profile = ElectrodeProfile::Model {
         reading: s.model.z_factor,
-        volts: input.peak(),
+        volts: st.input.peak(),
     };
     let exact = ExactSolution::new(
         p,
@@ -201,15 +255,19 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         },
     )?;
     let uniform = ExactSolution::new(p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 })?;
+    let mut out = Vec::new();
     for (engine, ex, cps) in [
-        ("exact", &exact, &couplings[..]),
-        ("linear_1d", &uniform, &couplings[1..]),
+        ("exact", &exact, &st.couplings[..]),
+        ("linear_1d", &uniform, &st.couplings[1..]),
     ] {
         for &cp in cps {
-            let q = Quantity::Tip { coupling: cp, beam };
+            let q = Quantity::Tip {
+                coupling: cp,
+                beam: st.beam,
+            };
             let tips = ex_ts
                 .iter()
-                .map(|&t| ex.response(&q, input, t, inv))
+                .map(|&t| ex.response(&q, st.input, t, inv))
                 .collect::<ipmc3d::Result<Vec<f64>>>()?;
             out.push(Trajectory {
                 engine,
@@ -219,11 +277,23 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
             });
         }
     }
+    Ok(out)
+}
 
-    // The 1D nonlinear PNP.
+/// The PNP's trajectories and its largest |κL| per coupling name.
+struct PnpRun {
+    trajectories: Vec<Trajectory>,
+    kappa_l_max: Vec<(&'static str, f64)>,
+}
+
+/// The 1D nonlinear PNP; `eig` gives its α0.
+fn pnp_trajectories(st: &Setup, eig: Coupling) -> Result<PnpRun> {
+    let p = &st.scene.params;
+    let c = &st.scene.coupling_tips;
+    let beam = &st.beam;
     let axis = sweep_axis(p, c.pnp_cells)?;
     let pnp = Pnp1d::new(p, &axis)?;
-    let run = pnp.run(input, &ts, &StepOptions::default())?;
+    let run = pnp.run(st.input, &st.ts, &StepOptions::default())?;
     let alpha0 = match eig {
         Coupling::ChargeEigenstress { alpha0 } => alpha0,
         Coupling::PaperEq39 => 0.0,
@@ -231,8 +301,9 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
     // A moment uniform along z bends the strip into a circular arc of
     // curvature κ = M/(YI): Eq (63) solved exactly for any κL, so the tip
     // stays a shape even where the small-deflection M L²/(2YI) would exceed L.
-    let mut pnp_kappa_l_max = Vec::new();
-    for cp in couplings {
+    let mut trajectories = Vec::new();
+    let mut kappa_l_max = Vec::new();
+    for cp in st.couplings {
         let moments = run
             .fields
             .iter()
@@ -248,18 +319,16 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         let kl = moments
             .iter()
             .fold(0.0f64, |a, m| a.max((m / beam.yi * beam.length).abs()));
-        pnp_kappa_l_max.push((cp.name(), kl));
-        out.push(Trajectory {
+        kappa_l_max.push((cp.name(), kl));
+        trajectories.push(Trajectory {
             engine: "pnp",
             coupling: cp.name(),
-            t: ts.clone(),
+            t: st.ts.clone(),
             tip_m: tips,
         });
     }
-    Ok(InputRun {
-        trajectories: out,
-        fd_c_plus_min: c_min,
-        fd_cells: c.fd_cells,
-        pnp_kappa_l_max,
+    Ok(PnpRun {
+        trajectories,
+        kappa_l_max,
     })
 }
