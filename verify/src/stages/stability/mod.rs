@@ -13,6 +13,7 @@ use super::ranges::positive_list;
 use super::{Ctx, Memory, Scene, Stage, StageId, Work};
 use crate::error::{scene_error, Result};
 use crate::plot::{stability, StabilityCurve, StabilitySpec};
+use config::StabilityConfig;
 use ipmc3d::fd::manufactured::{Mms, SineMode};
 use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
@@ -87,9 +88,17 @@ struct Curve {
     g: Vec<f64>,
 }
 
-/// Runs the stage.
+/// Runs the stage: the amplification curves, their checks, the plot.
 fn run(ctx: &mut Ctx) -> Result<()> {
-    let cfg = &ctx.scene.stability;
+    let curves = compute(&ctx.scene.stability)?;
+    emit_checks(ctx, &curves);
+    plot(ctx, &curves)?;
+    ctx.series("stability", "stability", &curves)
+}
+
+/// The per-step amplification g of every scheme at each K·dt, read at the
+/// centre node of a discrete eigenmode.
+fn compute(cfg: &StabilityConfig) -> Result<Vec<Curve>> {
     // d small so the mode's rate is ≈ −K: σ = −(d|k|² + K), K = 1 1/s.
     let p = Mms::unit_params(1e-3, 1.0);
     let grid = Grid::uniform(&p, [cfg.cells, 4, 4])?;
@@ -131,30 +140,6 @@ fn run(ctx: &mut Ctx) -> Result<()> {
                 total.signum() * total.abs().powf(1.0 / steps as f64)
             });
         }
-        let max_abs = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let last = g.last().copied().unwrap_or(f64::NAN);
-        ctx.check(
-            &format!("stability_{}_max_abs_g", scheme.name()),
-            max_abs,
-            format!(
-                "max |g| over K·dt ∈ [{:e}, {:e}] (A-stable: ≤ 1)",
-                cfg.k_dt[0],
-                cfg.k_dt[cfg.k_dt.len() - 1]
-            ),
-        );
-        ctx.check(
-            &format!("stability_{}_g_stiff", scheme.name()),
-            last,
-            format!(
-                "g at K·dt = {:e}: {} (L-stable → 0, Crank–Nicolson → −1: ringing)",
-                cfg.k_dt[cfg.k_dt.len() - 1],
-                if scheme.l_stable() {
-                    "L-stable"
-                } else {
-                    "not L-stable"
-                }
-            ),
-        );
         curves.push(Curve {
             scheme: scheme.name(),
             l_stable: scheme.l_stable(),
@@ -162,6 +147,37 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             g,
         });
     }
+    Ok(curves)
+}
+
+/// Per scheme: the largest |g| and g at the stiffest K·dt.
+fn emit_checks(ctx: &mut Ctx, curves: &[Curve]) {
+    for c in curves {
+        let (k_min, k_max) = (c.k_dt[0], c.k_dt[c.k_dt.len() - 1]);
+        let max_abs = c.g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let last = c.g.last().copied().unwrap_or(f64::NAN);
+        ctx.check(
+            &format!("stability_{}_max_abs_g", c.scheme),
+            max_abs,
+            format!("max |g| over K·dt ∈ [{k_min:e}, {k_max:e}] (A-stable: ≤ 1)"),
+        );
+        ctx.check(
+            &format!("stability_{}_g_stiff", c.scheme),
+            last,
+            format!(
+                "g at K·dt = {k_max:e}: {} (L-stable → 0, Crank–Nicolson → −1: ringing)",
+                if c.l_stable {
+                    "L-stable"
+                } else {
+                    "not L-stable"
+                }
+            ),
+        );
+    }
+}
+
+/// g against K·dt, every scheme.
+fn plot(ctx: &mut Ctx, curves: &[Curve]) -> Result<()> {
     let spec = StabilitySpec {
         title: "Per-step amplification on a discrete eigenmode vs K·dt".into(),
         curves: curves
@@ -176,6 +192,5 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         size: None,
     };
     let path = ctx.plot("stability.png");
-    stability(&path, &spec)?;
-    ctx.series("stability", "stability", &curves)
+    stability(&path, &spec)
 }
