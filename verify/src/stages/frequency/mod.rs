@@ -1,11 +1,14 @@
 //! The `frequency` stage: impedance and tip response against
 //! frequency from three sources, the Bode plots and the charging corner.
 //!
-//! - `exact`: [`ExactSolution::frequency_point`] (any electrode profile).
+//! - `exact`:
+//!   [`ExactSolution::frequency_point`](ipmc3d::exact::ExactSolution::frequency_point)
+//!   (any electrode profile).
 //! - `fd`: the discrete physical FD operator of the 1D (uniform-electrode)
-//!   problem, solved at s = iω ([`physical_1d_response`]: the complex-shifted
-//!   solve, not time stepping), on a tanh-graded x-axis resolving the Debye
-//!   layers. Z = V̂/(iω Q̂), Q̂ = q̂_e W L.
+//!   problem, solved at s = iω
+//!   ([`physical_1d_response`](ipmc3d::fd::frequency::physical_1d_response):
+//!   the complex-shifted solve, not time stepping), on a tanh-graded x-axis
+//!   resolving the Debye layers. Z = V̂/(iω Q̂), Q̂ = q̂_e W L.
 //! - `model`: the paper's closed form has no charging dynamics: φ =
 //!   k1e^{−λt}\[U1 + U2\] follows V_I(t) instantly (V enters U1 as a factor).
 //!   Its electrode charge q = κe ∂xφ(h) is therefore in phase with V, so

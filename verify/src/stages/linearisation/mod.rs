@@ -9,14 +9,16 @@
 //! - **Moment columns.** With `alpha0` given: the charge-eigenstress
 //!   coupling σ = α0·ρ, M = α0 W ∫xρ dx, on both sides. Without it: the
 //!   paper's coupling σ = σ0∇_A C⁺ \[paper Eq (39), (51)\] via
-//!   [`Pnp1d::moment_eq39`], which vanishes identically for the linear
-//!   solution (C⁺ − C⁻ odd in x), so `moment_linear` and `tip_linear_m` are
-//!   exactly 0 there and the moment ratio is not plotted.
+//!   [`Pnp1d::moment_eq39`](ipmc3d::pnp::Pnp1d::moment_eq39), which
+//!   vanishes identically for the linear solution (C⁺ − C⁻ odd in x), so
+//!   `moment_linear` and `tip_linear_m` are exactly 0 there and the moment
+//!   ratio is not plotted.
 //! - **Step.** The voltage step in time: the nonlinear electrode charge from
-//!   [`Pnp1d::run`], the linear one from the exact 1D blocking-electrode
-//!   solution ([`ExactSolution`], uniform electrodes, one mode, Talbot
-//!   inversion with 24 nodes); and the scene's input (the paper's 2.3 V,
-//!   0.16 Hz sine by default) over `sine_periods` periods.
+//!   [`Pnp1d::run`](ipmc3d::pnp::Pnp1d::run), the linear one from the exact
+//!   1D blocking-electrode solution
+//!   ([`ExactSolution`](ipmc3d::exact::ExactSolution), uniform electrodes,
+//!   one mode, Talbot inversion with 24 nodes); and the scene's input (the
+//!   paper's 2.3 V, 0.16 Hz sine by default) over `sine_periods` periods.
 
 pub mod config;
 mod validate;
