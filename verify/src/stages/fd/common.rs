@@ -23,12 +23,19 @@ pub(super) fn h_max(g: &Grid) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Observed order from the last pair of levels.
-pub(super) fn order(e: &[f64], h: &[f64]) -> f64 {
-    ConvergenceTable::from_column("h", "error", RateFormula::SpacingRatio, h, e)
+/// The observed order from the last pair of rows of the one-column
+/// [`ConvergenceTable`] of `keys` (spacings or counts, as `formula` reads
+/// them) and `errors`; NaN with fewer than two rows or unequal lengths.
+pub(super) fn last_order(formula: RateFormula, keys: &[f64], errors: &[f64]) -> f64 {
+    ConvergenceTable::from_column("key", "error", formula, keys, errors)
         .ok()
         .and_then(|t| t.last_order(0))
         .unwrap_or(f64::NAN)
+}
+
+/// Observed order in the spacing h from the last pair of levels.
+pub(super) fn order(e: &[f64], h: &[f64]) -> f64 {
+    last_order(RateFormula::SpacingRatio, h, e)
 }
 
 /// max |φ_model| over a coarse sample, the scale of relative errors.

@@ -10,6 +10,7 @@
 
 mod common;
 pub mod config;
+mod corrected;
 mod gap;
 mod physical;
 pub mod plan;
