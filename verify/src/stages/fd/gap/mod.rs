@@ -1,0 +1,344 @@
+//! The model–FD gap taken apart: a chain of comparisons from the
+//! closed form to the physical FD family, each step changing one thing.
+//!
+//! ```text
+//! model           the closed form φ_model, its moment (Eq 51) and tip (reference)
+//! grid            + the FD of the model's own problem on the grid, no charging: the FD
+//!                   steady state with the model's trace on all six faces at V0 = amplitude
+//!                   (`BoundaryFamily::PhysicalTraces`), scaled by V_I(t)/V0 (the trace is
+//!                   ∝ V_I for a constant a_L and λ = 0)
+//! side_faces      + insulating side faces (∂nφ = 0 on y = 0, W, z = 0, L; the model's
+//!                   trace on the electrodes only): the physical family's steady state
+//! dynamics        + the double-layer charging: the FD run in time with the same electrode data
+//! start_state     + the FD's consistent start instead of the model's state at t = 0
+//!                   (identical, φ = ψ = 0, when V_I(0) = 0: nothing to run)
+//! uniform         electrode data: the model's trace → ±V_I/2
+//! linear          electrode data: ±V_I/2 → ±V_I/2·A(z) (table1-physical's configuration)
+//! ```
+//!
+//! Per row: `phi_diff_max` = max over the fit window and the nodes of
+//! |φ_row − φ_model|/(V/2) (V the amplitude), `phi_step_max` the same for
+//! |φ_row − φ_previous row|, and a least-squares sinusoid fit of the tip
+//! series over the whole periods after the first (`ipmc3d::fit`): amplitude
+//! over the model's, phase lag behind the model's. Shares are telescoping:
+//! share_phi = phi_step/Σ phi_step; share_amplitude = Δratio/(ratio_final − 1);
+//! share_phase = Δlag/lag_final (a step can have a negative share or one
+//! above 1 — the uniform detour of the electrode steps does).
+//!
+//! Linear-beam estimate. With the Eq (39) coupling the x and y terms of σ
+//! integrate to 0 (ψ odd in x, Y symmetric), so M(z) ∝ ∂zĒ(z) with
+//! Ē(z) = (1/W)∫E(y, z) dy (every profile has the same layer shape across x
+//! to q²/a² ≈ 1e-13), and the small-deflection tip ∫₀ᴸ(L − z)M dz/(YI) is
+//! ∝ P(E) = ∫₀ᴸ (Ē(z) − Ē(0)) dz. The charging multiplies the layer charge
+//! by 1/(1 + iωτ). Predicted: ratio = |P(E)/P(E_model)|/√(1 + (ωτ)²),
+//! lag = atan(ωτ), τ the FD's own charging time (slowest eigenvalue).
+//!
+//! The charging time is measured two ways: the relaxation of the electrode
+//! charge after a step (backward Euler, whose step error is inverted
+//! exactly: `ipmc3d::fit::decay_time_backward_euler`) and the slowest
+//! eigenvalue of the discrete operator (`ipmc3d::fd::frequency::slowest_pole_1d`),
+//! both on the scene's x axis, against `ipmc3d::exact` (`charging_time`).
+//!
+//! The stage runs [`runs`] (the numbers of every row), [`charging`] and
+//! [`estimate`], then builds the rows and their shares, emits the checks and
+//! plots the tips.
+
+mod charging;
+mod estimate;
+mod runs;
+
+use ndarray::Array3;
+use serde::Serialize;
+
+use super::config::FdElectrode;
+use crate::error::Result;
+use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use crate::stages::Ctx;
+use estimate::Estimate;
+use ipmc3d::fit::{fit_sinusoid, phase_lag_deg, Sinusoid};
+use ipmc3d::model::potential::Model;
+use runs::{Setup, Trace, Traces, Window};
+
+/// One row of the chain (report key `gap_decomposition`).
+#[derive(Serialize)]
+struct GapRow {
+    step: String,
+    changed: String,
+    phi_diff_max: f64,
+    phi_step_max: f64,
+    share_phi: f64,
+    tip_amplitude_ratio: f64,
+    tip_amplitude_ratio_predicted: f64,
+    share_amplitude: f64,
+    tip_phase_lag_deg: Option<f64>,
+    tip_phase_lag_deg_predicted: Option<f64>,
+    share_phase: Option<f64>,
+}
+
+/// Below this FD/model tip amplitude ratio the FD tip is zero to the
+/// precision of the moment and its phase undefined. The x-term of σ
+/// (r_M ∂xψ across the 17 nm layers) is ~aL ≈ 1e6 times the z-term that
+/// bends the strip and cancels between the two layers only to the grid's
+/// round-off: with uniform electrodes (exactly zero bending under Eq 39) the
+/// residue is 7e-5 of the model tip.
+const ZERO_TIP: f64 = 1e-3;
+
+/// Runs the chain on the finest level of the plan, then the charging time:
+/// compute, checks, plot.
+pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
+    let Some(setup) = Setup::new(ctx.scene)? else {
+        return Ok(());
+    };
+    let traces = Traces::compute(ctx, &setup, model)?;
+    let tau = charging::measure(setup.scene, &setup.grid)?;
+    let estimate = Estimate::new(&setup, tau.pole.tau)?;
+    let rows = chain_rows(&setup.window, &traces, &estimate)?;
+    charging::emit_checks(ctx, &tau);
+    estimate.emit_check(ctx);
+    emit_checks(ctx, &rows, &setup.window, &estimate);
+    plot(ctx, &setup.window, &traces)?;
+    ctx.report.set_gap_decomposition(&rows)?;
+    Ok(())
+}
+
+/// One step of the chain: what it changes, its run (none for a step that
+/// changes nothing the FD sees) and the linear-beam estimate after it.
+struct Link<'t> {
+    step: &'static str,
+    changed: &'static str,
+    trace: Option<&'t Trace>,
+    predicted_ratio: f64,
+    predicted_lag: Option<f64>,
+}
+
+/// The steps after the model, in order.
+fn chain<'t>(traces: &'t Traces, est: &Estimate) -> [Link<'t>; 6] {
+    let (dyn_amp, dyn_lag) = (est.dyn_amp, est.dyn_lag);
+    [
+        Link {
+            step: "grid",
+            changed: "closed form → the FD of the model's own problem on the grid, no charging: the FD steady state with the model's trace φ_model on all six faces (ions blocking), scaled by V_I(t)",
+            trace: Some(&traces.grid),
+            predicted_ratio: 1.0,
+            predicted_lag: Some(0.0),
+        },
+        Link {
+            step: "side_faces",
+            changed: "side faces y = 0, W, z = 0, L: the model's trace → insulating (∂nφ = 0; the model's trace on the electrodes only): the physical family's steady state, scaled by V_I(t)",
+            trace: Some(&traces.side_faces),
+            predicted_ratio: 1.0,
+            predicted_lag: Some(0.0),
+        },
+        Link {
+            step: "dynamics",
+            changed: "+ the double-layer charging (the FD run in time, same electrode data); the closed form has none",
+            trace: Some(&traces.dynamics),
+            predicted_ratio: dyn_amp,
+            predicted_lag: Some(dyn_lag),
+        },
+        Link {
+            step: "start_state",
+            changed: "the FD's consistent start (ψ = 0, Laplace φ) instead of the model's state at t = 0: identical (φ = ψ = 0) because V_I(0) = 0",
+            trace: None,
+            predicted_ratio: dyn_amp,
+            predicted_lag: Some(dyn_lag),
+        },
+        Link {
+            step: "uniform",
+            changed: "electrode data: the model's trace ±V_I/2·Y(y)Z(z) → ±V_I/2",
+            trace: Some(&traces.uniform),
+            predicted_ratio: 0.0,
+            predicted_lag: None,
+        },
+        Link {
+            step: "linear",
+            changed: "electrode data: ±V_I/2 → ±V_I/2·A(z), A linear to a_L at z = L (table1-physical's configuration)",
+            trace: Some(&traces.linear),
+            predicted_ratio: est.ratio(est.p_linear),
+            predicted_lag: Some(dyn_lag),
+        },
+    ]
+}
+
+/// max over the times and nodes of |a − b|/(V/2).
+fn max_diff(a: &[Array3<f64>], b: &[Array3<f64>], half: f64) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(u, v)| {
+            u.iter()
+                .zip(v)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        })
+        .fold(0.0f64, f64::max)
+        / half
+}
+
+/// The model's row, one row per step of the chain, and their shares.
+fn chain_rows(window: &Window, traces: &Traces, est: &Estimate) -> Result<Vec<GapRow>> {
+    let half = 0.5 * window.amplitude;
+    let model_phi = &traces.model.phi;
+    let model_fit = traces.model_fit;
+    let mut rows = vec![GapRow {
+        step: "model".into(),
+        changed: "reference: the closed form (quasi-static: φ follows V_I(t) at once)".into(),
+        phi_diff_max: 0.0,
+        phi_step_max: 0.0,
+        share_phi: 0.0,
+        tip_amplitude_ratio: 1.0,
+        tip_amplitude_ratio_predicted: 1.0,
+        share_amplitude: 0.0,
+        tip_phase_lag_deg: Some(0.0),
+        tip_phase_lag_deg_predicted: Some(0.0),
+        share_phase: Some(0.0),
+    }];
+    let mut prev_phi: &[Array3<f64>] = model_phi;
+    let mut prev_fit: Sinusoid = model_fit;
+    for st in &chain(traces, est) {
+        let (diff, step, fit) = match st.trace {
+            Some(tr) => (
+                max_diff(&tr.phi, model_phi, half),
+                max_diff(&tr.phi, prev_phi, half),
+                fit_sinusoid(&window.times, &tr.tip, window.frequency)?,
+            ),
+            None => (rows.last().map_or(0.0, |r| r.phi_diff_max), 0.0, prev_fit),
+        };
+        let ratio = fit.amplitude / model_fit.amplitude;
+        let lag = (ratio > ZERO_TIP).then(|| phase_lag_deg(&model_fit, &fit));
+        rows.push(GapRow {
+            step: st.step.into(),
+            changed: st.changed.into(),
+            phi_diff_max: diff,
+            phi_step_max: step,
+            share_phi: 0.0,
+            tip_amplitude_ratio: ratio,
+            tip_amplitude_ratio_predicted: st.predicted_ratio,
+            share_amplitude: 0.0,
+            tip_phase_lag_deg: lag,
+            tip_phase_lag_deg_predicted: st.predicted_lag,
+            share_phase: None,
+        });
+        if let Some(tr) = st.trace {
+            prev_phi = &tr.phi;
+        }
+        prev_fit = fit;
+    }
+    telescope_shares(&mut rows);
+    Ok(rows)
+}
+
+/// The telescoping shares of each step (module doc).
+fn telescope_shares(rows: &mut [GapRow]) {
+    let total_step: f64 = rows.iter().map(|r| r.phi_step_max).sum();
+    let final_ratio = rows.last().map_or(1.0, |r| r.tip_amplitude_ratio);
+    let final_lag = rows.last().and_then(|r| r.tip_phase_lag_deg).unwrap_or(0.0);
+    let (mut prev_ratio, mut prev_lag) = (1.0, 0.0);
+    for r in rows.iter_mut().skip(1) {
+        r.share_phi = r.phi_step_max / total_step.max(f64::MIN_POSITIVE);
+        r.share_amplitude = (r.tip_amplitude_ratio - prev_ratio) / (final_ratio - 1.0);
+        prev_ratio = r.tip_amplitude_ratio;
+        if let Some(l) = r.tip_phase_lag_deg {
+            r.share_phase = (final_lag != 0.0).then(|| (l - prev_lag) / final_lag);
+            prev_lag = l;
+        }
+    }
+}
+
+/// The row of `step` (every step of the chain has one).
+fn row<'r>(rows: &'r [GapRow], step: &str) -> &'r GapRow {
+    rows.iter()
+        .find(|r| r.step == step)
+        .expect("every step of the chain has its row")
+}
+
+/// The checks of the rows: the quasi-static tips, every row's φ gap, and
+/// the FD tips of the three electrode data.
+fn emit_checks(ctx: &mut Ctx, rows: &[GapRow], window: &Window, est: &Estimate) {
+    for (step, what) in [
+        ("grid", "model trace on all six faces, no charging: the grid and its moment quadrature alone"),
+        ("side_faces", "model trace on the electrodes, insulating side faces, no charging: the grid and the side faces"),
+    ] {
+        let r = row(rows, step);
+        ctx.check(
+            &format!("fd_gap_tip_ratio_{step}"),
+            r.tip_amplitude_ratio,
+            format!("tip amplitude of the quasi-static FD ({what}) over the model's"),
+        );
+        if let Some(l) = r.tip_phase_lag_deg {
+            ctx.check(
+                &format!("fd_gap_tip_phase_lag_deg_{step}"),
+                l,
+                format!("phase lag [deg] of the quasi-static FD tip ({what}) behind the model's: 0 up to the fit's round-off (both follow V_I(t) at once)"),
+            );
+        }
+    }
+    for r in &rows[1..] {
+        ctx.check(
+            &format!("fd_gap_phi_diff_max_{}", r.step),
+            r.phi_diff_max,
+            format!(
+                "max over the fit window and nodes of |φ − φ_model|/(V/2) after the step `{}`",
+                r.step
+            ),
+        );
+    }
+    let (periods, t_a, dyn_lag) = (window.periods, window.t_a, est.dyn_lag);
+    for (e, r) in [
+        (FdElectrode::Model, row(rows, "dynamics")),
+        (FdElectrode::Uniform, row(rows, "uniform")),
+        (FdElectrode::Linear, row(rows, "linear")),
+    ] {
+        let name = e.name();
+        ctx.check(
+            &format!("fd_tip_amplitude_ratio_{name}"),
+            r.tip_amplitude_ratio,
+            format!("least-squares sinusoid fit of the FD tip ({name} electrodes) over {periods} whole period(s) after t = {t_a} s, amplitude over the model tip's; linear-beam estimate {:.6}", r.tip_amplitude_ratio_predicted),
+        );
+        let lag_name = format!("fd_tip_phase_lag_deg_{name}");
+        match r.tip_phase_lag_deg {
+            Some(l) => ctx.check(
+                &lag_name,
+                l,
+                format!("phase lag [deg] of the FD tip ({name} electrodes) behind the model tip, same fit; estimate atan(ωτ) = {dyn_lag:.6}°"),
+            ),
+            None => ctx.check_holds(
+                &lag_name,
+                true,
+                format!("undefined: the FD tip with {name} electrodes is zero to round-off (amplitude ratio {:e} < {ZERO_TIP:e}; the Eq 39 coupling bends only through ∂zĒ, and Ē is constant)", r.tip_amplitude_ratio),
+            ),
+        }
+    }
+}
+
+/// The tip series behind the fits (`gap_decomposition_tips.png`).
+fn plot(ctx: &mut Ctx, window: &Window, traces: &Traces) -> Result<()> {
+    let times = &window.times;
+    let mut series = vec![LineSeries::new(
+        "model (closed form)",
+        times.clone(),
+        traces.model.tip.clone(),
+    )];
+    for (label, tr) in [
+        ("FD quasi-static, model trace on all faces", &traces.grid),
+        (
+            "FD quasi-static, model trace, insulating sides",
+            &traces.side_faces,
+        ),
+        ("FD, model trace", &traces.dynamics),
+        ("FD, uniform", &traces.uniform),
+        ("FD, linear A(z)", &traces.linear),
+    ] {
+        series.push(LineSeries::new(label, times.clone(), tr.tip.clone()));
+    }
+    let spec = LinesSpec {
+        title: "Tip over the fit window: the gap decomposition's rows".into(),
+        x_label: "t [s]".into(),
+        y_label: "tip deflection x(L) [m]".into(),
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series,
+        ..LinesSpec::default()
+    };
+    let path = ctx.plot("gap_decomposition_tips.png");
+    lines(&path, &spec)?;
+    ctx.series("fd", "gap_decomposition_tips", &spec)
+}
