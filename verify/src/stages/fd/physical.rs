@@ -7,13 +7,17 @@ use serde::Serialize;
 
 use super::common::{error_maps as fd_error_maps, fd_probes, record_c_plus};
 use super::config::{FdElectrode, FdSideFaces};
+use super::plan::FdLevel;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::stages::moments::{fd_moments, model_moments};
-use crate::stages::Ctx;
+use crate::stages::{Ctx, Scene};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
+use ipmc3d::fd::{
+    diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid, Solution,
+};
 use ipmc3d::model::potential::Model;
+use ipmc3d::signal::VoltageInput;
 
 #[derive(Serialize)]
 struct TipRow {
@@ -52,7 +56,37 @@ pub(super) fn tip(
     }
 }
 
-/// Runs the physical family, once per input (`fd.inputs`, default the scene's).
+/// What every input runs on: the plan's finest level, its grid and the beam.
+struct Setup<'s> {
+    scene: &'s Scene,
+    level: &'s FdLevel,
+    grid: Grid,
+    /// The grid's z nodes (the moment's and the elastica's table).
+    zs: Vec<f64>,
+    beam: Beam,
+}
+
+/// The comparison of φ at the output time of largest |V_I| (scene input only).
+struct PeakGap {
+    t_peak: f64,
+    /// max |φ_FD − φ_model| / (|V_I|/2).
+    error: f64,
+    phi_fd: Array3<f64>,
+    phi_model: Array3<f64>,
+}
+
+/// One input's run: its tip rows, the charge drift, and for the scene's
+/// input the field comparison.
+struct InputRun {
+    name: String,
+    rows: Vec<TipRow>,
+    /// max over the output times of |Σ V ψ| / Σ V |ψ|.
+    drift: f64,
+    peak: Option<PeakGap>,
+}
+
+/// Runs the physical family, once per input (`fd.inputs`, default the
+/// scene's): compute, checks, plot.
 pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     let s = ctx.scene;
     let p = &s.params;
@@ -66,8 +100,6 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         return Ok(());
     }
     let grid = Grid::new(p, level.cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
-    let o = &level.options;
-    let cells = level.cells;
     let inputs = if fd.inputs.is_empty() {
         vec![s.input]
     } else {
@@ -75,103 +107,161 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
     };
     let beam = Beam::from_params(p, s.beam.inertia)?;
     let zs = grid.z.nodes().to_vec();
-    let mut rows = Vec::new();
-    let mut drift: f64 = 0.0;
-    let mut series = Vec::new();
+    let setup = Setup {
+        scene: s,
+        level,
+        grid,
+        zs,
+        beam,
+    };
+    let mut runs = Vec::with_capacity(inputs.len());
     for (which, input) in inputs.iter().enumerate() {
         let model = if which == 0 && *input == s.input {
             scene_model.clone()
         } else {
             Model::new(p, *input, s.model)?
         };
-        let family = match fd.side_faces {
-            // The model's trace on all six faces (electrode = model, checked at load).
-            FdSideFaces::Model => BoundaryFamily::PhysicalTraces { field: &model },
-            FdSideFaces::Insulating => BoundaryFamily::Physical {
-                input: *input,
-                electrodes: match fd.electrode {
-                    // a_L constant (checked at load).
-                    FdElectrode::Linear => ElectrodeProfile::Linear {
-                        a_l: p.a_l.at(input.peak()),
-                    },
-                    FdElectrode::Uniform => ElectrodeProfile::Uniform,
-                    // The trace of `model` (its own input, U2 included) is held.
-                    FdElectrode::Model => ElectrodeProfile::Model {
-                        reading: s.model.z_factor,
-                        volts: input.peak(),
-                    },
+        runs.push(run_input(ctx, &setup, &model, input, which == 0)?);
+    }
+    emit_checks(ctx, &setup, &runs);
+    plot(ctx, &setup, &runs)?;
+    let rows: Vec<&TipRow> = runs.iter().flat_map(|r| &r.rows).collect();
+    ctx.series("fd", "tip_fd_vs_model", &rows)
+}
+
+/// The boundary family of `fd.side_faces` and `fd.electrode` for `input`.
+fn family<'m>(s: &Scene, input: &VoltageInput, model: &'m Model) -> BoundaryFamily<'m> {
+    let p = &s.params;
+    let fd = &s.fd;
+    match fd.side_faces {
+        // The model's trace on all six faces (electrode = model, checked at load).
+        FdSideFaces::Model => BoundaryFamily::PhysicalTraces { field: model },
+        FdSideFaces::Insulating => BoundaryFamily::Physical {
+            input: *input,
+            electrodes: match fd.electrode {
+                // a_L constant (checked at load).
+                FdElectrode::Linear => ElectrodeProfile::Linear {
+                    a_l: p.a_l.at(input.peak()),
                 },
-                electrode_field: Some(&model),
+                FdElectrode::Uniform => ElectrodeProfile::Uniform,
+                // The trace of `model` (its own input, U2 included) is held.
+                FdElectrode::Model => ElectrodeProfile::Model {
+                    reading: s.model.z_factor,
+                    volts: input.peak(),
+                },
             },
-        };
-        let sol = integrate_cancellable(&grid, p, family, o, &crate::interrupt::requested)?;
-        let name = input.kind_name().to_string();
-        record_c_plus(ctx, &grid, &sol, p, "fd");
-        if which == 0 {
-            // Compare at the output time of largest |V_I| (the field vanishes with V_I).
-            let peak = (0..sol.times.len())
-                .max_by(|&a, &b| {
-                    input
-                        .at(sol.times[a])
-                        .abs()
-                        .total_cmp(&input.at(sol.times[b]).abs())
-                })
-                .unwrap_or(0);
-            let t_peak = sol.times[peak];
-            let reference = model.grid(grid.x.nodes(), grid.y.nodes(), &zs, t_peak, false)?;
-            let scale = (0.5 * input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
-            let err = sol.phi[peak]
-                .iter()
-                .zip(reference.iter())
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            electrode_field: Some(model),
+        },
+    }
+}
+
+/// One input: the FD run, its smallest C⁺, for the scene's input (`first`)
+/// the field comparison and the FD probes, and the tips of both moments at
+/// every output time.
+fn run_input(
+    ctx: &mut Ctx,
+    setup: &Setup,
+    model: &Model,
+    input: &VoltageInput,
+    first: bool,
+) -> Result<InputRun> {
+    let s = setup.scene;
+    let p = &s.params;
+    let grid = &setup.grid;
+    let family = family(s, input, model);
+    let sol = integrate_cancellable(
+        grid,
+        p,
+        family,
+        &setup.level.options,
+        &crate::interrupt::requested,
+    )?;
+    let name = input.kind_name().to_string();
+    record_c_plus(ctx, grid, &sol, p, "fd");
+    let peak = if first {
+        let peak = peak_gap(setup, model, input, &sol)?;
+        // FD probe values of the scene's input (the probe times are output times).
+        fd_probes(ctx, grid, &sol, model)?;
+        Some(peak)
+    } else {
+        None
+    };
+    let zs = &setup.zs;
+    let mut rows = Vec::with_capacity(sol.times.len());
+    let mut drift: f64 = 0.0;
+    for (n, &t) in sol.times.iter().enumerate() {
+        let (q, a) = diagnostics::psi_volume_integrals(grid, &sol.psi[n]);
+        if a > 0.0 {
+            drift = drift.max(q.abs() / a);
+        }
+        // The scene's coupling (default the paper's Eq 39).
+        let m_fd = fd_moments(p, grid, &sol.psi[n], s.coupling)?;
+        let m_model = model_moments(model, s.coupling, zs, t)?;
+        let tip_fd = tip(ctx, &setup.beam, zs, m_fd, "fd", t);
+        let tip_model = tip(ctx, &setup.beam, zs, m_model, "model", t);
+        rows.push(TipRow {
+            input: name.clone(),
+            t,
+            v: input.at(t),
+            charge: q,
+            tip_fd,
+            tip_model,
+        });
+    }
+    Ok(InputRun {
+        name,
+        rows,
+        drift,
+        peak,
+    })
+}
+
+/// φ_FD against φ_model at the output time of largest |V_I| (the field
+/// vanishes with V_I).
+fn peak_gap(setup: &Setup, model: &Model, input: &VoltageInput, sol: &Solution) -> Result<PeakGap> {
+    let grid = &setup.grid;
+    let peak = (0..sol.times.len())
+        .max_by(|&a, &b| {
+            input
+                .at(sol.times[a])
+                .abs()
+                .total_cmp(&input.at(sol.times[b]).abs())
+        })
+        .unwrap_or(0);
+    let t_peak = sol.times[peak];
+    let phi_model = model.grid(grid.x.nodes(), grid.y.nodes(), &setup.zs, t_peak, false)?;
+    let scale = (0.5 * input.at(t_peak).abs()).max(f64::MIN_POSITIVE);
+    let err = sol.phi[peak]
+        .iter()
+        .zip(phi_model.iter())
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    Ok(PeakGap {
+        t_peak,
+        error: err / scale,
+        phi_fd: sol.phi[peak].clone(),
+        phi_model,
+    })
+}
+
+/// The field error of the scene's input, each input's tip gap, the charge drift.
+fn emit_checks(ctx: &mut Ctx, setup: &Setup, runs: &[InputRun]) {
+    let cells = setup.level.cells;
+    for r in runs {
+        let name = &r.name;
+        if let Some(pk) = &r.peak {
             ctx.check(
                 "fd_model_error_max",
-                err / scale,
-                format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {t_peak} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", cells[0], cells[1], cells[2]),
+                pk.error,
+                format!("max |φ_FD − φ_model| / (|V_I|/2) at t = {} s (largest |V_I| among the outputs, {name} input), physical family on {}×{}×{} cells", pk.t_peak, cells[0], cells[1], cells[2]),
             );
-            fd_error_maps(ctx, &grid, &sol.phi[peak], &reference, "physical", "model")?;
-            // FD probe values of the scene's input (the probe times are output times).
-            fd_probes(ctx, &grid, &sol, &model)?;
         }
-        let first = rows.len();
-        for (n, &t) in sol.times.iter().enumerate() {
-            let (q, a) = diagnostics::psi_volume_integrals(&grid, &sol.psi[n]);
-            if a > 0.0 {
-                drift = drift.max(q.abs() / a);
-            }
-            // The scene's coupling (default the paper's Eq 39).
-            let m_fd = fd_moments(p, &grid, &sol.psi[n], s.coupling)?;
-            let m_model = model_moments(&model, s.coupling, &zs, t)?;
-            let tip_fd = tip(ctx, &beam, &zs, m_fd, "fd", t);
-            let tip_model = tip(ctx, &beam, &zs, m_model, "model", t);
-            rows.push(TipRow {
-                input: name.clone(),
-                t,
-                v: input.at(t),
-                charge: q,
-                tip_fd,
-                tip_model,
-            });
-        }
-        let r = &rows[first..];
-        let tt: Vec<f64> = r.iter().map(|r| r.t).collect();
-        series.push(LineSeries::new(
-            format!("{name}: FD moment (Eq 51 on ψ_FD, {})", s.coupling.name()),
-            tt.clone(),
-            r.iter().map(|r| r.tip_fd.unwrap_or(f64::NAN)).collect(),
-        ));
-        let mut m = LineSeries::new(
-            format!("{name}: model moment (Eq 51, {})", s.coupling.name()),
-            tt,
-            r.iter().map(|r| r.tip_model.unwrap_or(f64::NAN)).collect(),
-        );
-        m.dashed = true;
-        series.push(m);
         let gap = r
+            .rows
             .iter()
             .filter_map(|r| Some((r.tip_fd? - r.tip_model?).abs()))
             .fold(0.0f64, f64::max);
         let peak = r
+            .rows
             .iter()
             .filter_map(|r| r.tip_model)
             .fold(0.0f64, |m, v| m.max(v.abs()));
@@ -181,7 +271,46 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
             "max over time of |tip(FD moment) − tip(model moment)| / peak |tip(model moment)|",
         );
     }
+    let drift = runs.iter().map(|r| r.drift).fold(0.0f64, f64::max);
     ctx.check("fd_charge_drift", drift, "max over inputs and output times of |Σ V ψ| / Σ V |ψ| (blocking electrodes conserve the total charge)");
+}
+
+/// The error maps of the scene's input and `tip_fd_vs_model.png`.
+fn plot(ctx: &mut Ctx, setup: &Setup, runs: &[InputRun]) -> Result<()> {
+    let s = setup.scene;
+    for pk in runs.iter().filter_map(|r| r.peak.as_ref()) {
+        fd_error_maps(
+            ctx,
+            &setup.grid,
+            &pk.phi_fd,
+            &pk.phi_model,
+            "physical",
+            "model",
+        )?;
+    }
+    let mut series = Vec::with_capacity(2 * runs.len());
+    for r in runs {
+        let name = &r.name;
+        let tt: Vec<f64> = r.rows.iter().map(|r| r.t).collect();
+        series.push(LineSeries::new(
+            format!("{name}: FD moment (Eq 51 on ψ_FD, {})", s.coupling.name()),
+            tt.clone(),
+            r.rows
+                .iter()
+                .map(|r| r.tip_fd.unwrap_or(f64::NAN))
+                .collect(),
+        ));
+        let mut m = LineSeries::new(
+            format!("{name}: model moment (Eq 51, {})", s.coupling.name()),
+            tt,
+            r.rows
+                .iter()
+                .map(|r| r.tip_model.unwrap_or(f64::NAN))
+                .collect(),
+        );
+        m.dashed = true;
+        series.push(m);
+    }
     let spec = LinesSpec {
         title: format!(
             "Tip deflection from the physical FD field vs the model ({})",
@@ -195,6 +324,5 @@ pub(super) fn run(ctx: &mut Ctx, scene_model: &Model) -> Result<()> {
         ..LinesSpec::default()
     };
     let path = ctx.plot("tip_fd_vs_model.png");
-    lines(&path, &spec)?;
-    ctx.series("fd", "tip_fd_vs_model", &rows)
+    lines(&path, &spec)
 }
