@@ -3,18 +3,21 @@
 //! refinement if and only if the model solves Eq (16). A manufactured
 //! solution on the same grids checks the FD itself (observed order).
 
+use ndarray::Array3;
 use serde::Serialize;
 
 use super::common::{error_maps, fd_probes, h_max, model_scale, order, record_c_plus};
+use super::plan::FdLevel;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
-use crate::stages::Ctx;
+use crate::stages::{Ctx, Scene};
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Solution};
 
 use crate::interrupt;
 use ipmc3d::field::{Field, Point};
 use ipmc3d::model::potential::Model;
+use ipmc3d::params::Params;
 
 #[derive(Serialize)]
 struct Level {
@@ -29,12 +32,19 @@ struct Level {
     linear_iterations: usize,
 }
 
+/// The finest level's grid with the FD and the model field at t_end (the error maps).
+struct Finest {
+    grid: Grid,
+    phi: Array3<f64>,
+    reference: Array3<f64>,
+}
+
+/// Runs the verification family on every level of the plan (or the
+/// series-limit study in its place): compute, checks, plots.
 pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let s = ctx.scene;
-    let p = &s.params;
     let fd = &s.fd;
-    let t_end = fd.t_end;
-    if t_end == 0.0 {
+    if fd.t_end == 0.0 {
         // At t = 0 the FD field *is* the model's initial data: there is
         // nothing to integrate or compare, so nothing is evaluated (the model
         // probes were filled by the caller).
@@ -44,9 +54,44 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         // The series-limit study replaces the single model comparison.
         return super::series_gap::run(ctx, cfg);
     }
-    // A manufactured field with one to two wavelengths per axis, decaying on 1/K.
+    let mms = manufactured(&s.params, model);
+    let mut levels = Vec::with_capacity(s.fd_levels.len());
+    let mut finest = None;
+    for (i, level) in s.fd_levels.iter().enumerate() {
+        let (row, grid, sol) = run_level(s, level, model, &mms)?;
+        levels.push(row);
+        if i + 1 == fd.grids.len() {
+            fd_probes(ctx, &grid, &sol, model)?;
+            record_c_plus(ctx, &grid, &sol, model.params(), "fd");
+            let phi = sol.phi[sol.phi.len() - 1].clone();
+            let reference = model.grid(
+                grid.x.nodes(),
+                grid.y.nodes(),
+                grid.z.nodes(),
+                fd.t_end,
+                false,
+            )?;
+            finest = Some(Finest {
+                grid,
+                phi,
+                reference,
+            });
+        }
+    }
+    let rel = model_scale(model, fd.t_end)?;
+    emit_checks(ctx, &levels, rel);
+    plot(ctx, &levels)?;
+    ctx.series("fd", "levels", &levels)?;
+    if let Some(f) = finest {
+        error_maps(ctx, &f.grid, &f.phi, &f.reference, "verification", "model")?;
+    }
+    Ok(())
+}
+
+/// A manufactured field with one to two wavelengths per axis, decaying on 1/K.
+fn manufactured(p: &Params, model: &Model) -> Mms {
     let k = model.derived().k;
-    let mms = Mms::new(
+    Mms::new(
         p,
         [
             1.3 * std::f64::consts::PI / (2.0 * p.h),
@@ -55,107 +100,144 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         ],
         [0.3, 0.5, 0.7],
         0.5 * k,
-    );
-    let mut levels = Vec::new();
-    let mut finest = None;
-    for (i, level) in s.fd_levels.iter().enumerate() {
-        let cells = &level.cells;
-        let grid = Grid::new(p, *cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
-        let (mms_max, mms_l2) = if fd.manufactured {
-            let o = RunOptions {
-                output_times: vec![t_end],
-                ..level.options.clone()
-            };
-            let sol = integrate_cancellable(
-                &grid,
-                p,
-                BoundaryFamily::Verification { field: &mms },
-                &o,
-                &interrupt::requested,
-            )?;
-            let f = |q: Point| mms.phi(q);
-            (
-                Some(max_error(&grid, &sol.phi[0], t_end, &f)?),
-                Some(l2_error(&grid, &sol.phi[0], t_end, &f)?),
-            )
-        } else {
-            (None, None)
+    )
+}
+
+/// One level: the manufactured run (with `fd.manufactured`) and the model's
+/// run, their errors at t_end; the grid and the model run's solution.
+fn run_level(
+    s: &Scene,
+    level: &FdLevel,
+    model: &Model,
+    mms: &Mms,
+) -> Result<(Level, Grid, Solution)> {
+    let p = &s.params;
+    let fd = &s.fd;
+    let t_end = fd.t_end;
+    let cells = &level.cells;
+    let grid = Grid::new(p, *cells, [fd.spacing.x, fd.spacing.y, fd.spacing.z])?;
+    let (mms_max, mms_l2) = if fd.manufactured {
+        let o = RunOptions {
+            output_times: vec![t_end],
+            ..level.options.clone()
         };
-        let o = &level.options;
         let sol = integrate_cancellable(
             &grid,
             p,
-            BoundaryFamily::Verification { field: model },
-            o,
+            BoundaryFamily::Verification { field: mms },
+            &o,
             &interrupt::requested,
         )?;
-        let last = sol.phi.len() - 1;
-        let reference = model.grid(grid.x.nodes(), grid.y.nodes(), grid.z.nodes(), t_end, false)?;
-        let f = |q: Point| model.phi(q);
-        levels.push(Level {
-            cells: *cells,
-            h_max: h_max(&grid),
-            dt: o.dt,
-            mms_max,
-            mms_l2,
-            model_max: max_error(&grid, &sol.phi[last], t_end, &f)?,
-            model_l2: l2_error(&grid, &sol.phi[last], t_end, &f)?,
-            seconds: sol.stats.seconds_setup + sol.stats.seconds_steps,
-            linear_iterations: sol.stats.linear_iterations,
-        });
-        if i + 1 == fd.grids.len() {
-            fd_probes(ctx, &grid, &sol, model)?;
-            record_c_plus(ctx, &grid, &sol, model.params(), "fd");
-            finest = Some((grid, sol.phi[last].clone(), reference));
-        }
-    }
-    let hs: Vec<f64> = levels.iter().map(|l| l.h_max).collect();
-    let col = |f: fn(&Level) -> f64| levels.iter().map(f).collect::<Vec<f64>>();
+        let f = |q: Point| mms.phi(q);
+        (
+            Some(max_error(&grid, &sol.phi[0], t_end, &f)?),
+            Some(l2_error(&grid, &sol.phi[0], t_end, &f)?),
+        )
+    } else {
+        (None, None)
+    };
+    let o = &level.options;
+    let sol = integrate_cancellable(
+        &grid,
+        p,
+        BoundaryFamily::Verification { field: model },
+        o,
+        &interrupt::requested,
+    )?;
+    let last = sol.phi.len() - 1;
+    let f = |q: Point| model.phi(q);
+    let row = Level {
+        cells: *cells,
+        h_max: h_max(&grid),
+        dt: o.dt,
+        mms_max,
+        mms_l2,
+        model_max: max_error(&grid, &sol.phi[last], t_end, &f)?,
+        model_l2: l2_error(&grid, &sol.phi[last], t_end, &f)?,
+        seconds: sol.stats.seconds_setup + sol.stats.seconds_steps,
+        linear_iterations: sol.stats.linear_iterations,
+    };
+    Ok((row, grid, sol))
+}
+
+/// One column of the levels.
+fn column(levels: &[Level], f: fn(&Level) -> f64) -> Vec<f64> {
+    levels.iter().map(f).collect()
+}
+
+fn mms_max(l: &Level) -> f64 {
+    l.mms_max.unwrap_or(f64::NAN)
+}
+
+fn mms_l2(l: &Level) -> f64 {
+    l.mms_l2.unwrap_or(f64::NAN)
+}
+
+/// The observed orders (last pair of levels) and the finest level's errors;
+/// `rel` is the scale of relative model errors.
+fn emit_checks(ctx: &mut Ctx, levels: &[Level], rel: f64) {
+    let fd = &ctx.scene.fd;
+    let manufactured = fd.manufactured;
+    let hs = column(levels, |l| l.h_max);
     let refined = levels.len() >= 2;
-    if fd.manufactured && refined {
-        ctx.check("fd_mms_order_max", order(&col(|l| l.mms_max.unwrap_or(f64::NAN)), &hs), "observed order of the FD on a manufactured solution (max norm), last pair of grids; declared 2");
+    if manufactured && refined {
+        ctx.check("fd_mms_order_max", order(&column(levels, mms_max), &hs), "observed order of the FD on a manufactured solution (max norm), last pair of grids; declared 2");
         ctx.check(
             "fd_mms_order_l2",
-            order(&col(|l| l.mms_l2.unwrap_or(f64::NAN)), &hs),
+            order(&column(levels, mms_l2), &hs),
             "observed order, volume-weighted L2 norm; declared 2",
         );
     }
-    if fd.manufactured {
+    if manufactured {
         ctx.check(
             "fd_mms_error_max",
-            col(|l| l.mms_max.unwrap_or(f64::NAN))[levels.len() - 1],
+            column(levels, mms_max)[levels.len() - 1],
             "max |φ_FD − φ_MMS| on the finest grid [V]",
         );
     }
-    let rel = model_scale(model, t_end)?;
+    let model_max = column(levels, |l| l.model_max);
     if refined {
-        ctx.check("fd_model_order_max", order(&col(|l| l.model_max), &hs), "observed order of |φ_FD − φ_model| (max); ≈ 2 iff the model solves Eq (16), ≈ 0 when its defect dominates");
+        ctx.check("fd_model_order_max", order(&model_max, &hs), "observed order of |φ_FD − φ_model| (max); ≈ 2 iff the model solves Eq (16), ≈ 0 when its defect dominates");
     }
     ctx.check(
         "fd_model_error_max",
-        col(|l| l.model_max)[levels.len() - 1] / rel,
+        model_max[levels.len() - 1] / rel,
         "max |φ_FD − φ_model| / max |φ_model| on the finest grid",
     );
+}
+
+/// `order.png`: every error against the largest cell, with a slope-2 reference.
+fn plot(ctx: &mut Ctx, levels: &[Level]) -> Result<()> {
+    let fd = &ctx.scene.fd;
+    let hs = column(levels, |l| l.h_max);
     let mut series = vec![
-        LineSeries::new("|φ_FD − φ_model| max", hs.clone(), col(|l| l.model_max)),
-        LineSeries::new("|φ_FD − φ_model| L2", hs.clone(), col(|l| l.model_l2)),
+        LineSeries::new(
+            "|φ_FD − φ_model| max",
+            hs.clone(),
+            column(levels, |l| l.model_max),
+        ),
+        LineSeries::new(
+            "|φ_FD − φ_model| L2",
+            hs.clone(),
+            column(levels, |l| l.model_l2),
+        ),
     ];
     if fd.manufactured {
         series.push(LineSeries::new(
             "MMS max",
             hs.clone(),
-            col(|l| l.mms_max.unwrap_or(f64::NAN)),
+            column(levels, mms_max),
         ));
         series.push(LineSeries::new(
             "MMS L2",
             hs.clone(),
-            col(|l| l.mms_l2.unwrap_or(f64::NAN)),
+            column(levels, mms_l2),
         ));
     }
     let anchor = if fd.manufactured {
-        col(|l| l.mms_max.unwrap_or(f64::NAN))[0]
+        column(levels, mms_max)[0]
     } else {
-        col(|l| l.model_max)[0]
+        column(levels, |l| l.model_max)[0]
     };
     let spec = LinesSpec {
         title: format!(
@@ -175,10 +257,5 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
         size: None,
     };
     let path = ctx.plot("order.png");
-    lines(&path, &spec)?;
-    ctx.series("fd", "levels", &levels)?;
-    if let Some((grid, phi, reference)) = finest {
-        error_maps(ctx, &grid, &phi, &reference, "verification", "model")?;
-    }
-    Ok(())
+    lines(&path, &spec)
 }
