@@ -15,7 +15,9 @@ mod gap;
 mod physical;
 pub mod plan;
 mod series_gap;
+mod steps;
 pub mod validate;
+mod validate_studies;
 mod verification;
 mod vs_exact;
 
