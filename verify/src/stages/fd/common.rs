@@ -1,6 +1,7 @@
 //! What both boundary families of the `fd` stage share (their run options
-//! come from the plan built at load, `Scene::fd_levels`): grid spacing, relative-error scale, FD probes and the
-//! error maps.
+//! come from the plan built at load, `Scene::fd_levels`): grid spacing,
+//! the observed order (one [`ConvergenceTable`] path for every order of the
+//! stage), relative-error scale, FD probes and the error maps.
 
 use ndarray::{Array2, Array3};
 

@@ -12,7 +12,7 @@
 //! formula (the limit gap → 0 as N → ∞ iff the limit solves Eq 16).
 //!
 //! With `corrected_checks` (scene `corrected-vs-fd`, the corrected model) it
-//! adds the like-for-like checks of the corrected model at the FD's order
+//! adds (in `corrected.rs`) the like-for-like checks of the corrected model at the FD's order
 //! (derivation in [`ipmc3d::model::face_limit`], "What a truncation
 //! solves"): U1 alone (Ψ = 0) solves Eq (16) exactly, so the FD converges
 //! to it at order 2 (`corrected_u1_fd_*`); no truncation of U2 solves
