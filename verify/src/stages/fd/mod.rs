@@ -10,11 +10,14 @@
 
 mod common;
 pub mod config;
+mod corrected;
 mod gap;
 mod physical;
 pub mod plan;
 mod series_gap;
+mod steps;
 pub mod validate;
+mod validate_studies;
 mod verification;
 mod vs_exact;
 
