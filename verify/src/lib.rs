@@ -9,6 +9,7 @@
 
 pub mod atomic;
 pub mod claims;
+pub mod docs_numbers;
 pub mod error;
 pub mod interrupt;
 pub mod plot;

@@ -3,6 +3,7 @@
 
 mod claims_ledger;
 mod coupling;
+mod docs_numbers;
 mod fd_nothing_needed;
 mod fd_side_faces;
 mod frequency;
