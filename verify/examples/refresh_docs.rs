@@ -3,15 +3,29 @@
 //! `ipmc3d_verify::docs_numbers`):
 //! `cargo run --release -p ipmc3d-verify --example refresh_docs`.
 //! Run it after a default run moved a number; the harness test
-//! `docs_numbers` fails until the docs agree with the reports.
+//! `docs_numbers` fails until the docs agree with the reports. With
+//! `-- --lint` it changes nothing and lists the result-like numbers written
+//! outside a marker (what the test's second rule would report).
 
 use std::path::Path;
 use std::process::ExitCode;
 
-use ipmc3d_verify::docs_numbers::{covered_files, refresh, Sources};
+use ipmc3d_verify::docs_numbers::{covered_files, refresh, unmarked, Sources};
 
 fn main() -> ExitCode {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    if std::env::args().any(|a| a == "--lint") {
+        let mut count = 0;
+        for file in covered_files(&root).unwrap_or_default() {
+            let text = std::fs::read_to_string(&file).unwrap_or_default();
+            for p in unmarked(&text) {
+                println!("{}:{p}", file.display());
+                count += 1;
+            }
+        }
+        println!("{count} unmarked result-like number(s)");
+        return if count == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE };
+    }
     let run = || -> Result<usize, String> {
         let sources = Sources::load(&root)?;
         let mut changed = 0;

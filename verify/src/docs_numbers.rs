@@ -30,7 +30,7 @@
 //! - **format** (optional, default `g3`): `fN` fixed with N decimals, `eN`
 //!   scientific with N mantissa decimals (`2.5e-6`), `gN` N significant
 //!   digits (plain for 1e-3 ≤ |x| < 1e5, else scientific), `int` a rounded
-//!   integer. Counts (`agg`) are integers.
+//!   integer. Counts (`agg`) and integers of the JSON default to `int`.
 //!
 //! Wall-clock seconds and peak memory vary from run to run: a pointer into
 //! `seconds`, `resources` or any `*_s_best`, `time_s`, `wall_s`, `runtime`
@@ -276,8 +276,9 @@ fn resolve(keys: &BTreeMap<&str, &str>, sources: &Sources) -> Result<(f64, bool)
         _ => return Err("give exactly one of `check=`, `ptr=`".into()),
     };
     let value = lookup(doc, &pointer).ok_or_else(|| format!("`{pointer}` resolves to nothing in {what}"))?;
-    if let Some(c) = value.as_u64().filter(|_| value.is_u64()) {
-        return Ok((c as f64, false));
+    if let Some(c) = value.as_i64() {
+        // An integer in the JSON (a count, a truncation) renders as one.
+        return Ok((c as f64, true));
     }
     let x = value
         .as_f64()
@@ -438,8 +439,15 @@ const REFERENCE_WORDS: &[&str] = &[
 ///    `Evidence`, `Appendix`, `Ref(s)` (case-insensitive, `.` and `(`
 ///    allowed between), or it continues such a reference through `–`, `-`,
 ///    `,`, `/`, `(`, `)`, `and` (`Eqs 22, 27–29`, `Eq (16)`);
-/// 3. it numbers an ordered-list item (`1. ` at the start of a line);
-/// 4. it is a year of a citation: four digits 1900–2099 after a
+/// 3. it numbers an ordered-list item or a heading (`1. ` at the start of
+///    a line, after any `#`);
+/// 4. it is a formula constant: a one-digit integer that touches (spaces
+///    allowed) one of `= + − - / × · ^ ( ) [ ] { } < > ≤ ≥ ² ³ ∈ ± ≈ →`
+///    and is not followed by `%` or `°` (`E = 1 + (a_L − 1)z/L`, `V/2`,
+///    `2×2`); a constant of more digits belongs in code or a `text` block;
+/// 5. it is a dimension of a grid or shape: an integer joined without
+///    spaces by `×` to another integer (`64×64×128`; not `1750×`);
+/// 6. it is a year of a citation: four digits 1900–2099 after a
 ///    capitalised word or `al.` and before `)`, `;`, `,`, `]`, `.` or the
 ///    end of the line (`(Nemat-Nasser & Li 2000; Chen & Tan 2008)`).
 ///
@@ -564,19 +572,41 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
         let reference_word = REFERENCE_WORDS.contains(&word.to_lowercase().trim_end_matches('.'))
             || chars[..start].iter().rev().find(|c| !c.is_whitespace()) == Some(&'§');
         let reference = reference_word || (in_reference && separators_only);
-        let list_item = chars[..start].iter().all(|c| c.is_whitespace())
+        let line_start = chars[..start].iter().all(|c| c.is_whitespace() || *c == '#');
+        let list_item = line_start
             && matches!(after, Some('.') | Some(')'))
             && chars.get(j + 1).is_none_or(|c| c.is_whitespace());
+        let formula_constant = integer && token.len() == 1 && touches_operator(&chars, start, j);
+        let shape = integer
+            && ((after == Some('×') && chars.get(j + 1).is_some_and(char::is_ascii_digit))
+                || (before == Some('×') && start >= 2 && chars[start - 2].is_ascii_digit()));
         let year = integer
             && token.len() == 4
             && (1900..2100).contains(&token.parse::<u32>().unwrap_or(0))
             && (word.starts_with(|c: char| c.is_uppercase()) || word == "al.")
             && after.is_none_or(|c| matches!(c, ')' | ';' | ',' | ']' | '.'));
         in_reference = reference;
-        out.push((token, name_part || reference || list_item || year));
+        out.push((token, name_part || reference || list_item || year || formula_constant || shape));
         i = j;
     }
     out
+}
+
+/// Mathematical operators: a one-digit integer touching one is a formula constant.
+const OPERATORS: &[char] = &[
+    '=', '+', '−', '-', '/', '×', '·', '^', '(', ')', '[', ']', '{', '}', '<', '>', '≤', '≥', '²', '³', '∈', '±',
+    '≈', '→',
+];
+
+/// Whether the numeral `chars[start..end]` touches an operator (spaces
+/// between allowed) and is not followed by `%` or `°`.
+fn touches_operator(chars: &[char], start: usize, end: usize) -> bool {
+    let next = chars[end..].iter().find(|c| !c.is_whitespace());
+    if matches!(next, Some('%') | Some('°')) {
+        return false;
+    }
+    let prev = chars[..start].iter().rev().find(|c| !c.is_whitespace());
+    prev.is_some_and(|c| OPERATORS.contains(c)) || next.is_some_and(|c| OPERATORS.contains(c))
 }
 
 /// The word before position `end` (skipping spaces, `(`, `~`), and whether
@@ -591,7 +621,9 @@ fn preceding_word(before: &[char]) -> (String, bool) {
     while k > 0 && !before[k - 1].is_whitespace() && !matches!(before[k - 1], '(' | ')') {
         k -= 1;
     }
+    // Emphasis and brackets around a word do not change it (`**Eq 53`).
     let word: String = before[k..end].iter().collect();
+    let word = word.trim_matches(|c: char| matches!(c, '*' | '_' | '[' | ']')).to_string();
     let mut m = before.len();
     let mut separators_only = false;
     while m > 0 {
