@@ -4,11 +4,11 @@ sections of results/peer/results.json, and the generated README blocks.
 Imported by report.py (venv python). Also a small CLI:
 
     python petsc_report.py plot results/peer/results.json results/peer/scaling.png
-    python petsc_report.py readme results/peer/results.json README.md
+    python petsc_report.py readme results/peer/results.json benches/peer/README.md
 
 `plot` needs matplotlib (Debian's /usr/bin/python3 has it via python3-matplotlib);
 `readme` rewrites the block between `<!-- peer-table:begin -->` and
-`<!-- peer-table:end -->` of README.md from results.json.
+`<!-- peer-table:end -->` of benches/peer/README.md from results.json.
 """
 
 import json
@@ -384,7 +384,7 @@ def readme_block(res):
                           for c in ps["cases"])]
     sc = res.get("scaling")
     if sc:
-        lines += ["", "Cost growth (separable solve vs unknowns, [plot](results/peer/scaling.png)): " + "; ".join(
+        lines += ["", "Cost growth (separable solve vs unknowns, [plot](../../results/peer/scaling.png)): " + "; ".join(
             f"{f['group']} N^{f['fitted_exponent']:.2f} (expected {f['expected_exponent']:.2f})" for f in sc["fits"])
             + "."]
     mpi = res.get("mpi")

@@ -14,7 +14,7 @@
 #
 # Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
 # OpenMPI, matplotlib). Writes results/peer/{results.json, README.md,
-# scaling.png} and the generated peer block of the top-level README.md; the
+# scaling.png} and the generated peer block of benches/peer/README.md; the
 # exported matrices (up to ~1 GB) stay in target/peer/data.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -99,5 +99,5 @@ LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)
   --load "start $LOAD_START / end $LOAD_END" --commit "$(git rev-parse --short HEAD)" \
   --out "$OUT"
 /usr/bin/python3 benches/peer/petsc_report.py plot "$OUT/results.json" "$OUT/scaling.png"
-/usr/bin/python3 benches/peer/petsc_report.py readme "$OUT/results.json" README.md
+/usr/bin/python3 benches/peer/petsc_report.py readme "$OUT/results.json" benches/peer/README.md
 cat "$OUT/README.md"

@@ -415,7 +415,7 @@ pub fn check(text: &str, sources: &Sources) -> Vec<Problem> {
 /// document), not a result: `Eq (16)`, `Eqs 64–69`, `Table 1`, `Fig 4`, `§3`.
 const REFERENCE_WORDS: &[&str] = &[
     "eq", "eqs", "equation", "equations", "table", "tables", "fig", "figs", "figure", "figures", "§",
-    "section", "sections", "evidence", "appendix", "ref", "refs",
+    "section", "sections", "evidence", "appendix", "ref", "refs", "term", "terms",
 ];
 
 /// The result-like numbers of `text` written outside a marker.
@@ -431,18 +431,19 @@ const REFERENCE_WORDS: &[&str] = &[
 /// optional `.digits` parts, `,ddd` thousands groups and an exponent
 /// (`e-6`, `E+3`). It is **not** result-like when
 /// 1. it is part of a name: the character before it is a letter or `_`
-///    (`U1`, `α0`, `TR-BDF2`, `k1`), or it is an integer directly followed by
+///    (`U1`, `α0`, `α̂1` — a combining mark counts as part of its letter —
+///    `TR-BDF2`, `k1`), or it is an integer directly followed by
 ///    a letter (`3D`, `2h`, `4th`) — a measured value is always written
 ///    with a space before its unit (`60 s`, `2.3 V`);
 /// 2. it is a reference: the word before it is one of `Eq`, `Eqs`,
 ///    `Equation(s)`, `Table(s)`, `Fig(s)`, `Figure(s)`, `§`, `Section(s)`,
-///    `Evidence`, `Appendix`, `Ref(s)` (case-insensitive, `.` and `(`
+///    `Evidence`, `Appendix`, `Ref(s)`, `Term(s)` (a term of a paper equation) (case-insensitive, `.` and `(`
 ///    allowed between), or it continues such a reference through `–`, `-`,
 ///    `,`, `/`, `(`, `)`, `and` (`Eqs 22, 27–29`, `Eq (16)`);
 /// 3. it numbers an ordered-list item or a heading (`1. ` at the start of
 ///    a line, after any `#`);
 /// 4. it is a formula constant: a one-digit integer that touches (spaces
-///    allowed) one of `= + − - / × · ^ ( ) [ ] { } < > ≤ ≥ ² ³ ∈ ± ≈ →`
+///    allowed) one of `= + − - / × · ^ ( ) [ ] { } < > ≤ ≥ ² ³ ∈ ± ≈ ≠ →`
 ///    and is not followed by `%` or `°` (`E = 1 + (a_L − 1)z/L`, `V/2`,
 ///    `2×2`); a constant of more digits belongs in code or a `text` block;
 /// 5. it is a dimension of a grid or shape: an integer joined without
@@ -566,7 +567,7 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
         let token: String = chars[start..j].iter().collect();
         let before = start.checked_sub(1).map(|k| chars[k]);
         let after = chars.get(j).copied();
-        let name_part = before.is_some_and(|c| c.is_alphabetic() || c == '_')
+        let name_part = before.is_some_and(|c| c.is_alphabetic() || c == '_' || is_combining(c))
             || (integer && after.is_some_and(char::is_alphabetic));
         let (word, separators_only) = preceding_word(&chars[..start]);
         let reference_word = REFERENCE_WORDS.contains(&word.to_lowercase().trim_end_matches('.'))
@@ -592,10 +593,15 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
     out
 }
 
+/// A combining mark (the hat of `α̂1`) belongs to the letter before it.
+fn is_combining(c: char) -> bool {
+    ('\u{300}'..='\u{36f}').contains(&c)
+}
+
 /// Mathematical operators: a one-digit integer touching one is a formula constant.
 const OPERATORS: &[char] = &[
     '=', '+', '−', '-', '/', '×', '·', '^', '(', ')', '[', ']', '{', '}', '<', '>', '≤', '≥', '²', '³', '∈', '±',
-    '≈', '→',
+    '≈', '≠', '→',
 ];
 
 /// Whether the numeral `chars[start..end]` touches an operator (spaces
@@ -623,7 +629,13 @@ fn preceding_word(before: &[char]) -> (String, bool) {
     }
     // Emphasis and brackets around a word do not change it (`**Eq 53`).
     let word: String = before[k..end].iter().collect();
-    let word = word.trim_matches(|c: char| matches!(c, '*' | '_' | '[' | ']')).to_string();
+    // … and so does what it is glued to (`t·Eq`).
+    let word = word.trim_matches(|c: char| matches!(c, '*' | '_' | '[' | ']'));
+    let word = word
+        .rsplit(|c: char| !(c.is_alphanumeric() || c == '.' || c == '§'))
+        .next()
+        .unwrap_or(word)
+        .to_string();
     let mut m = before.len();
     let mut separators_only = false;
     while m > 0 {
