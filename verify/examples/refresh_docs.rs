@@ -24,15 +24,23 @@ fn main() -> ExitCode {
             }
         }
         println!("{count} unmarked result-like number(s)");
-        return if count == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE };
+        return if count == 0 {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        };
     }
     let run = || -> Result<usize, String> {
         let sources = Sources::load(&root)?;
         let mut changed = 0;
         for file in covered_files(&root)? {
-            let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let text =
+                std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
             let fresh = refresh(&text, &sources).map_err(|problems| {
-                let lines: Vec<String> = problems.iter().map(|p| format!("{}: {p}", file.display())).collect();
+                let lines: Vec<String> = problems
+                    .iter()
+                    .map(|p| format!("{}: {p}", file.display()))
+                    .collect();
                 lines.join("\n")
             })?;
             if fresh != text {

@@ -18,7 +18,11 @@
 //!   - `scene=NAME ptr=POINTER` — a JSON pointer (RFC 6901) into that
 //!     report, extended for arrays: a segment that is not an index selects
 //!     the element whose `name` equals it, and a segment `key=text` the
-//!     element whose `key` equals `text` (`/gap_decomposition/step=linear/tip_amplitude_ratio`);
+//!     element whose `key` equals `text` (a number field: within a relative
+//!     1e-9), several joined by `&`
+//!     (`/gap_decomposition/step=linear/tip_amplitude_ratio`,
+//!     `/series/bode/f_hz=0.1&source=fd/z_abs_ohm`); exactly one element
+//!     must match;
 //!   - `scene_file=NAME ptr=POINTER` — the committed scene
 //!     `verify/scenes/NAME.json` (an input of the default run, not a result);
 //!   - `agg=NAME` — a count over the committed results: `scenes` (reports
@@ -79,7 +83,9 @@ impl Sources {
             let name = file_name(&file);
             if let Some(stem) = name.strip_suffix(".json") {
                 if stem != "scene.schema" && file.is_file() {
-                    sources.scene_files.insert(stem.to_string(), read_json(&file)?);
+                    sources
+                        .scene_files
+                        .insert(stem.to_string(), read_json(&file)?);
                 }
             }
         }
@@ -117,11 +123,12 @@ impl Sources {
             "claims" => self.claim_verdicts().len(),
             "bad_scenes" => self.bad_scenes,
             other => match other.strip_prefix("claims_") {
-                Some(verdict @ ("holds" | "holds_if" | "fails" | "undefined" | "out_of_scope")) => self
-                    .claim_verdicts()
-                    .iter()
-                    .filter(|v| **v == verdict)
-                    .count(),
+                Some(verdict @ ("holds" | "holds_if" | "fails" | "undefined" | "out_of_scope")) => {
+                    self.claim_verdicts()
+                        .iter()
+                        .filter(|v| **v == verdict)
+                        .count()
+                }
                 _ => return Err(format!("unknown aggregate `{other}`")),
             },
         };
@@ -186,14 +193,20 @@ pub fn markers(text: &str) -> (Vec<Marker>, Vec<Problem>) {
         while let Some(start) = line[at..].find(OPEN) {
             let spec_start = at + start + OPEN.len();
             let Some(spec_len) = line[spec_start..].find("-->") else {
-                problems.push(Problem { line: i + 1, message: "marker without `-->`".into() });
+                problems.push(Problem {
+                    line: i + 1,
+                    message: "marker without `-->`".into(),
+                });
                 break;
             };
             let text_start = spec_start + spec_len + 3;
             let Some(text_len) = line[text_start..].find(CLOSE) else {
                 problems.push(Problem {
                     line: i + 1,
-                    message: format!("marker `{}` without `{CLOSE}` on its line", line[spec_start..spec_start + spec_len].trim()),
+                    message: format!(
+                        "marker `{}` without `{CLOSE}` on its line",
+                        line[spec_start..spec_start + spec_len].trim()
+                    ),
                 });
                 break;
             };
@@ -230,7 +243,9 @@ pub fn render(spec: &str, sources: &Sources) -> Result<String, String> {
     let (value, is_count) = resolve(&keys, sources)?;
     let mut x = value;
     if let Some(s) = keys.get("scale") {
-        x *= s.parse::<f64>().map_err(|_| format!("scale `{s}` is not a number"))?;
+        x *= s
+            .parse::<f64>()
+            .map_err(|_| format!("scale `{s}` is not a number"))?;
     }
     if keys.contains_key("abs") {
         x = x.abs();
@@ -268,14 +283,17 @@ fn resolve(keys: &BTreeMap<&str, &str>, sources: &Sources) -> Result<(f64, bool)
         (Some(check), None) => {
             let field = keys.get("field").copied().unwrap_or("value");
             if !matches!(field, "value" | "limit") {
-                return Err(format!("field `{field}`: a check quotes its `value` or `limit`"));
+                return Err(format!(
+                    "field `{field}`: a check quotes its `value` or `limit`"
+                ));
             }
             format!("/checks/name={check}/{field}")
         }
         (None, Some(ptr)) => ptr.to_string(),
         _ => return Err("give exactly one of `check=`, `ptr=`".into()),
     };
-    let value = lookup(doc, &pointer).ok_or_else(|| format!("`{pointer}` resolves to nothing in {what}"))?;
+    let value = lookup(doc, &pointer)
+        .ok_or_else(|| format!("`{pointer}` resolves to nothing in {what}"))?;
     if let Some(c) = value.as_i64() {
         // An integer in the JSON (a count, a truncation) renders as one.
         return Ok((c as f64, true));
@@ -309,10 +327,7 @@ fn lookup<'a>(doc: &'a Value, pointer: &str) -> Option<&'a Value> {
             Value::Array(items) => match segment.parse::<usize>() {
                 Ok(i) => items.get(i)?,
                 Err(_) => {
-                    let (key, want) = segment.split_once('=').unwrap_or(("name", &segment));
-                    let mut hits = items
-                        .iter()
-                        .filter(|item| item.get(key).and_then(Value::as_str) == Some(want));
+                    let mut hits = items.iter().filter(|item| selects(item, &segment));
                     let hit = hits.next()?;
                     if hits.next().is_some() {
                         return None;
@@ -324,6 +339,23 @@ fn lookup<'a>(doc: &'a Value, pointer: &str) -> Option<&'a Value> {
         };
     }
     Some(at)
+}
+
+/// Whether the array element `item` matches the selector `segment`:
+/// `key=value` conditions joined by `&` (a bare `text` is `name=text`); a
+/// string field matches exactly, a number field within a relative 1e-9.
+fn selects(item: &Value, segment: &str) -> bool {
+    segment.split('&').all(|condition| {
+        let (key, want) = condition.split_once('=').unwrap_or(("name", condition));
+        match item.get(key) {
+            Some(Value::String(s)) => s == want,
+            Some(Value::Number(n)) => match (n.as_f64(), want.parse::<f64>()) {
+                (Some(x), Ok(w)) => (x - w).abs() <= 1e-9 * w.abs().max(f64::MIN_POSITIVE),
+                _ => false,
+            },
+            _ => false,
+        }
+    })
 }
 
 /// Formats `x` by one of the formats listed in the module doc.
@@ -363,11 +395,17 @@ pub fn format_number(x: f64, fmt: &str) -> Result<String, String> {
         return Err(format!("unknown format `{fmt}`"));
     };
     // "-0" and "-0.00" read as a sign that is not there.
-    Ok(if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
-        text.trim_start_matches('-').to_string()
-    } else {
-        text
-    })
+    Ok(
+        if text
+            .trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            text.trim_start_matches('-').to_string()
+        } else {
+            text
+        },
+    )
 }
 
 /// `text` with every marker's content rendered from `sources`, or the
@@ -383,7 +421,10 @@ pub fn refresh(text: &str, sources: &Sources) -> Result<String, Vec<Problem>> {
                 out.push_str(&rendered);
                 at = m.range.1;
             }
-            Err(e) => problems.push(Problem { line: m.line, message: format!("marker `{}`: {e}", m.spec) }),
+            Err(e) => problems.push(Problem {
+                line: m.line,
+                message: format!("marker `{}`: {e}", m.spec),
+            }),
         }
     }
     out.push_str(&text[at..]);
@@ -403,9 +444,15 @@ pub fn check(text: &str, sources: &Sources) -> Vec<Problem> {
             Ok(r) if r == m.text => {}
             Ok(r) => problems.push(Problem {
                 line: m.line,
-                message: format!("marker `{}` holds `{}`, the committed reports give `{r}`", m.spec, m.text),
+                message: format!(
+                    "marker `{}` holds `{}`, the committed reports give `{r}`",
+                    m.spec, m.text
+                ),
             }),
-            Err(e) => problems.push(Problem { line: m.line, message: format!("marker `{}`: {e}", m.spec) }),
+            Err(e) => problems.push(Problem {
+                line: m.line,
+                message: format!("marker `{}`: {e}", m.spec),
+            }),
         }
     }
     problems
@@ -414,8 +461,25 @@ pub fn check(text: &str, sources: &Sources) -> Vec<Problem> {
 /// Words after which a number is a reference into the paper (or another
 /// document), not a result: `Eq (16)`, `Eqs 64–69`, `Table 1`, `Fig 4`, `§3`.
 const REFERENCE_WORDS: &[&str] = &[
-    "eq", "eqs", "equation", "equations", "table", "tables", "fig", "figs", "figure", "figures", "§",
-    "section", "sections", "evidence", "appendix", "ref", "refs", "term", "terms",
+    "eq",
+    "eqs",
+    "equation",
+    "equations",
+    "table",
+    "tables",
+    "fig",
+    "figs",
+    "figure",
+    "figures",
+    "§",
+    "section",
+    "sections",
+    "evidence",
+    "appendix",
+    "ref",
+    "refs",
+    "term",
+    "terms",
 ];
 
 /// The result-like numbers of `text` written outside a marker.
@@ -443,7 +507,7 @@ const REFERENCE_WORDS: &[&str] = &[
 /// 3. it numbers an ordered-list item or a heading (`1. ` at the start of
 ///    a line, after any `#`);
 /// 4. it is a formula constant: a one-digit integer that touches (spaces
-///    allowed) one of `= + − - / × · ^ ( ) [ ] { } < > ≤ ≥ ² ³ ∈ ± ≈ ≠ →`
+///    allowed) one of `= + − - / × · ^ ( ) [ ] { } < > ≤ ≥ ² ³ ∈ ± ≈ ≠ ≡ →`
 ///    and is not followed by `%` or `°` (`E = 1 + (a_L − 1)z/L`, `V/2`,
 ///    `2×2`); a constant of more digits belongs in code or a `text` block;
 /// 5. it is a dimension of a grid or shape: an integer joined without
@@ -452,18 +516,25 @@ const REFERENCE_WORDS: &[&str] = &[
 ///    capitalised word or `al.` and before `)`, `;`, `,`, `]`, `.` or the
 ///    end of the line (`(Nemat-Nasser & Li 2000; Chen & Tan 2008)`).
 ///
+/// The section under a heading `References` (to the next heading) is a
+/// bibliography — volumes, pages, years — and is not scanned.
+///
 /// Every other numeral is result-like — a measured figure (`agrees to
 /// 2e-6`, `60 s`, `0.550`), a count (`16 scenes`) or an input (`2.3 V`) —
 /// and must sit in a marker, in code, or be rephrased.
 pub fn unmarked(text: &str) -> Vec<Problem> {
     let mut problems = Vec::new();
     let mut fenced = false;
+    let mut bibliography = false;
     for (i, line) in text.lines().enumerate() {
         if line.trim_start().starts_with("```") {
             fenced = !fenced;
             continue;
         }
-        if fenced {
+        if let Some(heading) = line.strip_prefix('#') {
+            bibliography = heading.trim_start_matches('#').trim() == "References";
+        }
+        if fenced || bibliography {
             continue;
         }
         let prose = strip_non_prose(line);
@@ -471,7 +542,10 @@ pub fn unmarked(text: &str) -> Vec<Problem> {
             if !exempt {
                 problems.push(Problem {
                     line: i + 1,
-                    message: format!("result-like number `{token}` outside a marker (in: {})", prose.trim()),
+                    message: format!(
+                        "result-like number `{token}` outside a marker (in: {})",
+                        prose.trim()
+                    ),
                 });
             }
         }
@@ -505,7 +579,9 @@ fn strip_non_prose(line: &str) -> String {
             rest = after.find(')').map_or("", |end| &after[end + 1..]);
             out.push_str("] ");
         } else if rest.starts_with("http://") || rest.starts_with("https://") {
-            let end = rest.find(|c: char| c.is_whitespace() || c == ')' || c == '>').unwrap_or(rest.len());
+            let end = rest
+                .find(|c: char| c.is_whitespace() || c == ')' || c == '>')
+                .unwrap_or(rest.len());
             rest = &rest[end..];
             out.push(' ');
         } else {
@@ -540,7 +616,9 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
                 j += 1;
             } else if j + 3 < chars.len() + 1
                 && chars[j] == ','
-                && chars.get(j + 1..j + 4).is_some_and(|d| d.iter().all(char::is_ascii_digit))
+                && chars
+                    .get(j + 1..j + 4)
+                    .is_some_and(|d| d.iter().all(char::is_ascii_digit))
                 && !chars.get(j + 4).is_some_and(char::is_ascii_digit)
             {
                 j += 1;
@@ -573,7 +651,9 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
         let reference_word = REFERENCE_WORDS.contains(&word.to_lowercase().trim_end_matches('.'))
             || chars[..start].iter().rev().find(|c| !c.is_whitespace()) == Some(&'§');
         let reference = reference_word || (in_reference && separators_only);
-        let line_start = chars[..start].iter().all(|c| c.is_whitespace() || *c == '#');
+        let line_start = chars[..start]
+            .iter()
+            .all(|c| c.is_whitespace() || *c == '#');
         let list_item = line_start
             && matches!(after, Some('.') | Some(')'))
             && chars.get(j + 1).is_none_or(|c| c.is_whitespace());
@@ -587,7 +667,10 @@ fn numerals(prose: &str) -> Vec<(String, bool)> {
             && (word.starts_with(|c: char| c.is_uppercase()) || word == "al.")
             && after.is_none_or(|c| matches!(c, ')' | ';' | ',' | ']' | '.'));
         in_reference = reference;
-        out.push((token, name_part || reference || list_item || year || formula_constant || shape));
+        out.push((
+            token,
+            name_part || reference || list_item || year || formula_constant || shape,
+        ));
         i = j;
     }
     out
@@ -600,8 +683,8 @@ fn is_combining(c: char) -> bool {
 
 /// Mathematical operators: a one-digit integer touching one is a formula constant.
 const OPERATORS: &[char] = &[
-    '=', '+', '−', '-', '/', '×', '·', '^', '(', ')', '[', ']', '{', '}', '<', '>', '≤', '≥', '²', '³', '∈', '±',
-    '≈', '≠', '→',
+    '=', '+', '−', '-', '/', '×', '·', '^', '(', ')', '[', ']', '{', '}', '<', '>', '≤', '≥', '²',
+    '³', '∈', '±', '≈', '≠', '≡', '→',
 ];
 
 /// Whether the numeral `chars[start..end]` touches an operator (spaces

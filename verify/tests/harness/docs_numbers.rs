@@ -44,7 +44,10 @@ fn read(path: &Path) -> String {
 }
 
 fn relative(path: &Path) -> String {
-    path.strip_prefix(root()).unwrap_or(path).display().to_string()
+    path.strip_prefix(root())
+        .unwrap_or(path)
+        .display()
+        .to_string()
 }
 
 /// Paths the restructure of the workspace creates on other branches (the
@@ -74,7 +77,10 @@ fn docs_numbers_markers_match_committed_reports() {
             problems.push(format!("{}:{p}", relative(&file)));
         }
     }
-    assert!(count > 0, "no markers found: the docs quote no checked number");
+    assert!(
+        count > 0,
+        "no markers found: the docs quote no checked number"
+    );
     assert!(
         problems.is_empty(),
         "{} stale or unresolved marker(s) — after a default run, refresh with \
@@ -103,7 +109,10 @@ fn docs_numbers_no_result_like_number_outside_a_marker() {
 #[test]
 fn docs_numbers_readme_is_a_front_door_of_at_most_200_lines() {
     let lines = read(&root().join("README.md")).lines().count();
-    assert!(lines <= 200, "README.md has {lines} lines (at most 200: move detail into docs/)");
+    assert!(
+        lines <= 200,
+        "README.md has {lines} lines (at most 200: move detail into docs/)"
+    );
 }
 
 /// Relative link targets `](target)` of a markdown text, with their lines.
@@ -123,7 +132,8 @@ fn link_targets(text: &str) -> Vec<(usize, String)> {
             let after = &rest[at + 2..];
             let end = after.find(')').unwrap_or(after.len());
             let target = after[..end].split_whitespace().next().unwrap_or("");
-            let external = target.contains("://") || target.starts_with("mailto:") || target.starts_with('#');
+            let external =
+                target.contains("://") || target.starts_with("mailto:") || target.starts_with('#');
             if !target.is_empty() && !external {
                 out.push((i + 1, target.to_string()));
             }
@@ -143,18 +153,24 @@ fn docs_numbers_links_point_to_files_that_exist() {
             count += 1;
             let path = target.split('#').next().unwrap_or("");
             let resolved = dir.join(path);
-            let in_workspace = resolved
-                .canonicalize()
-                .ok()
-                .and_then(|p| p.strip_prefix(root().canonicalize().ok()?).ok().map(Path::to_path_buf));
+            let in_workspace = resolved.canonicalize().ok().and_then(|p| {
+                p.strip_prefix(root().canonicalize().ok()?)
+                    .ok()
+                    .map(Path::to_path_buf)
+            });
             if in_workspace.is_some() {
                 continue;
             }
             // Not there: allowed only if it is one of the planned paths.
             let normalised = normalise(&resolved);
-            let planned = PLANNED.iter().any(|p| normalised.trim_end_matches('/') == *p);
+            let planned = PLANNED
+                .iter()
+                .any(|p| normalised.trim_end_matches('/') == *p);
             if !planned {
-                missing.push(format!("{}:{line}: link `{target}` → `{normalised}` does not exist", relative(&file)));
+                missing.push(format!(
+                    "{}:{line}: link `{target}` → `{normalised}` does not exist",
+                    relative(&file)
+                ));
             }
         }
     }
@@ -194,7 +210,11 @@ fn docs_numbers_no_tracker_issue_numbers() {
             }
         }
     }
-    assert!(hits.is_empty(), "name what the code does, not the issue:\n{}", hits.join("\n"));
+    assert!(
+        hits.is_empty(),
+        "name what the code does, not the issue:\n{}",
+        hits.join("\n")
+    );
 }
 
 /// The rule of `unmarked` on the cases its doc names.
@@ -212,11 +232,28 @@ fn docs_numbers_result_like_rule_on_examples() {
         "<!-- num agg=scenes -->16<!-- /num --> scenes",
         "see <https://example.org/v1.2/x>",
     ] {
-        assert_eq!(flagged(quiet), 0, "flagged: {quiet:?} → {:?}", unmarked(quiet));
+        assert_eq!(
+            flagged(quiet),
+            0,
+            "flagged: {quiet:?} → {:?}",
+            unmarked(quiet)
+        );
     }
     // Measured figures, counts and inputs written by hand.
-    for loud in ["agrees to 2e-6", "a run takes 60 s", "the ratio is 0.550", "16 scenes", "at 2.3 V", "rate N^1.75"] {
-        assert_eq!(flagged(loud), 1, "not flagged exactly once: {loud:?} → {:?}", unmarked(loud));
+    for loud in [
+        "agrees to 2e-6",
+        "a run takes 60 s",
+        "the ratio is 0.550",
+        "16 scenes",
+        "at 2.3 V",
+        "rate N^1.75",
+    ] {
+        assert_eq!(
+            flagged(loud),
+            1,
+            "not flagged exactly once: {loud:?} → {:?}",
+            unmarked(loud)
+        );
     }
 }
 
@@ -232,7 +269,10 @@ fn docs_numbers_render_formats_and_refuses_run_dependent_fields() {
     let sources = Sources::load(&root()).expect("committed results load");
     assert!(render("agg=scenes", &sources).is_ok());
     let seconds = render("scene=paper-claims ptr=/seconds/total", &sources);
-    assert!(seconds.is_err(), "wall-clock seconds must be refused: {seconds:?}");
+    assert!(
+        seconds.is_err(),
+        "wall-clock seconds must be refused: {seconds:?}"
+    );
     let missing = render("scene=paper-claims check=no_such_check", &sources);
     assert!(missing.unwrap_err().contains("resolves to nothing"));
 }
