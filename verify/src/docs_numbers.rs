@@ -501,8 +501,9 @@ const REFERENCE_WORDS: &[&str] = &[
 ///    with a space before its unit (`60 s`, `2.3 V`);
 /// 2. it is a reference: the word before it is one of `Eq`, `Eqs`,
 ///    `Equation(s)`, `Table(s)`, `Fig(s)`, `Figure(s)`, `§`, `Section(s)`,
-///    `Evidence`, `Appendix`, `Ref(s)`, `Term(s)` (a term of a paper equation) (case-insensitive, `.` and `(`
-///    allowed between), or it continues such a reference through `–`, `-`,
+///    `Evidence`, `Appendix`, `Ref(s)`, `Term(s)` (a term of a paper
+///    equation), case-insensitive, `.` and `(` allowed between; or it
+///    continues such a reference through `–`, `-`,
 ///    `,`, `/`, `(`, `)`, `and` (`Eqs 22, 27–29`, `Eq (16)`);
 /// 3. it numbers an ordered-list item or a heading (`1. ` at the start of
 ///    a line, after any `#`);
