@@ -8,6 +8,7 @@
 //! crate only calls them.
 
 pub mod atomic;
+pub mod docs_numbers;
 pub mod error;
 pub mod interrupt;
 pub mod json_patch;

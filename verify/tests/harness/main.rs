@@ -4,6 +4,7 @@
 mod architecture;
 mod claims_ledger;
 mod coupling;
+mod docs_numbers;
 mod fd_nothing_needed;
 mod fd_side_faces;
 mod frequency;
