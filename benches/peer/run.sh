@@ -40,7 +40,8 @@ ROUNDS="${PEER_ROUNDS:-3}"
 
 mkdir -p "$DATA" "$OUT"
 LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
-cargo build --release --example peer_export --example peer_cost
+# peer_export and peer_cost are benches/peer/peer_*.rs, declared as examples in Cargo.toml.
+cargo build --release --locked --example peer_export --example peer_cost
 EXP="$CARGO_TARGET_DIR/release/examples/peer_export"
 COST="$CARGO_TARGET_DIR/release/examples/peer_cost"
 # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE, where this workplace sets them, slow a

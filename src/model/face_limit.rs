@@ -263,6 +263,8 @@ impl Model {
         Ok(lap_s)
     }
 
+    /// φ and ψ on the tensor grid xs × ys × zs at time t, with ψ on the
+    /// faces of the box taken as `data` says.
     pub fn grid_face_data(
         &self,
         xs: &[f64],
