@@ -29,9 +29,10 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
 use ipmc3d::fd::{
-    integrate, laplacian, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, SolverChoice,
+    integrate, laplacian, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme, SolverChoice,
 };
 use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 use ndarray::Array3;
@@ -114,7 +115,7 @@ fn stage_solves(c: &mut Criterion) {
     let (p, g) = physical_grid();
     let k = p.derived().unwrap().k;
     let bc = [AxisBc::Dirichlet; 3];
-    let th = 1e-3 * ipmc3d::fd::TRBDF2_GAMMA / 2.0;
+    let th = 1e-3 * ipmc3d::ode::trbdf2::TR_THETA;
     let (alpha, beta) = (1.0 + th * k, th * p.d);
     let pu = Mms::unit_params(1.0, 1.0);
     let gu = Grid::uniform(&pu, [128, 64, 64]).unwrap();

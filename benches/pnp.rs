@@ -14,12 +14,11 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, SolverChoice,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme, SolverChoice};
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::pnp::{
-    linearisation_sweep, sweep_axis, sweep_voltages, Options3d, Pnp1d, Pnp3d, Scheme3d, StepOptions,
+    linearisation_sweep, sweep_axis, sweep_voltages, Options3d, Pnp1d, Pnp3d, StepOptions,
 };
 use ipmc3d::signal::VoltageInput;
 
@@ -76,7 +75,7 @@ fn newton_step_3d(c: &mut Criterion) {
     let o3 = Options3d::default();
     let t2 = Instant::now();
     let run = s3
-        .run(&input, dt, 1, Scheme3d::TrBdf2, &o3)
+        .run(&input, dt, 1, Scheme::TrBdf2, &o3)
         .expect("newton step");
     let t_nl = t2.elapsed().as_secs_f64();
     let st = run.stats;

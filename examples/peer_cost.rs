@@ -25,9 +25,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
+use ipmc3d::fd::laplacian;
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{laplacian, Grid, TRBDF2_GAMMA};
 use ipmc3d::linalg::{AxisBc, Eigen1d, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients};
 use ipmc3d::model::psi::PsiReading;
 use ipmc3d::model::series::{SeriesQuantity, U2Series};
@@ -104,7 +105,7 @@ fn stage(graded: bool, cells: [usize; 3]) -> Res<(Grid, f64, f64)> {
         let p = Mms::unit_params(1.0, 1.0);
         (Grid::uniform(&p, cells)?, p, 0.05)
     };
-    let theta = 0.5 * TRBDF2_GAMMA * dt;
+    let theta = ipmc3d::ode::trbdf2::TR_THETA * dt;
     let k = p.derived()?.k;
     Ok((grid, 1.0 + theta * k, theta * p.d))
 }

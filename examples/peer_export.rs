@@ -37,9 +37,10 @@ use std::time::Instant;
 
 use clap::Parser;
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, SolverChoice, TRBDF2_GAMMA};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::linalg::{assemble, AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ndarray::Array3;
 use serde_json::{json, Value};
@@ -202,7 +203,7 @@ fn write_petsc_vec(path: &Path, v: &[f64]) -> Res<()> {
 /// Separable factor and solve, best of `reps`, on 2 rayon threads; one JSON line.
 fn time_only(c: &Case, reps: usize) -> Res<()> {
     let k = c.params.derived()?.k;
-    let theta = 0.5 * TRBDF2_GAMMA * c.dt;
+    let theta = ipmc3d::ode::trbdf2::TR_THETA * c.dt;
     let (alpha, beta) = (1.0 + theta * k, theta * c.params.d);
     let bc = [AxisBc::Dirichlet; 3];
     let (nx, ny, nz) = c.grid.shape();
@@ -241,7 +242,7 @@ fn export(cli: &Cli) -> Res<()> {
     fs::create_dir_all(&dir)?;
     let k = c.params.derived()?.k;
     // First TR-BDF2 stage: (I − θ(dL − K))u = r, θ = γΔt/2 [Hosea1996 Eq (2.1)].
-    let theta = 0.5 * TRBDF2_GAMMA * c.dt;
+    let theta = ipmc3d::ode::trbdf2::TR_THETA * c.dt;
     let (alpha, beta) = (1.0 + theta * k, theta * c.params.d);
     let bc = [AxisBc::Dirichlet; 3];
     let (nx, ny, nz) = c.grid.shape();

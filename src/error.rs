@@ -85,6 +85,16 @@ pub enum Error {
         /// Scaled residual norm after each Newton iteration (first = initial).
         residuals: Vec<f64>,
     },
+    /// A solver was asked for a time scheme it does not implement.
+    #[error("{solver} does not support the time scheme `{scheme}`: supported {supported}")]
+    UnsupportedScheme {
+        /// Which solver.
+        solver: String,
+        /// The scheme asked for ([`crate::fd::Scheme::name`]).
+        scheme: String,
+        /// The schemes it supports, by name.
+        supported: String,
+    },
     /// The caller's cancellation hook asked a long computation to stop (see
     /// [`crate::fd::integrate_cancellable`]); nothing half-done is returned.
     #[error("interrupted in {during} before step {step}")]

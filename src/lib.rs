@@ -45,6 +45,7 @@ pub mod fit;
 pub mod linalg;
 pub mod mesh;
 pub mod model;
+pub mod ode;
 pub mod params;
 pub mod pnp;
 pub mod quadrature;

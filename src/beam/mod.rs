@@ -15,90 +15,37 @@
 //!     M(s) = M_a(s) + P (z_L − z(s))
 //! ```
 //!
-//! Solvers: [`solve_arc_length`] ([`elastica`]), [`solve_z_form`] and
+//! Solvers: [`solve_arc_length`] ([`arc_length`]), [`solve_z_form`] and
 //! [`z_form::omega_at_length`] (Eq 70)
 //! ([`z_form`]), [`shoot_tip_load`] and [`blocking_force`] ([`shooting`]), all
-//! on the Dormand–Prince 5(4) integrator of [`rk`]. The paper's closed form is
+//! on the Dormand–Prince 5(4) integrator of [`crate::ode::dopri5`]. The paper's closed form is
 //! [`closed_form::PaperOmega`]; exact references are in [`mod@reference`].
 //! M is a [`MomentProfile`], read at the material arc length or at the
 //! deformed z ([`MomentCoordinate`]).
 //!
 //! # References
 //!
-//! - `[Dormand1980]` J. R. Dormand, P. J. Prince, *A family of embedded
-//!   Runge–Kutta formulae*, J. Comput. Appl. Math. 6 (1980) 19–26.
-//! - `[Hairer1993]` E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
-//!   Differential Equations I*, 2nd ed., Springer 1993 (§II.4–II.6, code DOPRI5).
 //! - `[Carlson1995]` B. C. Carlson, *Numerical computation of real or complex
 //!   elliptic integrals*, Numer. Algorithms 10 (1995) 13–26.
 //! - `[Bisshopp1945]` K. E. Bisshopp, D. C. Drucker, *Large deflection of
 //!   cantilever beams*, Quart. Appl. Math. 3 (1945) 272–275.
 
+pub mod arc_length;
 pub mod closed_form;
-pub mod elastica;
 pub mod moment_profile;
 pub mod reference;
-pub mod rk;
 pub mod shooting;
 pub mod tabulated;
 pub mod z_form;
 
-pub use elastica::{solve_arc_length, Shape, ShapeSample};
+pub use crate::ode::{Stats, Tolerance};
+pub use arc_length::{solve_arc_length, Shape, ShapeSample};
 pub use moment_profile::{MomentCoordinate, MomentProfile, Polynomial, Uniform};
-pub use rk::Stats;
 pub use shooting::{blocking_force, shoot_tip_load, BlockingForce, TipLoad};
 pub use tabulated::{Interpolation, Tabulated};
 pub use z_form::{solve_z_form, ZShape};
 
 use crate::error::{Error, Result};
-
-/// Smallest relative tolerance accepted (f64 round-off dominates below).
-pub(crate) const MIN_REL_TOL: f64 = 1e-13;
-
-/// Error control of the integrator.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tolerance {
-    /// Relative tolerance per step, in \[1e-13, 0.1\].
-    pub rel: f64,
-    /// Absolute tolerance per step, in units of L for positions and radians for
-    /// angles (states are scaled by L internally); > 0.
-    pub abs: f64,
-    /// Maximum number of steps (accepted + rejected) before giving up.
-    pub max_steps: usize,
-}
-
-impl Tolerance {
-    /// rel = abs = `rel`, at most 1e6 steps.
-    ///
-    /// ```
-    /// let t = ipmc3d::beam::Tolerance::new(1e-10).unwrap();
-    /// assert_eq!(t.abs, 1e-10);
-    /// assert!(ipmc3d::beam::Tolerance::new(1e-16).is_err());
-    /// ```
-    pub fn new(rel: f64) -> Result<Self> {
-        let t = Tolerance {
-            rel,
-            abs: rel,
-            max_steps: 1_000_000,
-        };
-        t.validate()?;
-        Ok(t)
-    }
-
-    /// Checks the ranges.
-    pub fn validate(&self) -> Result<()> {
-        if !(self.rel.is_finite() && (MIN_REL_TOL..=0.1).contains(&self.rel)) {
-            return Err(Error::invalid("tolerance.rel", self.rel, "[1e-13, 0.1]"));
-        }
-        if !(self.abs.is_finite() && self.abs > 0.0) {
-            return Err(Error::invalid("tolerance.abs", self.abs, "finite and > 0"));
-        }
-        if self.max_steps == 0 {
-            return Err(Error::invalid("tolerance.max_steps", 0, ">= 1"));
-        }
-        Ok(())
-    }
-}
 
 /// A cantilever: bending stiffness and length, validated.
 #[derive(Debug, Clone, Copy, PartialEq)]

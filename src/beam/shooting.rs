@@ -14,10 +14,11 @@
 
 use crate::error::{Error, Result};
 
-use super::elastica::{integrate_with, Shape};
+use super::arc_length::{integrate_with, Shape};
 use super::moment_profile::{MomentCoordinate, MomentProfile};
-use super::rk::Stats;
-use super::{Beam, Tolerance};
+use super::Beam;
+use crate::ode::Stats;
+use crate::ode::Tolerance;
 
 /// Iteration cap of each root finder (bisection on \[−1, 1\] alone reaches 1e-15 in ~50).
 const MAX_ITER: usize = 200;

@@ -16,8 +16,9 @@
 use crate::error::{finite, Error, Result};
 
 use super::moment_profile::{MomentCoordinate, MomentProfile};
-use super::rk::{self, Control, Stats, Trajectory};
-use super::{Beam, Tolerance};
+use super::Beam;
+use crate::ode::dopri5::{self, Control, Stats, Trajectory};
+use crate::ode::Tolerance;
 
 /// |ω′| above which the slope counts as vertical (within 1e-7 rad of 90°).
 pub(crate) const SLOPE_LIMIT: f64 = 1e7;
@@ -60,7 +61,7 @@ fn integrate_z(
         [y[1], scale * m * w * w.sqrt(), w.sqrt()] // Eq (63), Eq (72)
     };
     let mut outcome = Outcome::Reached;
-    let tr = rk::integrate(
+    let tr = dopri5::integrate(
         ("z form of Eq (63)", "z/L"),
         rhs,
         0.0,

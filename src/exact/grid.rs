@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::ratios::C64;
 use super::solution::ExactSolution;
 use crate::error::{Error, Result};
-use crate::fd::Grid;
+use crate::mesh::Grid;
 use crate::signal::VoltageInput;
 
 /// φ \[V\] and ψ = ∇²φ \[V/m²\] on a tensor grid (index order x, y, z, as `fd::Solution`).

@@ -103,7 +103,6 @@
 //!   Comput. 3 (1982) 357–366.
 
 pub mod charging;
-pub mod elastica;
 pub mod grid;
 pub mod inversion;
 pub mod kernel;
@@ -111,6 +110,7 @@ pub mod profile;
 pub mod ratios;
 pub mod solution;
 pub mod time;
+pub mod tip_elastica;
 
 #[cfg(test)]
 mod tests;

@@ -8,7 +8,8 @@
 
 use super::*;
 use crate::fd::manufactured::Mms;
-use crate::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use crate::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
+use crate::mesh::{Grid, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
 

@@ -39,8 +39,9 @@
 
 use ndarray::{Array2, Array3};
 
-use super::{laplacian, Grid, Side};
+use super::laplacian;
 use crate::error::{finite, Error, Result};
+use crate::mesh::{Grid, Side};
 use crate::params::Params;
 
 /// ∂u/∂c along `axis` at node `idx` on the nonuniform nodes `c`: three-point
@@ -254,7 +255,7 @@ pub fn electrode_charge_density(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fd::{Spacing, Stretch};
+    use crate::mesh::{Spacing, Stretch};
 
     /// The r_M term of Eq (51) for an odd Debye-layer ψ on the
     /// table1-physical x-grid (tanh toward both, 2 nm first cells, Table 1 h

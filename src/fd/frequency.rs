@@ -23,8 +23,8 @@
 
 use nalgebra::Complex;
 
-use super::Axis;
 use crate::error::{Error, Result};
+use crate::mesh::Axis;
 use crate::params::Params;
 
 /// Complex f64.

@@ -2,8 +2,8 @@
 
 use ndarray::Array3;
 
-use super::Grid;
 use crate::error::{Error, Result};
+use crate::mesh::Grid;
 
 fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     let n = nodes.len();

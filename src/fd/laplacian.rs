@@ -181,7 +181,7 @@ pub fn integral(grid: &Grid, u: &Array3<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fd::{Side, Spacing, Stretch};
+    use crate::mesh::{Side, Spacing, Stretch};
     use crate::params::Params;
 
     /// The previous per-element form (0.0060-0.0062 s on 256×64×181).

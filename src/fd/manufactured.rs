@@ -4,9 +4,9 @@ use std::f64::consts::PI;
 
 use ndarray::Array3;
 
-use super::Grid;
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
+use crate::mesh::Grid;
 use crate::params::Params;
 
 /// φ = e^{−βt} Π_a sin(k_a ξ_a + c_a) with ξ = (x + h, y, z), ψ = −|k|²φ and

@@ -30,7 +30,7 @@
 //! *Time*: the closed set [`Scheme`] (backward Euler, BDF2, TR-BDF2, Crank–Nicolson);
 //! every implicit stage (I − θ(d L − K))ψ = r and the Poisson problem are solved
 //! exactly by the separable direct solver [`crate::linalg::Separable`] or by PCG
-//! ([`crate::linalg::Pcg`]). [`exact::propagate`] advances the semi-discrete
+//! ([`crate::linalg::Pcg`]). [`propagator::propagate`] advances the semi-discrete
 //! problem exactly in time.
 //!
 //! *Boundary families* ([`BoundaryFamily`]):
@@ -64,8 +64,8 @@
 //!   module doc of `traced`.
 
 pub mod diagnostics;
-pub mod exact;
 pub mod frequency;
+pub mod propagator;
 
 mod integrate;
 pub mod interpolate;
@@ -78,11 +78,10 @@ mod stepper;
 mod traced;
 mod verification;
 
-pub use crate::mesh::{Axis, Grid, Side, Spacing, Stretch};
 pub use integrate::{
     integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile, ProbeSeries, RunStats,
     Solution,
 };
 pub use options::{ProbePoint, RunOptions, SolverChoice};
-pub use scheme::{Scheme, TRBDF2_GAMMA};
+pub use scheme::Scheme;
 pub use traced::steady_state_traces;

@@ -25,11 +25,12 @@ use std::collections::HashMap;
 use ndarray::{s, Array2, Array3, Zip};
 use rayon::prelude::*;
 
+use super::laplacian;
 use super::stepper::{Problem, State};
-use super::{laplacian, Grid};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
 use crate::linalg::{solve_block2, transform_plane, transform_yz, AxisBc, Direction, Eigen1d};
+use crate::mesh::Grid;
 use crate::signal::VoltageInput;
 
 /// The electrode data of [`Physical`], resolved from

@@ -28,6 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stepper::{Problem, State};
 use crate::error::Result;
+use crate::ode::trbdf2::{self, BDF2_SCALE, BDF2_THETA, TR_THETA};
 
 /// A time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -44,9 +45,6 @@ pub enum Scheme {
     /// Crank–Nicolson: order 2, A-stable, not L-stable (rings on stiff modes).
     CrankNicolson,
 }
-
-/// γ = 2 − √2 of TR-BDF2 `[Hosea1996]`.
-pub const TRBDF2_GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
 
 impl Scheme {
     /// Every scheme, for tests, plots and benches to iterate.
@@ -89,8 +87,8 @@ impl Scheme {
         match self {
             Scheme::BackwardEuler => &[1.0],
             Scheme::CrankNicolson => &[0.5],
-            Scheme::Bdf2 => &[2.0 / 3.0, TRBDF2_GAMMA / 2.0],
-            Scheme::TrBdf2 => &[TRBDF2_GAMMA / 2.0],
+            Scheme::Bdf2 => &[2.0 / 3.0, TR_THETA],
+            Scheme::TrBdf2 => &[TR_THETA],
         }
     }
 }
@@ -105,14 +103,14 @@ fn axpy(a: f64, x: &Array3<f64>, b: f64, y: &Array3<f64>) -> Array3<f64> {
 }
 
 fn trbdf2(p: &mut dyn Problem, t: f64, dt: f64, cur: &State) -> Result<State> {
-    let g = TRBDF2_GAMMA;
-    let th = 0.5 * g * dt;
+    let g = trbdf2::GAMMA;
+    let th = TR_THETA * dt;
     let f0 = p.rhs(t, cur)?;
     let r1 = axpy(1.0, &cur.psi, th, &f0);
     let mid = p.solve(t + g * dt, th, &r1)?;
-    let c = 1.0 / (g * (2.0 - g));
+    let c = BDF2_SCALE;
     let r2 = axpy(c, &mid.psi, -c * (1.0 - g) * (1.0 - g), &cur.psi);
-    p.solve(t + dt, (1.0 - g) / (2.0 - g) * dt, &r2)
+    p.solve(t + dt, BDF2_THETA * dt, &r2)
 }
 
 /// One step of `scheme` from `cur` at time `t` (`prev` is the state one step

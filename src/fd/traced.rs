@@ -90,11 +90,12 @@ use std::collections::HashMap;
 
 use ndarray::{Array3, Zip};
 
+use super::laplacian;
 use super::stepper::{Problem, State};
-use super::{laplacian, Grid};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
 use crate::linalg::{dot, prolong_into, restrict, AxisBc, LinearSolver, Separable};
+use crate::mesh::Grid;
 use crate::params::Params;
 
 /// CG tolerance on ‖b − Sχ‖_M/‖b‖_M of the stage.

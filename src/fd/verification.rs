@@ -13,12 +13,13 @@ use std::collections::HashMap;
 use ndarray::{Array3, Zip};
 use rayon::prelude::*;
 
+use super::laplacian;
 use super::options::SolverChoice;
 use super::stepper::{tally, Problem, State};
-use super::{laplacian, Grid};
 use crate::error::Result;
 use crate::field::{Field, Point};
 use crate::linalg::{prolong_into, restrict, AxisBc, LinearSolver, Pcg, Separable};
+use crate::mesh::Grid;
 
 const BC: [AxisBc; 3] = [AxisBc::Dirichlet; 3];
 

@@ -7,12 +7,12 @@
 //! ionic one is not). A [`VoltageInput::Step`] with t0 > 0 is integrated as
 //! two constant-voltage segments with the same re-projection of ϕ at t0.
 
-use super::mesh::{Mesh, Scales};
 use super::newton::NewtonOptions;
 use super::operator::{charge_lower, charge_upper};
+use super::scales::{Mesh, Scales};
 use super::stepper::{Forcing, Integrator, State, StepStats, TauOptions};
 use crate::error::{Error, Result};
-use crate::fd::Axis;
+use crate::mesh::Axis;
 use crate::params::Params;
 use crate::signal::VoltageInput;
 

@@ -3,57 +3,40 @@
 //! [`ElectrodeProfile`]), blocking; insulating y and z faces; C⁺ = C⁻ at
 //! t = 0 with ϕ solving Poisson for the electrode data at t = 0.
 //!
-//! Fixed-step time stepping with the schemes of [`Scheme3d`]: backward
+//! Fixed-step time stepping with the schemes of [`SCHEMES_3D`]: backward
 //! Euler (order 1) or TR-BDF2 with γ = 2 − √2 (order 2, both L-stable; the
 //! stage formulas of the 1D [`super::stepper`]). Every stage is one
 //! Newton–Krylov solve ([`super::newton3d`]).
 
 use super::grid3d::Mesh3;
-use super::mesh::Scales;
 use super::newton::NewtonOptions;
 use super::newton3d::{self, KrylovStats, Stage3};
 use super::precond3d::{Modes, Precond};
+use super::scales::Scales;
+use crate::electrode::ElectrodeProfile;
 use crate::error::{Error, Result};
-use crate::fd::ElectrodeProfile;
+use crate::fd::Scheme;
 use crate::linalg::GmresParams;
 use crate::mesh::Grid;
 use crate::params::{Attenuation, Params};
 use crate::signal::VoltageInput;
 
-const GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
+use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
 
 /// Levels of step halving after a Newton failure (a step may end as 2¹⁰ pieces).
 pub(crate) const MAX_SPLITS: usize = 10;
 
-/// The time schemes of the 3D driver (a closed set).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Scheme3d {
-    /// Backward Euler: order 1, L-stable; positivity proven for frozen ϕ (see [`crate::pnp`]).
-    BackwardEuler,
-    /// TR-BDF2, γ = 2 − √2: order 2, L-stable \[Bank1985\].
-    TrBdf2,
-}
+/// The schemes of [`Scheme`] the 3D driver implements (backward Euler,
+/// TR-BDF2: both one-step and L-stable); [`Pnp3d::run`] refuses the others
+/// with [`Error::UnsupportedScheme`].
+pub const SCHEMES_3D: [Scheme; 2] = [Scheme::BackwardEuler, Scheme::TrBdf2];
 
-impl Scheme3d {
-    /// Every scheme.
-    pub const ALL: [Scheme3d; 2] = [Scheme3d::BackwardEuler, Scheme3d::TrBdf2];
-    /// Declared order.
-    pub fn order(self) -> usize {
-        match self {
-            Scheme3d::BackwardEuler => 1,
-            Scheme3d::TrBdf2 => 2,
-        }
-    }
-    /// Both are L-stable.
-    pub fn l_stable(self) -> bool {
-        true
-    }
-    /// Stable name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scheme3d::BackwardEuler => "backward_euler",
-            Scheme3d::TrBdf2 => "tr_bdf2",
-        }
+/// The typed refusal of a scheme outside [`SCHEMES_3D`].
+fn unsupported(scheme: Scheme) -> Error {
+    Error::UnsupportedScheme {
+        solver: "pnp3d".into(),
+        scheme: scheme.name().into(),
+        supported: SCHEMES_3D.map(Scheme::name).join(", "),
     }
 }
 
@@ -270,7 +253,7 @@ impl Pnp3d {
         f: &Field3d,
         dt: f64,
         depth: usize,
-        scheme: Scheme3d,
+        scheme: Scheme,
         input: &VoltageInput,
         total: f64,
         o: &Options3d,
@@ -295,7 +278,7 @@ impl Pnp3d {
         &self,
         f: &Field3d,
         dt: f64,
-        scheme: Scheme3d,
+        scheme: Scheme,
         input: &VoltageInput,
         total: f64,
         o: &Options3d,
@@ -309,7 +292,7 @@ impl Pnp3d {
         let mut u = f.c.clone();
         u.extend_from_slice(&f.phi);
         match scheme {
-            Scheme3d::BackwardEuler => {
+            Scheme::BackwardEuler => {
                 let rhs = f.c.clone();
                 self.stage(
                     t + dt,
@@ -323,20 +306,19 @@ impl Pnp3d {
                     dt,
                 )?;
             }
-            Scheme3d::TrBdf2 => {
-                let th = 0.5 * GAMMA * k;
+            Scheme::TrBdf2 => {
+                let th = TR_THETA * k;
                 let f0 = self.rate(&f.c, &f.phi);
                 let rhs: Vec<f64> = f.c.iter().zip(&f0).map(|(c, r)| c + th * r).collect();
                 let tg = t + GAMMA * dt;
                 self.stage(tg, input.at(tg), th, &rhs, &mut u, total, o, stats, dt)?;
-                let w = 1.0 / (GAMMA * (2.0 - GAMMA));
-                let g1 = (1.0 - GAMMA) * (1.0 - GAMMA);
+                let (w, g1) = (BDF2_SCALE, BDF2_HISTORY);
                 let rhs: Vec<f64> = u[..n]
                     .iter()
                     .zip(&f.c)
                     .map(|(a, b)| w * (a - g1 * b))
                     .collect();
-                let th = (1.0 - GAMMA) / (2.0 - GAMMA) * k;
+                let th = BDF2_THETA * k;
                 self.stage(
                     t + dt,
                     input.at(t + dt),
@@ -349,6 +331,7 @@ impl Pnp3d {
                     dt,
                 )?;
             }
+            Scheme::Bdf2 | Scheme::CrankNicolson => return Err(unsupported(scheme)),
         }
         let phi = u.split_off(n);
         let t = t + dt;
@@ -376,7 +359,7 @@ impl Pnp3d {
         input: &VoltageInput,
         dt: f64,
         steps: usize,
-        scheme: Scheme3d,
+        scheme: Scheme,
         o: &Options3d,
     ) -> Result<Run3d> {
         self.run_steps(input, &vec![dt; steps], scheme, o)
@@ -388,9 +371,12 @@ impl Pnp3d {
         &self,
         input: &VoltageInput,
         dts: &[f64],
-        scheme: Scheme3d,
+        scheme: Scheme,
         o: &Options3d,
     ) -> Result<Run3d> {
+        if !SCHEMES_3D.contains(&scheme) {
+            return Err(unsupported(scheme));
+        }
         input.validate()?;
         o.newton.validate()?;
         o.krylov.validate()?;

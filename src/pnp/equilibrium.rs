@@ -14,12 +14,12 @@
 //!
 //! The layer profiles come from du/ds = −u·√(2G(u)/u²) (s: distance from the
 //! electrode in Debye lengths), integrated by Dormand–Prince
-//! ([`crate::beam::rk`]) — no mesh, no Newton.
+//! ([`crate::ode::dopri5`]) — no mesh, no Newton.
 
-use super::mesh::Scales;
-use crate::beam::rk::{integrate, Control};
-use crate::beam::Tolerance;
+use super::scales::Scales;
 use crate::error::{Error, Result};
+use crate::ode::dopri5::{integrate, Control};
+use crate::ode::Tolerance;
 
 /// G(u) = u + e^{−u} − 1 ≥ 0, series for small |u|.
 pub fn g_first_integral(u: f64) -> f64 {

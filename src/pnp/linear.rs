@@ -16,7 +16,7 @@
 //! φ is what `tests/fd_physical.rs` verifies the linear FD of [`crate::fd`]
 //! against at Table 1 values (observed order 2).
 
-use super::mesh::Scales;
+use super::scales::Scales;
 
 /// Linear steady charge per area on the electrode x = +h \[C/m²\].
 pub fn linear_charge(s: &Scales, volts: f64) -> f64 {

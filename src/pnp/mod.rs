@@ -11,7 +11,7 @@
 //! # Scaling
 //!
 //! c = C⁺/C⁻, ϕ = φF/(RT), ξ = a·x, τ = K·t with a (Debye) and K = d a² from
-//! \[paper Eqs (14), (18)\] — see [`mesh`]. Then ∂τc = ∂ξ(∂ξc + c∂ξϕ),
+//! \[paper Eqs (14), (18)\] — see [`scales`]. Then ∂τc = ∂ξ(∂ξc + c∂ξϕ),
 //! −∂ξ²ϕ = c − 1 on \[−a h, a h\] (a h ≈ 5.2e3 for Table 1). Charge per area
 //! q = q₀ q̃ with q₀ = κe a RT/F.
 //!
@@ -83,7 +83,7 @@
 //! by face (B > 0 on every axis).
 //!
 //! **Time stepping** (`driver3d.rs`). Given step sequences (fixed or e.g.
-//! geometric) with [`Scheme3d`]: backward Euler (order 1) or TR-BDF2,
+//! geometric) with [`SCHEMES_3D`] of [`crate::fd::Scheme`]: backward Euler (order 1) or TR-BDF2,
 //! γ = 2 − √2 (order 2), both L-stable, the stage formulas of the 1D
 //! stepper; a step whose Newton solve fails is split in halves, recursively
 //! (at most 2¹⁰ pieces). No error-controlled step size in 3D yet.
@@ -137,11 +137,11 @@ pub(crate) mod driver3d;
 pub mod equilibrium;
 pub(crate) mod grid3d;
 pub mod linear;
-pub mod mesh;
 pub mod newton;
 pub(crate) mod newton3d;
 pub(crate) mod operator;
 pub(crate) mod precond3d;
+pub mod scales;
 pub mod steady;
 pub mod stepper;
 pub mod sweep;
@@ -149,14 +149,14 @@ pub mod sweep;
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
-pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, Scheme3d};
+pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
 pub use linear::{
     linear_c_plus_extremes, linear_charge, linear_dipole, linear_layer_thickness, linear_phi,
 };
-pub use mesh::{Mesh, Scales};
 pub use newton::NewtonOptions;
 pub use newton3d::KrylovStats;
+pub use scales::{Mesh, Scales};
 pub use stepper::StepStats;
 pub use sweep::{
     linearisation_sweep, linearisation_sweep_cancellable, sweep_axis, sweep_voltages,

@@ -12,7 +12,7 @@
 //! c_{i+1}/cᵢ = e^{−δᵢ}, so the discrete equilibrium is exactly Boltzmann.
 
 use super::bernoulli::{bernoulli, bernoulli_derivative};
-use super::mesh::Mesh;
+use super::scales::Mesh;
 /// A 2×2 block [\[∂Rᶜ/∂c, ∂Rᶜ/∂ϕ\], \[∂Rᵠ/∂c, ∂Rᵠ/∂ϕ\]] (layout of [`crate::linalg::solve_block2`]).
 pub(crate) type Block = [f64; 4];
 

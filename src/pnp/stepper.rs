@@ -14,13 +14,13 @@
 //! est/(atol + rtol|c|) ≤ 1 and every stage has c > 0; next step
 //! k·min(5, max(0.2, 0.9·err^{−1/3})). A failed Newton quarters the step.
 
-use super::mesh::Mesh;
 use super::newton::{self, NewtonOptions};
 use super::operator::{poisson, rate, Stage};
+use super::scales::Mesh;
 use crate::error::{Error, Result};
 use crate::linalg::solve_block2;
 
-const GAMMA: f64 = 2.0 - std::f64::consts::SQRT_2;
+use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
 
 /// Time-dependent data of a problem: electrode voltage and optional sources.
 pub(crate) trait Forcing {
@@ -130,18 +130,18 @@ impl<'a, F: Forcing> Integrator<'a, F> {
     /// One TR-BDF2 attempt of size k: Ok((state, err)) or Err(Newton history).
     fn attempt(&mut self, s: &State, k: f64) -> std::result::Result<(State, f64), Vec<f64>> {
         let g = GAMMA;
-        let th = 0.5 * g * k;
+        let th = TR_THETA * k;
         let rhs: Vec<f64> = s.c.iter().zip(&s.f).map(|(c, f)| c + th * f).collect();
         let (mut cg, mut pg) = (s.c.clone(), s.phi.clone());
         let fg = self.stage(s.tau + g * k, th, &rhs, &mut cg, &mut pg)?;
-        let w = 1.0 / (g * (2.0 - g));
+        let w = BDF2_SCALE;
         let rhs: Vec<f64> = cg
             .iter()
             .zip(&s.c)
-            .map(|(a, b)| w * (a - (1.0 - g) * (1.0 - g) * b))
+            .map(|(a, b)| w * (a - BDF2_HISTORY * b))
             .collect();
         let (mut c1, mut p1) = (cg.clone(), pg.clone());
-        let f1 = self.stage(s.tau + k, (1.0 - g) / (2.0 - g) * k, &rhs, &mut c1, &mut p1)?;
+        let f1 = self.stage(s.tau + k, BDF2_THETA * k, &rhs, &mut c1, &mut p1)?;
         let cst = (-3.0 * g * g + 4.0 * g - 2.0) / (12.0 * (2.0 - g));
         let positive = cg.iter().chain(&c1).all(|&v| v > 0.0);
         // Filtered estimate [HoseaShampine1996]: e = (M − θkJ)⁻¹ M·est, i.e.
@@ -157,7 +157,7 @@ impl<'a, F: Forcing> Integrator<'a, F> {
         let st = Stage {
             mesh: self.mesh,
             mass: 1.0,
-            theta_k: (1.0 - g) / (2.0 - g) * k,
+            theta_k: BDF2_THETA * k,
             rhs: &rhs,
             v: 0.0,
             source: None,

@@ -7,7 +7,7 @@ use super::driver::{Field, Pnp1d};
 use super::equilibrium::equilibrium;
 use super::linear::{linear_c_plus_extremes, linear_charge, linear_dipole};
 use crate::error::{Error, Result};
-use crate::fd::{Axis, Side, Spacing, Stretch};
+use crate::mesh::{Axis, Side, Spacing, Stretch};
 use crate::params::Params;
 
 /// One row of the report's `linearisation` table (keys as DESIGN.md fixes them).

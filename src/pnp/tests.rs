@@ -1,13 +1,13 @@
 //! Contracts and convergence of the PNP solver. Problems are defined once
 //! here and shared by the tests.
 
-use super::mesh::Mesh;
 use super::newton::{self, NewtonOptions};
 use super::operator::Stage;
+use super::scales::Mesh;
 use super::stepper::{Forcing, Integrator, TauOptions};
 use super::*;
 use crate::error::Error;
-use crate::fd::{Axis, Side, Spacing, Stretch};
+use crate::mesh::{Axis, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
 use approx::assert_abs_diff_eq;

@@ -2,9 +2,9 @@
 //! falling with the requested tolerance on the beam problems.
 
 use ipmc3d::beam::reference::circular_arc_tip;
-use ipmc3d::beam::rk::{integrate, integrate_fixed, Control, ORDER};
 use ipmc3d::beam::{solve_arc_length, solve_z_form, Beam, MomentCoordinate, Tolerance, Uniform};
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
+use ipmc3d::ode::dopri5::{integrate, integrate_fixed, Control, ORDER};
 use ipmc3d::Error;
 
 /// The rotation y″ = −y as (y₁, y₂)′ = (y₂, −y₁) on [0, 10], n = 25 … 400

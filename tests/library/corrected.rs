@@ -10,8 +10,9 @@ fn corrected_model(p: &Params, input: VoltageInput) -> Model {
 }
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
 use ipmc3d::model::corrected::{self, ModelPreset, ModelReadings};
 use ipmc3d::model::face_limit::FaceData;

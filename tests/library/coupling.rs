@@ -5,9 +5,8 @@
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, MomentCoordinate, Tabulated, Tolerance};
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
 use ipmc3d::fd::diagnostics::fd_moment_charge_eigenstress;
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::corrected::ModelReadings;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::params::Params;

@@ -3,8 +3,9 @@
 //! the Thomas sweep).
 
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::Field;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use std::f64::consts::FRAC_PI_2;
 
 /// Seen: 3.03708e-3 along x, y and z, relative spread 1e-12 (passive axes 6 cells

@@ -6,10 +6,9 @@
 use ipmc3d::exact::{ElectrodeProfile as ExactProfile, ExactSolution, ModeCounts};
 use ipmc3d::fd::diagnostics::electrode_charge_density;
 use ipmc3d::fd::frequency::slowest_pole_1d;
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::fit::decay_time_backward_euler;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 

@@ -4,7 +4,7 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::diagnostics::{electrode_charge_density, fd_moment};
-use ipmc3d::fd::{Grid, Side, Spacing, Stretch};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::StressReading;
 use ipmc3d::params::Params;

@@ -6,8 +6,9 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::Field;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 
 fn run(cells: usize, graded: bool) -> [f64; 4] {
     let p = Mms::unit_params(1.0, 1.0);

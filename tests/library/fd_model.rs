@@ -11,8 +11,9 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::max_error;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::coefficients::CoefficientReading;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;

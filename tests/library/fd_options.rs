@@ -3,10 +3,11 @@
 
 use ipmc3d::fd::manufactured::Mms;
 use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, ProbePoint, RunOptions, Scheme, SolverChoice,
+    integrate, BoundaryFamily, ElectrodeProfile, ProbePoint, RunOptions, Scheme, SolverChoice,
 };
 use ipmc3d::field::{Field, Point};
 use ipmc3d::linalg::{PcgParams, Preconditioner};
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 

@@ -4,10 +4,9 @@
 use approx::assert_abs_diff_eq;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::laplacian::integral;
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::params::Params;

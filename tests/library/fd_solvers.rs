@@ -2,15 +2,13 @@
 //! separable direct vs PCG (line and Jacobi preconditioners).
 
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{
-    integrate, laplacian, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
-    Stretch,
-};
+use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, RunOptions, Scheme, SolverChoice};
 use ipmc3d::field::Field;
 use ipmc3d::linalg::{
     assemble, prolong_into, restrict, AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner,
     Separable,
 };
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 use ndarray::Array3;
 
@@ -136,7 +134,7 @@ fn separable_vs_pcg_agree_physical_box() {
     let (p, g) = physical_like_grid([32, 12, 11]);
     let k = p.derived().unwrap().k;
     let bc = [AxisBc::Dirichlet; 3];
-    let th = 1.0 * ipmc3d::fd::TRBDF2_GAMMA / 2.0; // dt = 1 s
+    let th = ipmc3d::ode::trbdf2::TR_THETA; // θ = γΔt/2, dt = 1 s
     let cases = [("stage", 1.0 + th * k, th * p.d), ("poisson", 0.0, 1.0)];
     let r = restrict(&noise(g.shape(), 7), bc);
     for (name, alpha, beta) in cases {

@@ -3,12 +3,13 @@
 //! tends to −1 (ringing), measured from runs, not assumed.
 
 use ipmc3d::fd::manufactured::{Mms, SineMode};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, TRBDF2_GAMMA};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 
 /// Stability function of the one-step schemes on y′ = λy, z = λdt.
 fn r_one_step(s: Scheme, z: f64) -> Option<f64> {
-    let g = TRBDF2_GAMMA;
+    let g = ipmc3d::ode::trbdf2::GAMMA;
     match s {
         Scheme::BackwardEuler => Some(1.0 / (1.0 - z)),
         Scheme::CrankNicolson => Some((1.0 + z / 2.0) / (1.0 - z / 2.0)),

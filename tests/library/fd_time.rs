@@ -1,14 +1,13 @@
 //! Temporal order of every scheme, with the spatial error removed:
 //! (1) from a discrete eigenmode on a uniform grid (exact semi-discrete
 //! solution e^{σt}); (2) from a non-eigenmode initial state on a graded grid,
-//! against the exact-in-time propagator [`ipmc3d::fd::exact::propagate`].
+//! against the exact-in-time propagator [`ipmc3d::fd::propagator::propagate`].
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{max_error, Mms, SineMode};
-use ipmc3d::fd::{
-    exact, integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, propagator, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 
 fn opts(scheme: Scheme, dt: f64, t: f64) -> RunOptions {
@@ -116,7 +115,7 @@ fn scheme_temporal_order_graded_vs_exact_propagator() {
         ))
         .unwrap()
     });
-    let reference = exact::propagate(&g, &p, &sample, t_end).unwrap();
+    let reference = propagator::propagate(&g, &p, &sample, t_end).unwrap();
     for scheme in Scheme::ALL {
         let errs: Vec<f64> = [8, 16, 32, 64]
             .iter()

@@ -4,8 +4,9 @@
 //! so ψ − a²φ = 0: no ion flux anywhere), so the FD steady state converges
 //! to it at the order of the operator, 2; the discrete charge is conserved.
 
-use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::params::Params;

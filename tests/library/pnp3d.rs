@@ -2,9 +2,11 @@
 //! the linear physical FD (small V, attenuated electrodes), and its
 //! conservation and positivity at 3 V.
 
-use ipmc3d::fd::{ElectrodeProfile, Grid};
+use ipmc3d::fd::ElectrodeProfile;
+use ipmc3d::fd::Scheme;
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
-use ipmc3d::pnp::{Options3d, Pnp1d, Pnp3d, Scheme3d, StepOptions};
+use ipmc3d::pnp::{Options3d, Pnp1d, Pnp3d, StepOptions, SCHEMES_3D};
 use ipmc3d::signal::VoltageInput;
 
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
@@ -23,7 +25,7 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
     let input = VoltageInput::Constant { value: volts };
     let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
     let run3 = s3
-        .run(&input, dt, steps, Scheme3d::TrBdf2, &Options3d::default())
+        .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
         .unwrap();
     let s1 = Pnp1d::new(&p, &g.x).unwrap();
     let o1 = StepOptions {
@@ -111,7 +113,7 @@ fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
         let volts = v * vt;
         let input = VoltageInput::Constant { value: volts };
         let run = s3
-            .run(&input, dt, steps, Scheme3d::BackwardEuler, &o)
+            .run(&input, dt, steps, Scheme::BackwardEuler, &o)
             .unwrap();
         let q = run.samples.last().unwrap().q_upper;
         let ql = fd_linear_charge(&p, &g, &s3, volts, dt, steps);
@@ -136,7 +138,7 @@ fn pnp3d_conserves_cations_and_positivity_at_3v_attenuated() {
     // 1 µs … 6.6 ms (factor 3): 9.8 ms ≈ 350/K, deep depletion layers.
     let dts: Vec<f64> = (0..9).map(|k| 1e-6 * 3f64.powi(k)).collect();
     let run = s3
-        .run_steps(&input, &dts, Scheme3d::TrBdf2, &Options3d::default())
+        .run_steps(&input, &dts, Scheme::TrBdf2, &Options3d::default())
         .unwrap();
     let n0 = run.samples[0].cation_number;
     let drift = run
@@ -177,7 +179,7 @@ fn pnp3d_bitwise_identical_across_thread_counts() {
             .build()
             .unwrap()
             .install(|| {
-                s3.run_steps(&input, &dts, Scheme3d::TrBdf2, &Options3d::default())
+                s3.run_steps(&input, &dts, Scheme::TrBdf2, &Options3d::default())
                     .unwrap()
             })
     };
@@ -207,7 +209,7 @@ fn pnp3d_newton_failure_is_typed_with_history() {
     let mut o = Options3d::default();
     o.newton.max_iter = 1;
     let input = VoltageInput::Constant { value: 3.0 };
-    match s3.run(&input, 1e-3, 1, Scheme3d::BackwardEuler, &o) {
+    match s3.run(&input, 1e-3, 1, Scheme::BackwardEuler, &o) {
         Err(ipmc3d::Error::NewtonFailed {
             residuals, step, ..
         }) => {
@@ -217,5 +219,34 @@ fn pnp3d_newton_failure_is_typed_with_history() {
             assert!((step / (1e-3 / 1024.0) - 1.0).abs() < 1e-12, "{step:e}");
         }
         other => panic!("expected NewtonFailed, got {other:?}"),
+    }
+}
+
+/// The 3D driver refuses a scheme of [`Scheme::ALL`] it does not implement
+/// with the typed error naming the scheme and the supported ones, and runs
+/// the others.
+#[test]
+fn pnp3d_unsupported_scheme_refused_typed() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [20, 3, 3], 5e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
+    let input = VoltageInput::Constant { value: 0.01 };
+    for scheme in Scheme::ALL {
+        let r = s3.run(&input, 1e-4, 1, scheme, &Options3d::default());
+        if SCHEMES_3D.contains(&scheme) {
+            assert!(r.is_ok(), "{scheme:?}: {r:?}");
+        } else {
+            match r {
+                Err(ipmc3d::Error::UnsupportedScheme {
+                    scheme: name,
+                    supported,
+                    ..
+                }) => {
+                    assert_eq!(name, scheme.name());
+                    assert_eq!(supported, "backward_euler, tr_bdf2");
+                }
+                other => panic!("{scheme:?}: expected UnsupportedScheme, got {other:?}"),
+            }
+        }
     }
 }

@@ -14,7 +14,8 @@ use ndarray::Array3;
 
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, MomentCoordinate, Tabulated, Tolerance};
 use ipmc3d::exact::Coupling;
-use ipmc3d::fd::{diagnostics, Grid};
+use ipmc3d::fd::diagnostics;
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::Model;
 use ipmc3d::params::Params;
 

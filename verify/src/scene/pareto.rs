@@ -17,10 +17,10 @@ use ipmc3d::beam::{solve_arc_length, Beam, MomentCoordinate, Tolerance, Uniform}
 use ipmc3d::exact::{ElectrodeProfile as ExactElectrodes, ExactSolution, ModeCounts};
 use ipmc3d::fd::manufactured::{max_error, Mms};
 use ipmc3d::fd::{
-    integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme,
-    Side, Spacing, Stretch,
+    integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme,
 };
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::coefficients::Coefficients;
 use ipmc3d::model::psi::Psi;
 use ipmc3d::model::series::{SeriesQuantity, U2Series};

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use ipmc3d::beam::closed_form::MReading;
 use ipmc3d::beam::MomentCoordinate;
-use ipmc3d::fd::{Scheme, SolverChoice, Spacing};
+use ipmc3d::fd::{Scheme, SolverChoice};
+use ipmc3d::mesh::Spacing;
 use ipmc3d::model::coefficients::CoefficientReading;
 use ipmc3d::model::corrected::ModelPreset;
 use ipmc3d::model::face_limit::FaceData;

@@ -8,8 +8,9 @@ use super::ctx::Ctx;
 use crate::error::Result;
 use crate::plot::{stability, StabilityCurve, StabilitySpec};
 use ipmc3d::fd::manufactured::{Mms, SineMode};
-use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &["stability_*"];

@@ -26,7 +26,7 @@
 //! that computes no linear field emits the check only if it declares an
 //! expectation (which then fails: nothing was computed to be invalid).
 
-use ipmc3d::fd::Grid;
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::Model;
 use ipmc3d::signal::VoltageInput;
 

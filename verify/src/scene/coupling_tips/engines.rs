@@ -20,10 +20,8 @@ use crate::error::Result;
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
-use ipmc3d::fd::{
-    integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
-    Stretch,
-};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::potential::Model;
 use ipmc3d::pnp::{sweep_axis, Pnp1d, StepOptions};
 use ipmc3d::signal::VoltageInput;

@@ -8,7 +8,8 @@ use crate::error::Result;
 use crate::plot::{heatmap, heatmap_zoomed, ElectrodeZoom, HeatmapSpec};
 use crate::scene::ctx::Ctx;
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
-use ipmc3d::fd::{diagnostics, interpolate, Grid, Side, Solution};
+use ipmc3d::fd::{diagnostics, interpolate, Solution};
+use ipmc3d::mesh::{Grid, Side};
 use ipmc3d::model::potential::Model;
 
 pub(super) fn h_max(g: &Grid) -> f64 {

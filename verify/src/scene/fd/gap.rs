@@ -52,11 +52,11 @@ use ipmc3d::exact::{ElectrodeProfile as ExactProfile, ExactSolution, ModeCounts}
 use ipmc3d::fd::diagnostics::electrode_charge_density;
 use ipmc3d::fd::frequency::slowest_pole_1d;
 use ipmc3d::fd::{
-    integrate, steady_state_traces, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme,
-    Side,
+    integrate, steady_state_traces, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme,
 };
 use ipmc3d::field::{Field, Point};
 use ipmc3d::fit::{decay_time_backward_euler, fit_sinusoid, phase_lag_deg, Sinusoid};
+use ipmc3d::mesh::{Grid, Side};
 use ipmc3d::model::potential::Model;
 use ipmc3d::signal::VoltageInput;
 

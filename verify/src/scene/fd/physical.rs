@@ -12,7 +12,8 @@ use crate::scene::ctx::Ctx;
 use crate::scene::moments::{fd_moments, model_moments};
 use crate::scene::schema::{FdElectrode, FdSideFaces};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid};
+use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::Model;
 
 #[derive(Serialize)]

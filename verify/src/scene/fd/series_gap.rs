@@ -34,8 +34,9 @@ use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::scene::ctx::Ctx;
 use crate::scene::schema::SeriesGapConfig;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::Model;
 

@@ -10,7 +10,8 @@ use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
 use crate::scene::ctx::Ctx;
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions};
+use ipmc3d::mesh::Grid;
 
 use crate::interrupt;
 use ipmc3d::field::{Field, Point};

@@ -32,7 +32,8 @@ use crate::scene::ctx::Ctx;
 use crate::scene::schema::{FdElectrode, FdExactConfig};
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::exact::{ElectrodeProfile as ExactElectrodes, ExactSolution, ModeCounts};
-use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions};
+use ipmc3d::mesh::Grid;
 use ipmc3d::signal::VoltageInput;
 use ndarray::Array3;
 

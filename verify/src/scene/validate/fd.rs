@@ -11,7 +11,8 @@ use crate::scene::plan::FdLevel;
 use crate::scene::schema::{
     FdBoundary, FdElectrode, FdExactConfig, FdSideFaces, Scene, SeriesGapConfig, Stage,
 };
-use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::fd::{RunOptions, SolverChoice};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Attenuation;

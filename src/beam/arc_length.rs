@@ -11,8 +11,9 @@
 use crate::error::{finite, Result};
 
 use super::moment_profile::{MomentCoordinate, MomentProfile};
-use super::rk::{self, Control, Stats, Trajectory};
-use super::{Beam, Tolerance};
+use super::Beam;
+use crate::ode::dopri5::{self, Control, Stats, Trajectory};
+use crate::ode::Tolerance;
 
 /// Number of evenly spaced points in [`Shape::samples`].
 pub(crate) const SAMPLES: usize = 101;
@@ -53,7 +54,7 @@ where
 {
     let l = beam.length;
     let scale = l / beam.yi;
-    rk::integrate(
+    dopri5::integrate(
         ("arc-length elastica", "s/L"),
         |sigma, y: &[f64; 3]| {
             let m = moment(sigma * l, y[2] * l);

@@ -5,24 +5,24 @@
 
 use ndarray::{Array3, Zip};
 
-use super::Grid;
 use crate::error::Result;
 use crate::linalg::{
     prolong_into, restrict, transform_x, transform_yz, AxisBc, Direction, Eigen1d,
 };
+use crate::mesh::Grid;
 use crate::params::Params;
 
 /// ψ at time `t` \[s\] from `psi0` (node array; its boundary values are taken as 0).
 ///
 /// ```
-/// use ipmc3d::fd::{exact, manufactured::{Mms, SineMode}, Grid};
+/// use ipmc3d::fd::{propagator, manufactured::{Mms, SineMode}, Grid};
 /// use ipmc3d::field::{Field, Point};
 /// let p = Mms::unit_params(1.0, 1.0);
 /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();
 /// let m = SineMode::new(&g, &p, [1, 1, 1]).unwrap();
 /// let u0 = ndarray::Array3::from_shape_fn(g.shape(), |(i, j, k)| {
 ///     m.psi(Point::new(g.x.nodes()[i], g.y.nodes()[j], g.z.nodes()[k], 0.0)).unwrap() });
-/// let u = exact::propagate(&g, &p, &u0, 0.1).unwrap();
+/// let u = propagator::propagate(&g, &p, &u0, 0.1).unwrap();
 /// assert!((u[[4, 4, 4]] - (m.sigma() * 0.1).exp()).abs() < 1e-12);
 /// ```
 pub fn propagate(grid: &Grid, p: &Params, psi0: &Array3<f64>, t: f64) -> Result<Array3<f64>> {

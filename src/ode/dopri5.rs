@@ -153,7 +153,7 @@ fn rms_norm<const N: usize>(v: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: &To
 /// [`Error::NoConvergence`] after `tol.max_steps` steps.
 ///
 /// ```
-/// use ipmc3d::beam::{rk::{integrate, Control}, Tolerance};
+/// use ipmc3d::ode::{dopri5::{integrate, Control}, Tolerance};
 /// // y′ = −y on [0, 1]: y(1) = 1/e; the dense output gives y(0.5) = e^{−1/2}.
 /// let tr = integrate(("decay", "t"), |_, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0,
 ///     &Tolerance::new(1e-10).unwrap(), |_, _| Ok(Control::Continue)).unwrap();
@@ -305,7 +305,7 @@ pub const ORDER: usize = 5;
 /// Integrates with `n` equal steps and no error control (for order checks).
 ///
 /// ```
-/// use ipmc3d::beam::rk::integrate_fixed;
+/// use ipmc3d::ode::dopri5::integrate_fixed;
 /// let y = integrate_fixed(|_, y: &[f64; 1]| [y[0]], 0.0, [1.0], 1.0, 20);
 /// assert!((y[0] - 1f64.exp()).abs() < 1e-9);
 /// ```

@@ -8,7 +8,7 @@
 //! the problem reads ∂τc = ∂ξ(∂ξc + c∂ξϕ), −∂ξ²ϕ = c − 1 on ξ ∈ \[−a·h, a·h\].
 
 use crate::error::{Error, Result};
-use crate::fd::Axis;
+use crate::mesh::Axis;
 use crate::params::Params;
 
 /// Physical scales of the cation-only PNP problem (Table 1 by default).
