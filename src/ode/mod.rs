@@ -21,8 +21,11 @@
 //!   circuits*, IEEE Trans. CAD 4 (1985) 436–451.
 //! - `[Hosea1996]` M. E. Hosea, L. F. Shampine, *Analysis and implementation
 //!   of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37, Eq (2.1)–(2.2).
+//! - `[Deuflhard2004]` P. Deuflhard, *Newton Methods for Nonlinear Problems*,
+//!   Springer 2004 (§3.3: the natural monotonicity test).
 
 pub mod dopri5;
+pub mod newton;
 pub mod trbdf2;
 
 pub use dopri5::{Control, Stats, Trajectory};

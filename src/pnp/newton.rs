@@ -1,9 +1,8 @@
-//! Damped Newton for one implicit stage with the exact block-tridiagonal
-//! Jacobian (block Thomas, [`crate::linalg::solve_block2`]).
+//! Damped Newton ([`crate::ode::newton`]) for one implicit stage with the
+//! exact block-tridiagonal Jacobian (block Thomas, [`crate::linalg::solve_block2`]).
 //!
-//! Globalisation: the step is shortened so that no cᵢ falls below a tenth of
-//! its value (positivity of every iterate), then halved (at most 6 times)
-//! until the natural monotonicity test holds. Convergence is declared only after a
+//! Admissible step: no cᵢ may fall below a tenth of its value (positivity of
+//! every iterate). Convergence is declared only after a
 //! full (undamped) step whose update is below `tol` in the weighted max norm
 //! |δcᵢ|/(atol + rtol|cᵢ|), |δϕᵢ|/(atol_phi + rtol|ϕᵢ|): the last iterate then
 //! satisfies the linearised mass balance Σ Vᵢ δcᵢ = −Σ Rᶜᵢ/m exactly, so the
@@ -12,6 +11,7 @@
 use super::operator::{Block, Stage};
 use crate::error::{Error, Result};
 use crate::linalg::solve_block2;
+use crate::ode::newton::{damped_newton, NewtonSystem};
 
 /// Newton settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,8 +72,107 @@ fn norm2(r: &[[f64; 2]]) -> f64 {
         .sqrt()
 }
 
-/// Solves the stage in place from the guess (c, ϕ). Ok(iterations) or
-/// Err(residual history) — the caller wraps the history in a typed error.
+/// The 1D stage as a [`NewtonSystem`]: the iterate (c, ϕ) in place, the
+/// block-tridiagonal Jacobian of the last linearisation.
+struct Stage1d<'s, 'a> {
+    stage: &'s Stage<'a>,
+    o: &'s NewtonOptions,
+    c: &'s mut [f64],
+    phi: &'s mut [f64],
+    trial_c: Vec<f64>,
+    trial_p: Vec<f64>,
+    /// Residual at the last evaluated iterate.
+    r: Vec<[f64; 2]>,
+    /// Jacobian blocks (sub-, main, super-diagonal).
+    jac: (Vec<Block>, Vec<Block>, Vec<Block>),
+}
+
+impl Stage1d<'_, '_> {
+    /// −J⁻¹ R with the kept residual and Jacobian.
+    fn solve_kept(&self) -> Vec<[f64; 2]> {
+        let mut d: Vec<[f64; 2]> = self.r.iter().map(|x| [-x[0], -x[1]]).collect();
+        solve_block2(&self.jac.0, &self.jac.1, &self.jac.2, &mut d);
+        d
+    }
+
+    /// Weighted max norm of a correction at (c, ϕ).
+    fn wnorm(&self, d: &[[f64; 2]], c: &[f64], phi: &[f64]) -> f64 {
+        let o = self.o;
+        d.iter().enumerate().fold(0.0f64, |m, (i, d)| {
+            m.max(d[0].abs() / (o.atol_c + o.rtol * c[i].abs()))
+                .max(d[1].abs() / (o.atol_phi + o.rtol * phi[i].abs()))
+        })
+    }
+}
+
+impl NewtonSystem for Stage1d<'_, '_> {
+    type Correction = Vec<[f64; 2]>;
+
+    fn residual(&mut self) -> f64 {
+        self.stage.residual(self.c, self.phi, &mut self.r);
+        norm2(&self.r)
+    }
+
+    fn correction(&mut self) -> Option<Self::Correction> {
+        let (a, b, cc) = &mut self.jac;
+        self.stage.jacobian(self.c, self.phi, a, b, cc);
+        let dx = self.solve_kept();
+        dx.iter()
+            .all(|d| d[0].is_finite() && d[1].is_finite())
+            .then_some(dx)
+    }
+
+    fn max_damping(&self, dx: &Self::Correction) -> f64 {
+        let c = &*self.c;
+        let mut lambda: f64 = 1.0;
+        for i in 0..c.len() {
+            if dx[i][0] < 0.0 && c[i] + dx[i][0] < 0.1 * c[i] {
+                lambda = lambda.min(0.9 * c[i] / -dx[i][0]);
+            }
+        }
+        lambda
+    }
+
+    fn correction_norm(&self, dx: &Self::Correction) -> f64 {
+        self.wnorm(dx, self.c, self.phi)
+    }
+
+    fn try_step(&mut self, dx: &Self::Correction, lambda: f64) -> f64 {
+        for i in 0..self.c.len() {
+            self.trial_c[i] = self.c[i] + lambda * dx[i][0];
+            self.trial_p[i] = self.phi[i] + lambda * dx[i][1];
+        }
+        self.stage
+            .residual(&self.trial_c, &self.trial_p, &mut self.r);
+        norm2(&self.r)
+    }
+
+    fn simplified_norm(&mut self) -> f64 {
+        self.wnorm(&self.solve_kept(), &self.trial_c, &self.trial_p)
+    }
+
+    fn update_norm(&self, dx: &Self::Correction, lambda: f64) -> f64 {
+        let o = self.o;
+        let mut upd: f64 = 0.0;
+        for i in 0..self.c.len() {
+            let wc = o.atol_c + o.rtol * self.c[i].abs().max(self.trial_c[i].abs());
+            let wp = o.atol_phi + o.rtol * self.phi[i].abs().max(self.trial_p[i].abs());
+            upd = upd
+                .max((lambda * dx[i][0]).abs() / wc)
+                .max((lambda * dx[i][1]).abs() / wp);
+        }
+        upd
+    }
+
+    fn accept(&mut self) {
+        self.c.copy_from_slice(&self.trial_c);
+        self.phi.copy_from_slice(&self.trial_p);
+    }
+}
+
+/// Solves the stage in place from the guess (c, ϕ) by [`damped_newton`].
+/// Ok(iterations) or Err(residual history) — the caller wraps the history in
+/// a typed error.
 pub(crate) fn solve(
     stage: &Stage,
     c: &mut [f64],
@@ -81,76 +180,15 @@ pub(crate) fn solve(
     o: &NewtonOptions,
 ) -> std::result::Result<usize, Vec<f64>> {
     let n = c.len();
-    let mut r = Vec::with_capacity(n);
-    let (mut a, mut b, mut cc): (Vec<Block>, Vec<Block>, Vec<Block>) = (vec![], vec![], vec![]);
-    let mut trial_c = vec![0.0; n];
-    let mut trial_p = vec![0.0; n];
-    stage.residual(c, phi, &mut r);
-    let mut res = norm2(&r);
-    let mut history = vec![res];
-    for it in 1..=o.max_iter {
-        stage.jacobian(c, phi, &mut a, &mut b, &mut cc);
-        let mut dx: Vec<[f64; 2]> = r.iter().map(|x| [-x[0], -x[1]]).collect();
-        solve_block2(&a, &b, &cc, &mut dx);
-        if !dx.iter().all(|d| d[0].is_finite() && d[1].is_finite()) {
-            history.push(f64::INFINITY);
-            return Err(history);
-        }
-        let mut lambda: f64 = 1.0;
-        for i in 0..n {
-            if dx[i][0] < 0.0 && c[i] + dx[i][0] < 0.1 * c[i] {
-                lambda = lambda.min(0.9 * c[i] / -dx[i][0]);
-            }
-        }
-        // Natural monotonicity test [Deuflhard2004]: the simplified correction
-        // J⁻¹R(u + λδ) (same J) must shrink in the weighted norm; scale
-        // invariant, unlike a residual norm over c- and ϕ-rows.
-        let wnorm = |d: &[[f64; 2]], c: &[f64], phi: &[f64]| {
-            d.iter().enumerate().fold(0.0f64, |m, (i, d)| {
-                m.max(d[0].abs() / (o.atol_c + o.rtol * c[i].abs()))
-                    .max(d[1].abs() / (o.atol_phi + o.rtol * phi[i].abs()))
-            })
-        };
-        let full = wnorm(&dx, c, phi);
-        let mut new_res = f64::INFINITY;
-        for _ in 0..7 {
-            for i in 0..n {
-                trial_c[i] = c[i] + lambda * dx[i][0];
-                trial_p[i] = phi[i] + lambda * dx[i][1];
-            }
-            stage.residual(&trial_c, &trial_p, &mut r);
-            new_res = norm2(&r);
-            if !new_res.is_finite() {
-                lambda *= 0.5;
-                continue;
-            }
-            let mut simp: Vec<[f64; 2]> = r.iter().map(|x| [-x[0], -x[1]]).collect();
-            solve_block2(&a, &b, &cc, &mut simp);
-            let s_norm = wnorm(&simp, &trial_c, &trial_p);
-            if s_norm <= (1.0 - 0.25 * lambda) * full || full <= o.tol {
-                break;
-            }
-            lambda *= 0.5;
-        }
-        if !new_res.is_finite() {
-            history.push(new_res);
-            return Err(history);
-        }
-        let mut upd: f64 = 0.0;
-        for i in 0..n {
-            let wc = o.atol_c + o.rtol * c[i].abs().max(trial_c[i].abs());
-            let wp = o.atol_phi + o.rtol * phi[i].abs().max(trial_p[i].abs());
-            upd = upd
-                .max((lambda * dx[i][0]).abs() / wc)
-                .max((lambda * dx[i][1]).abs() / wp);
-        }
-        c.copy_from_slice(&trial_c);
-        phi.copy_from_slice(&trial_p);
-        res = new_res;
-        history.push(res);
-        if lambda == 1.0 && upd <= o.tol {
-            return Ok(it);
-        }
-    }
-    Err(history)
+    let mut sys = Stage1d {
+        stage,
+        o,
+        c,
+        phi,
+        trial_c: vec![0.0; n],
+        trial_p: vec![0.0; n],
+        r: Vec::with_capacity(n),
+        jac: (vec![], vec![], vec![]),
+    };
+    damped_newton(&mut sys, o.max_iter, o.tol)
 }

@@ -2,7 +2,7 @@
 //! Jacobian–vector product, right-preconditioned by the separable
 //! linearised operator (`precond3d.rs`).
 //!
-//! The globalisation is the 1D one ([`super::newton`]): the step is
+//! The globalisation is the 1D one ([`crate::ode::newton::damped_newton`]): the step is
 //! shortened so that no cᵢ falls below a tenth of its value, then halved
 //! until the natural monotonicity test \[Deuflhard2004\] holds, the
 //! simplified correction J⁻¹R(u + λδ) being a second (looser) GMRES solve
@@ -20,6 +20,7 @@ use super::grid3d::{Faces, Mesh3};
 use super::newton::NewtonOptions;
 use super::precond3d::{Modes, Precond};
 use crate::linalg::{gmres, GmresParams};
+use crate::ode::newton::{damped_newton, NewtonSystem};
 use rayon::prelude::*;
 
 /// One implicit stage m·V(c − r) = θk·(rate) with Poisson at the electrode
@@ -116,8 +117,143 @@ fn wnorm(d: &[f64], u: &[f64], n: usize, o: &NewtonOptions) -> f64 {
     })
 }
 
-/// Solves the stage in place from the guess u = \[c; ϕ\]; `total` is the
-/// conserved Σ V c. Ok(()) or Err(residual history).
+/// The 3D stage as a [`NewtonSystem`]: the iterate u = \[c; ϕ\] in place, the
+/// face derivatives and the preconditioner of the last linearisation.
+struct Stage3d<'s, 'a> {
+    stage: &'s Stage3<'a>,
+    modes: &'s Modes,
+    o: &'s NewtonOptions,
+    /// GMRES settings of the Newton correction and of the simplified one.
+    kp: &'s GmresParams,
+    loose: GmresParams,
+    stats: &'s mut KrylovStats,
+    u: &'s mut [f64],
+    trial: Vec<f64>,
+    /// Residual at the last evaluated iterate.
+    r: Vec<f64>,
+    /// The conserved Σ V c.
+    total: f64,
+    lin: Option<(Faces, Precond<'s>)>,
+}
+
+impl Stage3d<'_, '_> {
+    /// Updates below the Newton resolution tol·atol_c, clipped per node (see [`NewtonSystem::max_damping`]).
+    fn negligible(&self) -> f64 {
+        self.o.tol * self.o.atol_c
+    }
+
+    /// GMRES on J d = −R with the kept residual: Ok((d, iterations, converged)).
+    fn gmres_kept(&self, kp: &GmresParams) -> Option<(Vec<f64>, usize, bool)> {
+        let (faces, pc) = self.lin.as_ref()?;
+        let apply = |d: &[f64], out: &mut [f64]| self.stage.jvp(faces, d, out);
+        let prec = |d: &[f64], out: &mut [f64]| pc.apply(d, out);
+        let b: Vec<f64> = self.r.iter().map(|v| -v).collect();
+        let mut d = vec![0.0; self.r.len()];
+        let info = gmres(&apply, &prec, &b, &mut d, kp).ok()?;
+        Some((d, info.iterations, info.converged))
+    }
+}
+
+impl NewtonSystem for Stage3d<'_, '_> {
+    type Correction = Vec<f64>;
+
+    fn residual(&mut self) -> f64 {
+        self.stage.residual(self.u, &mut self.r);
+        norm2(&self.r)
+    }
+
+    fn correction(&mut self) -> Option<Self::Correction> {
+        let (mesh, n) = (self.stage.mesh, self.stage.mesh.nodes());
+        let faces = mesh.faces(&self.u[..n], &self.u[n..]);
+        let pc = Precond::new(
+            mesh,
+            self.modes,
+            Some(&faces),
+            &self.u[..n],
+            self.stage.mass,
+            self.stage.theta_k,
+        );
+        self.lin = Some((faces, pc));
+        let (dx, iterations, converged) = self.gmres_kept(self.kp)?;
+        self.stats.newton_iterations += 1;
+        self.stats.krylov_iterations += iterations;
+        self.stats.max_krylov_per_newton = self.stats.max_krylov_per_newton.max(iterations);
+        (converged && dx.iter().all(|d| d.is_finite())).then_some(dx)
+    }
+
+    /// Positivity: no c may fall below a tenth of its value. Updates below
+    /// the Newton resolution tol·atol_c (where the Krylov error, absolute
+    /// ~η‖R‖, can exceed a depleted c ~ 1e-40) are clipped per node
+    /// ([`NewtonSystem::try_step`]) instead of shortening the whole step;
+    /// the clip moves c by less than the resolution, and the rescaling
+    /// restores the total.
+    fn max_damping(&self, dx: &Self::Correction) -> f64 {
+        let (u, negligible) = (&*self.u, self.negligible());
+        let mut lambda: f64 = 1.0;
+        for q in 0..self.stage.mesh.nodes() {
+            if dx[q] < 0.0 && u[q] + dx[q] < 0.1 * u[q] && -dx[q] > negligible {
+                lambda = lambda.min(0.9 * u[q] / -dx[q]);
+            }
+        }
+        lambda
+    }
+
+    fn correction_norm(&self, dx: &Self::Correction) -> f64 {
+        wnorm(dx, self.u, self.stage.mesh.nodes(), self.o)
+    }
+
+    fn try_step(&mut self, dx: &Self::Correction, lambda: f64) -> f64 {
+        let (mesh, n) = (self.stage.mesh, self.stage.mesh.nodes());
+        let negligible = self.negligible();
+        let floor = |c: f64, d: f64| {
+            if -d <= negligible {
+                (c + d).max(0.1 * c)
+            } else {
+                c + d
+            }
+        };
+        for q in 0..n {
+            self.trial[q] = floor(self.u[q], lambda * dx[q]);
+        }
+        for q in n..2 * n {
+            self.trial[q] = self.u[q] + lambda * dx[q];
+        }
+        let s = mesh.integral(&self.trial[..n]);
+        let total = self.total;
+        self.trial[..n].iter_mut().for_each(|c| *c *= total / s);
+        self.stage.residual(&self.trial, &mut self.r);
+        norm2(&self.r)
+    }
+
+    fn simplified_norm(&mut self) -> f64 {
+        match self.gmres_kept(&self.loose) {
+            Some((simp, iterations, _)) => {
+                self.stats.krylov_iterations_simplified += iterations;
+                wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
+            }
+            None => f64::INFINITY,
+        }
+    }
+
+    fn update_norm(&self, _dx: &Self::Correction, _lambda: f64) -> f64 {
+        let (o, n) = (self.o, self.stage.mesh.nodes());
+        let mut upd: f64 = 0.0;
+        for q in 0..2 * n {
+            let a = if q < n { o.atol_c } else { o.atol_phi };
+            let w = a + o.rtol * self.u[q].abs().max(self.trial[q].abs());
+            upd = upd.max((self.trial[q] - self.u[q]).abs() / w);
+        }
+        upd
+    }
+
+    fn accept(&mut self) {
+        self.u.copy_from_slice(&self.trial);
+    }
+}
+
+/// Solves the stage in place from the guess u = \[c; ϕ\] by
+/// [`damped_newton`]; `total` is the conserved Σ V c. Ok(()) or Err(residual
+/// history).
 pub(crate) fn solve(
     stage: &Stage3,
     modes: &Modes,
@@ -127,112 +263,22 @@ pub(crate) fn solve(
     kp: &GmresParams,
     stats: &mut KrylovStats,
 ) -> std::result::Result<(), Vec<f64>> {
-    let mesh = stage.mesh;
-    let n = mesh.nodes();
-    let mut r = vec![0.0; 2 * n];
-    let mut trial = vec![0.0; 2 * n];
-    stage.residual(u, &mut r);
-    let mut history = vec![norm2(&r)];
-    let loose = GmresParams {
-        tol: kp.tol.max(1e-2),
-        ..*kp
+    let n = stage.mesh.nodes();
+    let mut sys = Stage3d {
+        stage,
+        modes,
+        o,
+        kp,
+        loose: GmresParams {
+            tol: kp.tol.max(1e-2),
+            ..*kp
+        },
+        stats,
+        u,
+        trial: vec![0.0; 2 * n],
+        r: vec![0.0; 2 * n],
+        total,
+        lin: None,
     };
-    for _ in 1..=o.max_iter {
-        let faces = mesh.faces(&u[..n], &u[n..]);
-        let pc = Precond::new(
-            mesh,
-            modes,
-            Some(&faces),
-            &u[..n],
-            stage.mass,
-            stage.theta_k,
-        );
-        let apply = |d: &[f64], out: &mut [f64]| stage.jvp(&faces, d, out);
-        let prec = |d: &[f64], out: &mut [f64]| pc.apply(d, out);
-        let b: Vec<f64> = r.iter().map(|v| -v).collect();
-        let mut dx = vec![0.0; 2 * n];
-        let info = match gmres(&apply, &prec, &b, &mut dx, kp) {
-            Ok(i) => i,
-            Err(_) => {
-                history.push(f64::INFINITY);
-                return Err(history);
-            }
-        };
-        stats.newton_iterations += 1;
-        stats.krylov_iterations += info.iterations;
-        stats.max_krylov_per_newton = stats.max_krylov_per_newton.max(info.iterations);
-        if !info.converged || !dx.iter().all(|d| d.is_finite()) {
-            history.push(f64::INFINITY);
-            return Err(history);
-        }
-        // Positivity: no c may fall below a tenth of its value. Updates below
-        // the Newton resolution tol·atol_c (where the Krylov error, absolute
-        // ~η‖R‖, can exceed a depleted c ~ 1e-40) are clipped per node
-        // instead of shortening the whole step; the clip moves c by less
-        // than the resolution, and the rescaling restores the total.
-        let negligible = o.tol * o.atol_c;
-        let mut lambda: f64 = 1.0;
-        for q in 0..n {
-            if dx[q] < 0.0 && u[q] + dx[q] < 0.1 * u[q] && -dx[q] > negligible {
-                lambda = lambda.min(0.9 * u[q] / -dx[q]);
-            }
-        }
-        let floor = |c: f64, d: f64| {
-            if -d <= negligible {
-                (c + d).max(0.1 * c)
-            } else {
-                c + d
-            }
-        };
-        let full = wnorm(&dx, u, n, o);
-        let mut new_res = f64::INFINITY;
-        for _ in 0..7 {
-            for q in 0..n {
-                trial[q] = floor(u[q], lambda * dx[q]);
-            }
-            for q in n..2 * n {
-                trial[q] = u[q] + lambda * dx[q];
-            }
-            let s = mesh.integral(&trial[..n]);
-            trial[..n].iter_mut().for_each(|c| *c *= total / s);
-            stage.residual(&trial, &mut r);
-            new_res = norm2(&r);
-            if !new_res.is_finite() {
-                lambda *= 0.5;
-                continue;
-            }
-            if full <= o.tol {
-                break;
-            }
-            let b: Vec<f64> = r.iter().map(|v| -v).collect();
-            let mut simp = vec![0.0; 2 * n];
-            let s_norm = match gmres(&apply, &prec, &b, &mut simp, &loose) {
-                Ok(i) => {
-                    stats.krylov_iterations_simplified += i.iterations;
-                    wnorm(&simp, &trial, n, o)
-                }
-                Err(_) => f64::INFINITY,
-            };
-            if s_norm <= (1.0 - 0.25 * lambda) * full {
-                break;
-            }
-            lambda *= 0.5;
-        }
-        if !new_res.is_finite() {
-            history.push(new_res);
-            return Err(history);
-        }
-        let mut upd: f64 = 0.0;
-        for q in 0..2 * n {
-            let a = if q < n { o.atol_c } else { o.atol_phi };
-            let w = a + o.rtol * u[q].abs().max(trial[q].abs());
-            upd = upd.max((trial[q] - u[q]).abs() / w);
-        }
-        u.copy_from_slice(&trial);
-        history.push(new_res);
-        if lambda == 1.0 && upd <= o.tol {
-            return Ok(());
-        }
-    }
-    Err(history)
+    damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
 }
