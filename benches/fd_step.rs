@@ -28,9 +28,7 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{
-    integrate, laplacian, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme, SolverChoice,
-};
+use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
 use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
@@ -156,13 +154,7 @@ fn stage_solves(c: &mut Criterion) {
         }
         tp.install(|| {
             // One full physical step (coupled 2×2-block separable solves, setup included).
-            let o = RunOptions {
-                scheme: Scheme::TrBdf2,
-                dt: 1e-3,
-                output_times: vec![1e-3],
-                probes: vec![],
-                solver: SolverChoice::Separable,
-            };
+            let o = RunOptions::new(Scheme::TrBdf2, 1e-3, vec![1e-3]);
             let fam = BoundaryFamily::Physical {
                 input: VoltageInput::Constant { value: 1.0 },
                 electrodes: ElectrodeProfile::Linear {

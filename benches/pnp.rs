@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::pnp::{
@@ -55,13 +55,7 @@ fn newton_step_3d(c: &mut Criterion) {
     let (dt, volts) = (1e-5, 2.3);
     let input = VoltageInput::Constant { value: volts };
     let t0 = Instant::now();
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt,
-        output_times: vec![dt],
-        probes: vec![],
-        solver: SolverChoice::Separable,
-    };
+    let o = RunOptions::new(Scheme::TrBdf2, dt, vec![dt]);
     let fam = BoundaryFamily::Physical {
         input,
         electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },

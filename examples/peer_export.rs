@@ -37,7 +37,7 @@ use std::time::Instant;
 
 use clap::Parser;
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::linalg::{assemble, AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
 use ipmc3d::mesh::Grid;
@@ -377,13 +377,7 @@ fn sweep1d(cli: &Cli) -> Res<()> {
     for nx in [16usize, 32, 64, 128, 256, 512] {
         for steps in [2usize, 4, 8, 16, 32, 64, 128, 256] {
             let grid = Grid::uniform(&p, [nx, 3, 3])?;
-            let o = RunOptions {
-                scheme: Scheme::TrBdf2,
-                dt: t_end / steps as f64,
-                output_times: vec![t_end],
-                probes: vec![],
-                solver: SolverChoice::Separable,
-            };
+            let o = RunOptions::new(Scheme::TrBdf2, t_end / steps as f64, vec![t_end]);
             let fam = BoundaryFamily::Verification { field: &f };
             let (secs, sol) = tp.install(|| best(5, || Ok(integrate(&grid, &p, fam, &o)?)))?;
             let amp = (-f.sigma * t_end).exp();

@@ -34,13 +34,7 @@ fn graded(p: &Params, cells: [usize; 3], stretch: f64) -> Grid {
 /// the slowest mode is down by (1 + 40)^−30, and the BE fixed point is the
 /// discrete steady state — the error is spatial only.
 fn fd_steady(p: &Params, g: &Grid, attenuate: bool) -> ndarray::Array3<f64> {
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt: 1.0,
-        output_times: vec![30.0],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, 1.0, vec![30.0]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
         electrodes: if attenuate {
@@ -123,13 +117,7 @@ fn fd_vs_exact_1d_transient_converges() {
     let errs: Vec<f64> = [12usize, 25, 50]
         .iter()
         .map(|&n| {
-            let o = RunOptions {
-                scheme: Scheme::TrBdf2,
-                dt: tau / n as f64,
-                output_times: times.to_vec(),
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(Scheme::TrBdf2, tau / n as f64, times.to_vec());
             let fam = BoundaryFamily::Physical {
                 input: v,
                 electrodes: ElectrodeProfile::Uniform,

@@ -199,8 +199,7 @@ fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<
 /// let p = Mms::unit_params(1.0, 1.0); // unit box, d = 1, K = 1
 /// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);
 /// let g = Grid::uniform(&p, [16, 16, 16]).unwrap();
-/// let o = RunOptions { scheme: Scheme::TrBdf2, dt: 0.1, output_times: vec![1.0],
-///     probes: vec![], solver: Default::default() };
+/// let o = RunOptions::new(Scheme::TrBdf2, 0.1, vec![1.0]);
 /// let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
 /// let err = ipmc3d::fd::manufactured::max_error(&g, &s.phi[0], 1.0, &|q| ipmc3d::field::Field::phi(&f, q)).unwrap();
 /// assert!(err < 2e-3, "{err}");
@@ -226,8 +225,7 @@ pub fn integrate(
 /// let p = Mms::unit_params(1.0, 1.0);
 /// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);
 /// let g = Grid::uniform(&p, [4, 4, 4]).unwrap();
-/// let o = RunOptions { scheme: Scheme::Bdf2, dt: 0.1, output_times: vec![1.0],
-///     probes: vec![], solver: Default::default() };
+/// let o = RunOptions::new(Scheme::Bdf2, 0.1, vec![1.0]);
 /// let polls = Cell::new(0);
 /// let stop_after_3 = || { polls.set(polls.get() + 1); polls.get() > 3 };
 /// let e = integrate_cancellable(&g, &p, BoundaryFamily::Verification { field: &f }, &o, &stop_after_3)

@@ -47,3 +47,38 @@ pub struct RunOptions {
     /// Linear solver (verification family).
     pub solver: SolverChoice,
 }
+
+impl RunOptions {
+    /// A run of `scheme` with step `dt` \[s\] writing at `output_times` \[s\],
+    /// no probe points and the default linear solver ([`SolverChoice::Separable`]).
+    /// The options are checked when a run starts ([`crate::fd::integrate`]).
+    ///
+    /// ```
+    /// use ipmc3d::fd::{ProbePoint, RunOptions, Scheme};
+    /// let o = RunOptions::new(Scheme::TrBdf2, 0.1, vec![1.0]);
+    /// assert!(o.probes.is_empty() && o.solver == Default::default());
+    /// let p = ProbePoint { name: "centre".into(), x: 0.0, y: 0.5, z: 0.5 };
+    /// assert_eq!(o.with_probes(vec![p]).probes.len(), 1);
+    /// ```
+    pub fn new(scheme: Scheme, dt: f64, output_times: Vec<f64>) -> Self {
+        RunOptions {
+            scheme,
+            dt,
+            output_times,
+            probes: vec![],
+            solver: SolverChoice::default(),
+        }
+    }
+
+    /// The same options with the probe points `probes` (evaluated at every output time).
+    pub fn with_probes(mut self, probes: Vec<ProbePoint>) -> Self {
+        self.probes = probes;
+        self
+    }
+
+    /// The same options with the linear solver `solver` (verification family).
+    pub fn with_solver(mut self, solver: SolverChoice) -> Self {
+        self.solver = solver;
+        self
+    }
+}

@@ -436,13 +436,7 @@ fn fd_steady(
 ) -> (ndarray::Array3<f64>, f64) {
     let g = Grid::uniform(p, cells).unwrap();
     let f = NodeField::new(m, &g, data, forced);
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt: 1e6,
-        output_times: vec![4e6],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, 1e6, vec![4e6]);
     let s = integrate(&g, p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
     let phi_n = m
         .grid(g.x.nodes(), g.y.nodes(), g.z.nodes(), 0.0, false)

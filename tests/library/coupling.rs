@@ -5,7 +5,7 @@
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, MomentCoordinate, Tabulated, Tolerance};
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
 use ipmc3d::fd::diagnostics::fd_moment_charge_eigenstress;
-use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::corrected::ModelReadings;
 use ipmc3d::model::potential::{Model, ModelOptions};
@@ -41,13 +41,7 @@ fn fd_charge_eigenstress_moment_matches_model_steady_same_electrode_data() {
             stretch: Stretch::FirstCell(2e-9 * 96.0 / nx as f64),
         };
         let grid = Grid::new(&p, [nx, 3, 16], [sp, Spacing::Uniform, Spacing::Uniform]).unwrap();
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 0.05,
-            output_times: vec![t],
-            probes: vec![],
-            solver: SolverChoice::Separable,
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 0.05, vec![t]);
         let sol = integrate(
             &grid,
             &p,

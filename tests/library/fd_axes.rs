@@ -32,13 +32,7 @@ fn mms_1d_error_same_along_each_axis() {
         cells[axis] = active;
         sp[axis] = graded;
         let g = Grid::new(&p, cells, sp).unwrap();
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 0.02,
-            output_times: vec![0.2],
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 0.02, vec![0.2]);
         let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
         *err = max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)).unwrap();
     }

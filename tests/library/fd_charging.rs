@@ -28,13 +28,7 @@ fn fd_charging_time_step_fit_equals_eigenvalue_and_exact() {
     let g = Grid::new(&p, [128, 3, 3], [sp, Spacing::Uniform, Spacing::Uniform]).unwrap();
     let dt = 1.0 / 256.0;
     let times: Vec<f64> = (0..=200).map(|n| n as f64 * dt).collect();
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: times.clone(),
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, times.clone());
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Step {
             value: 1.0,

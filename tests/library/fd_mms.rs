@@ -33,13 +33,7 @@ fn run(cells: usize, graded: bool) -> [f64; 4] {
         [Spacing::Uniform; 3]
     };
     let g = Grid::new(&p, [cells; 3], spacing).unwrap();
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: 0.05,
-        output_times: vec![1.0],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::TrBdf2, 0.05, vec![1.0]);
     let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
     let phi = |q| f.phi(q);
     let psi = |q| f.psi(q);

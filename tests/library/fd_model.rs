@@ -37,13 +37,7 @@ fn errors(p: &Params, opts: ModelOptions) -> [f64; 3] {
     let mut out = [0.0; 3];
     for (i, n) in [8usize, 16, 32].into_iter().enumerate() {
         let g = Grid::uniform(p, [n, n / 2, n / 2]).unwrap();
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 8.0 / n as f64,
-            output_times: vec![4.0],
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 8.0 / n as f64, vec![4.0]);
         let s = integrate(&g, p, BoundaryFamily::Verification { field: &m }, &o).unwrap();
         out[i] = max_error(&g, &s.phi[0], 4.0, &|q: Point| m.phi(q)).unwrap();
     }

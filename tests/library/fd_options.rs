@@ -12,13 +12,7 @@ use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
 fn base() -> RunOptions {
-    RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: 0.01,
-        output_times: vec![0.0, 0.05],
-        probes: vec![],
-        solver: SolverChoice::Separable,
-    }
+    RunOptions::new(Scheme::TrBdf2, 0.01, vec![0.0, 0.05])
 }
 
 #[test]
@@ -28,56 +22,41 @@ fn integrate_rejects_bad_options_with_key() {
     let g = Grid::uniform(&p, [6, 6, 6]).unwrap();
     let fam = BoundaryFamily::Verification { field: &f };
     let cases: Vec<(RunOptions, &str)> = vec![
-        (RunOptions { dt: -1.0, ..base() }, "`dt`"),
         (
-            RunOptions {
-                dt: f64::NAN,
-                ..base()
-            },
+            RunOptions::new(Scheme::TrBdf2, -1.0, base().output_times),
             "`dt`",
         ),
         (
-            RunOptions {
-                output_times: vec![0.015],
-                ..base()
-            },
+            RunOptions::new(Scheme::TrBdf2, f64::NAN, base().output_times),
+            "`dt`",
+        ),
+        (
+            RunOptions::new(Scheme::TrBdf2, base().dt, vec![0.015]),
             "output_times[0]",
         ),
         (
-            RunOptions {
-                output_times: vec![0.05, 0.02],
-                ..base()
-            },
+            RunOptions::new(Scheme::TrBdf2, base().dt, vec![0.05, 0.02]),
             "increasing",
         ),
         (
-            RunOptions {
-                output_times: vec![],
-                ..base()
-            },
+            RunOptions::new(Scheme::TrBdf2, base().dt, vec![]),
             "output_times",
         ),
         (
-            RunOptions {
-                probes: vec![ProbePoint {
-                    name: "out".into(),
-                    x: 0.7,
-                    y: 0.5,
-                    z: 0.5,
-                }],
-                ..base()
-            },
+            base().with_probes(vec![ProbePoint {
+                name: "out".into(),
+                x: 0.7,
+                y: 0.5,
+                z: 0.5,
+            }]),
             "probes[0] (out)",
         ),
         (
-            RunOptions {
-                solver: SolverChoice::Pcg(PcgParams {
-                    preconditioner: Preconditioner::Line,
-                    tol: 0.0,
-                    max_iter: 10,
-                }),
-                ..base()
-            },
+            base().with_solver(SolverChoice::Pcg(PcgParams {
+                preconditioner: Preconditioner::Line,
+                tol: 0.0,
+                max_iter: 10,
+            })),
             "solver.pcg.tol",
         ),
     ];
@@ -111,14 +90,11 @@ fn integrate_rejects_bad_options_with_key() {
         electrodes: ElectrodeProfile::Uniform,
         electrode_field: None,
     };
-    let o = RunOptions {
-        solver: SolverChoice::Pcg(PcgParams {
-            preconditioner: Preconditioner::Line,
-            tol: 1e-10,
-            max_iter: 10,
-        }),
-        ..base()
-    };
+    let o = base().with_solver(SolverChoice::Pcg(PcgParams {
+        preconditioner: Preconditioner::Line,
+        tol: 1e-10,
+        max_iter: 10,
+    }));
     let e = integrate(&g, &p, fam, &o).unwrap_err().to_string();
     assert!(
         e.contains("physical family") && e.contains("separable"),
@@ -131,15 +107,12 @@ fn integrate_probes_track_the_field() {
     let p = Mms::unit_params(1.0, 1.0);
     let f = Mms::new(&p, [1.0, 1.5, 2.0], [0.1, 0.2, 0.3], 3.0);
     let g = Grid::uniform(&p, [24, 24, 24]).unwrap();
-    let o = RunOptions {
-        probes: vec![ProbePoint {
-            name: "a".into(),
-            x: 0.123,
-            y: 0.456,
-            z: 0.789,
-        }],
-        ..base()
-    };
+    let o = base().with_probes(vec![ProbePoint {
+        name: "a".into(),
+        x: 0.123,
+        y: 0.456,
+        z: 0.789,
+    }]);
     let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
     assert_eq!(s.times, vec![0.0, 0.05]);
     assert_eq!(s.stats.steps, 5);

@@ -33,13 +33,7 @@ fn steady_errors(nx: usize, delta: f64) -> (f64, f64, f64) {
     // Backward Euler with dt = 10 s ≫ the charging time h/(a d) ≈ 0.15 s: after
     // 10 steps the slowest mode is down by (1 + 68)^−10; the BE fixed point is
     // the discrete steady state itself.
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt: 10.0,
-        output_times: vec![100.0],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, 10.0, vec![100.0]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: v },
         electrodes: ElectrodeProfile::Uniform,
@@ -114,13 +108,7 @@ fn physical_charge_conserved_every_scheme() {
     };
     for scheme in Scheme::ALL {
         let dt = 0.01;
-        let o = RunOptions {
-            scheme,
-            dt,
-            output_times: (1..=5).map(|k| 10.0 * k as f64 * dt).collect(),
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let o = RunOptions::new(scheme, dt, (1..=5).map(|k| 10.0 * k as f64 * dt).collect());
         let fam = BoundaryFamily::Physical {
             input,
             electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
@@ -164,13 +152,7 @@ fn physical_charge_conserved_every_scheme() {
 fn physical_big_grid_one_step_runs() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [256, 128, 128], 5e-9).unwrap();
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: 1e-3,
-        output_times: vec![2e-3],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::TrBdf2, 1e-3, vec![2e-3]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
         electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
@@ -204,13 +186,7 @@ fn physical_block_solve_satisfies_discrete_equations() {
     ];
     let g = Grid::new(&p, [40, 6, 7], sp).unwrap();
     let dt = 0.05;
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: vec![dt],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![dt]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 2.3 },
         electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
@@ -279,13 +255,7 @@ fn physical_temporal_order_every_scheme() {
         let runs: Vec<ndarray::Array3<f64>> = [8, 16, 32, 64, 128]
             .iter()
             .map(|&n| {
-                let o = RunOptions {
-                    scheme,
-                    dt: t_end / n as f64,
-                    output_times: vec![t_end],
-                    probes: vec![],
-                    solver: Default::default(),
-                };
+                let o = RunOptions::new(scheme, t_end / n as f64, vec![t_end]);
                 integrate(&g, &p, fam, &o).unwrap().phi[0].clone()
             })
             .collect();
@@ -339,13 +309,7 @@ fn physical_model_electrodes_equal_uniform_for_uniform_trace() {
         frequency: 5.0,
         phase: 0.3,
     };
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: 0.01,
-        output_times: vec![0.05],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::TrBdf2, 0.01, vec![0.05]);
     let trace = HalfVoltage(input);
     let run = |electrodes, electrode_field: Option<&dyn Field>| {
         let fam = BoundaryFamily::Physical {
@@ -415,13 +379,7 @@ fn start_table(scheme: Scheme, input: VoltageInput) -> ConvergenceTable {
     let runs: Vec<_> = [8usize, 16, 32, 64, 128, 256, 512]
         .iter()
         .map(|&n| {
-            let o = RunOptions {
-                scheme,
-                dt: t_end / n as f64,
-                output_times: vec![t_end],
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(scheme, t_end / n as f64, vec![t_end]);
             let fam = BoundaryFamily::Physical {
                 input,
                 electrodes: ElectrodeProfile::Uniform,

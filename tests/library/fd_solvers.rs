@@ -250,13 +250,7 @@ fn integrate_pcg_matches_separable_mms() {
             max_iter: 1000,
         }),
     ] {
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 0.02,
-            output_times: vec![0.2],
-            probes: vec![],
-            solver,
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 0.02, vec![0.2]).with_solver(solver);
         let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
         println!("{:?}: stats {:?}", solver, s.stats);
         errs.push(max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)).unwrap());

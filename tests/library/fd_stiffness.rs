@@ -41,13 +41,7 @@ fn scheme_amplification_stiff_limit() {
             let dt = kdt; // K = 1
             let z = m.sigma() * dt;
             let steps = if scheme == Scheme::Bdf2 { 20 } else { 1 };
-            let o = RunOptions {
-                scheme,
-                dt,
-                output_times: vec![dt * steps as f64],
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(scheme, dt, vec![dt * steps as f64]);
             let s = integrate(&g, &p, BoundaryFamily::Verification { field: &m }, &o).unwrap();
             let total = probe(&s.psi[0]) / centre;
             let factor = if steps == 1 {

@@ -11,13 +11,7 @@ use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 
 fn opts(scheme: Scheme, dt: f64, t: f64) -> RunOptions {
-    RunOptions {
-        scheme,
-        dt,
-        output_times: vec![t],
-        probes: vec![],
-        solver: Default::default(),
-    }
+    RunOptions::new(scheme, dt, vec![t])
 }
 
 fn table(errs: &[f64]) -> ConvergenceTable {

@@ -47,13 +47,7 @@ fn steady_error(cells: [usize; 3]) -> (f64, f64, f64, f64) {
     // time: after 12 steps the slowest mode is down by 21^−12 ≈ 1e-16; the BE
     // fixed point is the discrete steady state itself.
     let dt = 20.0 * p.h / (dv.a * p.d);
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: vec![12.0 * dt],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![12.0 * dt]);
     let s = integrate(&g, &p, BoundaryFamily::PhysicalTraces { field: &model }, &o).unwrap();
     let (xs, ys, zs) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
     let mut err = 0.0f64;

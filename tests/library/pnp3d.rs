@@ -64,14 +64,8 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
 /// Total electrode charge from a linear physical FD run, through the same
 /// discrete functional as the nonlinear one: c = 1 − κe ψ/(F C⁻), ϕ = φ F/(RT).
 fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps: usize) -> f64 {
-    use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: vec![steps as f64 * dt],
-        probes: vec![],
-        solver: SolverChoice::Separable,
-    };
+    use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![steps as f64 * dt]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: volts },
         electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
