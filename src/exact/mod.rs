@@ -1,5 +1,5 @@
 //! Exact solution of the linear blocking-electrode problem on the box, and
-//! its frequency response (issue 11).
+//! its frequency response (impedance, transfer to charge and moment).
 //!
 //! # Problem
 //!

@@ -7,6 +7,7 @@
 //! Table 1 with a thinner membrane (Table 1 itself is a·h = 5.2e3).
 
 use super::*;
+use crate::convergence::{ConvergenceTable, RateFormula};
 use crate::fd::manufactured::Mms;
 use crate::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use crate::mesh::{Grid, Side, Spacing, Stretch};
@@ -60,8 +61,13 @@ fn max_err(fd: &ndarray::Array3<f64>, ex: &ndarray::Array3<f64>) -> f64 {
     e
 }
 
+/// The observed order of the last pair of a halving sequence ([`ConvergenceTable`]).
 fn rate(e: &[f64]) -> f64 {
-    (e[e.len() - 2] / e[e.len() - 1]).log2()
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    ConvergenceTable::from_column("level", "error", RateFormula::Log2, &levels, e)
+        .ok()
+        .and_then(|t| t.last_order(0))
+        .unwrap_or(f64::NAN)
 }
 
 /// 1D-like (E = 1), steady state, tanh-graded x: observed order 2.

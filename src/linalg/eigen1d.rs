@@ -27,8 +27,8 @@ use nalgebra::{DMatrix, SymmetricEigen};
 use ndarray::linalg::general_mat_mul;
 use ndarray::{Array2, ArrayViewMut2};
 // rustdct's own `Dst1ConvertToFft` (0.7.1) reads two FFT slots it never
-// writes from the caller's scratch (the line-to-line residue behind issue 16's
-// NaN); the type-1 transforms here are done on its re-exported rustfft.
+// writes from the caller's scratch (a residue that grew line to line into NaN on
+// `peer_export --grid 8 384 384`); the type-1 transforms here are done on its re-exported rustfft.
 use rustdct::num_complex::Complex;
 use rustdct::rustfft::{Fft, FftPlanner};
 

@@ -1,5 +1,5 @@
-//! Nonlinear Poisson–Nernst–Planck ground truth, cations mobile, anions fixed
-//! (issue 12), in 1D across the thickness and in 3D on the box (see
+//! Nonlinear Poisson–Nernst–Planck ground truth, cations mobile, anions fixed,
+//! in 1D across the thickness and in 3D on the box (see
 //! [3D driver](#3d-driver) below).
 //!
 //! ```text

@@ -37,7 +37,7 @@ pub struct Scales {
 }
 
 impl Scales {
-    /// The scales of `p`. Refused unless ΔV = 0 (the cation-only problem of issue 12).
+    /// The scales of `p`. Refused unless ΔV = 0 (the cation-only problem: cations mobile, anions fixed).
     pub fn new(p: &Params) -> Result<Scales> {
         p.validate()?;
         if p.delta_v != 0.0 {

@@ -6,6 +6,7 @@ use super::operator::Stage;
 use super::scales::Mesh;
 use super::stepper::{Forcing, Integrator, TauOptions};
 use super::*;
+use crate::convergence::{ConvergenceTable, RateFormula};
 use crate::error::Error;
 use crate::mesh::{Axis, Side, Spacing, Stretch};
 use crate::params::Params;
@@ -13,10 +14,13 @@ use crate::signal::VoltageInput;
 use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 
-/// Observed rates log2(e_k/e_{k+1}) of a halving sequence; asserts monotone.
+/// Observed rates log2(e_k/e_{k+1}) of a halving sequence (one
+/// [`ConvergenceTable`] row per level); asserts monotone.
 fn rates(e: &[f64]) -> Vec<f64> {
-    assert!(e.windows(2).all(|w| w[1] < w[0]), "not monotone: {e:?}");
-    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    let t = ConvergenceTable::from_column("level", "error", RateFormula::Log2, &levels, e).unwrap();
+    assert!(t.is_monotone_decreasing(0), "not monotone: {e:?}");
+    t.orders(0)
 }
 
 /// Manufactured problem on ξ ∈ [−1, 1]: c = 1 + β(τ)cos(πξ),

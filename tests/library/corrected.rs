@@ -456,8 +456,12 @@ fn gaps(m: &Model, p: &Params, data: FaceData, forced: bool) -> Vec<f64> {
         .collect()
 }
 
+/// Observed orders of a sequence of grids refined by 2 ([`ConvergenceTable`]).
 fn log2_orders(e: &[f64]) -> Vec<f64> {
-    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    ConvergenceTable::from_column("level", "gap", RateFormula::Log2, &levels, e)
+        .unwrap()
+        .orders(0)
 }
 
 const FD_GRIDS: [[usize; 3]; 3] = [[8, 8, 16], [16, 16, 32], [32, 32, 64]];

@@ -1,4 +1,4 @@
-//! The charge-eigenstress coupling σ = α0ρ across engines (issue 13): the
+//! The charge-eigenstress coupling σ = α0ρ across engines: the
 //! FD's moment M = α0∬xρ dA of its own ρ against the model's closed form
 //! with the same electrode data, and the tips' linearity in α0.
 

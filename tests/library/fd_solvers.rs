@@ -185,7 +185,7 @@ fn separable_vs_pcg_agree_physical_box() {
     }
 }
 
-/// Issue 16's NaN (`peer_export --grid 8 384 384`): with a DST-I on *both*
+/// The stale-scratch NaN of `peer_export --grid 8 384 384`: with a DST-I on *both*
 /// in-plane axes, rustdct 0.7.1 read two stale scratch entries per line, a
 /// residue that grew from line to line of a plane (round trip off by 1e125 on
 /// 3×120×120 cells, inf on 8×384×384). Lengths whose FFT is not a power of two

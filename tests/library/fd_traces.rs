@@ -4,6 +4,7 @@
 //! so ψ − a²φ = 0: no ion flux anywhere), so the FD steady state converges
 //! to it at the order of the operator, 2; the discrete charge is conserved.
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
 use ipmc3d::mesh::Grid;
@@ -95,7 +96,10 @@ fn steady_state_converges_to_u1_at_order_2() {
         assert!(charge < 1e-9, "{c:?}: charge {charge:e}");
         e.push(err);
     }
-    let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    let orders = ConvergenceTable::from_column("level", "error", RateFormula::Log2, &levels, &e)
+        .unwrap()
+        .orders(0);
     eprintln!("observed orders {orders:?}");
     assert!(orders[0] > 1.8, "{orders:?} from {e:?}");
     assert!(orders[1] > orders[0], "{orders:?} from {e:?}");

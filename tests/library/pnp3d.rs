@@ -2,6 +2,7 @@
 //! the linear physical FD (small V, attenuated electrodes), and its
 //! conservation and positivity at 3 V.
 
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::ElectrodeProfile;
 use ipmc3d::fd::Scheme;
 use ipmc3d::mesh::Grid;
@@ -114,7 +115,11 @@ fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
         diffs.push((q / ql - 1.0).abs());
         kry.push(run.stats.krylov_iterations as f64 / run.stats.newton_iterations as f64);
     }
-    let rates: Vec<f64> = diffs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    // V halves from level to level.
+    let rates =
+        ConvergenceTable::from_column("V/V_T", "diff", RateFormula::Log2, &[0.8, 0.4, 0.2], &diffs)
+            .unwrap()
+            .orders(0);
     println!("small-V: diffs {diffs:?}, rates {rates:.3?}, krylov/newton {kry:.2?}");
     // Seen: 2.24e-3, 5.63e-4, 1.41e-4 (rates 1.993, 1.998); 4–6 GMRES per Newton.
     assert!(diffs.windows(2).all(|w| w[1] < w[0]));
