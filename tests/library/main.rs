@@ -1,6 +1,7 @@
 //! The library's integration tests: one test binary (convergence, cross-engine
 //! and exactness checks of the numerics in `src/`).
 
+mod architecture;
 mod beam_closed_form;
 mod beam_integrator;
 mod beam_moment;
