@@ -81,7 +81,8 @@ pub(crate) fn derivative(u: &Array3<f64>, c: &[f64], axis: usize, idx: [usize; 3
 /// integral by the dual-cell volumes).
 ///
 /// ```
-/// use ipmc3d::fd::{diagnostics::fd_moment, Grid};
+/// use ipmc3d::fd::diagnostics::fd_moment;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 1e-4, w: 2e-4, l: 4e-4, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 3, 4]).unwrap();
@@ -124,7 +125,8 @@ pub fn fd_moment(params: &Params, grid: &Grid, psi: &Array3<f64>) -> Result<Vec<
 /// `alpha0` \[Pa·m³/C\] has no default (finite, ≠ 0).
 ///
 /// ```
-/// use ipmc3d::fd::{diagnostics::fd_moment_charge_eigenstress, Grid};
+/// use ipmc3d::fd::diagnostics::fd_moment_charge_eigenstress;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, kappa_e: 1.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 3, 3]).unwrap();
@@ -179,7 +181,8 @@ pub fn fd_moment_charge_eigenstress(
 /// polymer charge is −κe Σ V ψ.
 ///
 /// ```
-/// use ipmc3d::fd::{diagnostics::psi_volume_integrals, Grid};
+/// use ipmc3d::fd::diagnostics::psi_volume_integrals;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 4, 4]).unwrap();
@@ -204,7 +207,8 @@ pub fn psi_volume_integrals(grid: &Grid, psi: &Array3<f64>) -> (f64, f64) {
 /// `kappa_e` is the permittivity κe \[F/m\].
 ///
 /// ```
-/// use ipmc3d::fd::{diagnostics::electrode_charge_density, Grid, Side};
+/// use ipmc3d::fd::diagnostics::electrode_charge_density;
+/// use ipmc3d::mesh::{Grid, Side};
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [8, 3, 3]).unwrap();

@@ -188,7 +188,7 @@ fn check_thickness_axis(xs: &[f64], p: &Params) -> Result<usize> {
 /// ```
 /// use ipmc3d::exact::{ElectrodeProfile, ExactSolution, ModeCounts};
 /// use ipmc3d::fd::frequency::physical_1d_response;
-/// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+/// use ipmc3d::mesh::{Axis, Side, Spacing, Stretch};
 /// use ipmc3d::params::Params;
 /// let p = Params::default();
 /// let sp = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-9) };
@@ -269,7 +269,7 @@ pub struct ChargingPole {
 ///
 /// ```
 /// use ipmc3d::fd::frequency::slowest_pole_1d;
-/// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+/// use ipmc3d::mesh::{Axis, Side, Spacing, Stretch};
 /// use ipmc3d::params::Params;
 /// let p = Params::default();
 /// let sp = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-9) };

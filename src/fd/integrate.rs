@@ -194,7 +194,8 @@ fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<
 /// the boundary family `family`, reporting fields and probes at the output times.
 ///
 /// ```
-/// use ipmc3d::fd::{integrate, manufactured::Mms, BoundaryFamily, Grid, RunOptions, Scheme};
+/// use ipmc3d::fd::{integrate, manufactured::Mms, BoundaryFamily, RunOptions, Scheme};
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Mms::unit_params(1.0, 1.0); // unit box, d = 1, K = 1
 /// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);
@@ -220,7 +221,8 @@ pub fn integrate(
 /// a GUI button) onto the hook.
 ///
 /// ```
-/// use ipmc3d::fd::{integrate_cancellable, manufactured::Mms, BoundaryFamily, Grid, RunOptions, Scheme};
+/// use ipmc3d::fd::{integrate_cancellable, manufactured::Mms, BoundaryFamily, RunOptions, Scheme};
+/// use ipmc3d::mesh::Grid;
 /// use std::cell::Cell;
 /// let p = Mms::unit_params(1.0, 1.0);
 /// let f = Mms::new(&p, [3.0, 2.0, 1.0], [0.3, 0.5, 0.7], 0.0);

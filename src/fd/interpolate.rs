@@ -15,7 +15,8 @@ fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
 /// Trilinear interpolation of `u` (node values) at (x, y, z) \[m\].
 ///
 /// ```
-/// use ipmc3d::fd::{interpolate::trilinear, Grid};
+/// use ipmc3d::fd::interpolate::trilinear;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 4, 4]).unwrap();

@@ -15,7 +15,8 @@ use crate::mesh::Grid;
 /// (row-major) layout — a caller contract, not an input error.
 ///
 /// ```
-/// use ipmc3d::fd::{laplacian, Grid};
+/// use ipmc3d::fd::laplacian;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 4, 4]).unwrap();
@@ -152,7 +153,8 @@ impl Lines<'_> {
 /// Volume-weighted sum Σ V_ijk u_ijk (the discrete ∫u dV).
 ///
 /// ```
-/// use ipmc3d::fd::{laplacian, Grid};
+/// use ipmc3d::fd::laplacian;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params { h: 0.5, w: 2.0, l: 3.0, ..Params::default() };
 /// let g = Grid::uniform(&p, [4, 5, 6]).unwrap();

@@ -15,7 +15,8 @@ use crate::params::Params;
 /// ψ at time `t` \[s\] from `psi0` (node array; its boundary values are taken as 0).
 ///
 /// ```
-/// use ipmc3d::fd::{propagator, manufactured::{Mms, SineMode}, Grid};
+/// use ipmc3d::fd::{propagator, manufactured::{Mms, SineMode}};
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::field::{Field, Point};
 /// let p = Mms::unit_params(1.0, 1.0);
 /// let g = Grid::uniform(&p, [8, 8, 8]).unwrap();

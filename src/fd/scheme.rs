@@ -12,16 +12,12 @@
 //!                γ = 2 − √2, w = (1 − γ)/(2 − γ) = γ/2   [Bank1985], [Hosea1996]
 //! ```
 //!
+//! The TR-BDF2 constants are [`crate::ode::trbdf2`]'s (the PNP steppers use
+//! the same); the references are listed in [`crate::ode`].
+//!
 //! Stability functions on y′ = λy, z = λΔt: R_BE = 1/(1 − z) → 0,
 //! R_CN = (1 + z/2)/(1 − z/2) → −1 (A- but not L-stable), TR-BDF2 → 0 (L-stable),
 //! BDF2 roots → 0 (L-stable).
-//!
-//! # References
-//! - `[Bank1985]` R. E. Bank, W. M. Coughran, W. Fichtner, E. H. Grosse,
-//!   D. J. Rose, R. K. Smith, *Transient simulation of silicon devices and
-//!   circuits*, IEEE Trans. CAD 4 (1985) 436–451.
-//! - `[Hosea1996]` M. E. Hosea, L. F. Shampine, *Analysis and implementation
-//!   of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37, Eq (2.1)–(2.2).
 
 use ndarray::{Array3, Zip};
 use serde::{Deserialize, Serialize};

@@ -300,7 +300,8 @@ impl<'a> PhysicalTraces<'a> {
 /// the face charge (module doc); here directly, by two separable solves.
 ///
 /// ```
-/// use ipmc3d::fd::{steady_state_traces, Grid};
+/// use ipmc3d::fd::steady_state_traces;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::field::{Field, Point};
 /// use ipmc3d::model::potential::{Model, ModelOptions};
 /// use ipmc3d::model::reading::ZFactorReading;

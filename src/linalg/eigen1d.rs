@@ -106,7 +106,7 @@ fn is_uniform(axis: &Axis) -> bool {
 
 impl Eigen1d {
     /// ```
-    /// use ipmc3d::fd::{Axis, Spacing};
+    /// use ipmc3d::mesh::{Axis, Spacing};
     /// use ipmc3d::linalg::{AxisBc, Eigen1d};
     /// let a = Axis::new("grid.y", 0.0, 1.0, 8, Spacing::Uniform).unwrap();
     /// let e = Eigen1d::new(&a, AxisBc::Dirichlet);

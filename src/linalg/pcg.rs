@@ -113,7 +113,7 @@ impl Pcg {
     /// Assembles and prepares PCG after validating `params`.
     ///
     /// ```
-    /// use ipmc3d::fd::Grid;
+    /// use ipmc3d::mesh::Grid;
     /// use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner};
     /// use ipmc3d::params::Params;
     /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };

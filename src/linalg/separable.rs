@@ -92,7 +92,7 @@ impl Separable {
     /// Factors (αI − βL) for `grid` with closures `bc` (x, y, z).
     ///
     /// ```
-    /// use ipmc3d::fd::Grid;
+    /// use ipmc3d::mesh::Grid;
     /// use ipmc3d::linalg::{AxisBc, LinearSolver, Separable};
     /// use ipmc3d::params::Params;
     /// let p = Params { h: 0.5, w: 1.0, l: 1.0, ..Params::default() };

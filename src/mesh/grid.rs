@@ -119,7 +119,7 @@ impl Axis {
     /// (e.g. `"grid.x"`).
     ///
     /// ```
-    /// use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+    /// use ipmc3d::mesh::{Axis, Side, Spacing, Stretch};
     /// let s = Spacing::Tanh { toward: Side::Both, stretch: Stretch::FirstCell(1e-3) };
     /// let a = Axis::new("grid.x", -0.5, 0.5, 40, s).unwrap();
     /// assert!((a.nodes()[1] - a.nodes()[0] - 1e-3).abs() < 1e-12);

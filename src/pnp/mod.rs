@@ -17,7 +17,7 @@
 //!
 //! # Discretisation
 //!
-//! Vertex-centred finite volumes on the graded axis ([`crate::fd::Axis`]):
+//! Vertex-centred finite volumes on the graded axis ([`crate::mesh::Axis`]):
 //! nodes ξᵢ, dual cells of volume Vᵢ (half cells at the electrodes),
 //! Scharfetter–Gummel fluxes at the cell faces (`operator.rs`), lumped mass.
 //! Poisson: the conservative three-point operator with Dirichlet ϕ at the

@@ -138,9 +138,9 @@ impl NewtonSystem for Stage1d<'_, '_> {
     }
 
     fn try_step(&mut self, dx: &Self::Correction, lambda: f64) -> f64 {
-        for i in 0..self.c.len() {
-            self.trial_c[i] = self.c[i] + lambda * dx[i][0];
-            self.trial_p[i] = self.phi[i] + lambda * dx[i][1];
+        for (i, d) in dx.iter().enumerate() {
+            self.trial_c[i] = self.c[i] + lambda * d[0];
+            self.trial_p[i] = self.phi[i] + lambda * d[1];
         }
         self.stage
             .residual(&self.trial_c, &self.trial_p, &mut self.r);
@@ -154,12 +154,12 @@ impl NewtonSystem for Stage1d<'_, '_> {
     fn update_norm(&self, dx: &Self::Correction, lambda: f64) -> f64 {
         let o = self.o;
         let mut upd: f64 = 0.0;
-        for i in 0..self.c.len() {
+        for (i, d) in dx.iter().enumerate() {
             let wc = o.atol_c + o.rtol * self.c[i].abs().max(self.trial_c[i].abs());
             let wp = o.atol_phi + o.rtol * self.phi[i].abs().max(self.trial_p[i].abs());
             upd = upd
-                .max((lambda * dx[i][0]).abs() / wc)
-                .max((lambda * dx[i][1]).abs() / wp);
+                .max((lambda * d[0]).abs() / wc)
+                .max((lambda * d[1]).abs() / wp);
         }
         upd
     }

@@ -212,11 +212,12 @@ impl NewtonSystem for Stage3d<'_, '_> {
                 c + d
             }
         };
-        for q in 0..n {
-            self.trial[q] = floor(self.u[q], lambda * dx[q]);
-        }
-        for q in n..2 * n {
-            self.trial[q] = self.u[q] + lambda * dx[q];
+        for (q, d) in dx.iter().enumerate() {
+            self.trial[q] = if q < n {
+                floor(self.u[q], lambda * d)
+            } else {
+                self.u[q] + lambda * d
+            };
         }
         let s = mesh.integral(&self.trial[..n]);
         let total = self.total;
