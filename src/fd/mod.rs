@@ -9,7 +9,7 @@
 //!
 //! ## Discretisation
 //!
-//! *Grid* ([`Grid`], [`Axis`]): a tensor product of 1D node sets x_0 < … < x_n,
+//! *Grid* ([`crate::mesh::Grid`], [`crate::mesh::Axis`]): a tensor product of 1D node sets x_0 < … < x_n,
 //! boundary nodes included, each uniform or stretched (geometric, tanh)
 //! toward chosen faces. Node i owns the dual cell between the face midpoints,
 //! of length V_i = (x_{i+1} − x_{i−1})/2 (half cells V_0 = (x_1 − x_0)/2 at the ends).
