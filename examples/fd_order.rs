@@ -62,13 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // n × n/2 × n/2 cells; dt halves with the cell size so the time error
         // (also second order) shrinks at the same rate as the space error.
         let grid = Grid::uniform(&p, [n, n / 2, n / 2])?;
-        let options = RunOptions {
-            scheme,
-            dt: 8.0 / n as f64,
-            output_times: vec![t_end],
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let options = RunOptions::new(scheme, 8.0 / n as f64, vec![t_end]);
         // The verification family takes φ and ψ on the faces and at t = 0
         // from any `Field`; here the closed-form model itself.
         let run = integrate(

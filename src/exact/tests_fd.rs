@@ -7,8 +7,10 @@
 //! Table 1 with a thinner membrane (Table 1 itself is a·h = 5.2e3).
 
 use super::*;
+use crate::convergence::{ConvergenceTable, RateFormula};
 use crate::fd::manufactured::Mms;
-use crate::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use crate::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
+use crate::mesh::{Grid, Side, Spacing, Stretch};
 use crate::params::Params;
 use crate::signal::VoltageInput;
 
@@ -33,13 +35,7 @@ fn graded(p: &Params, cells: [usize; 3], stretch: f64) -> Grid {
 /// the slowest mode is down by (1 + 40)^−30, and the BE fixed point is the
 /// discrete steady state — the error is spatial only.
 fn fd_steady(p: &Params, g: &Grid, attenuate: bool) -> ndarray::Array3<f64> {
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt: 1.0,
-        output_times: vec![30.0],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, 1.0, vec![30.0]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: 1.0 },
         electrodes: if attenuate {
@@ -65,8 +61,13 @@ fn max_err(fd: &ndarray::Array3<f64>, ex: &ndarray::Array3<f64>) -> f64 {
     e
 }
 
+/// The observed order of the last pair of a halving sequence ([`ConvergenceTable`]).
 fn rate(e: &[f64]) -> f64 {
-    (e[e.len() - 2] / e[e.len() - 1]).log2()
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    ConvergenceTable::from_column("level", "error", RateFormula::Log2, &levels, e)
+        .ok()
+        .and_then(|t| t.last_order(0))
+        .unwrap_or(f64::NAN)
 }
 
 /// 1D-like (E = 1), steady state, tanh-graded x: observed order 2.
@@ -122,13 +123,7 @@ fn fd_vs_exact_1d_transient_converges() {
     let errs: Vec<f64> = [12usize, 25, 50]
         .iter()
         .map(|&n| {
-            let o = RunOptions {
-                scheme: Scheme::TrBdf2,
-                dt: tau / n as f64,
-                output_times: times.to_vec(),
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(Scheme::TrBdf2, tau / n as f64, times.to_vec());
             let fam = BoundaryFamily::Physical {
                 input: v,
                 electrodes: ElectrodeProfile::Uniform,

@@ -90,11 +90,12 @@ use std::collections::HashMap;
 
 use ndarray::{Array3, Zip};
 
+use super::laplacian;
 use super::stepper::{Problem, State};
-use super::{laplacian, Grid};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
 use crate::linalg::{dot, prolong_into, restrict, AxisBc, LinearSolver, Separable};
+use crate::mesh::Grid;
 use crate::params::Params;
 
 /// CG tolerance on ‖b − Sχ‖_M/‖b‖_M of the stage.
@@ -299,7 +300,8 @@ impl<'a> PhysicalTraces<'a> {
 /// the face charge (module doc); here directly, by two separable solves.
 ///
 /// ```
-/// use ipmc3d::fd::{steady_state_traces, Grid};
+/// use ipmc3d::fd::steady_state_traces;
+/// use ipmc3d::mesh::Grid;
 /// use ipmc3d::field::{Field, Point};
 /// use ipmc3d::model::potential::{Model, ModelOptions};
 /// use ipmc3d::model::reading::ZFactorReading;

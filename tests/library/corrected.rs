@@ -10,8 +10,9 @@ fn corrected_model(p: &Params, input: VoltageInput) -> Model {
 }
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients, GramSolve};
 use ipmc3d::model::corrected::{self, ModelPreset, ModelReadings};
 use ipmc3d::model::face_limit::FaceData;
@@ -435,13 +436,7 @@ fn fd_steady(
 ) -> (ndarray::Array3<f64>, f64) {
     let g = Grid::uniform(p, cells).unwrap();
     let f = NodeField::new(m, &g, data, forced);
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt: 1e6,
-        output_times: vec![4e6],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, 1e6, vec![4e6]);
     let s = integrate(&g, p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
     let phi_n = m
         .grid(g.x.nodes(), g.y.nodes(), g.z.nodes(), 0.0, false)
@@ -461,8 +456,12 @@ fn gaps(m: &Model, p: &Params, data: FaceData, forced: bool) -> Vec<f64> {
         .collect()
 }
 
+/// Observed orders of a sequence of grids refined by 2 ([`ConvergenceTable`]).
 fn log2_orders(e: &[f64]) -> Vec<f64> {
-    e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    ConvergenceTable::from_column("level", "gap", RateFormula::Log2, &levels, e)
+        .unwrap()
+        .orders(0)
 }
 
 const FD_GRIDS: [[usize; 3]; 3] = [[8, 8, 16], [16, 16, 32], [32, 32, 64]];

@@ -3,8 +3,9 @@
 //! the Thomas sweep).
 
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::Field;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use std::f64::consts::FRAC_PI_2;
 
 /// Seen: 3.03708e-3 along x, y and z, relative spread 1e-12 (passive axes 6 cells
@@ -31,13 +32,7 @@ fn mms_1d_error_same_along_each_axis() {
         cells[axis] = active;
         sp[axis] = graded;
         let g = Grid::new(&p, cells, sp).unwrap();
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 0.02,
-            output_times: vec![0.2],
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 0.02, vec![0.2]);
         let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
         *err = max_error(&g, &s.phi[0], 0.2, &|q| f.phi(q)).unwrap();
     }

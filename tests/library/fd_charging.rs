@@ -6,10 +6,9 @@
 use ipmc3d::exact::{ElectrodeProfile as ExactProfile, ExactSolution, ModeCounts};
 use ipmc3d::fd::diagnostics::electrode_charge_density;
 use ipmc3d::fd::frequency::slowest_pole_1d;
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::fit::decay_time_backward_euler;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
 
@@ -29,13 +28,7 @@ fn fd_charging_time_step_fit_equals_eigenvalue_and_exact() {
     let g = Grid::new(&p, [128, 3, 3], [sp, Spacing::Uniform, Spacing::Uniform]).unwrap();
     let dt = 1.0 / 256.0;
     let times: Vec<f64> = (0..=200).map(|n| n as f64 * dt).collect();
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: times.clone(),
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, times.clone());
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Step {
             value: 1.0,

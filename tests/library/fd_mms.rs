@@ -6,8 +6,9 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::fd::manufactured::{l2_error, max_error, Mms};
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions, Scheme, Side, Spacing, Stretch};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::Field;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 
 fn run(cells: usize, graded: bool) -> [f64; 4] {
     let p = Mms::unit_params(1.0, 1.0);
@@ -32,13 +33,7 @@ fn run(cells: usize, graded: bool) -> [f64; 4] {
         [Spacing::Uniform; 3]
     };
     let g = Grid::new(&p, [cells; 3], spacing).unwrap();
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: 0.05,
-        output_times: vec![1.0],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::TrBdf2, 0.05, vec![1.0]);
     let s = integrate(&g, &p, BoundaryFamily::Verification { field: &f }, &o).unwrap();
     let phi = |q| f.phi(q);
     let psi = |q| f.psi(q);

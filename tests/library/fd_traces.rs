@@ -4,8 +4,10 @@
 //! so ψ − a²φ = 0: no ion flux anywhere), so the FD steady state converges
 //! to it at the order of the operator, 2; the discrete charge is conserved.
 
-use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
+use ipmc3d::fd::{integrate, steady_state_traces, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::reading::ZFactorReading;
 use ipmc3d::params::Params;
@@ -46,13 +48,7 @@ fn steady_error(cells: [usize; 3]) -> (f64, f64, f64, f64) {
     // time: after 12 steps the slowest mode is down by 21^−12 ≈ 1e-16; the BE
     // fixed point is the discrete steady state itself.
     let dt = 20.0 * p.h / (dv.a * p.d);
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: vec![12.0 * dt],
-        probes: vec![],
-        solver: Default::default(),
-    };
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![12.0 * dt]);
     let s = integrate(&g, &p, BoundaryFamily::PhysicalTraces { field: &model }, &o).unwrap();
     let (xs, ys, zs) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
     let mut err = 0.0f64;
@@ -100,7 +96,10 @@ fn steady_state_converges_to_u1_at_order_2() {
         assert!(charge < 1e-9, "{c:?}: charge {charge:e}");
         e.push(err);
     }
-    let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    let levels: Vec<f64> = (0..e.len()).map(|k| k as f64).collect();
+    let orders = ConvergenceTable::from_column("level", "error", RateFormula::Log2, &levels, &e)
+        .unwrap()
+        .orders(0);
     eprintln!("observed orders {orders:?}");
     assert!(orders[0] > 1.8, "{orders:?} from {e:?}");
     assert!(orders[1] > orders[0], "{orders:?} from {e:?}");

@@ -2,9 +2,12 @@
 //! the linear physical FD (small V, attenuated electrodes), and its
 //! conservation and positivity at 3 V.
 
-use ipmc3d::fd::{ElectrodeProfile, Grid};
+use ipmc3d::convergence::{ConvergenceTable, RateFormula};
+use ipmc3d::fd::ElectrodeProfile;
+use ipmc3d::fd::Scheme;
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
-use ipmc3d::pnp::{Options3d, Pnp1d, Pnp3d, Scheme3d, StepOptions};
+use ipmc3d::pnp::{Options3d, Pnp1d, Pnp3d, StepOptions, SCHEMES_3D};
 use ipmc3d::signal::VoltageInput;
 
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
@@ -23,7 +26,7 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
     let input = VoltageInput::Constant { value: volts };
     let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
     let run3 = s3
-        .run(&input, dt, steps, Scheme3d::TrBdf2, &Options3d::default())
+        .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
         .unwrap();
     let s1 = Pnp1d::new(&p, &g.x).unwrap();
     let o1 = StepOptions {
@@ -62,14 +65,8 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
 /// Total electrode charge from a linear physical FD run, through the same
 /// discrete functional as the nonlinear one: c = 1 − κe ψ/(F C⁻), ϕ = φ F/(RT).
 fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps: usize) -> f64 {
-    use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme, SolverChoice};
-    let o = RunOptions {
-        scheme: Scheme::BackwardEuler,
-        dt,
-        output_times: vec![steps as f64 * dt],
-        probes: vec![],
-        solver: SolverChoice::Separable,
-    };
+    use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
+    let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![steps as f64 * dt]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: volts },
         electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
@@ -111,14 +108,18 @@ fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
         let volts = v * vt;
         let input = VoltageInput::Constant { value: volts };
         let run = s3
-            .run(&input, dt, steps, Scheme3d::BackwardEuler, &o)
+            .run(&input, dt, steps, Scheme::BackwardEuler, &o)
             .unwrap();
         let q = run.samples.last().unwrap().q_upper;
         let ql = fd_linear_charge(&p, &g, &s3, volts, dt, steps);
         diffs.push((q / ql - 1.0).abs());
         kry.push(run.stats.krylov_iterations as f64 / run.stats.newton_iterations as f64);
     }
-    let rates: Vec<f64> = diffs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    // V halves from level to level.
+    let rates =
+        ConvergenceTable::from_column("V/V_T", "diff", RateFormula::Log2, &[0.8, 0.4, 0.2], &diffs)
+            .unwrap()
+            .orders(0);
     println!("small-V: diffs {diffs:?}, rates {rates:.3?}, krylov/newton {kry:.2?}");
     // Seen: 2.24e-3, 5.63e-4, 1.41e-4 (rates 1.993, 1.998); 4–6 GMRES per Newton.
     assert!(diffs.windows(2).all(|w| w[1] < w[0]));
@@ -136,7 +137,7 @@ fn pnp3d_conserves_cations_and_positivity_at_3v_attenuated() {
     // 1 µs … 6.6 ms (factor 3): 9.8 ms ≈ 350/K, deep depletion layers.
     let dts: Vec<f64> = (0..9).map(|k| 1e-6 * 3f64.powi(k)).collect();
     let run = s3
-        .run_steps(&input, &dts, Scheme3d::TrBdf2, &Options3d::default())
+        .run_steps(&input, &dts, Scheme::TrBdf2, &Options3d::default())
         .unwrap();
     let n0 = run.samples[0].cation_number;
     let drift = run
@@ -177,7 +178,7 @@ fn pnp3d_bitwise_identical_across_thread_counts() {
             .build()
             .unwrap()
             .install(|| {
-                s3.run_steps(&input, &dts, Scheme3d::TrBdf2, &Options3d::default())
+                s3.run_steps(&input, &dts, Scheme::TrBdf2, &Options3d::default())
                     .unwrap()
             })
     };
@@ -207,7 +208,7 @@ fn pnp3d_newton_failure_is_typed_with_history() {
     let mut o = Options3d::default();
     o.newton.max_iter = 1;
     let input = VoltageInput::Constant { value: 3.0 };
-    match s3.run(&input, 1e-3, 1, Scheme3d::BackwardEuler, &o) {
+    match s3.run(&input, 1e-3, 1, Scheme::BackwardEuler, &o) {
         Err(ipmc3d::Error::NewtonFailed {
             residuals, step, ..
         }) => {
@@ -217,5 +218,34 @@ fn pnp3d_newton_failure_is_typed_with_history() {
             assert!((step / (1e-3 / 1024.0) - 1.0).abs() < 1e-12, "{step:e}");
         }
         other => panic!("expected NewtonFailed, got {other:?}"),
+    }
+}
+
+/// The 3D driver refuses a scheme of [`Scheme::ALL`] it does not implement
+/// with the typed error naming the scheme and the supported ones, and runs
+/// the others.
+#[test]
+fn pnp3d_unsupported_scheme_refused_typed() {
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [20, 3, 3], 5e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
+    let input = VoltageInput::Constant { value: 0.01 };
+    for scheme in Scheme::ALL {
+        let r = s3.run(&input, 1e-4, 1, scheme, &Options3d::default());
+        if SCHEMES_3D.contains(&scheme) {
+            assert!(r.is_ok(), "{scheme:?}: {r:?}");
+        } else {
+            match r {
+                Err(ipmc3d::Error::UnsupportedScheme {
+                    scheme: name,
+                    supported,
+                    ..
+                }) => {
+                    assert_eq!(name, scheme.name());
+                    assert_eq!(supported, "backward_euler, tr_bdf2");
+                }
+                other => panic!("{scheme:?}: expected UnsupportedScheme, got {other:?}"),
+            }
+        }
     }
 }

@@ -6,6 +6,10 @@ use std::path::Path;
 use crate::error::{scene_error, Error, Result};
 use ipmc3d::Error as LibError;
 
+/// Most z modes `fd.exact.modes_z` may ask for (memory: one kernel per mode
+/// and Talbot node).
+pub const MAX_EXACT_MODES: usize = 20_001;
+
 /// Re-keys a parameter error under `prefix` (e.g. `params.h`).
 pub fn under(file: &Path, prefix: &str, e: LibError) -> Error {
     match e {

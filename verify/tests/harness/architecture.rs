@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use crate::reliability_common::root;
 
 /// (room, room it may use): the crossings between rooms ARCHITECTURE.md names.
-const ROOM_EXCEPTIONS: &[(&str, &str)] = &[("pareto", "fd")];
+const ROOM_EXCEPTIONS: &[(&str, &str)] = &[];
 
 /// Top-level module → layer index (0 = top), read from ARCHITECTURE.md.
 fn layers() -> BTreeMap<String, usize> {

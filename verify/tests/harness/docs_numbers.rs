@@ -28,7 +28,7 @@
 //!   do not quote them;
 //! - `README.md` has at most 200 lines;
 //! - every relative link target in the covered files exists (anchors
-//!   stripped), except the short allowlist [`PLANNED`];
+//!   stripped);
 //! - no covered file refers to a tracker issue by number.
 
 use std::path::{Path, PathBuf};
@@ -49,21 +49,6 @@ fn relative(path: &Path) -> String {
         .display()
         .to_string()
 }
-
-/// Paths the restructure of the workspace creates on other branches (the
-/// stage rooms, the ledger room, the ODE room, the tutorial examples, the
-/// peer tools' new home). Links to them are allowed until they exist;
-/// remove this list once they are merged.
-const PLANNED: &[&str] = &[
-    "verify/src/stages",
-    "verify/src/ledger",
-    "src/ode",
-    "examples/model_tip.rs",
-    "examples/fd_order.rs",
-    "examples/impedance.rs",
-    "benches/peer/peer_export.rs",
-    "benches/peer/peer_cost.rs",
-];
 
 #[test]
 fn docs_numbers_markers_match_committed_reports() {
@@ -161,17 +146,11 @@ fn docs_numbers_links_point_to_files_that_exist() {
             if in_workspace.is_some() {
                 continue;
             }
-            // Not there: allowed only if it is one of the planned paths.
-            let normalised = normalise(&resolved);
-            let planned = PLANNED
-                .iter()
-                .any(|p| normalised.trim_end_matches('/') == *p);
-            if !planned {
-                missing.push(format!(
-                    "{}:{line}: link `{target}` → `{normalised}` does not exist",
-                    relative(&file)
-                ));
-            }
+            missing.push(format!(
+                "{}:{line}: link `{target}` → `{}` does not exist",
+                relative(&file),
+                normalise(&resolved)
+            ));
         }
     }
     assert!(count > 0, "no links found");

@@ -20,10 +20,8 @@ use crate::stages::{Ctx, Scene};
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, Inversion, ModeCounts, Quantity};
-use ipmc3d::fd::{
-    integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme, Side, SolverChoice, Spacing,
-    Stretch,
-};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions, Scheme, SolverChoice};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::model::potential::Model;
 use ipmc3d::pnp::{sweep_axis, Pnp1d, StepOptions};
 use ipmc3d::signal::VoltageInput;
@@ -170,13 +168,8 @@ fn fd_trajectories(st: &Setup, model: &Model) -> Result<FdRun> {
         stretch: Stretch::FirstCell(c.fd_first_cell_m),
     };
     let grid = Grid::new(p, c.fd_cells, [sp, Spacing::Uniform, Spacing::Uniform])?;
-    let o = RunOptions {
-        scheme: Scheme::TrBdf2,
-        dt: c.dt,
-        output_times: st.ts.clone(),
-        probes: vec![],
-        solver: SolverChoice::Separable,
-    };
+    let o =
+        RunOptions::new(Scheme::TrBdf2, c.dt, st.ts.clone()).with_solver(SolverChoice::Separable);
     let sol = integrate_cancellable(
         &grid,
         p,

@@ -3,7 +3,8 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use ipmc3d::fd::{Scheme, SolverChoice, Spacing};
+use ipmc3d::fd::{Scheme, SolverChoice};
+use ipmc3d::mesh::Spacing;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::signal::VoltageInput;
 

@@ -16,7 +16,8 @@ use super::series_gap::{max_rel, NodeTable};
 use crate::error::Result;
 use crate::stages::Ctx;
 use ipmc3d::convergence::RateFormula;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::Model;
 

@@ -13,9 +13,8 @@ use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::stages::moments::{fd_moments, model_moments};
 use crate::stages::{Ctx, Scene};
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
-use ipmc3d::fd::{
-    diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Grid, Solution,
-};
+use ipmc3d::fd::{diagnostics, integrate_cancellable, BoundaryFamily, ElectrodeProfile, Solution};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::Model;
 use ipmc3d::signal::VoltageInput;
 

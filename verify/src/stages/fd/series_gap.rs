@@ -35,8 +35,9 @@ use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
 use crate::stages::Ctx;
 use ipmc3d::convergence::RateFormula;
-use ipmc3d::fd::{integrate, BoundaryFamily, Grid, RunOptions};
+use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::Model;
 

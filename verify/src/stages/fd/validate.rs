@@ -11,12 +11,12 @@ use super::validate_studies::{gap_checks, series_gap, side_faces_checks, validat
 use crate::error::{scene_error, Error, Result};
 use crate::stages::ranges::under;
 use crate::stages::{Scene, StageId};
-use ipmc3d::fd::{Grid, RunOptions, SolverChoice};
+use ipmc3d::fd::{RunOptions, SolverChoice};
+use ipmc3d::mesh::Grid;
 use ipmc3d::params::Attenuation;
 use ipmc3d::Error as LibError;
 
 /// Re-exported for the pareto stage's mode budget.
-pub(crate) use super::validate_studies::MAX_EXACT_MODES;
 
 /// Re-keys a grid error of level `i`: a cell count under `fd.grids[i][axis]`,
 /// a grading problem under `fd.spacing.<axis>` (naming the level).
@@ -234,13 +234,7 @@ fn levels(file: &Path, s: &Scene, all_levels: bool) -> Result<Vec<FdLevel>> {
         }
         plan.push(FdLevel {
             cells: fd.grids[i],
-            options: RunOptions {
-                scheme: fd.scheme,
-                dt,
-                output_times: times.clone(),
-                probes: vec![],
-                solver: fd.solver,
-            },
+            options: RunOptions::new(fd.scheme, dt, times.clone()).with_solver(fd.solver),
         });
     }
     Ok(plan)

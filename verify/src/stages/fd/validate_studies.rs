@@ -9,17 +9,13 @@ use std::path::Path;
 use super::config::{FdBoundary, FdElectrode, FdExactConfig, SeriesGapConfig};
 use super::steps::{on_step, MAX_STEPS};
 use crate::error::{scene_error, Result};
-use crate::stages::ranges::under;
+use crate::stages::ranges::{under, MAX_EXACT_MODES};
 use crate::stages::Scene;
-use ipmc3d::fd::Grid;
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::face_limit::FaceData;
 use ipmc3d::model::potential::ModelOptions;
 use ipmc3d::params::Attenuation;
 use ipmc3d::signal::VoltageInput;
-
-/// Most z modes `fd.exact.modes_z` may ask for (memory: one kernel per mode
-/// and Talbot node).
-pub(crate) const MAX_EXACT_MODES: usize = 20_001;
 
 /// Most harmonics per axis of the series-limit study (its cost is the FD,
 /// not the series; beyond 128 the face data of a 3D grid no longer resolve

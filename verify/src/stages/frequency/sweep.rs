@@ -11,7 +11,7 @@ use crate::stages::Scene;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::{Coupling, ElectrodeProfile, ExactSolution, ModeCounts, C64};
 use ipmc3d::fd::frequency::physical_1d_response;
-use ipmc3d::fd::{Axis, Side, Spacing, Stretch};
+use ipmc3d::mesh::{Axis, Side, Spacing, Stretch};
 
 /// Cosine modes along z for the non-uniform profiles (E_0k of the linear
 /// profile decays as 1/k²; the sheet line's charge uses its exact E_00).

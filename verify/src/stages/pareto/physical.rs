@@ -10,9 +10,8 @@ use crate::error::Result;
 use crate::plot::ParetoPoint;
 use ipmc3d::exact::{ElectrodeProfile as ExactElectrodes, ExactSolution, ModeCounts};
 use ipmc3d::fd::manufactured::Mms;
-use ipmc3d::fd::{
-    integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side, Spacing, Stretch,
-};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::signal::VoltageInput;
 
 pub(super) const PHYSICAL: &str = "FD physical vs exact (3D, a_L = 0.5)";
@@ -75,13 +74,7 @@ pub(super) fn physical_and_exact(cfg: &ParetoConfig, pts: &mut Vec<ParetoPoint>)
     let ref_finest = reference.fields_on_grid(&gf, &v, 30.0, 24)?.phi;
     for &n in &cfg.physical_cells {
         let g = grid(n)?;
-        let o = RunOptions {
-            scheme: Scheme::TrBdf2,
-            dt: 1.0,
-            output_times: vec![30.0],
-            probes: vec![],
-            solver: Default::default(),
-        };
+        let o = RunOptions::new(Scheme::TrBdf2, 1.0, vec![30.0]);
         let family = BoundaryFamily::Physical {
             input: v,
             electrodes: ElectrodeProfile::Linear { a_l: 0.5 },

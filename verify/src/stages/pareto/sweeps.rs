@@ -10,8 +10,9 @@ use crate::stages::Scene;
 use ipmc3d::beam::reference::circular_arc_tip;
 use ipmc3d::beam::{solve_arc_length, Beam, MomentCoordinate, Tolerance, Uniform};
 use ipmc3d::fd::manufactured::{max_error, Mms};
-use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::coefficients::Coefficients;
 use ipmc3d::model::psi::Psi;
 use ipmc3d::model::series::{SeriesQuantity, U2Series};
@@ -108,13 +109,7 @@ pub(super) fn fd_points(cfg: &ParetoConfig) -> Result<Vec<ParetoPoint>> {
     for scheme in [Scheme::TrBdf2, Scheme::Bdf2] {
         for &c in &cfg.fd_cells {
             let grid = Grid::uniform(&pu, [c, c, c])?;
-            let o = RunOptions {
-                scheme,
-                dt: 0.4 / c as f64 * t_end,
-                output_times: vec![t_end],
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(scheme, 0.4 / c as f64 * t_end, vec![t_end]);
             let (sol, secs) = best_of(1, || {
                 integrate_cancellable(
                     &grid,

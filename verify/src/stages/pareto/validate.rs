@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use crate::error::{scene_error, Result};
-use crate::stages::fd::validate::MAX_EXACT_MODES;
 use crate::stages::ranges::tolerance_list;
+use crate::stages::ranges::MAX_EXACT_MODES;
 use crate::stages::{Scene, StageId};
 use ipmc3d::params::MAX_HARMONICS;
 

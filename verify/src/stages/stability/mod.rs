@@ -15,8 +15,9 @@ use crate::error::{scene_error, Result};
 use crate::plot::{stability, StabilityCurve, StabilitySpec};
 use config::StabilityConfig;
 use ipmc3d::fd::manufactured::{Mms, SineMode};
-use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, Grid, RunOptions, Scheme};
+use ipmc3d::fd::{integrate_cancellable, BoundaryFamily, RunOptions, Scheme};
 use ipmc3d::field::{Field, Point};
+use ipmc3d::mesh::Grid;
 
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &["stability_*"];
@@ -119,13 +120,7 @@ fn compute(cfg: &StabilityConfig) -> Result<Vec<Curve>> {
             } else {
                 1
             };
-            let o = RunOptions {
-                scheme,
-                dt: kdt,
-                output_times: vec![kdt * steps as f64],
-                probes: vec![],
-                solver: Default::default(),
-            };
+            let o = RunOptions::new(scheme, kdt, vec![kdt * steps as f64]);
             let sol = integrate_cancellable(
                 &grid,
                 &p,

@@ -7,8 +7,9 @@ use crate::stages::{Ctx, Scene};
 use ipmc3d::exact::{ElectrodeProfile as ExactProfile, ExactSolution, ModeCounts};
 use ipmc3d::fd::diagnostics::electrode_charge_density;
 use ipmc3d::fd::frequency::{slowest_pole_1d, ChargingPole};
-use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme, Side};
+use ipmc3d::fd::{integrate, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
 use ipmc3d::fit::decay_time_backward_euler;
+use ipmc3d::mesh::{Grid, Side};
 use ipmc3d::signal::VoltageInput;
 
 /// Step of the relaxation run [s].
@@ -48,13 +49,11 @@ pub(super) fn measure(s: &Scene, grid: &Grid) -> Result<ChargingTime> {
             electrodes: ElectrodeProfile::Uniform,
             electrode_field: None,
         },
-        &RunOptions {
-            scheme: Scheme::BackwardEuler,
-            dt: DT,
-            output_times: (a..=b).map(|n| n as f64 * DT).collect(),
-            probes: vec![],
-            solver: Default::default(),
-        },
+        &RunOptions::new(
+            Scheme::BackwardEuler,
+            DT,
+            (a..=b).map(|n| n as f64 * DT).collect(),
+        ),
     )?;
     let q = sol
         .phi

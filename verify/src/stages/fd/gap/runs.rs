@@ -10,10 +10,11 @@ use crate::error::Result;
 use crate::stages::{Ctx, Scene};
 use ipmc3d::beam::Beam;
 use ipmc3d::fd::{
-    integrate, steady_state_traces, BoundaryFamily, ElectrodeProfile, Grid, RunOptions, Scheme,
+    integrate, steady_state_traces, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme,
 };
 use ipmc3d::field::{Field, Point};
 use ipmc3d::fit::{fit_sinusoid, Sinusoid};
+use ipmc3d::mesh::Grid;
 use ipmc3d::model::potential::Model;
 use ipmc3d::signal::VoltageInput;
 
@@ -248,13 +249,8 @@ fn side_faces_steady(setup: &Setup) -> Result<Steady> {
         // round-off. (A much larger dt conditions the stage badly: dt = 1e3 s
         // left ~1e-7 of non-odd noise in ψ, which the x-term of σ, ~aL ≈ 1e6
         // times the z-term, turned into a 10 % tip error.)
-        &RunOptions {
-            scheme: Scheme::BackwardEuler,
-            dt: 0.5,
-            output_times: vec![20.0],
-            probes: vec![],
-            solver: setup.level.options.solver,
-        },
+        &RunOptions::new(Scheme::BackwardEuler, 0.5, vec![20.0])
+            .with_solver(setup.level.options.solver),
     )?;
     Ok((sol.phi.swap_remove(0), sol.psi.swap_remove(0)))
 }

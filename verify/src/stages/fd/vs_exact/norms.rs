@@ -1,7 +1,8 @@
 //! What both sequences of the exact comparison share: the error norms off
 //! the electrode planes and the boundary family both engines solve.
 
-use ipmc3d::fd::{BoundaryFamily, ElectrodeProfile, Grid};
+use ipmc3d::fd::{BoundaryFamily, ElectrodeProfile};
+use ipmc3d::mesh::Grid;
 use ipmc3d::signal::VoltageInput;
 use ndarray::Array3;
 

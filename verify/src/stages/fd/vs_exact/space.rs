@@ -12,7 +12,8 @@ use crate::plot::{lines, LineSeries, LinesSpec, ReferenceSlope, Scale};
 use crate::stages::{Ctx, Scene};
 use ipmc3d::convergence::RateFormula;
 use ipmc3d::exact::ExactSolution;
-use ipmc3d::fd::{integrate, ElectrodeProfile, Grid};
+use ipmc3d::fd::{integrate, ElectrodeProfile};
+use ipmc3d::mesh::Grid;
 use ndarray::Array3;
 
 /// One level of the spatial sequence.

@@ -11,7 +11,8 @@ use crate::error::Result;
 use crate::stages::Ctx;
 use ipmc3d::convergence::RateFormula;
 use ipmc3d::exact::ExactSolution;
-use ipmc3d::fd::{integrate, ElectrodeProfile, Grid, RunOptions};
+use ipmc3d::fd::{integrate, ElectrodeProfile, RunOptions};
+use ipmc3d::mesh::Grid;
 use ndarray::Array3;
 
 /// One step of the temporal sequence.
@@ -52,13 +53,7 @@ pub(super) fn time_order(
         .max(f64::MIN_POSITIVE);
     let mut rows = Vec::new();
     for &dt in &tm.dts {
-        let o = RunOptions {
-            scheme: fd.scheme,
-            dt,
-            output_times: tm.times.clone(),
-            probes: vec![],
-            solver: fd.solver,
-        };
+        let o = RunOptions::new(fd.scheme, dt, tm.times.clone()).with_solver(fd.solver);
         let t1 = std::time::Instant::now();
         let sol = integrate(&grid, p, family(tm.input, fd_el), &o)?;
         let seconds_fd = t1.elapsed().as_secs_f64();

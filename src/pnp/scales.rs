@@ -8,7 +8,7 @@
 //! the problem reads ∂τc = ∂ξ(∂ξc + c∂ξϕ), −∂ξ²ϕ = c − 1 on ξ ∈ \[−a·h, a·h\].
 
 use crate::error::{Error, Result};
-use crate::fd::Axis;
+use crate::mesh::Axis;
 use crate::params::Params;
 
 /// Physical scales of the cation-only PNP problem (Table 1 by default).
@@ -37,7 +37,7 @@ pub struct Scales {
 }
 
 impl Scales {
-    /// The scales of `p`. Refused unless ΔV = 0 (the cation-only problem of issue 12).
+    /// The scales of `p`. Refused unless ΔV = 0 (the cation-only problem: cations mobile, anions fixed).
     pub fn new(p: &Params) -> Result<Scales> {
         p.validate()?;
         if p.delta_v != 0.0 {
