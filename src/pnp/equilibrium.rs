@@ -1,6 +1,6 @@
 //! The equilibrium (J = 0) solution by a separate, semi-analytic method.
 //!
-//! J = 0 ⇒ c = e^{μ−ϕ} (Boltzmann); then ϕ″ = e^{μ−ϕ} − 1 has the first
+//! J = 0 ⇒ c = e^{μ−ϕ} (Boltzmann); then −ϕ″ = c − 1 gives ϕ″ = 1 − e^{μ−ϕ}, which has the first
 //! integral ½ϕ′² = G(ϕ − μ), G(u) = u + e^{−u} − 1, for a layer next to a
 //! bulk where ϕ → μ, ϕ′ → 0. This is exact to O(e^{−a h}) — zero in f64 for
 //! Table 1 (a h ≈ 5.2e3) — and refused unless a h ≥ √(2|v|) + 60.

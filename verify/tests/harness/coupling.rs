@@ -1,4 +1,4 @@
-//! The scene option `coupling` (issue 13): absent = the paper's Eq (39)
+//! The scene option `coupling`: absent = the paper's Eq (39)
 //! coupling (today's numbers); `charge_eigenstress` drives the beam's
 //! trajectory with M = α0∬xρ dA, linear in α0. (Its refusals are bad scenes:
 //! `coupling_*.json` in `verify/tests/bad_scenes/`.)

@@ -1,4 +1,4 @@
-//! The `frequency` stage (issue 11) on the default scene
+//! The `frequency` stage on the default scene
 //! `verify/scenes/frequency-response.json`: rows for every source at the six
 //! decades, FD against exact within the scene's limit, the exact low-frequency
 //! limit R0 + 1/(iωC), the model's −90° phase, and the report's exact keys.

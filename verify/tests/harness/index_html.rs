@@ -1,4 +1,4 @@
-//! `results/index.html` (issue 17): written by every run, references every
+//! `results/index.html`: written by every run, references every
 //! PNG of the run and only files that exist, well-formed, text escaped.
 
 use std::collections::BTreeSet;

@@ -1,4 +1,4 @@
-//! `verify --list` (issue 17): each scene's stages, estimated cost and the
+//! `verify --list`: each scene's stages, estimated cost and the
 //! files it writes; the predicted files are the ones the committed run wrote.
 
 use ipmc3d_verify::scene::load_scene;

@@ -1,4 +1,4 @@
-//! Bad scene input is refused up front (issue 7): every file in
+//! Bad scene input is refused up front: every file in
 //! `tests/bad_scenes/` makes `verify --scene FILE` exit with status 2, print
 //! a message naming the file, the JSON path of the key and the allowed range
 //! or type, and write nothing.

@@ -1,4 +1,4 @@
-//! Non-finite values (issue 7): for valid parameters anywhere in their
+//! Non-finite values: for valid parameters anywhere in their
 //! ranges — including the paper's stiff Table 1 values (a·h ≈ 5.2e3),
 //! α̂3² < 0 (a_L > 4W/L), small K̂ (α̂1² < 0), μ → 1⁺, and lengths from
 //! 0.1 µm to 1 m — the model's fields (`Model::eval`, `moment_separable`)

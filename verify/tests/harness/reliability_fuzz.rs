@@ -1,4 +1,4 @@
-//! Fuzzing the scene parser (issue 7): arbitrary bytes, and structurally
+//! Fuzzing the scene parser: arbitrary bytes, and structurally
 //! valid scenes with random mutations (a node replaced by a value of another
 //! type or an extreme number, a key deleted, an unknown key added), written to
 //! a temp file and fed to `ipmc3d_verify::scene::load_scene`. No input may panic;

@@ -1,4 +1,4 @@
-//! The resource guard (issue 7): `scene::validate::memory_estimate` covers
+//! The resource guard: `scene::resources::memory_estimate` covers
 //! every stage that allocates, grows with each of its knobs, and admits the
 //! default scenes; a scene over `MEMORY_BUDGET` is refused before anything is
 //! allocated (the refusals themselves are in `tests/bad_scenes/memory_*`).
@@ -52,10 +52,7 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // 16 scene files (linearisation, frequency-response and frequency-sheet
-    // added by issues 11 and 12; gap-decomposition, series-limit and
-    // fd-vs-exact by issues 10 and 11; corrected-vs-fd and coupling-tips by
-    // issue 13), each full and quick.
+    // The 16 default scene files, each full and quick.
     assert_eq!(n, 32);
 }
 

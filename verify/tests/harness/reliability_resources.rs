@@ -1,4 +1,4 @@
-//! Issue 15: estimates bound the measured cost, budgets refuse at load, and
+//! Estimates bound the measured cost, budgets refuse at load, and
 //! SIGINT stops at a safe point keeping what finished.
 //!
 //! Each size runs in its own `verify --scene` child, so the peak RSS in

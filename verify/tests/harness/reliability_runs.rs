@@ -1,4 +1,4 @@
-//! Whole runs of the `verify` binary (issue 7): a failing stage is reported,
+//! Whole runs of the `verify` binary: a failing stage is reported,
 //! not hidden; the numbers do not depend on the thread count; an interrupted
 //! run loses nothing that was finished and leaves no partial result.
 

@@ -1,4 +1,4 @@
-//! The scene JSON Schema (issue 17): the committed
+//! The scene JSON Schema: the committed
 //! `verify/scenes/scene.schema.json` is what the types generate, every shipped
 //! scene names it and validates against it, and a scene with an unknown key
 //! does not.

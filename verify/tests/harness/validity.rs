@@ -1,4 +1,4 @@
-//! The `validity` block and the `linear_validity` check (issue 10): a
+//! The `validity` block and the `linear_validity` check: a
 //! negative linear concentration fails unless the scene declares it; a
 //! declaration that does not come true fails too.
 
