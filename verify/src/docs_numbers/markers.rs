@@ -20,7 +20,9 @@ pub struct Marker {
     pub(super) range: (usize, usize),
 }
 
-/// A problem found by [`check`] or [`unmarked`], or a marker [`refresh`] could not render.
+/// A problem found by [`check`](super::check) or
+/// [`unmarked`](super::unmarked), or a marker [`refresh`](super::refresh)
+/// could not render.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
     /// 1-based line number.

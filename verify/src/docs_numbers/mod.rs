@@ -57,7 +57,7 @@ use std::path::{Path, PathBuf};
 pub use markers::{markers, Marker, Problem, CLOSE, OPEN};
 pub use scan::unmarked;
 use sources::{file_name, sorted_entries};
-pub use sources::{format_number, render, Sources};
+pub use sources::{format_number, render, varies_per_run, Sources};
 
 /// `text` with every marker's content rendered from `sources`, or the
 /// markers that could not be rendered.

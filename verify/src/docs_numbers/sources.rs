@@ -182,8 +182,9 @@ fn resolve(keys: &BTreeMap<&str, &str>, sources: &Sources) -> Result<(f64, bool)
     Ok((x, false))
 }
 
-/// Fields measured on the machine (wall-clock, memory): refused as sources.
-fn varies_per_run(segment: &str) -> bool {
+/// Fields measured on the machine (wall-clock, memory): refused as marker
+/// sources here, skipped by the regression test's comparison.
+pub fn varies_per_run(segment: &str) -> bool {
     segment.contains("seconds")
         || segment == "resources"
         || segment == "time_s"

@@ -153,16 +153,7 @@ pub fn ledger_table() -> String {
 
 /// The pinned verdicts counted.
 pub fn counts_table() -> String {
-    let mut n = VerdictCounts::default();
-    for d in declarations() {
-        *match d.pin.verdict {
-            Verdict::Holds => &mut n.holds,
-            Verdict::HoldsIf => &mut n.holds_if,
-            Verdict::Fails => &mut n.fails,
-            Verdict::Undefined => &mut n.undefined,
-            Verdict::OutOfScope => &mut n.out_of_scope,
-        } += 1;
-    }
+    let n = VerdictCounts::of_verdicts(declarations().iter().map(|d| d.pin.verdict));
     format!(
         "| holds | holds_if | fails | undefined | out_of_scope | total |\n\
          |---|---|---|---|---|---|\n\

@@ -98,9 +98,14 @@ pub struct VerdictCounts {
 impl VerdictCounts {
     /// Counts `claims` by verdict.
     pub fn of(claims: &[Claim]) -> VerdictCounts {
+        VerdictCounts::of_verdicts(claims.iter().map(|c| c.verdict))
+    }
+
+    /// Counts `verdicts`.
+    pub fn of_verdicts(verdicts: impl IntoIterator<Item = Verdict>) -> VerdictCounts {
         let mut n = VerdictCounts::default();
-        for c in claims {
-            *match c.verdict {
+        for v in verdicts {
+            *match v {
                 Verdict::Holds => &mut n.holds,
                 Verdict::HoldsIf => &mut n.holds_if,
                 Verdict::Fails => &mut n.fails,

@@ -18,13 +18,10 @@ use serde_json::Value;
 
 const REL: f64 = 1e-9;
 
+/// Wall-clock and resource fields: measurements of the machine (the rule
+/// the docs' number markers use too).
 fn skipped(key: &str) -> bool {
-    key.contains("seconds")
-        || key == "resources"
-        || key == "time_s"
-        || key == "wall_s"
-        || key.ends_with("_s_best")
-        || key == "runtime"
+    ipmc3d_verify::docs_numbers::varies_per_run(key)
 }
 
 fn compare(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {

@@ -16,8 +16,6 @@ use ipmc3d::mesh::Grid;
 use ipmc3d::params::Attenuation;
 use ipmc3d::Error as LibError;
 
-/// Re-exported for the pareto stage's mode budget.
-
 /// Re-keys a grid error of level `i`: a cell count under `fd.grids[i][axis]`,
 /// a grading problem under `fd.spacing.<axis>` (naming the level).
 fn grid_error(file: &Path, i: usize, cells: [usize; 3], e: LibError) -> Error {
