@@ -7,6 +7,7 @@
 //! ionic one is not). A [`VoltageInput::Step`] with t0 > 0 is integrated as
 //! two constant-voltage segments with the same re-projection of ϕ at t0.
 
+use super::double_layer::DoubleLayer;
 use super::newton::NewtonOptions;
 use super::operator::{charge_lower, charge_upper};
 use super::scales::{Mesh, Scales};
@@ -136,6 +137,7 @@ pub struct Pnp1d {
     scales: Scales,
     mesh: Mesh,
     x: Vec<f64>,
+    double_layer: DoubleLayer,
 }
 
 struct InputForcing {
@@ -162,7 +164,34 @@ impl Pnp1d {
             scales,
             mesh,
             x: axis.nodes().to_vec(),
+            double_layer: DoubleLayer::default(),
         })
+    }
+
+    /// The same problem with the double-layer options `dl` (validated). The
+    /// direct steady solvers ([`Pnp1d::steady`], [`Pnp1d::steady_linear`])
+    /// honour Stern and steric; the time-dependent runs refuse any option.
+    pub fn with_double_layer(mut self, dl: DoubleLayer) -> Result<Pnp1d> {
+        dl.validate()?;
+        self.double_layer = dl;
+        Ok(self)
+    }
+
+    /// The double-layer options (all off by default).
+    pub fn double_layer(&self) -> &DoubleLayer {
+        &self.double_layer
+    }
+
+    fn require_dilute(&self, solver: &str) -> Result<()> {
+        if self.double_layer == DoubleLayer::default() {
+            Ok(())
+        } else {
+            Err(Error::Unsupported {
+                what: format!("{solver} with double-layer options"),
+                value: self.double_layer.delta() + self.double_layer.nu(),
+                allowed: "none (use Pnp1d::steady)".into(),
+            })
+        }
     }
 
     /// The physical scales.
@@ -213,6 +242,7 @@ impl Pnp1d {
     pub fn run(&self, input: &VoltageInput, times: &[f64], o: &StepOptions) -> Result<Run> {
         input.validate()?;
         o.validate()?;
+        self.require_dilute("pnp run")?;
         if !times.windows(2).all(|w| w[1] >= w[0])
             || times.iter().any(|t| !(t.is_finite() && *t >= 0.0))
         {
@@ -290,6 +320,7 @@ impl Pnp1d {
         o: &StepOptions,
     ) -> Result<(Field, StepStats)> {
         o.validate()?;
+        self.require_dilute("pnp run_to_steady")?;
         if !(tol.is_finite() && tol > 0.0) {
             return Err(Error::invalid("pnp.steady_tol", tol, "finite and > 0"));
         }

@@ -132,9 +132,11 @@
 
 pub(crate) mod bernoulli;
 pub mod coupling;
+pub mod double_layer;
 pub mod driver;
 pub(crate) mod driver3d;
 pub mod equilibrium;
+pub mod equilibrium_layer;
 pub(crate) mod grid3d;
 pub mod linear;
 pub mod newton;
@@ -148,9 +150,11 @@ pub mod sweep;
 
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
+pub use double_layer::{bikerman_c, g_first_integral_steric, DoubleLayer, Faradaic, Steric, Stern};
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
 pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
+pub use equilibrium_layer::{equilibrium_double_layer, LayerEquilibrium};
 pub use linear::{
     linear_c_plus_extremes, linear_charge, linear_dipole, linear_layer_thickness, linear_phi,
 };

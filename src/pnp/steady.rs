@@ -13,7 +13,14 @@
 //! Newton on the bordered system (tridiagonal block + one row and column),
 //! solved by two Thomas sweeps; each update is scaled so that no component
 //! moves by more than one thermal voltage (the exponential nonlinearity).
+//!
+//! With the options of [`super::DoubleLayer`]: a steric limit replaces
+//! e^{μ−ϕᵢ} by the Bikerman cᵢ = c_ν(ϕᵢ − μ), the exact zero-flux state of the
+//! modified Scharfetter–Gummel flux (dcᵢ/dμ = cᵢ(1 − νcᵢ) replaces cᵢ in the
+//! Jacobian); a Stern layer replaces the electrode rows by the Robin rows
+//! ϕₙ + δ q̃₊ = v/2, ϕ₀ + δ q̃₋ = −v/2, q̃± the half-cell Poisson balances.
 
+use super::double_layer::bikerman_c;
 use super::driver::{Field, Pnp1d};
 use crate::error::{Error, Result};
 use crate::linalg::thomas;
@@ -39,7 +46,12 @@ impl Pnp1d {
             Some(g) if g.voltage != 0.0 && g.phi.len() == n + 1 => {
                 let r = volts / g.voltage;
                 let j = n / 2;
-                let mu = (g.c[j].ln() + g.phi[j]) * r;
+                // μ = ϕⱼ − u(cⱼ), u = ln c⁻¹ dilute, ln((1/c − ν)/(1 − ν)) steric.
+                let u = match self.double_layer().steric {
+                    None => -g.c[j].ln(),
+                    Some(st) => ((1.0 / g.c[j] - st.nu) / (1.0 - st.nu)).ln(),
+                };
+                let mu = (g.phi[j] - u) * r;
                 (g.phi.iter().map(|p| p * r).collect::<Vec<f64>>(), mu)
             }
             _ => {
@@ -49,33 +61,58 @@ impl Pnp1d {
                 (p, 0.0)
             }
         };
+        let dl = *self.double_layer();
+        dl.require_solvable("pnp steady")?;
+        let (delta, nu) = (dl.delta(), dl.nu());
+        // c(ϕ, μ) and dc/dμ; the dilute branch is the historical expression.
+        let conc = |p: f64, mu: f64| match dl.steric {
+            None => (mu - p).exp(),
+            Some(_) => bikerman_c(p - mu, nu),
+        };
+        let dcdmu = |c: f64| match dl.steric {
+            None => c,
+            Some(_) => c * (1.0 - nu * c),
+        };
         let total: f64 = m.vol.iter().sum();
         let (mut sub, mut diag, mut sup) = (vec![0.0; n + 1], vec![1.0; n + 1], vec![0.0; n + 1]);
         let mut last = f64::INFINITY;
         for _ in 0..MAX_ITER {
-            let c: Vec<f64> = phi.iter().map(|p| (mu - p).exp()).collect();
+            let c: Vec<f64> = phi.iter().map(|&p| conc(p, mu)).collect();
+            let w: Vec<f64> = c.iter().map(|&c| dcdmu(c)).collect();
             let mut g = vec![0.0; n + 1];
             let mut bcol = vec![0.0; n + 1];
             g[0] = phi[0] + 0.5 * v;
             g[n] = phi[n] - 0.5 * v;
+            if dl.stern.is_some() {
+                // Robin rows: ϕ₀ + δ q̃₋ + v/2 = 0, ϕₙ + δ q̃₊ − v/2 = 0.
+                let (i0, i1) = (1.0 / m.dx[0], 1.0 / m.dx[n - 1]);
+                g[0] += delta * (-(phi[1] - phi[0]) * i0 - m.vol[0] * (c[0] - 1.0));
+                g[n] += delta * ((phi[n] - phi[n - 1]) * i1 - m.vol[n] * (c[n] - 1.0));
+                diag[0] = 1.0 + delta * (i0 + m.vol[0] * w[0]);
+                sup[0] = -delta * i0;
+                bcol[0] = -delta * m.vol[0] * w[0];
+                diag[n] = 1.0 + delta * (i1 + m.vol[n] * w[n]);
+                sub[n] = -delta * i1;
+                bcol[n] = -delta * m.vol[n] * w[n];
+            }
             for i in 1..n {
                 g[i] = -(phi[i + 1] - phi[i]) / m.dx[i] + (phi[i] - phi[i - 1]) / m.dx[i - 1]
                     - m.vol[i] * (c[i] - 1.0);
                 sub[i] = -1.0 / m.dx[i - 1];
                 sup[i] = -1.0 / m.dx[i];
-                diag[i] = 1.0 / m.dx[i] + 1.0 / m.dx[i - 1] + m.vol[i] * c[i];
-                bcol[i] = -m.vol[i] * c[i];
+                diag[i] = 1.0 / m.dx[i] + 1.0 / m.dx[i - 1] + m.vol[i] * w[i];
+                bcol[i] = -m.vol[i] * w[i];
             }
             let nres = (m.integral(&c) - total) / total;
             let mut y: Vec<f64> = g.iter().map(|x| -x).collect();
             thomas(&sub, &diag, &sup, &mut y);
             let mut z = bcol;
             thomas(&sub, &diag, &sup, &mut z);
-            // Constraint row: ∂/∂ϕᵢ = −Vᵢcᵢ/ΣV, ∂/∂μ = ΣVc/ΣV.
-            let e_dot = |w: &[f64]| -> f64 {
-                (0..=n).map(|i| -m.vol[i] * c[i] * w[i]).sum::<f64>() / total
+            // Constraint row: ∂/∂ϕᵢ = −Vᵢwᵢ/ΣV, ∂/∂μ = ΣVw/ΣV (w = dc/dμ).
+            let e_dot = |y: &[f64]| -> f64 {
+                (0..=n).map(|i| -m.vol[i] * w[i] * y[i]).sum::<f64>() / total
             };
-            let dd = m.integral(&c) / total;
+            let dd = m.integral(&w) / total;
             let dmu = (-nres - e_dot(&y)) / (dd - e_dot(&z));
             let dphi: Vec<f64> = y.iter().zip(&z).map(|(y, z)| y - z * dmu).collect();
             let big = dphi.iter().fold(dmu.abs(), |a, d| a.max(d.abs()));
@@ -93,7 +130,7 @@ impl Pnp1d {
             mu += lam * dmu;
             last = big;
             if lam == 1.0 && big <= 1e-11 * (1.0 + 0.5 * v.abs()) {
-                let c = phi.iter().map(|p| (mu - p).exp()).collect();
+                let c = phi.iter().map(|&p| conc(p, mu)).collect();
                 return Ok(Field {
                     t: f64::INFINITY,
                     voltage: volts,
@@ -115,6 +152,10 @@ impl Pnp1d {
     /// The discrete linear (Eq 12) steady state on the same mesh: c − 1 = −ϕ,
     /// −Lϕ + Vϕ = 0, ϕ(±a h) = ±v/2 — the grid-matched counterpart of
     /// [`super::linear::linear_charge`] (c may be negative; it is reported).
+    /// With a Stern layer the electrode rows are the same Robin rows as in
+    /// [`Pnp1d::steady`] (the linear counterpart with the same Stern layer,
+    /// charge → q_lin/(1 + δ)); a steric limit is not linearised (the
+    /// counterpart stays the dilute Eq 12 state).
     pub fn steady_linear(&self, volts: f64) -> Field {
         let v = volts / self.scales().thermal_voltage;
         let m = self.mesh();
@@ -127,6 +168,14 @@ impl Pnp1d {
             sub[i] = -1.0 / m.dx[i - 1];
             sup[i] = -1.0 / m.dx[i];
             diag[i] = 1.0 / m.dx[i] + 1.0 / m.dx[i - 1] + m.vol[i];
+        }
+        if let Some(st) = self.double_layer().stern {
+            // ϕ₀ + δ q̃₋ = −v/2 and ϕₙ + δ q̃₊ = v/2 with c − 1 = −ϕ.
+            let (d, i0, i1) = (st.delta, 1.0 / m.dx[0], 1.0 / m.dx[n - 1]);
+            diag[0] = 1.0 + d * (i0 + m.vol[0]);
+            sup[0] = -d * i0;
+            diag[n] = 1.0 + d * (i1 + m.vol[n]);
+            sub[n] = -d * i1;
         }
         thomas(&sub, &diag, &sup, &mut r);
         let c = r.iter().map(|p| 1.0 - p).collect();
