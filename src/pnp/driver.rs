@@ -168,9 +168,9 @@ impl Pnp1d {
         })
     }
 
-    /// The same problem with the double-layer options `dl` (validated). The
-    /// direct steady solvers ([`Pnp1d::steady`], [`Pnp1d::steady_linear`])
-    /// honour Stern and steric; the time-dependent runs refuse any option.
+    /// The same problem with the double-layer options `dl` (validated): Stern
+    /// and steric in every solver (steady, linear counterpart, time runs);
+    /// the Faradaic leak is refused by the solvers (not implemented).
     pub fn with_double_layer(mut self, dl: DoubleLayer) -> Result<Pnp1d> {
         dl.validate()?;
         self.double_layer = dl;
@@ -180,18 +180,6 @@ impl Pnp1d {
     /// The double-layer options (all off by default).
     pub fn double_layer(&self) -> &DoubleLayer {
         &self.double_layer
-    }
-
-    fn require_dilute(&self, solver: &str) -> Result<()> {
-        if self.double_layer == DoubleLayer::default() {
-            Ok(())
-        } else {
-            Err(Error::Unsupported {
-                what: format!("{solver} with double-layer options"),
-                value: self.double_layer.delta() + self.double_layer.nu(),
-                allowed: "none (use Pnp1d::steady)".into(),
-            })
-        }
     }
 
     /// The physical scales.
@@ -242,7 +230,7 @@ impl Pnp1d {
     pub fn run(&self, input: &VoltageInput, times: &[f64], o: &StepOptions) -> Result<Run> {
         input.validate()?;
         o.validate()?;
-        self.require_dilute("pnp run")?;
+        self.double_layer.require_solvable("pnp run")?;
         if !times.windows(2).all(|w| w[1] >= w[0])
             || times.iter().any(|t| !(t.is_finite() && *t >= 0.0))
         {
@@ -270,6 +258,7 @@ impl Pnp1d {
         let mut stats = StepStats::default();
         let mut kprop = o.tau(k).fixed_step.unwrap_or(o.first_step * k);
         let mut st = Integrator::new(&self.mesh, &forcing, o.tau(k))
+            .with_layer(self.double_layer)
             .consistent(0.0, vec![1.0; self.mesh.len()]);
         let (mut samples, mut fields) = (Vec::new(), Vec::new());
         let mut seg = 0;
@@ -278,7 +267,8 @@ impl Pnp1d {
             loop {
                 let next_break = segments.get(seg + 1).map(|s| s.0).filter(|&b| b <= tau_out);
                 let target = next_break.unwrap_or(tau_out);
-                let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k));
+                let mut it =
+                    Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer);
                 it.k = kprop;
                 it.stats = stats;
                 it.advance(&mut st, target)?;
@@ -287,7 +277,8 @@ impl Pnp1d {
                 if next_break.is_some() {
                     seg += 1;
                     forcing.hold = segments[seg].1;
-                    let it = Integrator::new(&self.mesh, &forcing, o.tau(k));
+                    let it = Integrator::new(&self.mesh, &forcing, o.tau(k))
+                        .with_layer(self.double_layer);
                     st = it.consistent(target, std::mem::take(&mut st.c));
                     kprop = o.tau(k).fixed_step.unwrap_or(o.first_step * k);
                 } else {
@@ -320,7 +311,7 @@ impl Pnp1d {
         o: &StepOptions,
     ) -> Result<(Field, StepStats)> {
         o.validate()?;
-        self.require_dilute("pnp run_to_steady")?;
+        self.double_layer.require_solvable("pnp run_to_steady")?;
         if !(tol.is_finite() && tol > 0.0) {
             return Err(Error::invalid("pnp.steady_tol", tol, "finite and > 0"));
         }
@@ -331,7 +322,7 @@ impl Pnp1d {
             vt: self.scales.thermal_voltage,
             hold: None,
         };
-        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k));
+        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer);
         let mut st = it.consistent(0.0, vec![1.0; self.mesh.len()]);
         let t_rc = self.scales.half_width();
         loop {

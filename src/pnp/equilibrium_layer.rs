@@ -1,6 +1,6 @@
 //! The equilibrium with a Stern layer and/or a Bikerman steric limit
 //! ([`super::DoubleLayer`]) by a separate, semi-analytic method (no mesh):
-//! the generalisation of [`super::equilibrium`].
+//! the generalisation of [`super::equilibrium()`].
 //!
 //! At J = 0, c = c_ν(ϕ − μ) and the first integral ½ϕ′² = G_ν(u) holds in
 //! each semi-infinite layer (derivations in [`super::double_layer`]). At each

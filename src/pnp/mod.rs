@@ -39,6 +39,16 @@
 //! tenth of its value per iteration, and a step with any cᵢ ≤ 0 is rejected
 //! and retried smaller. The tests check min C⁺ > 0 at 3 V on Table 1.
 //!
+//! # Double layer
+//!
+//! [`DoubleLayer`] adds, each off by default, a Stern layer (Robin electrode
+//! rows ϕ ± δ∂ξϕ = ±v/2), a Bikerman steric limit (the modified
+//! Scharfetter–Gummel flux whose zero-flux state is the Bikerman profile) and
+//! a declared, not yet solved, Faradaic leak — derivations in
+//! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
+//! 1D only ([`Pnp1d::with_double_layer`]); with every option off the
+//! operator, steady solver and stepper run their historical expressions.
+//!
 //! # Time stepping
 //!
 //! Adaptive TR-BDF2 ([`stepper`]); the response spans 1/K ≈ 28 µs to the

@@ -2,7 +2,7 @@
 //! exact block-tridiagonal Jacobian (block Thomas, [`crate::linalg::solve_block2`]).
 //!
 //! Admissible step: no cᵢ may fall below a tenth of its value (positivity of
-//! every iterate). Convergence is declared only after a
+//! every iterate), nor, with a steric limit ν, the free fraction 1 − νcᵢ. Convergence is declared only after a
 //! full (undamped) step whose update is below `tol` in the weighted max norm
 //! |δcᵢ|/(atol + rtol|cᵢ|), |δϕᵢ|/(atol_phi + rtol|ϕᵢ|): the last iterate then
 //! satisfies the linearised mass balance Σ Vᵢ δcᵢ = −Σ Rᶜᵢ/m exactly, so the
@@ -128,6 +128,15 @@ impl NewtonSystem for Stage1d<'_, '_> {
         for i in 0..c.len() {
             if dx[i][0] < 0.0 && c[i] + dx[i][0] < 0.1 * c[i] {
                 lambda = lambda.min(0.9 * c[i] / -dx[i][0]);
+            }
+        }
+        if let Some(st) = self.stage.layer.steric {
+            // The free fraction s = 1 − νc may not fall below a tenth either.
+            for i in 0..c.len() {
+                let free = 1.0 - st.nu * c[i];
+                if dx[i][0] > 0.0 && st.nu * dx[i][0] > 0.9 * free {
+                    lambda = lambda.min(0.9 * free / (st.nu * dx[i][0]));
+                }
             }
         }
         lambda

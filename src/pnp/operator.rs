@@ -10,8 +10,19 @@
 //!
 //! F is exact for a constant flux through a cell with linear ϕ; F = 0 ⇔
 //! c_{i+1}/cᵢ = e^{−δᵢ}, so the discrete equilibrium is exactly Boltzmann.
+//!
+//! With the options of [`super::DoubleLayer`] (derived in
+//! [`super::double_layer`]): a steric limit ν uses the effective potential
+//! ψ = ϕ − ln(1 − νc) in δᵢ = ψ_{i+1} − ψᵢ (zero flux ⇔ Bikerman), and a
+//! Stern layer δ turns the electrode rows into Robin rows:
+//!
+//! ```text
+//! Rᵠ₀ = ϕ₀ + v/2 + δ q̃₋,   q̃₋ = −(ϕ₁ − ϕ₀)/Δ₀ − V₀(c₀ − 1)
+//! Rᵠₙ = ϕₙ − v/2 + δ q̃₊,   q̃₊ = (ϕₙ − ϕₙ₋₁)/Δₙ₋₁ − Vₙ(cₙ − 1)
+//! ```
 
 use super::bernoulli::{bernoulli, bernoulli_derivative};
+use super::double_layer::DoubleLayer;
 use super::scales::Mesh;
 /// A 2×2 block [\[∂Rᶜ/∂c, ∂Rᶜ/∂ϕ\], \[∂Rᵠ/∂c, ∂Rᵠ/∂ϕ\]] (layout of [`crate::linalg::solve_block2`]).
 pub(crate) type Block = [f64; 4];
@@ -29,13 +40,23 @@ pub(crate) struct Stage<'a> {
     pub v: f64,
     /// Cell-integrated sources (c rows, ϕ rows), if any.
     pub source: Option<&'a (Vec<f64>, Vec<f64>)>,
+    /// Double-layer options (Stern rows, steric flux).
+    pub layer: DoubleLayer,
+}
+
+/// The SG argument δᵢ: ϕ_{i+1} − ϕᵢ, or ψ_{i+1} − ψᵢ with ψ = ϕ − ln(1 − νc).
+fn drop(layer: &DoubleLayer, c: &[f64], phi: &[f64], i: usize) -> f64 {
+    match layer.steric {
+        None => phi[i + 1] - phi[i],
+        Some(s) => phi[i + 1] - phi[i] - (-s.nu * c[i + 1]).ln_1p() + (-s.nu * c[i]).ln_1p(),
+    }
 }
 
 /// Face fluxes F_{i+½}, i = 0 … n−1.
-pub(crate) fn fluxes(mesh: &Mesh, c: &[f64], phi: &[f64], out: &mut Vec<f64>) {
+pub(crate) fn fluxes(mesh: &Mesh, layer: &DoubleLayer, c: &[f64], phi: &[f64], out: &mut Vec<f64>) {
     out.clear();
     out.extend((0..mesh.dx.len()).map(|i| {
-        let d = phi[i + 1] - phi[i];
+        let d = drop(layer, c, phi, i);
         -(bernoulli(-d) * c[i + 1] - bernoulli(d) * c[i]) / mesh.dx[i]
     }));
 }
@@ -43,12 +64,13 @@ pub(crate) fn fluxes(mesh: &Mesh, c: &[f64], phi: &[f64], out: &mut Vec<f64>) {
 /// dc/dτ at every node: (−(F_{i+½} − F_{i−½}) + sᶜᵢ)/Vᵢ.
 pub(crate) fn rate(
     mesh: &Mesh,
+    layer: &DoubleLayer,
     c: &[f64],
     phi: &[f64],
     src: Option<&(Vec<f64>, Vec<f64>)>,
 ) -> Vec<f64> {
     let mut f = Vec::new();
-    fluxes(mesh, c, phi, &mut f);
+    fluxes(mesh, layer, c, phi, &mut f);
     let n = mesh.dx.len();
     (0..=n)
         .map(|i| {
@@ -66,7 +88,8 @@ impl Stage<'_> {
         let m = self.mesh;
         let n = m.dx.len();
         let mut f = Vec::with_capacity(n);
-        fluxes(m, c, phi, &mut f);
+        fluxes(m, &self.layer, c, phi, &mut f);
+        let delta = self.layer.delta();
         out.clear();
         for i in 0..=n {
             let up = if i < n { f[i] } else { 0.0 };
@@ -74,9 +97,17 @@ impl Stage<'_> {
             let (sc, sp) = self.source.map_or((0.0, 0.0), |s| (s.0[i], s.1[i]));
             let rc = self.mass * m.vol[i] * (c[i] - self.rhs[i]) + self.theta_k * (up - lo - sc);
             let rp = if i == 0 {
-                phi[0] + 0.5 * self.v
+                let r = phi[0] + 0.5 * self.v;
+                match self.layer.stern {
+                    None => r,
+                    Some(_) => r + delta * charge_lower(m, c, phi),
+                }
             } else if i == n {
-                phi[n] - 0.5 * self.v
+                let r = phi[n] - 0.5 * self.v;
+                match self.layer.stern {
+                    None => r,
+                    Some(_) => r + delta * charge_upper(m, c, phi),
+                }
             } else {
                 -(phi[i + 1] - phi[i]) / m.dx[i] + (phi[i] - phi[i - 1]) / m.dx[i - 1]
                     - m.vol[i] * (c[i] - 1.0)
@@ -104,12 +135,17 @@ impl Stage<'_> {
         a.resize(n + 1, [0.0; 4]);
         cc.resize(n + 1, [0.0; 4]);
         b.extend((0..=n).map(|i| [self.mass * m.vol[i], 0.0, 0.0, 0.0]));
+        let nu = self.layer.nu();
         for j in 0..n {
-            let d = phi[j + 1] - phi[j];
+            let d = drop(&self.layer, c, phi, j);
             let inv = 1.0 / m.dx[j];
-            let dfdc_l = bernoulli(d) * inv;
-            let dfdc_r = -bernoulli(-d) * inv;
             let g = (bernoulli_derivative(-d) * c[j + 1] + bernoulli_derivative(d) * c[j]) * inv;
+            let (mut dfdc_l, mut dfdc_r) = (bernoulli(d) * inv, -bernoulli(-d) * inv);
+            if self.layer.steric.is_some() {
+                // ∂δ/∂cⱼ = −ν/(1 − νcⱼ), ∂δ/∂c_{j+1} = ν/(1 − νc_{j+1}); ∂F/∂δ = g.
+                dfdc_l -= g * nu / (1.0 - nu * c[j]);
+                dfdc_r += g * nu / (1.0 - nu * c[j + 1]);
+            }
             // Row j gets +θk·dF, row j+1 gets −θk·dF.
             b[j][0] += tk * dfdc_l;
             b[j][1] += -tk * g;
@@ -123,6 +159,16 @@ impl Stage<'_> {
         for i in 0..=n {
             if i == 0 || i == n {
                 b[i][3] = 1.0;
+                if let Some(st) = self.layer.stern {
+                    let (d, inv) = (st.delta, 1.0 / m.dx[if i == 0 { 0 } else { n - 1 }]);
+                    b[i][3] += d * inv;
+                    b[i][2] = -d * m.vol[i];
+                    if i == 0 {
+                        cc[0][3] = -d * inv;
+                    } else {
+                        a[n][3] = -d * inv;
+                    }
+                }
             } else {
                 b[i][2] = -m.vol[i];
                 b[i][3] = 1.0 / m.dx[i] + 1.0 / m.dx[i - 1];
@@ -133,8 +179,15 @@ impl Stage<'_> {
     }
 }
 
-/// Solves the Poisson rows for ϕ at fixed c (consistent initial/after-jump state).
-pub(crate) fn poisson(mesh: &Mesh, c: &[f64], v: f64, src_phi: Option<&[f64]>) -> Vec<f64> {
+/// Solves the Poisson rows for ϕ at fixed c (consistent initial/after-jump
+/// state), with the Stern Robin rows if `delta` is given.
+pub(crate) fn poisson(
+    mesh: &Mesh,
+    c: &[f64],
+    v: f64,
+    src_phi: Option<&[f64]>,
+    delta: Option<f64>,
+) -> Vec<f64> {
     let n = mesh.dx.len();
     let mut sub = vec![0.0; n + 1];
     let mut diag = vec![1.0; n + 1];
@@ -147,6 +200,15 @@ pub(crate) fn poisson(mesh: &Mesh, c: &[f64], v: f64, src_phi: Option<&[f64]>) -
         sup[i] = -1.0 / mesh.dx[i];
         diag[i] = 1.0 / mesh.dx[i] + 1.0 / mesh.dx[i - 1];
         r[i] = mesh.vol[i] * (c[i] - 1.0) + src_phi.map_or(0.0, |s| s[i]);
+    }
+    if let Some(d) = delta {
+        let (i0, i1) = (1.0 / mesh.dx[0], 1.0 / mesh.dx[n - 1]);
+        diag[0] = 1.0 + d * i0;
+        sup[0] = -d * i0;
+        r[0] += d * mesh.vol[0] * (c[0] - 1.0);
+        diag[n] = 1.0 + d * i1;
+        sub[n] = -d * i1;
+        r[n] += d * mesh.vol[n] * (c[n] - 1.0);
     }
     crate::linalg::thomas(&sub, &diag, &sup, &mut r);
     r

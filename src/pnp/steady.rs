@@ -18,7 +18,9 @@
 //! e^{μ−ϕᵢ} by the Bikerman cᵢ = c_ν(ϕᵢ − μ), the exact zero-flux state of the
 //! modified Scharfetter–Gummel flux (dcᵢ/dμ = cᵢ(1 − νcᵢ) replaces cᵢ in the
 //! Jacobian); a Stern layer replaces the electrode rows by the Robin rows
-//! ϕₙ + δ q̃₊ = v/2, ϕ₀ + δ q̃₋ = −v/2, q̃± the half-cell Poisson balances.
+//! ϕₙ + δ q̃₊ = v/2, ϕ₀ + δ q̃₋ = −v/2, q̃± the half-cell Poisson balances;
+//! without a guess it continues from the state at v/2 (recursively, down to
+//! |v| ≤ 4).
 
 use super::double_layer::bikerman_c;
 use super::driver::{Field, Pnp1d};
@@ -39,6 +41,13 @@ impl Pnp1d {
                 volts,
                 &format!("|V| <= 400 RT/F = {:.3} V", 400.0 * vt),
             ));
+        }
+        if guess.is_none() && self.double_layer().delta() > 0.0 && v.abs() > 4.0 {
+            // Continuation in v: from the Dirichlet start the Robin rows see
+            // C⁺ ~ e^{|v|/2} at the electrode, where ∂(mass)/∂μ cancels to
+            // rounding; from the half-voltage state the start is mild.
+            let half = self.steady(0.5 * volts, None)?;
+            return self.steady(volts, Some(&half));
         }
         let m = self.mesh();
         let n = m.len() - 1;

@@ -14,6 +14,7 @@
 //! est/(atol + rtol|c|) ≤ 1 and every stage has c > 0; next step
 //! k·min(5, max(0.2, 0.9·err^{−1/3})). A failed Newton quarters the step.
 
+use super::double_layer::DoubleLayer;
 use super::newton::{self, NewtonOptions};
 use super::operator::{poisson, rate, Stage};
 use super::scales::Mesh;
@@ -77,6 +78,8 @@ pub(crate) struct Integrator<'a, F: Forcing> {
     pub stats: StepStats,
     /// Proposed next step.
     pub k: f64,
+    /// Double-layer options of every stage.
+    pub layer: DoubleLayer,
 }
 
 impl<'a, F: Forcing> Integrator<'a, F> {
@@ -88,7 +91,14 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             o,
             stats: StepStats::default(),
             k,
+            layer: DoubleLayer::default(),
         }
+    }
+
+    /// The same integrator with the double-layer options `layer`.
+    pub fn with_layer(mut self, layer: DoubleLayer) -> Self {
+        self.layer = layer;
+        self
     }
 
     /// The consistent state at τ with cations `c`: ϕ from Poisson, f from the fluxes.
@@ -99,8 +109,9 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             &c,
             self.forcing.voltage(tau),
             src.as_ref().map(|s| &s.1[..]),
+            self.layer.stern.map(|s| s.delta),
         );
-        let f = rate(self.mesh, &c, &phi, src.as_ref());
+        let f = rate(self.mesh, &self.layer, &c, &phi, src.as_ref());
         State { tau, c, phi, f }
     }
 
@@ -120,11 +131,12 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             rhs,
             v: self.forcing.voltage(tau),
             source: src.as_ref(),
+            layer: self.layer,
         };
         let it = newton::solve(&st, c, phi, &self.o.newton)?;
         self.stats.newton_iterations += it;
         self.stats.max_newton_per_stage = self.stats.max_newton_per_stage.max(it);
-        Ok(rate(self.mesh, c, phi, src.as_ref()))
+        Ok(rate(self.mesh, &self.layer, c, phi, src.as_ref()))
     }
 
     /// One TR-BDF2 attempt of size k: Ok((state, err)) or Err(Newton history).
@@ -143,7 +155,8 @@ impl<'a, F: Forcing> Integrator<'a, F> {
         let (mut c1, mut p1) = (cg.clone(), pg.clone());
         let f1 = self.stage(s.tau + k, BDF2_THETA * k, &rhs, &mut c1, &mut p1)?;
         let cst = (-3.0 * g * g + 4.0 * g - 2.0) / (12.0 * (2.0 - g));
-        let positive = cg.iter().chain(&c1).all(|&v| v > 0.0);
+        let nu = self.layer.nu();
+        let positive = cg.iter().chain(&c1).all(|&v| v > 0.0 && nu * v < 1.0);
         // Filtered estimate [HoseaShampine1996]: e = (M − θkJ)⁻¹ M·est, i.e.
         // one solve with the BDF2-stage Jacobian; it damps the stiff (and
         // rounding-noise) components the raw divided difference amplifies.
@@ -161,6 +174,7 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             rhs: &rhs,
             v: 0.0,
             source: None,
+            layer: self.layer,
         };
         let (mut ja, mut jb, mut jc) = (vec![], vec![], vec![]);
         st.jacobian(&c1, &p1, &mut ja, &mut jb, &mut jc);

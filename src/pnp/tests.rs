@@ -135,6 +135,7 @@ fn mms_steady_errors(n: usize, graded: bool) -> (f64, f64) {
             rhs: &rhs,
             v: 2.0,
             source: Some(&src),
+            layer: DoubleLayer::default(),
         };
         newton::solve(&st, &mut c, &mut phi, &tight()).unwrap();
     }

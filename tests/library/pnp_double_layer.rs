@@ -209,3 +209,42 @@ fn pnp_double_layer_charge_ratios_at_2v3() {
         assert!((qn / ql / exact - 1.0).abs() < 1e-5, "{name} {dl:?}");
     }
 }
+
+/// Time stepping (adaptive TR-BDF2 with the Stern rows and the modified SG
+/// flux) to steady state reaches the direct steady solution, conserves the
+/// cation number and keeps 0 < C⁺ < C_max. Seen (2000 cells, tol 1e-8):
+/// Stern δ = 1: t = 135 s, 54 steps, q relative difference 6.5e-13; steric
+/// ν = 0.25: t = 15.8 s, 57 steps, 2.7e-12, max C⁺ = 4799.99999994 < C_max =
+/// 4800; both: t = 51.5 s, 52 steps, 2.2e-12.
+#[test]
+fn pnp_double_layer_run_to_steady_matches_direct_steady_at_2v3() {
+    let p = Params::default();
+    let ax = ipmc3d::pnp::sweep_axis(&p, 2000).unwrap();
+    for dl in [
+        stern(1.0),
+        steric(0.25),
+        DoubleLayer {
+            stern: Some(Stern { delta: 1.0 }),
+            steric: Some(Steric { nu: 0.25 }),
+            faradaic: None,
+        },
+    ] {
+        let s = Pnp1d::new(&p, &ax).unwrap().with_double_layer(dl).unwrap();
+        let (f, st) = s
+            .run_to_steady(2.3, 1e-8, &ipmc3d::pnp::StepOptions::default())
+            .unwrap();
+        let d = s.steady(2.3, None).unwrap();
+        let (a, b) = (s.sample(&f), s.sample(&d));
+        let c_max = s.scales().c_minus / dl.nu().max(1e-300);
+        println!(
+            "{dl:?}: t = {:.3e} s, {st:?}; q {} vs {}; C⁺ in [{:e}, {:e}]",
+            f.t, a.q_upper, b.q_upper, a.c_plus_min, a.c_plus_max
+        );
+        assert!((a.q_upper / b.q_upper - 1.0).abs() < 1e-6, "{dl:?}");
+        assert!(
+            (a.cation_number / b.cation_number - 1.0).abs() < 1e-12,
+            "{dl:?}"
+        );
+        assert!(a.c_plus_min > 0.0 && a.c_plus_max < c_max, "{dl:?}");
+    }
+}
