@@ -8,6 +8,7 @@
 //! stage formulas of the 1D [`super::stepper`]). Every stage is one
 //! Newton–Krylov solve ([`super::newton3d`]).
 
+use super::double_layer::DoubleLayer;
 use super::grid3d::Mesh3;
 use super::newton::NewtonOptions;
 use super::newton3d::{self, KrylovStats, Stage3};
@@ -196,6 +197,23 @@ impl Pnp3d {
             .collect()
     }
 
+    /// The same problem with the double-layer options `dl` (validated). The
+    /// 3D driver implements the steric limit; a Stern layer or a Faradaic
+    /// leak is refused ([`Error::Unsupported`]).
+    pub fn with_double_layer(mut self, dl: DoubleLayer) -> Result<Pnp3d> {
+        dl.validate()?;
+        dl.require_solvable("pnp3d")?;
+        if let Some(st) = dl.stern {
+            return Err(Error::Unsupported {
+                what: "pnp3d: Stern layer".into(),
+                value: st.delta,
+                allowed: "none (1D only, Pnp1d::with_double_layer)".into(),
+            });
+        }
+        self.mesh.nu = dl.nu();
+        Ok(self)
+    }
+
     /// The scalar outputs of a field.
     pub fn sample(&self, f: &Field3d) -> Sample3d {
         let s = &self.scales;
@@ -341,7 +359,11 @@ impl Pnp3d {
             c: u,
             phi,
         };
-        if let Some(bad) = f.c.iter().find(|c| !(c.is_finite() && **c > 0.0)) {
+        let nu = self.mesh.nu;
+        if let Some(bad) =
+            f.c.iter()
+                .find(|c| !(c.is_finite() && **c > 0.0 && nu * **c < 1.0))
+        {
             return Err(Error::NonFinite {
                 stage: "pnp3d step".into(),
                 quantity: "c (non-positive or non-finite)".into(),

@@ -12,6 +12,12 @@
 //! Rᵠ_p = ϕ_p ∓ v/2·A(z_k)                                     (electrode planes)
 //! ```
 //!
+//! With a Bikerman steric limit ν ([`super::double_layer`]) δ is the jump of
+//! the effective potential ψ = ϕ − ln(1 − νc), and the exact derivative
+//! g(dψ_q − dψ_p), dψ = dϕ + s dc, s = ν/(1 − νc), is folded into the dc
+//! coefficients: B(δ)/Δ − g s_p and B(−δ)/Δ − g s_q (the layout of
+//! [`FaceCoef`] and the Jacobian–vector product are unchanged).
+//!
 //! Every row is divided by the in-plane dual area V^y_j V^z_k, so that for a
 //! state constant in (y, z) the rows are exactly the rows of the 1D operator
 //! (`operator.rs`): the 3D problem with uniform electrodes is the 1D one.
@@ -57,6 +63,8 @@ pub(crate) struct Mesh3 {
     pub x: Axis1,
     pub y: Axis1,
     pub z: Axis1,
+    /// Steric ν (0: the dilute SG flux, its historical expressions).
+    pub nu: f64,
 }
 
 /// Exact face derivatives per unit area of one face: \[B(δ)/Δ, B(−δ)/Δ, g\],
@@ -76,6 +84,16 @@ impl Mesh3 {
             x: Axis1::new(&grid.x, a),
             y: Axis1::new(&grid.y, a),
             z: Axis1::new(&grid.z, a),
+            nu: 0.0,
+        }
+    }
+
+    /// SG argument δ of the face p → q: ϕ_q − ϕ_p, or ψ_q − ψ_p with a steric limit.
+    fn face_drop(&self, c: &[f64], phi: &[f64], p: usize, q: usize) -> f64 {
+        if self.nu == 0.0 {
+            phi[q] - phi[p]
+        } else {
+            phi[q] - phi[p] - (-self.nu * c[q]).ln_1p() + (-self.nu * c[p]).ln_1p()
         }
     }
 
@@ -112,14 +130,17 @@ impl Mesh3 {
     /// The face coefficients at the state (c, ϕ).
     pub fn faces(&self, c: &[f64], phi: &[f64]) -> Faces {
         let (nx, ny, nz) = self.shape();
+        let nu = self.nu;
         let coef = |p: usize, q: usize, dx: f64| -> FaceCoef {
-            let d = phi[q] - phi[p];
+            let d = self.face_drop(c, phi, p, q);
             let inv = 1.0 / dx;
-            [
-                bernoulli(d) * inv,
-                bernoulli(-d) * inv,
-                (bernoulli_derivative(-d) * c[q] + bernoulli_derivative(d) * c[p]) * inv,
-            ]
+            let g = (bernoulli_derivative(-d) * c[q] + bernoulli_derivative(d) * c[p]) * inv;
+            if nu == 0.0 {
+                [bernoulli(d) * inv, bernoulli(-d) * inv, g]
+            } else {
+                let (sp, sq) = (nu / (1.0 - nu * c[p]), nu / (1.0 - nu * c[q]));
+                [bernoulli(d) * inv - g * sp, bernoulli(-d) * inv - g * sq, g]
+            }
         };
         let n = nx * ny * nz;
         let mut fx = vec![[0.0; 3]; n];
@@ -152,7 +173,7 @@ impl Mesh3 {
     pub fn divergence(&self, c: &[f64], phi: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.shape();
         let flux = |p: usize, q: usize, dx: f64| {
-            let d = phi[q] - phi[p];
+            let d = self.face_drop(c, phi, p, q);
             -(bernoulli(-d) * c[q] - bernoulli(d) * c[p]) / dx
         };
         out.par_iter_mut().enumerate().for_each(|(p, o)| {

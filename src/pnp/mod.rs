@@ -46,8 +46,11 @@
 //! Scharfetter–Gummel flux whose zero-flux state is the Bikerman profile) and
 //! a declared, not yet solved, Faradaic leak — derivations in
 //! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
-//! 1D only ([`Pnp1d::with_double_layer`]); with every option off the
-//! operator, steady solver and stepper run their historical expressions.
+//! In 1D every solver takes Stern and steric ([`Pnp1d::with_double_layer`]);
+//! the 3D driver takes the steric limit ([`Pnp3d::with_double_layer`], the
+//! same modified flux face by face) and refuses a Stern layer. With every
+//! option off the operators, steady solver and steppers run their historical
+//! expressions.
 //!
 //! # Time stepping
 //!

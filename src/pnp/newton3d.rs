@@ -195,6 +195,16 @@ impl NewtonSystem for Stage3d<'_, '_> {
                 lambda = lambda.min(0.9 * u[q] / -dx[q]);
             }
         }
+        let nu = self.stage.mesh.nu;
+        if nu > 0.0 {
+            // The free fraction 1 − νc may not fall below a tenth either.
+            for q in 0..self.stage.mesh.nodes() {
+                let free = 1.0 - nu * u[q];
+                if dx[q] > 0.0 && nu * dx[q] > 0.9 * free {
+                    lambda = lambda.min(0.9 * free / (nu * dx[q]));
+                }
+            }
+        }
         lambda
     }
 

@@ -136,6 +136,24 @@ fn pnp_stern_small_voltage_charge_is_series_capacitance() {
     }
 }
 
+/// Small V with a steric limit: the lattice susceptibility dc/dμ = 1 − ν at
+/// c = 1 makes the diffuse charge √(1 − ν) times the dilute one, exactly
+/// (equilibrium) and on the grid (FV steady, 2000 cells, vs the dilute FV).
+#[test]
+fn pnp_steric_small_voltage_charge_scales_with_free_fraction() {
+    let sc = Scales::new(&Params::default()).unwrap();
+    let dilute = graded(2000, DoubleLayer::default());
+    let q0 = dilute.sample(&dilute.steady(1e-4, None).unwrap()).q_upper;
+    for nu in [0.05, 0.25, 0.5] {
+        let e = equilibrium_double_layer(&sc, 1e-5, &steric(nu)).unwrap();
+        let exact = e.q / linear_charge(&sc, 1e-5) / (1.0 - nu).sqrt();
+        assert!((exact - 1.0).abs() < 1e-6, "ν = {nu}: {exact}");
+        let s = graded(2000, steric(nu));
+        let r = s.sample(&s.steady(1e-4, None).unwrap()).q_upper / q0 / (1.0 - nu).sqrt();
+        assert!((r - 1.0).abs() < 1e-4, "ν = {nu}: discrete {r}");
+    }
+}
+
 /// Options present but zero (δ = 0, ν = 0) give the dilute numbers exactly.
 #[test]
 fn pnp_double_layer_zero_options_bit_identical_to_dilute() {
@@ -247,4 +265,58 @@ fn pnp_double_layer_run_to_steady_matches_direct_steady_at_2v3() {
         );
         assert!(a.c_plus_min > 0.0 && a.c_plus_max < c_max, "{dl:?}");
     }
+}
+
+/// The 3D driver with the steric flux and uniform electrodes reproduces the
+/// 1D driver with the same option (five fixed 2 ms TR-BDF2 steps at 2.3 V,
+/// the cathode layer filled to C⁺ = 3.54 C⁻ of the 4 C⁻ allowed), and
+/// refuses a Stern layer. Seen: max relative c difference 9.4e-13, one
+/// GMRES iteration per Newton iteration (42 Newton iterations).
+#[test]
+fn pnp3d_steric_uniform_electrodes_equal_1d_driver() {
+    use ipmc3d::fd::{ElectrodeProfile, Scheme};
+    use ipmc3d::mesh::Grid;
+    use ipmc3d::pnp::{Options3d, Pnp3d, StepOptions};
+    use ipmc3d::signal::VoltageInput;
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [200, 3, 4], 2e-9).unwrap();
+    let (dt, steps, volts) = (2e-3, 5, 2.3);
+    let input = VoltageInput::Constant { value: volts };
+    let dl = steric(0.25);
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
+        .unwrap()
+        .with_double_layer(dl)
+        .unwrap();
+    let run3 = s3
+        .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
+        .unwrap();
+    let s1 = Pnp1d::new(&p, &g.x).unwrap().with_double_layer(dl).unwrap();
+    let o1 = StepOptions {
+        fixed_step: Some(dt),
+        ..StepOptions::default()
+    };
+    let f1 = &s1.run(&input, &[steps as f64 * dt], &o1).unwrap().fields[0];
+    let (nx, ny, nz) = s3.shape();
+    let scale = f1.c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut worst: f64 = 0.0;
+    for j in 0..ny {
+        for k in 0..nz {
+            for i in 0..nx {
+                let d = run3.field.c[(i * ny + j) * nz + k] - f1.c[i];
+                worst = worst.max(d.abs() / scale);
+            }
+        }
+    }
+    let cmax = f1.c.iter().fold(0.0f64, |m, v| m.max(*v));
+    println!(
+        "3D vs 1D steric: c {worst:.3e}; 1D max c {cmax}; newton {}, krylov {} (max {})",
+        run3.stats.newton_iterations,
+        run3.stats.krylov_iterations,
+        run3.stats.max_krylov_per_newton
+    );
+    assert!(worst < 1e-9, "{worst}");
+    let stern3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
+        .unwrap()
+        .with_double_layer(stern(1.0));
+    assert!(matches!(stern3, Err(Error::Unsupported { .. })));
 }
