@@ -197,20 +197,13 @@ impl Pnp3d {
             .collect()
     }
 
-    /// The same problem with the double-layer options `dl` (validated). The
-    /// 3D driver implements the steric limit; a Stern layer or a Faradaic
-    /// leak is refused ([`Error::Unsupported`]).
+    /// The same problem with the double-layer options `dl` (validated):
+    /// Stern and steric; a Faradaic leak is refused ([`Error::Unsupported`]).
     pub fn with_double_layer(mut self, dl: DoubleLayer) -> Result<Pnp3d> {
         dl.validate()?;
         dl.require_solvable("pnp3d")?;
-        if let Some(st) = dl.stern {
-            return Err(Error::Unsupported {
-                what: "pnp3d: Stern layer".into(),
-                value: st.delta,
-                allowed: "none (1D only, Pnp1d::with_double_layer)".into(),
-            });
-        }
         self.mesh.nu = dl.nu();
+        self.mesh.delta = dl.stern.map(|s| s.delta);
         Ok(self)
     }
 

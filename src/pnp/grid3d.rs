@@ -18,6 +18,11 @@
 //! coefficients: B(δ)/Δ − g s_p and B(−δ)/Δ − g s_q (the layout of
 //! [`FaceCoef`] and the Jacobian–vector product are unchanged).
 //!
+//! With a Stern layer δ the electrode rows are Robin rows,
+//! Rᵠ_p = ϕ_p ∓ v/2·A(z_k) + δ q̃_p, with q̃_p = (−∇²ϕ row)_p − V_p(c_p − 1)
+//! the half-cell Poisson balance of the electrode node (its lateral terms
+//! included): the 1D rows of `operator.rs` for a state constant in (y, z).
+//!
 //! Every row is divided by the in-plane dual area V^y_j V^z_k, so that for a
 //! state constant in (y, z) the rows are exactly the rows of the 1D operator
 //! (`operator.rs`): the 3D problem with uniform electrodes is the 1D one.
@@ -65,6 +70,8 @@ pub(crate) struct Mesh3 {
     pub z: Axis1,
     /// Steric ν (0: the dilute SG flux, its historical expressions).
     pub nu: f64,
+    /// Stern δ of the electrode rows (`None`: Dirichlet rows).
+    pub delta: Option<f64>,
 }
 
 /// Exact face derivatives per unit area of one face: \[B(δ)/Δ, B(−δ)/Δ, g\],
@@ -85,6 +92,7 @@ impl Mesh3 {
             y: Axis1::new(&grid.y, a),
             z: Axis1::new(&grid.z, a),
             nu: 0.0,
+            delta: None,
         }
     }
 

@@ -47,8 +47,9 @@
 //! a declared, not yet solved, Faradaic leak — derivations in
 //! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
 //! In 1D every solver takes Stern and steric ([`Pnp1d::with_double_layer`]);
-//! the 3D driver takes the steric limit ([`Pnp3d::with_double_layer`], the
-//! same modified flux face by face) and refuses a Stern layer. With every
+//! so does the 3D driver ([`Pnp3d::with_double_layer`]: the modified flux
+//! face by face, the Robin rows on the electrode planes, and the same rows in
+//! the separable preconditioner, so P stays exact for a 1D state). With every
 //! option off the operators, steady solver and steppers run their historical
 //! expressions.
 //!

@@ -68,10 +68,16 @@ impl Stage3<'_> {
                 let i = p / plane;
                 let v = m.x.vol[i];
                 *rc = mass * v * (c[p] - self.rhs[p]) + tk * *rc;
-                *rp = if i == 0 {
-                    phi[p] + self.phi_e[p]
-                } else if i == nx - 1 {
-                    phi[p] - self.phi_e[p - i * plane]
+                *rp = if i == 0 || i == nx - 1 {
+                    let dirichlet = if i == 0 {
+                        phi[p] + self.phi_e[p]
+                    } else {
+                        phi[p] - self.phi_e[p - i * plane]
+                    };
+                    match m.delta {
+                        None => dirichlet,
+                        Some(d) => dirichlet + d * (*rp - v * (c[p] - 1.0)),
+                    }
                 } else {
                     *rp - v * (c[p] - 1.0)
                 };
@@ -97,7 +103,10 @@ impl Stage3<'_> {
                 let v = m.x.vol[i];
                 *jc = mass * v * dc[p] + tk * *jc;
                 *jp = if i == 0 || i == nx - 1 {
-                    dphi[p]
+                    match m.delta {
+                        None => dphi[p],
+                        Some(d) => dphi[p] + d * (*jp - v * dc[p]),
+                    }
                 } else {
                     *jp - v * dc[p]
                 };

@@ -118,6 +118,17 @@ impl<'a> Precond<'a> {
         for i in 0..nx {
             if i == 0 || i == nx - 1 {
                 b[i][3] = 1.0;
+                if let Some(d) = mesh.delta {
+                    // Robin rows ϕ + δ(x-flux + lateral − V(c − 1)), exact in x.
+                    let inv = 1.0 / dx[if i == 0 { 0 } else { nx - 2 }];
+                    b[i][3] += d * inv;
+                    b[i][2] = -d * vol[i];
+                    if i == 0 {
+                        cc[0][3] = -d * inv;
+                    } else {
+                        a[i][3] = -d * inv;
+                    }
+                }
             } else {
                 b[i][2] = -vol[i];
                 b[i][3] = 1.0 / dx[i] + 1.0 / dx[i - 1];
@@ -127,7 +138,11 @@ impl<'a> Precond<'a> {
         }
         let lat = (0..nx)
             .map(|i| {
-                let p = if i == 0 || i == nx - 1 { 0.0 } else { vol[i] };
+                let p = match mesh.delta {
+                    _ if i > 0 && i < nx - 1 => vol[i],
+                    Some(d) => d * vol[i],
+                    None => 0.0,
+                };
                 [tk * vol[i], tk * vol[i] * stats[i].1, p]
             })
             .collect();

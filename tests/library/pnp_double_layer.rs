@@ -267,13 +267,15 @@ fn pnp_double_layer_run_to_steady_matches_direct_steady_at_2v3() {
     }
 }
 
-/// The 3D driver with the steric flux and uniform electrodes reproduces the
-/// 1D driver with the same option (five fixed 2 ms TR-BDF2 steps at 2.3 V,
-/// the cathode layer filled to C⁺ = 3.54 C⁻ of the 4 C⁻ allowed), and
-/// refuses a Stern layer. Seen: max relative c difference 9.4e-13, one
-/// GMRES iteration per Newton iteration (42 Newton iterations).
+/// The 3D driver with the Stern rows and/or the steric flux and uniform
+/// electrodes reproduces the 1D driver with the same options (five fixed
+/// 2 ms TR-BDF2 steps at 2.3 V, the steric cathode layer near crowding).
+/// Seen (max relative c difference, q difference, GMRES per Newton): steric
+/// ν = 0.25 9.4e-13, 1.7e-12, 1 (max C⁺ = 3.54 C⁻ of 4 allowed); Stern δ = 1
+/// 1.7e-12, 1.2e-12, 1; both 1.5e-12, 2.8e-12, 1 — the preconditioner with
+/// the Robin rows is the exact Jacobian of a 1D state, as without options.
 #[test]
-fn pnp3d_steric_uniform_electrodes_equal_1d_driver() {
+fn pnp3d_double_layer_uniform_electrodes_equal_1d_driver() {
     use ipmc3d::fd::{ElectrodeProfile, Scheme};
     use ipmc3d::mesh::Grid;
     use ipmc3d::pnp::{Options3d, Pnp3d, StepOptions};
@@ -282,41 +284,49 @@ fn pnp3d_steric_uniform_electrodes_equal_1d_driver() {
     let g = Grid::electrode_graded(&p, [200, 3, 4], 2e-9).unwrap();
     let (dt, steps, volts) = (2e-3, 5, 2.3);
     let input = VoltageInput::Constant { value: volts };
-    let dl = steric(0.25);
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
-        .unwrap()
-        .with_double_layer(dl)
-        .unwrap();
-    let run3 = s3
-        .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
-        .unwrap();
-    let s1 = Pnp1d::new(&p, &g.x).unwrap().with_double_layer(dl).unwrap();
-    let o1 = StepOptions {
-        fixed_step: Some(dt),
-        ..StepOptions::default()
+    let both = DoubleLayer {
+        stern: Some(Stern { delta: 1.0 }),
+        steric: Some(Steric { nu: 0.25 }),
+        faradaic: None,
     };
-    let f1 = &s1.run(&input, &[steps as f64 * dt], &o1).unwrap().fields[0];
-    let (nx, ny, nz) = s3.shape();
-    let scale = f1.c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut worst: f64 = 0.0;
-    for j in 0..ny {
-        for k in 0..nz {
-            for i in 0..nx {
-                let d = run3.field.c[(i * ny + j) * nz + k] - f1.c[i];
-                worst = worst.max(d.abs() / scale);
+    for dl in [steric(0.25), stern(1.0), both] {
+        let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
+            .unwrap()
+            .with_double_layer(dl)
+            .unwrap();
+        let run3 = s3
+            .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
+            .unwrap();
+        let s1 = Pnp1d::new(&p, &g.x).unwrap().with_double_layer(dl).unwrap();
+        let o1 = StepOptions {
+            fixed_step: Some(dt),
+            ..StepOptions::default()
+        };
+        let run1 = s1.run(&input, &[steps as f64 * dt], &o1).unwrap();
+        let f1 = &run1.fields[0];
+        let (nx, ny, nz) = s3.shape();
+        let scale = f1.c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut worst: f64 = 0.0;
+        for j in 0..ny {
+            for k in 0..nz {
+                for i in 0..nx {
+                    let d = run3.field.c[(i * ny + j) * nz + k] - f1.c[i];
+                    worst = worst.max(d.abs() / scale);
+                }
             }
         }
+        let q3 = run3.samples.last().unwrap().q_upper / (p.w * p.l);
+        let q1 = run1.samples[0].q_upper;
+        println!(
+            "3D vs 1D {dl:?}: c {worst:.3e}, q {:.3e}; 1D max c {scale}; newton {}, krylov {} (max {})",
+            (q3 / q1 - 1.0).abs(),
+            run3.stats.newton_iterations,
+            run3.stats.krylov_iterations,
+            run3.stats.max_krylov_per_newton
+        );
+        assert!(
+            worst < 1e-9 && (q3 / q1 - 1.0).abs() < 1e-9,
+            "{dl:?}: {worst}"
+        );
     }
-    let cmax = f1.c.iter().fold(0.0f64, |m, v| m.max(*v));
-    println!(
-        "3D vs 1D steric: c {worst:.3e}; 1D max c {cmax}; newton {}, krylov {} (max {})",
-        run3.stats.newton_iterations,
-        run3.stats.krylov_iterations,
-        run3.stats.max_krylov_per_newton
-    );
-    assert!(worst < 1e-9, "{worst}");
-    let stern3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
-        .unwrap()
-        .with_double_layer(stern(1.0));
-    assert!(matches!(stern3, Err(Error::Unsupported { .. })));
 }
