@@ -39,6 +39,20 @@
 //! tenth of its value per iteration, and a step with any cᵢ ≤ 0 is rejected
 //! and retried smaller. The tests check min C⁺ > 0 at 3 V on Table 1.
 //!
+//! # Double layer
+//!
+//! [`DoubleLayer`] adds, each off by default, a Stern layer (Robin electrode
+//! rows ϕ ± δ∂ξϕ = ±v/2), a Bikerman steric limit (the modified
+//! Scharfetter–Gummel flux whose zero-flux state is the Bikerman profile) and
+//! a declared, not yet solved, Faradaic leak — derivations in
+//! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
+//! In 1D every solver takes Stern and steric ([`Pnp1d::with_double_layer`]);
+//! so does the 3D driver ([`Pnp3d::with_double_layer`]: the modified flux
+//! face by face, the Robin rows on the electrode planes, and the same rows in
+//! the separable preconditioner, so P stays exact for a 1D state). With every
+//! option off the operators, steady solver and steppers run their historical
+//! expressions.
+//!
 //! # Time stepping
 //!
 //! Adaptive TR-BDF2 ([`stepper`]); the response spans 1/K ≈ 28 µs to the
@@ -132,9 +146,11 @@
 
 pub(crate) mod bernoulli;
 pub mod coupling;
+pub mod double_layer;
 pub mod driver;
 pub(crate) mod driver3d;
 pub mod equilibrium;
+pub mod equilibrium_layer;
 pub(crate) mod grid3d;
 pub mod linear;
 pub mod newton;
@@ -148,9 +164,11 @@ pub mod sweep;
 
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
+pub use double_layer::{bikerman_c, g_first_integral_steric, DoubleLayer, Faradaic, Steric, Stern};
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
 pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
+pub use equilibrium_layer::{equilibrium_double_layer, LayerEquilibrium};
 pub use linear::{
     linear_c_plus_extremes, linear_charge, linear_dipole, linear_layer_thickness, linear_phi,
 };

@@ -68,10 +68,16 @@ impl Stage3<'_> {
                 let i = p / plane;
                 let v = m.x.vol[i];
                 *rc = mass * v * (c[p] - self.rhs[p]) + tk * *rc;
-                *rp = if i == 0 {
-                    phi[p] + self.phi_e[p]
-                } else if i == nx - 1 {
-                    phi[p] - self.phi_e[p - i * plane]
+                *rp = if i == 0 || i == nx - 1 {
+                    let dirichlet = if i == 0 {
+                        phi[p] + self.phi_e[p]
+                    } else {
+                        phi[p] - self.phi_e[p - i * plane]
+                    };
+                    match m.delta {
+                        None => dirichlet,
+                        Some(d) => dirichlet + d * (*rp - v * (c[p] - 1.0)),
+                    }
                 } else {
                     *rp - v * (c[p] - 1.0)
                 };
@@ -97,7 +103,10 @@ impl Stage3<'_> {
                 let v = m.x.vol[i];
                 *jc = mass * v * dc[p] + tk * *jc;
                 *jp = if i == 0 || i == nx - 1 {
-                    dphi[p]
+                    match m.delta {
+                        None => dphi[p],
+                        Some(d) => dphi[p] + d * (*jp - v * dc[p]),
+                    }
                 } else {
                     *jp - v * dc[p]
                 };
@@ -193,6 +202,16 @@ impl NewtonSystem for Stage3d<'_, '_> {
         for q in 0..self.stage.mesh.nodes() {
             if dx[q] < 0.0 && u[q] + dx[q] < 0.1 * u[q] && -dx[q] > negligible {
                 lambda = lambda.min(0.9 * u[q] / -dx[q]);
+            }
+        }
+        let nu = self.stage.mesh.nu;
+        if nu > 0.0 {
+            // The free fraction 1 − νc may not fall below a tenth either.
+            for q in 0..self.stage.mesh.nodes() {
+                let free = 1.0 - nu * u[q];
+                if dx[q] > 0.0 && nu * dx[q] > 0.9 * free {
+                    lambda = lambda.min(0.9 * free / (nu * dx[q]));
+                }
             }
         }
         lambda
