@@ -177,6 +177,80 @@ fn architecture_harness_layers_hold_in_the_imports() {
     }
 }
 
+/// The files of one folder that `file` (not a `mod.rs`) names by
+/// `super::<sibling>` or `crate::<its module path>::<sibling>`.
+fn sibling_edges(src: &Path, file: &Path, text: &str) -> Vec<PathBuf> {
+    let dir = file.parent().unwrap();
+    let rel: Vec<String> = dir
+        .strip_prefix(src)
+        .unwrap()
+        .iter()
+        .map(|s| s.to_string_lossy().to_string())
+        .collect();
+    let crate_prefix = format!("crate::{}::", rel.join("::"));
+    let mut out = Vec::new();
+    for prefix in ["super::", crate_prefix.as_str()] {
+        if prefix == "crate::::" {
+            continue;
+        }
+        for (i, _) in text.match_indices(prefix) {
+            if text[..i].ends_with(':') {
+                continue;
+            }
+            let name: String = text[i + prefix.len()..]
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            let stem = file.file_stem().unwrap().to_string_lossy();
+            if name.is_empty() || name == stem {
+                continue;
+            }
+            for target in [dir.join(format!("{name}.rs")), dir.join(&name).join("mod.rs")] {
+                if target.is_file() && !out.contains(&target) {
+                    out.push(target);
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn architecture_no_two_harness_files_import_each_other() {
+    let src = root().join("verify/src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut edges: BTreeMap<PathBuf, Vec<PathBuf>> = BTreeMap::new();
+    for f in &files {
+        if f.file_name().is_some_and(|n| n == "mod.rs" || n == "lib.rs") {
+            continue;
+        }
+        let text = strip_comments(&std::fs::read_to_string(f).unwrap());
+        edges.insert(f.clone(), sibling_edges(&src, f, &text));
+    }
+    // A cycle through files of one folder: depth-first search from each file.
+    let mut cycles = Vec::new();
+    for start in edges.keys() {
+        let mut stack = vec![(start.clone(), vec![start.clone()])];
+        while let Some((at, path)) = stack.pop() {
+            for next in edges.get(&at).into_iter().flatten() {
+                if next == start {
+                    let names: Vec<String> = path
+                        .iter()
+                        .map(|p| p.strip_prefix(&src).unwrap().display().to_string())
+                        .collect();
+                    cycles.push(names.join(" → "));
+                } else if !path.contains(next) && next > start {
+                    let mut p = path.clone();
+                    p.push(next.clone());
+                    stack.push((next.clone(), p));
+                }
+            }
+        }
+    }
+    assert!(cycles.is_empty(), "files that import each other:\n{}", cycles.join("\n"));
+}
+
 #[test]
 fn architecture_crate_paths_are_read_from_use_lines_and_paths() {
     let text = "use crate::stages::{Ctx, Scene};\nlet x = crate::plot::lines(a); // crate::scene\n";

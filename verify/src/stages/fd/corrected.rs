@@ -11,8 +11,8 @@ use serde::Serialize;
 
 use super::common::{h_max, last_order};
 use super::config::SeriesGapConfig;
+use super::node_table::{max_rel, NodeTable};
 use super::plan::FdLevel;
-use super::series_gap::{max_rel, NodeTable};
 use crate::error::Result;
 use crate::stages::Ctx;
 use ipmc3d::convergence::RateFormula;

@@ -12,6 +12,7 @@ mod common;
 pub mod config;
 mod corrected;
 mod gap;
+mod node_table;
 mod physical;
 pub mod plan;
 mod series_gap;

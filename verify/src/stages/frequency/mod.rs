@@ -26,6 +26,7 @@ mod bode;
 mod circuit;
 pub mod config;
 mod model;
+mod row;
 mod sweep;
 mod validate;
 

@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use super::config::FrequencySource;
-use super::sweep::row;
+use super::row::row;
 use crate::error::Result;
 use crate::report::FrequencyRow;
 use crate::stages::Scene;

@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use super::config::{FrequencyConfig, FrequencyElectrode, FrequencySource};
 use super::model;
+use super::row::row;
 use crate::error::Result;
 use crate::report::FrequencyRow;
 use crate::stages::Scene;
@@ -58,25 +59,6 @@ pub fn frequencies(cfg: &FrequencyConfig) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-/// One report row of `source` at `f_hz`.
-pub(super) fn row(
-    source: FrequencySource,
-    f_hz: f64,
-    z: C64,
-    q_abs: f64,
-    tip: C64,
-) -> FrequencyRow {
-    FrequencyRow {
-        source: source.name().into(),
-        f_hz,
-        z_abs_ohm: z.norm(),
-        z_phase_deg: z.arg().to_degrees(),
-        q_abs,
-        tip_abs_m: tip.norm(),
-        tip_phase_deg: tip.arg().to_degrees(),
-    }
 }
 
 fn profile(cfg: &FrequencyConfig) -> (ElectrodeProfile, ModeCounts) {
