@@ -205,7 +205,10 @@ fn sibling_edges(src: &Path, file: &Path, text: &str) -> Vec<PathBuf> {
             if name.is_empty() || name == stem {
                 continue;
             }
-            for target in [dir.join(format!("{name}.rs")), dir.join(&name).join("mod.rs")] {
+            for target in [
+                dir.join(format!("{name}.rs")),
+                dir.join(&name).join("mod.rs"),
+            ] {
                 if target.is_file() && !out.contains(&target) {
                     out.push(target);
                 }
@@ -222,7 +225,9 @@ fn architecture_no_two_harness_files_import_each_other() {
     rust_files(&src, &mut files);
     let mut edges: BTreeMap<PathBuf, Vec<PathBuf>> = BTreeMap::new();
     for f in &files {
-        if f.file_name().is_some_and(|n| n == "mod.rs" || n == "lib.rs") {
+        if f.file_name()
+            .is_some_and(|n| n == "mod.rs" || n == "lib.rs")
+        {
             continue;
         }
         let text = strip_comments(&std::fs::read_to_string(f).unwrap());
@@ -248,7 +253,11 @@ fn architecture_no_two_harness_files_import_each_other() {
             }
         }
     }
-    assert!(cycles.is_empty(), "files that import each other:\n{}", cycles.join("\n"));
+    assert!(
+        cycles.is_empty(),
+        "files that import each other:\n{}",
+        cycles.join("\n")
+    );
 }
 
 #[test]
