@@ -7,7 +7,7 @@ use ipmc3d::fd::ElectrodeProfile;
 use ipmc3d::fd::Scheme;
 use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
-use ipmc3d::pnp::{Options3d, Pnp1d, Pnp3d, StepOptions, SCHEMES_3D};
+use ipmc3d::pnp::{DoubleLayer, Options3d, Pnp1d, Pnp3d, StepOptions, SCHEMES_3D};
 use ipmc3d::signal::VoltageInput;
 
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
@@ -18,17 +18,32 @@ fn max_rel(a: &[f64], b: &[f64]) -> f64 {
         / scale
 }
 
-#[test]
-fn pnp3d_uniform_electrodes_equal_1d_driver() {
+/// How far the 3D driver with uniform electrodes is from the 1D driver with
+/// the same options, after `steps` fixed TR-BDF2 steps of `dt` at `volts`:
+/// the worst relative c and ϕ over every column, the relative charge
+/// difference, and the 3D solver's Krylov counts. Shared with the
+/// double-layer tests.
+pub(crate) struct Agreement3d1d {
+    pub c: f64,
+    pub phi: f64,
+    pub q: f64,
+    pub newton_iterations: usize,
+    pub krylov_iterations: usize,
+    pub max_krylov_per_newton: usize,
+}
+
+pub(crate) fn agreement_3d_1d(dl: DoubleLayer, volts: f64, dt: f64, steps: usize) -> Agreement3d1d {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [200, 3, 4], 2e-9).unwrap();
-    let (dt, steps, volts) = (2e-5, 4, 2.3);
     let input = VoltageInput::Constant { value: volts };
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
+        .unwrap()
+        .with_double_layer(dl)
+        .unwrap();
     let run3 = s3
         .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
         .unwrap();
-    let s1 = Pnp1d::new(&p, &g.x).unwrap();
+    let s1 = Pnp1d::new(&p, &g.x).unwrap().with_double_layer(dl).unwrap();
     let o1 = StepOptions {
         fixed_step: Some(dt),
         ..StepOptions::default()
@@ -36,30 +51,38 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
     let run1 = s1.run(&input, &[steps as f64 * dt], &o1).unwrap();
     let f1 = &run1.fields[0];
     let (nx, ny, nz) = s3.shape();
-    let mut worst: (f64, f64) = (0.0, 0.0);
+    let (mut c, mut phi): (f64, f64) = (0.0, 0.0);
     for j in 0..ny {
         for k in 0..nz {
             let col =
                 |u: &[f64]| -> Vec<f64> { (0..nx).map(|i| u[(i * ny + j) * nz + k]).collect() };
-            worst.0 = worst.0.max(max_rel(&col(&run3.field.c), &f1.c));
-            worst.1 = worst.1.max(max_rel(&col(&run3.field.phi), &f1.phi));
+            c = c.max(max_rel(&col(&run3.field.c), &f1.c));
+            phi = phi.max(max_rel(&col(&run3.field.phi), &f1.phi));
         }
     }
     let q3 = run3.samples.last().unwrap().q_upper / (p.w * p.l);
     let q1 = run1.samples[0].q_upper;
+    Agreement3d1d {
+        c,
+        phi,
+        q: (q3 / q1 - 1.0).abs(),
+        newton_iterations: run3.stats.newton_iterations,
+        krylov_iterations: run3.stats.krylov_iterations,
+        max_krylov_per_newton: run3.stats.max_krylov_per_newton,
+    }
+}
+
+#[test]
+fn pnp3d_uniform_electrodes_equal_1d_driver() {
+    let a = agreement_3d_1d(DoubleLayer::default(), 2.3, 2e-5, 4);
     println!(
         "3D vs 1D: c {:.3e}, phi {:.3e}, q {:.3e}; newton {}, krylov {} (max {} per newton)",
-        worst.0,
-        worst.1,
-        (q3 / q1 - 1.0).abs(),
-        run3.stats.newton_iterations,
-        run3.stats.krylov_iterations,
-        run3.stats.max_krylov_per_newton
+        a.c, a.phi, a.q, a.newton_iterations, a.krylov_iterations, a.max_krylov_per_newton
     );
     // Seen: c 3.6e-12, ϕ 2.7e-11, q 8.6e-11; one GMRES iteration per Newton
     // iteration (the preconditioner is the exact Jacobian of a 1D state).
-    assert!(worst.0 < 1e-9 && worst.1 < 1e-9);
-    assert_eq!(run3.stats.max_krylov_per_newton, 1);
+    assert!(a.c < 1e-9 && a.phi < 1e-9);
+    assert_eq!(a.max_krylov_per_newton, 1);
 }
 
 /// Total electrode charge from a linear physical FD run, through the same

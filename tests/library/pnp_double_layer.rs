@@ -276,57 +276,17 @@ fn pnp_double_layer_run_to_steady_matches_direct_steady_at_2v3() {
 /// the Robin rows is the exact Jacobian of a 1D state, as without options.
 #[test]
 fn pnp3d_double_layer_uniform_electrodes_equal_1d_driver() {
-    use ipmc3d::fd::{ElectrodeProfile, Scheme};
-    use ipmc3d::mesh::Grid;
-    use ipmc3d::pnp::{Options3d, Pnp3d, StepOptions};
-    use ipmc3d::signal::VoltageInput;
-    let p = Params::default();
-    let g = Grid::electrode_graded(&p, [200, 3, 4], 2e-9).unwrap();
-    let (dt, steps, volts) = (2e-3, 5, 2.3);
-    let input = VoltageInput::Constant { value: volts };
     let both = DoubleLayer {
         stern: Some(Stern { delta: 1.0 }),
         steric: Some(Steric { nu: 0.25 }),
         faradaic: None,
     };
     for dl in [steric(0.25), stern(1.0), both] {
-        let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform)
-            .unwrap()
-            .with_double_layer(dl)
-            .unwrap();
-        let run3 = s3
-            .run(&input, dt, steps, Scheme::TrBdf2, &Options3d::default())
-            .unwrap();
-        let s1 = Pnp1d::new(&p, &g.x).unwrap().with_double_layer(dl).unwrap();
-        let o1 = StepOptions {
-            fixed_step: Some(dt),
-            ..StepOptions::default()
-        };
-        let run1 = s1.run(&input, &[steps as f64 * dt], &o1).unwrap();
-        let f1 = &run1.fields[0];
-        let (nx, ny, nz) = s3.shape();
-        let scale = f1.c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let mut worst: f64 = 0.0;
-        for j in 0..ny {
-            for k in 0..nz {
-                for i in 0..nx {
-                    let d = run3.field.c[(i * ny + j) * nz + k] - f1.c[i];
-                    worst = worst.max(d.abs() / scale);
-                }
-            }
-        }
-        let q3 = run3.samples.last().unwrap().q_upper / (p.w * p.l);
-        let q1 = run1.samples[0].q_upper;
+        let a = crate::pnp3d::agreement_3d_1d(dl, 2.3, 2e-3, 5);
         println!(
-            "3D vs 1D {dl:?}: c {worst:.3e}, q {:.3e}; 1D max c {scale}; newton {}, krylov {} (max {})",
-            (q3 / q1 - 1.0).abs(),
-            run3.stats.newton_iterations,
-            run3.stats.krylov_iterations,
-            run3.stats.max_krylov_per_newton
+            "3D vs 1D {dl:?}: c {:.3e}, q {:.3e}; newton {}, krylov {} (max {})",
+            a.c, a.q, a.newton_iterations, a.krylov_iterations, a.max_krylov_per_newton
         );
-        assert!(
-            worst < 1e-9 && (q3 / q1 - 1.0).abs() < 1e-9,
-            "{dl:?}: {worst}"
-        );
+        assert!(a.c < 1e-9 && a.q < 1e-9, "{dl:?}: {}", a.c);
     }
 }
