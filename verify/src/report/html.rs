@@ -311,18 +311,17 @@ pub fn page(entries: &[Entry], notes: &[String]) -> String {
         let fails = r.checks.iter().filter(|c| !c.pass).count();
         let stages: Vec<&str> = r.resources.keys().map(String::as_str).collect();
         let v = &r.validity;
-        let validity = if v.linear_valid {
-            if v.c_plus_min.is_some() {
-                "valid"
-            } else {
-                "—"
-            }
-            .to_string()
-        } else if v.expect_invalid {
-            "outside (declared)".to_string()
-        } else {
-            "outside".to_string()
-        };
+        let validity = match (v.linear_valid, v.expect_invalid) {
+            (None, _) => "not computed",
+            (Some(true), _) => "valid",
+            (Some(false), true) => "outside (declared)",
+            (Some(false), false) => "outside",
+        }
+        .to_string()
+            + match v.mechanics.mechanically_valid {
+                Some(false) => "; tips beyond 2 % strain",
+                _ => "",
+            };
         let from = if e.this_run {
             "this run".to_string()
         } else {
@@ -351,8 +350,11 @@ pub fn page(entries: &[Entry], notes: &[String]) -> String {
     }
 
     // Validity.
-    let _ = writeln!(h, "<h2 id=\"validity\">Validity of the linear results</h2>");
-    let _ = writeln!(h, "<p>Every engine but the nonlinear PNP is linear (Eq 12). A scene whose linear field has a negative concentration C⁺ ran outside the validity of its engine; the check <code>linear_validity</code> fails unless the scene declares it (<code>\"validity\": {{\"expect_invalid\": true, \"reason\": …}}</code>).</p>");
+    let _ = writeln!(
+        h,
+        "<h2 id=\"validity\">Validity of the linear results and of the tips</h2>"
+    );
+    let _ = writeln!(h, "<p>Every engine but the nonlinear PNP is linear (Eq 12). A scene whose linear field has a negative concentration C⁺ ran outside the validity of its engine; the check <code>linear_validity</code> fails unless the scene declares it (<code>\"validity\": {{\"expect_invalid\": true, \"reason\": …}}</code>); a scene that computed no linear field says <em>not computed</em>. A tip whose surface strain h·κ exceeds 2 % is beyond the small-strain elastica; the check <code>mechanical_validity</code> fails unless the scene declares it (<code>\"expect_mechanically_invalid\": true, \"mechanical_reason\": …</code>). The PNP is the nonlinear reference of the dilute blocking model: no Stern layer, no steric limit, no electrolysis, unless a scene's <code>validity.regime</code> says otherwise.</p>");
     let lines: Vec<(String, &Entry)> = entries
         .iter()
         .filter_map(|e| summary_line(&e.report.scene, &e.report.validity).map(|l| (l, e)))
@@ -362,15 +364,19 @@ pub fn page(entries: &[Entry], notes: &[String]) -> String {
     } else {
         h.push_str("<ul>\n");
         for (l, e) in &lines {
-            let why = if e.report.validity.expect_invalid {
-                e.report
-                    .checks
-                    .iter()
-                    .find(|c| c.name == "linear_validity")
-                    .map_or(String::new(), |c| format!(" — {}", c.note))
-            } else {
-                String::new()
-            };
+            let v = &e.report.validity;
+            let why: String = [
+                ("linear_validity", v.expect_invalid),
+                (
+                    "mechanical_validity",
+                    v.mechanics.expect_mechanically_invalid,
+                ),
+            ]
+            .iter()
+            .filter(|(_, declared)| *declared)
+            .filter_map(|(name, _)| e.report.checks.iter().find(|c| c.name == *name))
+            .map(|c| format!(" — {}", c.note))
+            .collect();
             let _ = writeln!(
                 h,
                 "<li class=\"warn\">{}<span class=\"note\">{}</span></li>",
@@ -462,14 +468,21 @@ fn scene_section(h: &mut String, e: &Entry) {
     let v = &r.validity;
     let _ = writeln!(
         h,
-        "<p class=\"note\">Regime: |V|/(RT/F) = {}{}{}.</p>",
+        "<p class=\"note\">Regime: |V|/(RT/F) = {}{}{}{}; {}.</p>",
         num(v.v_over_vt),
-        v.c_plus_min.map_or(String::new(), |c| format!(
-            ", smallest C⁺ = {} mol/m³",
-            num(c)
-        )),
+        v.c_plus_min.map_or(
+            ", no linear concentration field computed".to_string(),
+            |c| format!(", smallest C⁺ = {} mol/m³", num(c))
+        ),
         v.debye_resolution
-            .map_or(String::new(), |d| format!(", first cell × a = {}", num(d)))
+            .map_or(String::new(), |d| format!(", first cell × a = {}", num(d))),
+        v.mechanics
+            .max_surface_strain
+            .map_or(String::new(), |e| format!(
+                ", largest surface strain h·κ = {} (limit 0.02)",
+                num(e)
+            )),
+        escape(&v.regime.statement)
     );
     for err in &r.errors {
         let _ = writeln!(

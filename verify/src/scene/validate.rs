@@ -79,6 +79,13 @@ fn common_keys(file: &Path, s: &Scene) -> Result<()> {
                 .into(),
         ));
     }
+    if s.validity.expect_mechanically_invalid && s.validity.mechanical_reason.trim().is_empty() {
+        return Err(err(
+            "validity.mechanical_reason",
+            "empty: a scene that declares `expect_mechanically_invalid` must say why (a non-empty string)"
+                .into(),
+        ));
+    }
     Ok(())
 }
 

@@ -67,7 +67,9 @@ pub struct ProbeSpec {
 
 /// `validity`: a scene that runs the linear theory outside its validity on
 /// purpose declares it, so that the negative concentration is the expected
-/// outcome of `linear_validity` (and a scene that does not declare it fails).
+/// outcome of `linear_validity` (and a scene that does not declare it fails);
+/// likewise a scene whose tips bend the strip beyond the small-strain
+/// elastica (surface strain h·κ > 2 %) declares it for `mechanical_validity`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ValidityExpectation {
@@ -77,6 +79,14 @@ pub struct ValidityExpectation {
     /// Why (required when `expect_invalid`; printed in the check's note).
     #[serde(default)]
     pub reason: String,
+    /// Some tip of the scene is expected beyond the small-strain elastica
+    /// (surface strain h·κ > 2 %).
+    #[serde(default)]
+    pub expect_mechanically_invalid: bool,
+    /// Why (required when `expect_mechanically_invalid`; printed in the
+    /// check's note).
+    #[serde(default)]
+    pub mechanical_reason: String,
 }
 
 /// The paper's operating voltage \[V\] (Figs 4–6).

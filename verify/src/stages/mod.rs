@@ -49,6 +49,7 @@ mod registry;
 mod series;
 mod stability;
 
+pub use beam::config::BeamCase;
 pub use ctx::Ctx;
 pub use fd::config::{FdBoundary, FdConfig, FdElectrode};
 pub use fd::plan::FdLevel;

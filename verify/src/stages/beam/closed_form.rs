@@ -10,6 +10,7 @@ use ipmc3d::beam::{Beam, Uniform};
 pub(super) fn run(ctx: &mut Ctx, beam: &Beam, times: &[f64], moment: f64) -> Result<()> {
     let s = ctx.scene;
     let m = Uniform::new(moment)?;
+    ctx.record_tip("closed_form", moment, beam, Some(s.params.h));
     let mut rows = Vec::new();
     for &t in times {
         match PaperOmega::new(&s.params, beam.yi, &m, s.beam.m_reading, t)

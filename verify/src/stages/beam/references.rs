@@ -20,6 +20,12 @@ pub(super) fn uniform(ctx: &mut Ctx, beam: &Beam, kappa_l: &[f64], tol: &Toleran
     for &kl in kappa_l {
         let kappa = kl / beam.length;
         let m = Uniform::new(kappa * beam.yi)?;
+        ctx.record_tip(
+            "uniform_moment",
+            kappa * beam.yi,
+            beam,
+            Some(ctx.scene.params.h),
+        );
         let shape = solve_arc_length(beam, &m, MomentCoordinate::MaterialArcLength, tol)?;
         let (x, z, _) = circular_arc_tip(kappa, beam.length);
         let scale = beam.length;
@@ -51,6 +57,8 @@ pub(super) fn tip_load(ctx: &mut Ctx, alpha: &[f64], tol: &Tolerance) -> Result<
     let mut worst: f64 = 0.0;
     for &a in alpha {
         let sol = shoot_tip_load(&beam, None, a, tol)?;
+        // YI = L = 1: the clamp moment of the load α = PL²/(YI) is α (no thickness).
+        ctx.record_tip("tip_load", a, &beam, None);
         let exact = tip_load_elastica(a)?;
         let e = (sol.shape.tip_x - exact.x_over_l)
             .abs()
@@ -77,6 +85,7 @@ pub(super) fn tolerance_sweep(ctx: &mut Ctx, tolerances: &[f64]) -> Result<()> {
         let tol = Tolerance::new(t)?;
         let t0 = Instant::now();
         let shape = solve_arc_length(&beam, &m, MomentCoordinate::MaterialArcLength, &tol)?;
+        ctx.record_tip("tolerance_sweep", 2.0, &beam, None);
         secs.push(t0.elapsed().as_secs_f64());
         errs.push((shape.tip_x - x).abs().max(1e-17));
     }

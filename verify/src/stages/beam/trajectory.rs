@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::error::Result;
 use crate::plot::{panels, LineSeries, Panel, PanelsSpec};
 use crate::stages::moments::model_moments;
-use crate::stages::{Ctx, Scene};
+use crate::stages::Ctx;
 use ipmc3d::beam::closed_form::PaperOmega;
 use ipmc3d::beam::{solve_arc_length, Beam, Interpolation, Tabulated, Tolerance};
 use ipmc3d::exact::Coupling;
@@ -76,7 +76,7 @@ pub(super) fn run(
     let mut lines = TipLines::default();
     for input in &inputs {
         let name = input.kind_name().to_string();
-        rows.extend(input_rows(s, beam, &tol, &zs, times, input)?);
+        rows.extend(input_rows(ctx, beam, &tol, &zs, times, input)?);
         // Every row of this input's kind so far (inputs of one kind share a name).
         let r: Vec<&TrajRow> = rows.iter().filter(|r| r.input == name).collect();
         lines.add_input(&name, &r, &m_label);
@@ -86,15 +86,17 @@ pub(super) fn run(
     ctx.series("beam", "tip_trajectories", &rows)
 }
 
-/// The three tips of `input` at every time.
+/// The three tips of `input` at every time (each moment recorded for the
+/// mechanical gate).
 fn input_rows(
-    s: &Scene,
+    ctx: &Ctx,
     beam: &Beam,
     tol: &Tolerance,
     zs: &[f64],
     times: &[f64],
     input: &VoltageInput,
 ) -> Result<Vec<TrajRow>> {
+    let s = ctx.scene;
     let p = &s.params;
     let name = input.kind_name().to_string();
     let model = Model::new(p, *input, s.model)?;
@@ -102,16 +104,24 @@ fn input_rows(
     let mut rows = Vec::with_capacity(times.len());
     for &t in times {
         let v = input.at(t);
-        let tip51 = model_moments(&model, s.coupling, zs, t)
+        let m51 = model_moments(&model, s.coupling, zs, t);
+        if let Ok(m) = &m51 {
+            ctx.record_tip_table(&format!("model_{}", s.coupling.name()), m, beam, Some(p.h));
+        }
+        let tip51 = m51
             .and_then(|m| Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural))
             .and_then(|m| solve_arc_length(beam, &m, s.beam.coordinate, tol))
             .map(|sh| sh.tip_x)
             .ok();
-        let eq52_table = zs
+        let eq52 = zs
             .iter()
             .map(|&z| printed.eq52(z, v))
-            .collect::<ipmc3d::Result<Vec<f64>>>()
-            .and_then(|m| Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural));
+            .collect::<ipmc3d::Result<Vec<f64>>>();
+        if let Ok(m) = &eq52 {
+            ctx.record_tip_table("eq52_printed", m, beam, Some(p.h));
+        }
+        let eq52_table =
+            eq52.and_then(|m| Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural));
         let tip52 = eq52_table
             .as_ref()
             .ok()

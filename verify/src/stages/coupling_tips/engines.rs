@@ -97,6 +97,8 @@ struct Setup<'a> {
     /// Sample times \[s\].
     ts: Vec<f64>,
     beam: Beam,
+    /// Where the tips' bends are recorded (`Ctx::record_tip`).
+    ctx: &'a Ctx<'a>,
 }
 
 /// Runs every engine for `input`; `eig` is the scene's charge-eigenstress coupling.
@@ -109,6 +111,7 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         couplings: [Coupling::PaperEq39, eig],
         ts: sample_times(c.t_end, c.dt),
         beam: Beam::from_params(&s.params, s.beam.inertia)?,
+        ctx,
     };
     let model = Model::new(&s.params, *input, s.model)?;
     let mut trajectories = model_trajectories(&setup, &model)?;
@@ -138,6 +141,8 @@ fn model_trajectories(st: &Setup, model: &Model) -> Result<Vec<Trajectory>> {
         let mut tips = Vec::with_capacity(st.ts.len());
         for &t in &st.ts {
             let m = model_moments(model, cp, &zs, t)?;
+            st.ctx
+                .record_tip_table(&format!("model_{}", cp.name()), &m, &st.beam, Some(p.h));
             tips.push(elastica_tip(&st.beam, &zs, m, coord, tol)?);
         }
         out.push(Trajectory {
@@ -190,6 +195,8 @@ fn fd_trajectories(st: &Setup, model: &Model) -> Result<FdRun> {
         let mut tips = Vec::with_capacity(st.ts.len());
         for psi in &sol.psi {
             let m = fd_moments(p, &grid, psi, cp)?;
+            st.ctx
+                .record_tip_table(&format!("fd_{}", cp.name()), &m, &st.beam, Some(p.h));
             tips.push(elastica_tip(&st.beam, &fz, m, coord, tol)?);
         }
         trajectories.push(Trajectory {
@@ -262,6 +269,15 @@ fn exact_trajectories(st: &Setup) -> Result<Vec<Trajectory>> {
                 .iter()
                 .map(|&t| ex.response(&q, st.input, t, inv))
                 .collect::<ipmc3d::Result<Vec<f64>>>()?;
+            // The uniform moment of the same small-deflection tip, 2YI·tip/L² (≤ the clamp moment).
+            tips.iter().for_each(|x| {
+                st.ctx.record_tip(
+                    &format!("{engine}_{}_uniform_equivalent", cp.name()),
+                    2.0 * st.beam.yi * x / (st.beam.length * st.beam.length),
+                    &st.beam,
+                    Some(p.h),
+                )
+            });
             out.push(Trajectory {
                 engine,
                 coupling: cp.name(),
@@ -305,6 +321,10 @@ fn pnp_trajectories(st: &Setup, eig: Coupling) -> Result<PnpRun> {
                 Coupling::ChargeEigenstress { .. } => pnp.moment_eigenstress(f, alpha0),
             })
             .collect::<ipmc3d::Result<Vec<f64>>>()?;
+        moments.iter().for_each(|m| {
+            st.ctx
+                .record_tip(&format!("pnp_{}", cp.name()), *m, beam, Some(p.h))
+        });
         let tips = moments
             .iter()
             .map(|m| circular_arc_tip(m / beam.yi, beam.length).0)

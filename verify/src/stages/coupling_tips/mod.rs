@@ -126,7 +126,7 @@ fn run(ctx: &mut Ctx) -> Result<()> {
     ctx.check(
         "coupling_volts_over_thermal",
         vmax / vt,
-        format!("largest |V_I| / (RT/F) over the inputs (RT/F = {vt:.5} V): the linear engines (model, FD, exact) are far outside Eq (12)'s validity above ~2; the PNP is the nonlinear ground truth"),
+        format!("largest |V_I| / (RT/F) over the inputs (RT/F = {vt:.5} V): the linear engines (model, FD, exact) are far outside Eq (12)'s validity above ~2; the PNP is the nonlinear reference of the dilute blocking model"),
     );
     let mut rows = Vec::new();
     for input in &inputs {

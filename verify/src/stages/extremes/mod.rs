@@ -151,6 +151,7 @@ fn run(ctx: &mut Ctx) -> Result<()> {
             refusal: params.as_ref().err().map(|e| e.to_string()),
         });
         if let Ok(p) = &params {
+            let mut c_min: Option<(f64, [f64; 4])> = None;
             ok &= step(&mut out, name, "model_phi", || {
                 let m = Model::new(p, input, opts)?;
                 let d = m.derived();
@@ -159,13 +160,27 @@ fn run(ctx: &mut Ctx) -> Result<()> {
                     let v = m.eval(Point::new(x, 0.3 * p.w, 0.6 * p.l, 0.7))?;
                     worst = worst.max(finite("extremes", "phi", v.phi)?.abs());
                     finite("extremes", "rho", v.rho)?;
+                    if v.c_plus.is_finite() && !matches!(c_min, Some(b) if b.0 <= v.c_plus) {
+                        c_min = Some((v.c_plus, [x, 0.3 * p.w, 0.6 * p.l, 0.7]));
+                    }
                 }
                 Ok(worst)
             });
+            if let Some((c, at)) = c_min {
+                ctx.c_plus_min(&format!("model_{name}"), c, at, &format!("the closed form at the 5 points of case `{name}` (faces, 1/a inside them, mid-plane)"));
+            }
             ok &= step(&mut out, name, "model_moment_eq51", || {
                 Ok(Model::new(p, input, s.model)?.moment_separable(0.5 * p.l, 0.7)?)
             });
             let m = case.moment;
+            if let Ok(beam) = Beam::from_params(p, s.beam.inertia) {
+                ctx.record_tip(
+                    &format!("uniform_{name}"),
+                    m.unwrap_or(1e-9),
+                    &beam,
+                    Some(p.h),
+                );
+            }
             ok &= step(&mut out, name, "beam_arc_length_tip", || {
                 let beam = Beam::from_params(p, s.beam.inertia)?;
                 let moment = m.unwrap_or(1e-9);

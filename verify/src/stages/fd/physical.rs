@@ -42,6 +42,7 @@ pub(super) fn tip(
     what: &str,
     t: f64,
 ) -> Option<f64> {
+    ctx.record_tip_table(what, &m, beam, Some(ctx.scene.params.h));
     let tol = Tolerance::new(ctx.scene.beam.tolerance).ok()?;
     let r = Tabulated::new(zs.to_vec(), m, Interpolation::CubicNatural)
         .and_then(|table| solve_arc_length(beam, &table, ctx.scene.beam.coordinate, &tol));

@@ -105,6 +105,19 @@ impl Stage for FrequencyStage {
 /// their checks, the Bode plots, then the circuit and the rows.
 fn run(ctx: &mut Ctx) -> Result<()> {
     let sweep = sweep::compute(ctx.scene)?;
+    // Each tip per volt at the scene's peak |V_I|, as the uniform moment of that small-deflection tip, 2YI·tip/L².
+    let (s, beam) = (
+        ctx.scene,
+        ipmc3d::beam::Beam::from_params(&ctx.scene.params, ctx.scene.beam.inertia)?,
+    );
+    for r in &sweep.rows {
+        ctx.record_tip(
+            &format!("{}_at_peak_input", r.source),
+            2.0 * beam.yi * r.tip_abs_m * s.input.peak() / (beam.length * beam.length),
+            &beam,
+            Some(s.params.h),
+        );
+    }
     let circuit = circuit::compute(ctx.scene, &sweep)?;
     emit_checks(ctx, &sweep, &circuit);
     bode::plot(ctx, &sweep.rows, circuit.corner_hz, sweep.coupling)?;

@@ -1,5 +1,6 @@
-//! The `linearisation` stage: the nonlinear PNP ground truth
-//! ([`ipmc3d::pnp`]) against the linearised transport of \[paper Eq (12)\]
+//! The `linearisation` stage: the nonlinear PNP, the nonlinear reference of
+//! the dilute blocking model ([`ipmc3d::pnp`]), against the linearised
+//! transport of \[paper Eq (12)\]
 //! over the electrode voltage, steady and in time.
 //!
 //! - **Sweep.** Steady nonlinear and linear states at each voltage
@@ -111,6 +112,7 @@ fn log_slope(v: &[f64], e: &[f64]) -> f64 {
 /// ratio plot, then the time runs and their plot.
 fn run(ctx: &mut Ctx) -> Result<()> {
     let sweep = sweep::compute(ctx.scene)?;
+    record_regime(ctx, &sweep)?;
     emit_checks(ctx, &sweep);
     ctx.report.set_linearisation(&sweep.rows)?;
     ctx.series("linearisation", "linearisation_extra", &sweep.extra)?;
@@ -118,6 +120,35 @@ fn run(ctx: &mut Ctx) -> Result<()> {
     let runs = step::compute(ctx.scene, &sweep.pnp)?;
     step::plot(ctx, &runs)?;
     ctx.series("linearisation", "linearisation_step", &runs)
+}
+
+/// What the regime assessment reads: the linear counterpart's smallest C⁺
+/// at every voltage (on the face the cations leave, x = h·sign V; steady
+/// state, recorded at t = 0), and the PNP's and the linear counterpart's
+/// moments as tips.
+fn record_regime(ctx: &mut Ctx, sw: &Sweep) -> Result<()> {
+    let p = &ctx.scene.params;
+    let beam = ipmc3d::beam::Beam::from_params(p, ctx.scene.beam.inertia)?;
+    for (r, x) in sw.rows.iter().zip(&sw.extra) {
+        ctx.record_tip("pnp", r.moment_nonlinear, &beam, Some(p.h));
+        ctx.record_tip("linear_1d", r.moment_linear, &beam, Some(p.h));
+        ctx.record_tip("pnp_paper_eq39", x.moment_eq39_nonlinear, &beam, Some(p.h));
+    }
+    let worst = sw
+        .extra
+        .iter()
+        .min_by(|a, b| a.c_plus_min_linear.total_cmp(&b.c_plus_min_linear));
+    if let Some(x) = worst {
+        let at = [p.h.copysign(x.v), 0.0, 0.0, 0.0];
+        let n = sw.extra.len();
+        ctx.c_plus_min(
+            "linear_1d",
+            x.c_plus_min_linear,
+            at,
+            &format!("the closed-form linear steady state at every one of the sweep's {n} voltages (its extreme is on the electrode face; steady state, t recorded as 0)"),
+        );
+    }
+    Ok(())
 }
 
 /// The stage's checks on the steady sweep.

@@ -21,7 +21,7 @@ pub(super) struct Extra {
     pub q_linear_same_grid: f64,
     layer_upper_m: f64,
     layer_lower_m: f64,
-    moment_eq39_nonlinear: f64,
+    pub moment_eq39_nonlinear: f64,
     moment_coupling: &'static str,
 }
 

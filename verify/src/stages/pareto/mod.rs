@@ -99,6 +99,13 @@ fn compute(s: &Scene) -> Result<Vec<ParetoPoint>> {
 /// and the points as `pareto.json` and a series.
 fn run(ctx: &mut Ctx) -> Result<()> {
     let pts = compute(ctx.scene)?;
+    // The elastica points: κL = 2 on a dimensionless beam (YI = L = 1, no thickness).
+    ctx.record_tip(
+        "elastica_kappa_l_2",
+        2.0,
+        &ipmc3d::beam::Beam::new(1.0, 1.0)?,
+        None,
+    );
     emit_checks(ctx, &pts);
     plot(ctx, &pts)?;
     crate::atomic::write_atomic(
