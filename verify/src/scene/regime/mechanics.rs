@@ -8,7 +8,8 @@
 //! `record_tip_table` with the moment table M(z_k) it hands the elastica):
 //! the beam references and trajectories, the physical FD tips (and so the
 //! gap decomposition's rows), the `coupling_tips` engines, the `extremes`
-//! beam cases, the `linearisation` PNP and linear tips, the `frequency`
+//! beam cases, the `linearisation` PNP moments (Eq (39); with `alpha0` also
+//! the charge eigenstress of PNP and linear counterpart), the `frequency`
 //! tips (the transfer function per volt times the scene's peak |V_I|), the
 //! `pareto` elastica. Per stage and source the largest |M|, κL = |M|L/(YI)
 //! and h·κ = h|M|/(YI) are kept. Dimensionless reference beams (YI = L = 1:

@@ -129,10 +129,24 @@ fn run(ctx: &mut Ctx) -> Result<()> {
 fn record_regime(ctx: &mut Ctx, sw: &Sweep) -> Result<()> {
     let p = &ctx.scene.params;
     let beam = ipmc3d::beam::Beam::from_params(p, ctx.scene.beam.inertia)?;
+    // Without alpha0 the rows' moments are the Eq (39) ones (0 for the linear solution).
+    let eigenstress = ctx.scene.linearisation.alpha0.is_some();
     for (r, x) in sw.rows.iter().zip(&sw.extra) {
-        ctx.record_tip("pnp", r.moment_nonlinear, &beam, Some(p.h));
-        ctx.record_tip("linear_1d", r.moment_linear, &beam, Some(p.h));
         ctx.record_tip("pnp_paper_eq39", x.moment_eq39_nonlinear, &beam, Some(p.h));
+        if eigenstress {
+            ctx.record_tip(
+                "pnp_charge_eigenstress",
+                r.moment_nonlinear,
+                &beam,
+                Some(p.h),
+            );
+            ctx.record_tip(
+                "linear_1d_charge_eigenstress",
+                r.moment_linear,
+                &beam,
+                Some(p.h),
+            );
+        }
     }
     let worst = sw
         .extra
