@@ -204,6 +204,6 @@ mod tests {
         assert!(verdict(&m, "").is_none());
         let none = summarise(Vec::new(), false);
         assert_eq!((none.mechanically_valid, none.max_kappa_l), (None, None));
-        assert!(verdict(&summarise(Vec::new(), true), "").unwrap().0 == false);
+        assert!(!verdict(&summarise(Vec::new(), true), "").unwrap().0);
     }
 }
