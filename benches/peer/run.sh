@@ -11,6 +11,9 @@
 #   PEER_SCALING_MAX=384                # largest cube edge of the cost-growth sweep (default 384)
 #   PEER_REUSE=1                        # keep target/peer/data's export and scipy.json if present
 #   PEER_MUMPS_GRADED=1                 # also try MUMPS on the 2.9 M graded matrix (fails at 2000 MB/rank)
+#   PEER_PNP3D=1 bash benches/peer/run.sh       # ONLY the nonlinear 3D PNP cross-check (Pnp3d vs
+#                                       # benches/peer/pnp3d_petsc.py, ~25 min on 2 shared cores),
+#                                       # then exit: writes the `pnp3d` key of results.json
 #
 # Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
 # OpenMPI, matplotlib). Writes results/peer/{results.json, README.md,
@@ -25,6 +28,42 @@ DATA="$CARGO_TARGET_DIR/peer/data"
 OUT="$ROOT/results/peer"
 PY="${PEER_PYTHON:-python3.11}"
 command -v "$PY" >/dev/null || PY=python3
+
+# --- PEER_PNP3D: the nonlinear 3D PNP on PETSc against Pnp3d -----------------
+# pnp3d_ref (benches/peer/pnp3d_ref.rs) exports every case and runs it through
+# Pnp3d; pnp3d_petsc.py runs the same cases on PETSc (1 rank; gap_sine also on
+# 2 ranks; two wider grids for the time and memory model); its `report`
+# writes the `pnp3d` key of results/peer/results.json (other keys untouched).
+if [ -n "${PEER_PNP3D:-}" ]; then
+  bash benches/peer/setup_petsc.sh
+  export PETSC_DIR="${PETSC_DIR:-/usr/lib/petscdir/petsc3.18/x86_64-linux-gnu-real}"
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+  P3="$CARGO_TARGET_DIR/peer/pnp3d"
+  MPI=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE nice -n 5 mpirun --oversubscribe)
+  PNP=(/usr/bin/python3 benches/peer/pnp3d_petsc.py)
+  cargo build --release --locked --example pnp3d_ref
+  REF="$CARGO_TARGET_DIR/release/examples/pnp3d_ref"
+  mkdir -p "$P3" "$OUT"
+  echo "== PNP 3D: ipmc3d ($(cut -d' ' -f1-3 /proc/loadavg))"
+  nice -n 5 "$REF" --out "$P3"                                   # gap_sine 8/16/32 steps, steady cases
+  nice -n 5 "$REF" --out "$P3/l3" --case gap_sine --steps 64 --levels 1   # the fourth dt level
+  echo "== PNP 3D: PETSc ($(cut -d' ' -f1-3 /proc/loadavg))"
+  for c in gap_sine steady_3v steady_3v_stern steady_3v_layer; do
+    "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/$c/case.json" --json "$P3/$c/petsc_np1.json" \
+      || echo "pnp3d_petsc: $c did not finish (recorded as not converged)"
+  done
+  "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/l3/gap_sine/case.json" --json "$P3/l3/gap_sine/petsc_np1.json"
+  "${MPI[@]}" -np 2 "${PNP[@]}" "$P3/gap_sine/case.json" --json "$P3/gap_sine/petsc_np2.json" --levels 0,1
+  for g in "128 8 32" "256 8 32"; do
+    "$REF" --out "$P3" --case scale --grid $g --steps 3 --export-only
+    s="$P3/scale_${g// /x}"
+    for n in 1 2; do
+      "${MPI[@]}" -np "$n" "${PNP[@]}" "$s/case.json" --json "$s/petsc_np$n.json"
+    done
+  done
+  /usr/bin/python3 benches/peer/pnp3d_petsc.py report "$P3" "$OUT/results.json"
+  exit 0
+fi
 
 if [ ! -x "$VENV/bin/python" ]; then
   "$PY" -m venv "$VENV"
