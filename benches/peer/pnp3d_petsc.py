@@ -630,6 +630,21 @@ def _probe_diff(a, b):
     return dc, dp
 
 
+# Peak RSS of /usr/bin/python3 after importing numpy, petsc4py (initialised)
+# and mpi4py, measured on this machine: the per-rank floor of every run.
+BASELINE_MIB = 71.3
+
+
+def _load_range(*runs):
+    """'lo–hi' of the 1-minute load averages at the start and end of the runs."""
+    v = []
+    for r in runs:
+        for lv in r["levels"]:
+            for part in lv["load"].split("/"):
+                v.append(float(part.split()[1]))  # "start L1 L5 L15" / "end L1 L5 L15"
+    return f"{min(v):.1f}-{max(v):.1f} (1-min load average, 2 cores)"
+
+
 def _fit(n, y):
     """Least-squares power law y = C·n^α (log-log)."""
     a, b = np.polyfit(np.log(n), np.log(y), 1)
@@ -750,27 +765,51 @@ def report(d, results):
     if len(one) >= 2:
         n = np.array([r["unknowns"] for r in one], float)
         ct, at = _fit(n, [r["s_per_newton"] for r in one])
-        base = min(r["peak_rss_gib"] for r in one) * 0.0
+        base = BASELINE_MIB / 1024.0
         cm, am = _fit(n, [r["peak_rss_gib"] - base for r in one])
         full = 2 * 257 * 65 * 181
         big = 2 * 513 * 129 * 361
-        mem = lambda N: cm * N ** am  # noqa: E731
-        tn = lambda N: ct * N ** at  # noqa: E731
-        model.update({
-            "fit": {"s_per_newton": [ct, at], "peak_rss_gib": [cm, am],
-                    "form": "y = C * unknowns^alpha (least squares in log-log over the np 1 runs)"},
-            "full_256x64x180": {"unknowns": full, "mem_gib": mem(full), "s_per_newton_np1": tn(full)},
-            "doubled_512x128x360": {"unknowns": big, "mem_gib": mem(big), "s_per_newton_np1": tn(big)},
-        })
-        for key in ("full_256x64x180", "doubled_512x128x360"):
-            m = model[key]["mem_gib"]
-            model[key]["ranks_at_4gib"] = int(np.ceil(m / 4.0))
-            model[key]["machines_24gib"] = int(np.ceil(m / (0.75 * 24.0)))
+        last = max(one, key=lambda r: r["unknowns"])
+        models = {
+            # The least-squares power laws of the runs.
+            "fit": (lambda N: base + cm * N ** am, lambda N: ct * N ** at),
+            # Nested-dissection LU of a 3D grid (fill ∝ N^(4/3), flops ∝ N²),
+            # calibrated on the largest run.
+            "nested_dissection": (
+                lambda N: base + (last["peak_rss_gib"] - base) * (N / last["unknowns"]) ** (4 / 3),
+                lambda N: last["s_per_newton"] * (N / last["unknowns"]) ** 2),
+        }
+        model["fit"] = {"s_per_newton": [ct, at], "peak_rss_gib_above_baseline": [cm, am],
+                        "baseline_mib_per_rank": BASELINE_MIB,
+                        "form": "y = C * unknowns^alpha (least squares in log-log over the np 1 runs)",
+                        "nested_dissection_calibrated_on": last["run"]}
+        for key, n_ in (("full_256x64x180", full), ("doubled_512x128x360", big)):
+            model[key] = {"unknowns": n_}
+            for name, (mem, tn) in models.items():
+                m = mem(n_)
+                model[key][name] = {
+                    "mem_gib": m, "s_per_newton_np1": tn(n_),
+                    # Memory only: the factor is split over the ranks (MUMPS),
+                    # the per-rank floor is paid by every rank.
+                    "ranks_at_4gib": int(np.ceil((m - base) / (4.0 - base))),
+                    "machines_24gib": int(np.ceil(m / (0.75 * 24.0))),
+                }
     eff = [r for r in runs if r["np"] == 2]
     for r2 in eff:
         r1 = next((r for r in runs if r["run"] == r2["run"] and r["np"] == 1), None)
         if r1:
             r2["parallel_efficiency"] = r1["s_per_newton"] / (2 * r2["s_per_newton"])
+    loads = {"gap_sine": _load_range(*(x for x in (rust, p1) if x))} if rust and p1 else {}
+    if p2:
+        loads["np 2"] = _load_range(p2)
+    for name in ("steady_3v", "steady_3v_stern", "steady_3v_layer"):
+        rs = [x for x in (_load(os.path.join(d, name, "ipmc3d.json")),
+                          _load(os.path.join(d, name, "petsc_np1.json"))) if x]
+        if rs:
+            loads[name] = _load_range(*rs)
+    for c in cases:
+        key = "np 2" if c["np"] == 2 else c["case"].split()[0].rstrip(":")
+        c["load"] = loads.get(key)
     out = _load(results) or {}
     out["pnp3d"] = {
         "grid": "128x4x16 tanh toward both electrodes, 2 nm first cell (the gap-decomposition grid); "
@@ -780,8 +819,7 @@ def report(d, results):
         "cases": cases, "detail": detail, "scale_model": model,
     }
     with open(results, "w") as f:
-        json.dump(out, f, indent=2)
-        f.write("\n")
+        json.dump(out, f, indent=1)  # the layout report.py writes: other keys unchanged
     print(json.dumps({"cases": cases, "scale_model": model}, indent=1))
 
 
