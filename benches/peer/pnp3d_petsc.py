@@ -56,12 +56,17 @@ Time and solves: PETSc TS BDF of order 2 (variable-step BDF2, L-stable
 so the Poisson rows are the algebraic part of an index-1 DAE, handled by
 the implicit form F(t, u, u̇) = 0), with the steps of the exported
 sequence, no adaptivity. Every step: SNES Newton with a backtracking line
-search (rtol 1e-12 or atol 1e-13 on the scaled rows), the Jacobian assembled
+search (rtol 1e-12 or atol 1e-10 on the scaled rows: the rounding floor of
+the 3 V rows is ~1e-12); with a steric limit the reduced-space VI Newton
+(vinewtonrsls) with 0 ≤ c ≤ (1 − 1e-15)/ν, started from the last state
+(at 3 V with δ = 1, ν = 0.25 it does not converge: see
+benches/peer/README.md). The Jacobian is assembled
 analytically (the exact derivatives of the SG flux: ∂F/∂c_p = B(δ)/Δ − g s_p,
 ∂F/∂c_q = −B(−δ)/Δ + g s_q, ∂F/∂ϕ_q = −∂F/∂ϕ_p = g,
 g = (B′(−δ) c_q + B′(δ) c_p)/Δ, s = ν/(1 − νc)), solved by LU with MUMPS
 (KSP preonly, PC lu; `-pc_factor_mat_solver_type superlu_dist` or any
-other PETSc option can be appended on the command line). The initial ϕ
+other PETSc option can be appended on the command line). It matches
+PETSc's finite-difference Jacobian (-snes_test_jacobian) to ~1e-10. The initial ϕ
 solves Poisson with c = 1 and the electrode data at t = 0.
 
 The DMDA is created with sizes (n_z, n_y, n_x) and 2 dof (c, ϕ), so that
