@@ -12,7 +12,7 @@
 #   PEER_REUSE=1                        # keep target/peer/data's export and scipy.json if present
 #   PEER_MUMPS_GRADED=1                 # also try MUMPS on the 2.9 M graded matrix (fails at 2000 MB/rank)
 #   PEER_PNP3D=1 bash benches/peer/run.sh       # ONLY the nonlinear 3D PNP cross-check (Pnp3d vs
-#                                       # benches/peer/pnp3d_petsc.py, ~25 min on 2 shared cores),
+#                                       # benches/peer/pnp3d_petsc.py, ~40 min on 2 loaded cores),
 #                                       # then exit: writes the `pnp3d` key of results.json
 #
 # Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
