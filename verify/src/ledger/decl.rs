@@ -9,6 +9,8 @@
 //! of `verify/scenes/paper-claims.json` and the table of `docs/ledger.md` are
 //! generated from it ([`super::generate`]).
 
+use rayon::prelude::*;
+
 use super::pin::ClaimPin;
 use super::{Claim, LedgerInputs, Verdict};
 use crate::error::Result;
@@ -213,11 +215,12 @@ pub trait AnyTopic: Sync {
     fn name(&self) -> &'static str;
     /// Its declarations, without their evaluations.
     fn declared(&self) -> Vec<Declared>;
-    /// Computes the context once and evaluates every claim against it.
-    fn evaluate(&self, inputs: &LedgerInputs) -> Result<Vec<Claim>>;
+    /// Computes the context once and evaluates every claim against it, in
+    /// parallel (rayon) when `parallel`; the lines in report order either way.
+    fn evaluate(&self, inputs: &LedgerInputs, parallel: bool) -> Result<Vec<Claim>>;
 }
 
-impl<C> AnyTopic for Topic<C> {
+impl<C: Sync> AnyTopic for Topic<C> {
     fn name(&self) -> &'static str {
         self.name
     }
@@ -226,11 +229,21 @@ impl<C> AnyTopic for Topic<C> {
         self.claims.iter().map(ClaimDecl::declared).collect()
     }
 
-    fn evaluate(&self, inputs: &LedgerInputs) -> Result<Vec<Claim>> {
+    fn evaluate(&self, inputs: &LedgerInputs, parallel: bool) -> Result<Vec<Claim>> {
         let ctx = (self.context)(inputs)?;
+        // The claims against the shared context, collected in report order:
+        // each evaluation is a pure function of the context, so the ledger
+        // is the same for any thread count (the first error in report order
+        // is the one returned).
+        let line = |c: &ClaimDecl<C>| Ok(c.declared().claim((c.eval)(&ctx)?));
+        let lines: Vec<Result<Option<Claim>>> = if parallel {
+            self.claims.par_iter().map(line).collect()
+        } else {
+            self.claims.iter().map(line).collect()
+        };
         let mut out = Vec::new();
-        for c in self.claims {
-            out.extend(c.declared().claim((c.eval)(&ctx)?));
+        for line in lines {
+            out.extend(line?);
         }
         Ok(out)
     }

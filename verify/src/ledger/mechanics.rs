@@ -22,10 +22,12 @@ fn mzx_mzy(m: &Model, z: f64, t: f64) -> Result<(f64, f64)> {
     let a1 = m.u1(t)?.wavenumbers().alpha1_sq.abs().sqrt();
     let rx = Rule::graded_both_ends(-p.h, p.h, (1.0 / a1).min(p.h), 16);
     let ry = Rule::composite(0.0, p.w, (p.harmonics / 4).max(2), 16);
+    // σ on the tensor grid of the two rules (separable, O(N³ + N²·G)).
+    let sigma = super::tensor::sigma_grid(m, &rx.nodes, &ry.nodes, z, t)?;
     let (mut mzx, mut mzy) = (0.0, 0.0);
-    for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
-        for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
-            let s = m.sigma(Point::new(x, y, z, t))?;
+    for (j, (&y, &wy)) in ry.nodes.iter().zip(&ry.weights).enumerate() {
+        for (i, (&x, &wx)) in rx.nodes.iter().zip(&rx.weights).enumerate() {
+            let s = sigma[[i, j]];
             mzx += wx * wy * y * s; // Eq (48)
             mzy += wx * wy * x * s; // Eq (49), (51)
         }

@@ -24,6 +24,7 @@ mod mechanics;
 pub mod pin;
 mod potential;
 mod series;
+pub mod tensor;
 mod transport;
 mod unit_invariance;
 
@@ -203,7 +204,22 @@ pub fn declarations() -> Vec<Declared> {
 
 /// Every claim of the ledger, each judged in the paper's regime: each
 /// topic's context is computed once and its claims evaluated against it.
+///
+/// The claims of a topic run in parallel when that many evaluations fit in
+/// [`PARALLEL_CLAIMS_BYTES`] at once ([`parallel_claims`]); above it they run
+/// one at a time, so the peak stays that of one evaluation
+/// ([`evaluation_bytes`]), and the parallelism is inside the kernels (the
+/// separable contractions of the series are rayon-parallel over the grid).
+/// Either way the lines are the same, in report order, for any thread count.
 pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
+    ledger_with(
+        inputs,
+        parallel_claims(inputs, rayon::current_num_threads()),
+    )
+}
+
+/// [`ledger`] with the claims of each topic in parallel or one at a time.
+fn ledger_with(inputs: &LedgerInputs, parallel: bool) -> Result<Vec<Claim>> {
     let mut out = Vec::new();
     for (i, topic) in TOPICS.iter().enumerate() {
         // A safe point between topics (the series topic is the long one).
@@ -211,9 +227,44 @@ pub fn ledger(inputs: &LedgerInputs) -> Result<Vec<Claim>> {
             &format!("the claims ledger (next topic: {})", topic.name()),
             i,
         )?;
-        out.extend(topic.evaluate(inputs)?);
+        out.extend(topic.evaluate(inputs, parallel)?);
     }
     Ok(out)
+}
+
+/// Peak bytes one claim evaluation allocates beyond the process baseline:
+/// the model (a, c, −|k|²a: 3 N³ arrays, plus one from_psi temporary); the
+/// Eq (27) source check at 2N when Ψ has an odd part (c, a, and two
+/// contraction temporaries of (2N)³, plus one in flight), at N for the even
+/// part only. Measured at N = 32 (x-odd Ψ): 17.3 MiB peak against 5 such
+/// arrays' 17.0 MiB estimate, so 6 (a sixth array is in flight while the
+/// contraction temporaries are alive).
+pub fn evaluation_bytes(params: &Params, options: &ModelOptions) -> f64 {
+    let psi = ipmc3d::model::psi::Psi::from_constants(&params.upsilon, &params.gamma, options.psi);
+    let nonzero = |q: &ipmc3d::model::psi::Psi| q.terms().iter().any(|t| t.coef != 0.0);
+    let model_n = params.harmonics as f64;
+    let n_src = if nonzero(&psi.odd_in_x()) {
+        2.0 * model_n
+    } else if nonzero(&psi.even_in_x()) {
+        model_n
+    } else {
+        0.0
+    };
+    8.0 * (4.0 * model_n.powi(3)).max(6.0 * n_src.powi(3))
+}
+
+/// The memory the parallel claims may hold at once: `threads` evaluations
+/// of [`evaluation_bytes`] run in parallel only when they fit in this
+/// (on 2 threads: N ≤ 44 with an x-odd Ψ, N ≤ 88 without), so the
+/// stage's peak stays within its one-evaluation estimate above it.
+pub const PARALLEL_CLAIMS_BYTES: f64 = 64.0 * 1024.0 * 1024.0;
+
+/// Whether the claims of a topic run in parallel on `threads` threads (see
+/// [`ledger`]).
+pub fn parallel_claims(inputs: &LedgerInputs, threads: usize) -> bool {
+    threads > 1
+        && threads as f64 * evaluation_bytes(&inputs.params, &inputs.options)
+            <= PARALLEL_CLAIMS_BYTES
 }
 
 /// Sample points inside the box for residual maxima: a fixed 5×3×3 set,
@@ -243,6 +294,51 @@ pub fn sample_points(p: &Params, debye: f64) -> Vec<(f64, f64, f64)> {
 mod tests {
     use super::*;
     use std::collections::BTreeSet;
+
+    /// The ledger of a full Ψ (every constant non-zero, both parities) is
+    /// the same, bit for bit, on 1, 2 and 3 threads, with the claims in
+    /// parallel or one at a time.
+    #[test]
+    fn ledger_is_the_same_for_any_thread_count() {
+        let inputs = LedgerInputs {
+            params: Params {
+                harmonics: 6,
+                upsilon: [1e3, 2e3, 3e3, 1e6, 2e6, 3e6, 4e6, 1.0],
+                gamma: [1e6, 2e6, 3e6],
+                ..Params::default()
+            },
+            input: VoltageInput::Sine {
+                amplitude: 2.3,
+                frequency: 0.16,
+                phase: 0.0,
+            },
+            options: ModelOptions::default(),
+        };
+        let reference = ledger_with(&inputs, false).unwrap();
+        assert!(reference.len() > 40, "{} claims", reference.len());
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for parallel in [false, true] {
+                let got = pool.install(|| ledger_with(&inputs, parallel)).unwrap();
+                assert!(got == reference, "{threads} threads, parallel {parallel}");
+            }
+        }
+        // The rule: parallel at this size on 2 threads, never on 1, and not
+        // where two evaluations would exceed the bound (N = 64, x-odd Ψ).
+        assert!(parallel_claims(&inputs, 2));
+        assert!(!parallel_claims(&inputs, 1));
+        let big = LedgerInputs {
+            params: Params {
+                harmonics: 64,
+                ..inputs.params.clone()
+            },
+            ..inputs.clone()
+        };
+        assert!(!parallel_claims(&big, 2));
+    }
 
     #[test]
     fn every_claim_is_declared_once() {

@@ -15,12 +15,18 @@
 //! enforced by [`check_work`], which the `verify` binary calls for every
 //! scene before running any, unless `--allow-long` is given.
 //!
-//! **Measurement.** [`PeakRss`] resets the kernel's resident high-water mark
-//! of the process by writing `5` to `/proc/self/clear_refs` (Linux ≥ 4.0,
-//! `Documentation/filesystems/proc.rst`), and reads `VmHWM` from
-//! `/proc/self/status` after the stage: the peak resident set of the whole
-//! process during the stage, baseline included. Elsewhere (or if either
-//! file is unavailable) the peak is reported as 0.
+//! **Measurement.** [`PeakRss`] first hands the heap pages the previous
+//! stage freed back to the kernel (glibc's `malloc_trim(0)`: without it the
+//! allocator keeps them resident, and a stage after the FD reported the
+//! FD's 49 MB as its own peak), then resets the kernel's resident
+//! high-water mark of the process by writing `5` to `/proc/self/clear_refs`
+//! (Linux ≥ 4.0, `Documentation/filesystems/proc.rst`), and reads `VmHWM`
+//! from `/proc/self/status` after the stage. What earlier stages still hold
+//! beyond the baseline (their report series, the model they left in the
+//! context: `VmRSS` at the start less [`BASELINE_BYTES`]) is subtracted, so
+//! the figure is the stage's own: the baseline plus its own working set,
+//! which is what its estimate predicts. Elsewhere (or if either file is
+//! unavailable) the peak is reported as 0.
 
 use std::path::Path;
 
@@ -141,24 +147,41 @@ pub fn check_work(file: &Path, s: &Scene) -> Result<()> {
 
 /// The peak-RSS probe of one stage (see the module docs for the method).
 #[derive(Debug)]
-pub struct PeakRss;
+pub struct PeakRss {
+    /// Resident bytes earlier stages still hold beyond the baseline.
+    held: f64,
+}
+
+/// A `/proc/self/status` field in bytes (`None` if unavailable).
+fn status_bytes(field: &str) -> Option<f64> {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix(field))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map(|kib| kib * 1024.0)
+}
 
 impl PeakRss {
-    /// Resets the process's high-water mark to its current resident set.
+    /// Returns freed heap pages to the kernel and resets the process's
+    /// high-water mark to its current resident set.
     pub fn start() -> PeakRss {
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        // SAFETY: malloc_trim only releases free memory of the allocator's
+        // own arenas; it takes no pointers and is thread-safe.
+        unsafe {
+            libc::malloc_trim(0);
+        }
         let _ = std::fs::write("/proc/self/clear_refs", "5");
-        PeakRss
+        let held = status_bytes("VmRSS:").map_or(0.0, |r| (r - BASELINE_BYTES).max(0.0));
+        PeakRss { held }
     }
 
-    /// VmHWM \[bytes\] since [`PeakRss::start`] (0 if unavailable).
+    /// The stage's own peak \[bytes\]: VmHWM since [`PeakRss::start`] less
+    /// what earlier stages held beyond the baseline (0 if unavailable).
     pub fn peak_bytes(&self) -> f64 {
-        std::fs::read_to_string("/proc/self/status")
-            .ok()
-            .and_then(|s| {
-                s.lines()
-                    .find_map(|l| l.strip_prefix("VmHWM:"))
-                    .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
-            })
-            .map_or(0.0, |kib| kib * 1024.0)
+        status_bytes("VmHWM:").map_or(0.0, |hwm| (hwm - self.held).max(0.0))
     }
 }

@@ -54,7 +54,12 @@ pub const SECONDS_PER_BOUNDARY_TERM: f64 = 1.3e-8;
 /// evaluation of U2): fitted to the `claims` stage with a full Ψ, 4.8 s at
 /// N = 64 and 31 s at N = 128 (with the separable quadrature), T ≈ 1 s + 1.43e-5·N³;
 /// with the ledger's ~1.4e4 point-evaluation equivalents per N³, 1.1e-9;
-/// rounded up.
+/// rounded up. Re-measured (heavy scenes `ledger-full-psi-n64`, `-n128`,
+/// load average 8–10 on the 2 shared cores, so CPU time stands in for the
+/// idle wall time): 3.3 s and 26.4 s of CPU, against the predicted 5.1 s and
+/// 33.7 s. The cost is N³ only since the moment quadrature of Eq (48)
+/// evaluates σ on its tensor grid ([`crate::ledger::tensor`]); point-wise,
+/// its y rule of 4N nodes made it N⁴ (over 900 s at N = 128).
 pub const SECONDS_PER_LEDGER_TERM: f64 = 1.2e-9;
 
 /// Point-evaluation equivalents of the ledger per N³ (see

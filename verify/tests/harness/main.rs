@@ -3,6 +3,7 @@
 
 mod architecture;
 mod claims_ledger;
+mod cost_estimates;
 mod coupling;
 mod docs_numbers;
 mod fd_nothing_needed;

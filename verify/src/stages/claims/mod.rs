@@ -14,7 +14,7 @@ use super::probes::MODEL_KEYS;
 use super::{Ctx, Memory, ProbeSpec, Scene, Stage, StageId, Work};
 use crate::error::{scene_error, Result};
 use crate::ledger::pin::compare;
-use crate::ledger::{ledger, LedgerInputs, VerdictCounts};
+use crate::ledger::{evaluation_bytes, ledger, LedgerInputs, VerdictCounts, PARALLEL_CLAIMS_BYTES};
 use crate::report::{Check, Comparison};
 use ipmc3d::model::potential::Model;
 
@@ -55,34 +55,30 @@ impl Stage for ClaimsStage {
         Ok(())
     }
 
-    /// The model (a, c, −|k|²a: 3 N³ arrays, plus one from_psi temporary);
-    /// the Eq (27) source check at 2N when Ψ has an odd part (c, a, and two
-    /// contraction temporaries of (2N)³, plus one in flight), at N for the
-    /// even part only. Measured at N = 32 (x-odd Ψ): 17.3 MiB peak against
-    /// 5 such arrays' 17.0 MiB estimate, so 6 (a sixth array is in flight
-    /// while the contraction temporaries are alive).
+    /// One claim evaluation's peak ([`crate::ledger::evaluation_bytes`]):
+    /// the claims run in parallel only where that many fit in
+    /// [`crate::ledger::PARALLEL_CLAIMS_BYTES`], so the estimate covers the
+    /// larger of the two.
     fn memory(&self, s: &Scene) -> Memory {
-        let model_n = s.params.harmonics as f64;
-        let (odd, even) = psi_parts(s);
-        let n_src = if odd {
-            2.0 * model_n
-        } else if even {
-            model_n
-        } else {
-            0.0
-        };
-        let bytes = (4.0 * model_n.powi(3)).max(6.0 * n_src.powi(3));
+        let one = evaluation_bytes(&s.params, &s.model);
         let mut m = Memory::default();
-        m.consider(8.0 * bytes, "params.harmonics");
+        let threads = rayon::current_num_threads() as f64;
+        m.consider(
+            one.max(PARALLEL_CLAIMS_BYTES.min(threads * one)),
+            "params.harmonics",
+        );
         m
     }
 
+    /// N³ per point evaluation ([`SECONDS_PER_LEDGER_TERM`]) plus 0.1 s
+    /// for the models the claims build whatever N (the default
+    /// `paper-claims` at N = 8 takes 0.17 s at load average 10–18).
     fn work(&self, s: &Scene) -> Work {
         let units = LEDGER_POINTS * (s.params.harmonics as f64).powi(3);
         Work {
             units,
             unit: "point-harmonic terms",
-            seconds: 1.0 + units * SECONDS_PER_LEDGER_TERM,
+            seconds: 0.1 + units * SECONDS_PER_LEDGER_TERM,
         }
     }
 
