@@ -8,6 +8,7 @@ use super::decl::{
 use super::{LedgerInputs, Verdict, IDENTITY_TOL};
 use crate::error::Result;
 use ipmc3d::field::Point;
+use ipmc3d::model::face_limit::representation_factor;
 use ipmc3d::model::potential::{Model, ModelOptions};
 use ipmc3d::model::printed_moment::{Eq53Reading, PrintedMoment};
 use ipmc3d::model::reading::{StressReading, ZFactorReading};
@@ -15,22 +16,49 @@ use ipmc3d::params::{InertiaReading, Params};
 use ipmc3d::quadrature::Rule;
 use ipmc3d::signal::VoltageInput;
 
-/// M_zx (Eq 48) and M_zy (Eq 49 over the strip, = Eq 51) at (z, t) by the
-/// same graded Gauss rule over the cross section (16 points per panel).
-fn mzx_mzy(m: &Model, z: f64, t: f64) -> Result<(f64, f64)> {
+/// The cross-section integrals of σ at (z, t) by one graded Gauss rule (16
+/// points per panel; the y rule is symmetric about W/2).
+struct Section {
+    /// ∬ (y − W/2)·σ dA: M_zx of Eq (48) about the centroid \[N·m\].
+    mzx_centroid: f64,
+    /// ∬ |y − W/2|·|σ| dA, the scale of its integrand \[N·m\].
+    abs_mzx_centroid: f64,
+    /// ∬ y·σ dA: M_zx of Eq (48) about the edge y = 0 \[N·m\].
+    mzx_edge: f64,
+    /// ∬ x·σ dA: M_zy of Eqs (49), (51) \[N·m\].
+    mzy: f64,
+    /// ∬ σ dA: the axial force \[N\].
+    force: f64,
+    /// ∬ |σ| dA \[N\].
+    abs_force: f64,
+}
+
+fn section(m: &Model, z: f64, t: f64) -> Result<Section> {
     let p = m.params();
     let a1 = m.u1(t)?.wavenumbers().alpha1_sq.abs().sqrt();
     let rx = Rule::graded_both_ends(-p.h, p.h, (1.0 / a1).min(p.h), 16);
     let ry = Rule::composite(0.0, p.w, (p.harmonics / 4).max(2), 16);
-    let (mut mzx, mut mzy) = (0.0, 0.0);
+    let mut s = Section {
+        mzx_centroid: 0.0,
+        abs_mzx_centroid: 0.0,
+        mzx_edge: 0.0,
+        mzy: 0.0,
+        force: 0.0,
+        abs_force: 0.0,
+    };
     for (&y, &wy) in ry.nodes.iter().zip(&ry.weights) {
         for (&x, &wx) in rx.nodes.iter().zip(&rx.weights) {
-            let s = m.sigma(Point::new(x, y, z, t))?;
-            mzx += wx * wy * y * s; // Eq (48)
-            mzy += wx * wy * x * s; // Eq (49), (51)
+            let sig = m.sigma(Point::new(x, y, z, t))?;
+            let w = wx * wy;
+            s.mzx_centroid += w * (y - 0.5 * p.w) * sig; // Eq (48) about y = W/2
+            s.abs_mzx_centroid += w * (y - 0.5 * p.w).abs() * sig.abs();
+            s.mzx_edge += w * y * sig; // Eq (48) about y = 0
+            s.mzy += w * x * sig; // Eq (49), (51)
+            s.force += w * sig;
+            s.abs_force += w * sig.abs();
         }
     }
-    Ok((mzx, mzy))
+    Ok(s)
 }
 
 /// max relative difference of −(κeσ0/F r̂)·M1zy (Eq 52–53) from Eq (51) over z.
@@ -68,6 +96,8 @@ pub(super) struct Ctx {
     pt: Point,
     /// The parameters with Ψ = 0 (the U1 part of the moment).
     no_psi: Params,
+    /// The cross-section integrals of σ at z = L/2, t = 0 (two claims read them).
+    sec: Section,
 }
 
 fn context(inp: &LedgerInputs) -> Result<Ctx> {
@@ -78,7 +108,9 @@ fn context(inp: &LedgerInputs) -> Result<Ctx> {
         lambda: Some(1.0),
         ..p.clone()
     };
+    let at_peak = Model::new(p, VoltageInput::Constant { value: v }, inp.options)?;
     Ok(Ctx {
+        sec: section(&at_peak, 0.5 * p.l, 0.0)?,
         shown: Model::new(&q, VoltageInput::Constant { value: v }, inp.options)?,
         pt: Point::new(0.5 * p.h, 0.4 * p.w, 0.5 * p.l, 0.5),
         no_psi: Params {
@@ -120,13 +152,35 @@ pub(super) const TOPIC: Topic<Ctx> = Topic {
         ClaimDecl {
             id: "eq48_mzx_is_zero",
             equations: "41, 48, 49, 51",
-            statement: "M_zx = ∫∫ y·σ_zz dx dy of Eq (48) vanishes (only M_zy bends the strip)",
+            statement: "M_zx = ∬ (y − W/2)·σ_zz dx dy of Eq (48), taken about the centroid y = W/2, vanishes (only M_zy bends the strip)",
             paper: "§II.E, after Eq (50): \"As has been depicted in Fig 3, M_zx is absolute zero\"",
-            regime: "σ_zz = σ of Eq (41), over the strip [−h, h] × [0, W], any V",
+            regime: "σ_zz = σ of Eq (41), over the strip [−h, h] × [0, W], a Ψ even about y = W/2 (the scene's), any V",
             judgement: InScope,
             threshold: 1e-9,
-            pin: pin(Verdict::Fails, 33603000.0),
+            pin: pin(Verdict::Holds, 0.0).with_abs(1e-12),
             eval: eq48_mzx_is_zero,
+        },
+        ClaimDecl {
+            id: "net_axial_force",
+            equations: "41, 46, 51",
+            statement: "σ of Eq (41) carries no net axial force N = ∬ σ dA (a cantilever with no axial load, bent by M_zy alone)",
+            paper: "§II.E, Eqs (46)–(51): the stress enters only through its moments; \"only the M_zy induces to the IPMC and makes IPMC bend\"",
+            regime: "σ of Eq (41) over the strip, the input's peak V, z = L/2",
+            judgement: InScope,
+            threshold: 1e-9,
+            pin: pin(Verdict::Fails, 1.0),
+            eval: net_axial_force,
+        },
+        ClaimDecl {
+            id: "eq54_u2_moment_rew",
+            equations: "44, 51, 52, 54",
+            statement: "Eq (54) is the size of the U2 moment: it carries the r_ew part ∬ x·A3 dA of Eq (51)",
+            paper: "§II.E, Eq (54): M2zy = −(2h³W b_mnp/3)(Υ̂2 + Υ̂5W/2 + Υ̂6Wz), Υ̂ \"created by the combination of Υ1 to Υ8 and γ1 to γ3\"",
+            regime: "U2 in its N → ∞ limit (termwise each mode's r_ew part vanishes), Table 2 in SI, Table 2's Υ̂2, Υ̂6 read as Ψ's Υ4 [V/m²], Υ7 [V/m³], z = L/2",
+            judgement: InScope,
+            threshold: 1e-9,
+            pin: pin(Verdict::Fails, 3.98828e+17),
+            eval: eq54_u2_moment_rew,
         },
         ClaimDecl {
             id: "eq53_vs_eq51_printed_zfactor_eq53_consistent",
@@ -217,6 +271,17 @@ pub(super) const TOPIC: Topic<Ctx> = Topic {
             eval: eq55_vs_eq52,
         },
         ClaimDecl {
+            id: "h_vs_sample",
+            equations: "Table 1, §III.A",
+            statement: "2h of Table 1 is the thickness of the tested sample (\"almost 28 × 6 × 0.2 mm³\")",
+            paper: "§III.A: \"its dimension is almost 28 × 6 × 0.2 mm³ … DuPont™ Nafion 117\"; Table 1: \"L × W × h = 28 × 6 × 0.0889 [mm³]\", h \"half the thickness of the Nafion membrane\" (nomenclature)",
+            regime: "the sample's one-figure thickness 0.2 mm (± 0.05 mm, half its last digit)",
+            judgement: InScope,
+            threshold: 0.25,
+            pin: pin(Verdict::Holds, 0.111),
+            eval: h_vs_sample,
+        },
+        ClaimDecl {
             id: "eq60_integral_vs_result",
             equations: "60",
             statement: "∫∫∫(x² + z²) dx dy dz = (2/3)h³WL",
@@ -268,18 +333,93 @@ fn eq41_vs_eq39_forced_constants(c: &Ctx) -> Result<Outcome> {
     ))
 }
 
-/// Eq (48): "M_zx is absolute zero" (Fig 3a), σ of Eq (41) as printed.
+/// Eq (48): "M_zx is absolute zero" (Fig 3a), σ of Eq (41) as printed,
+/// about the centroid y = W/2. σ's r_ew∂yU1 and r_el∂zU1 terms are odd in
+/// x and r_M∂xU1 is even about W/2, so ∬(y − W/2)σ = 0; the U2 terms
+/// keep that for a Ψ even about W/2.
 fn eq48_mzx_is_zero(c: &Ctx) -> Result<Outcome> {
-    let (p, v) = (&c.inp.params, c.v);
-    let m48 = Model::new(p, VoltageInput::Constant { value: v }, c.inp.options)?;
-    let (mzx, mzy) = mzx_mzy(&m48, 0.5 * p.l, 0.0)?;
+    let (v, s) = (c.v, &c.sec);
     Ok(Outcome::measured(
-        (mzx / mzy).abs(),
+        (s.mzx_centroid / s.abs_mzx_centroid).abs(),
         format!(
-            "|M_zx/M_zy| at z = L/2, t = 0, V = {v} V over the strip [−h, h] × [0, W] (graded Gauss, 16/panel, ≲ 1e-12): M_zx = {mzx:.4e}, M_zy = {mzy:.4e} N·m; y runs over [0, W], not a symmetric interval, and the r_M·∂xU1 term of σ is even in x"
+            "|M_zx| / ∬|y − W/2|·|σ| dA at z = L/2, t = 0, V = {v} V, M_zx about the centroid y = W/2 (graded Gauss, 16/panel, symmetric about W/2; the residual is the rounding of a cancellation): M_zx = {:.4e} N·m against its scale {:.4e} N·m and M_zy = {:.4e} N·m. About the edge y = 0 (Eq 48's y ∈ [0, W] read literally) M_zx = {:.4e} N·m = (W/2)·N, {:.4e} × M_zy: the net axial force of net_axial_force, not a moment of the symmetric section",
+            s.mzx_centroid,
+            s.abs_mzx_centroid,
+            s.mzy,
+            s.mzx_edge,
+            (s.mzx_edge / s.mzy).abs()
         ),
     ))
 }
+
+/// N = ∬σ dA: the r_M·∂xU1 term of σ (Eq 42) is even in x and does not
+/// integrate to zero.
+fn net_axial_force(c: &Ctx) -> Result<Outcome> {
+    let (p, v, s) = (&c.inp.params, c.v, &c.sec);
+    let area = 2.0 * p.h * p.w;
+    Ok(Outcome::measured(
+        (s.force / s.abs_force).abs(),
+        format!(
+            "|∬σ dA| / ∬|σ| dA at z = L/2, t = 0, V = {v} V: N = {:.4e} N, mean stress N/(2hW) = {:.4e} Pa, against ∬|σ| dA = {:.4e} N; N·h/M_zy = {:.4e}. A free cantilever needs N = 0; the r_M·∂xU1 term of Eq (42) is even in x (∂x sinh α̂1x = α̂1 cosh α̂1x) and carries it",
+            s.force,
+            s.force / area,
+            s.abs_force,
+            s.force * p.h / s.mzy
+        ),
+    ))
+}
+
+/// The r_ew part of the U2 moment, exactly. A3 = r_ew·∂y(∇²U2) (Eq 44), so
+/// ∬x·A3 dA = r_ew∫x[∇²U2]_{y=0}^{y=W} dx. Termwise every mode has
+/// sin((n+1)πy/W) = 0 at y = 0, W: zero. In the limit ∇²U2 = K̂(U2 − R)
+/// with U2 = 0 and R = c·Ψ_odd at y = 0, W, so with σ = −P(…), P = κeσ0/(F r̂):
+///
+/// ```text
+/// M_rew = P·r_ew·K̂·c·W·(2h³/3)·(Υ4 + Υ7 z)
+/// ```
+///
+/// against Eq (54)'s P·(2h³W b_mnp/3)(Υ̂2 + Υ̂5W/2 + Υ̂6Wz) in Eq (52).
+fn eq54_u2_moment_rew(c: &Ctx) -> Result<Outcome> {
+    let p = &c.inp.params;
+    let d = p.derived()?;
+    let pm = PrintedMoment::new(p, &d, Eq53Reading::Printed);
+    let pre = pm.prefactor();
+    let cx = representation_factor(c.inp.options.coefficients).unwrap_or(1.0);
+    let z = 0.5 * p.l;
+    let (u4, u7) = (p.upsilon_hat_2, p.upsilon_hat_6);
+    let section = 2.0 * p.h.powi(3) / 3.0;
+    let per_u4 = pre * p.r_ew * d.k_hat * cx * p.w * section;
+    let m_rew = per_u4 * (u4 + u7 * z);
+    let m54 = -pre * pm.m2(z);
+    Ok(Outcome::measured(
+        (m_rew - m54).abs() / m54.abs(),
+        format!(
+            "exact r_ew part in the limit: M_rew = P·r_ew·K̂·c·W·(2h³/3)·(Υ4 + Υ7z), P = κeσ0/(F r̂) = {pre:.4e} (SI), c = {cx} (the x-series' representation factor); per unit Υ4 it is {per_u4:.4e} N·m per V/m², so with Υ4 = Υ̂2 = {u4}, Υ7 = Υ̂6 = {u7} at z = L/2: M_rew = {m_rew:.4e} N·m against Eq (54) in Eq (52), {m54:.4e} N·m (b_mnp = {}): Eq (54)'s factor 2h³W b_mnp/3 lacks the K̂·r_ew = {:.4e} 1/m² of the exact part (ratio K̂·r_ew·c/b_mnp = {:.4e} 1/m²); for any finite N the termwise r_ew part is exactly 0",
+            p.b_mnp,
+            p.r_ew * d.k_hat,
+            p.r_ew * d.k_hat * cx / p.b_mnp
+        ),
+    ))
+}
+
+/// 2h of Table 1 against the §III.A sample thickness.
+fn h_vs_sample(c: &Ctx) -> Result<Outcome> {
+    let p = &c.inp.params;
+    let sample = SAMPLE_THICKNESS;
+    Ok(Outcome::measured(
+        (2.0 * p.h - sample).abs() / sample,
+        format!(
+            "|2h − 0.2 mm|/0.2 mm with h = {:.4} mm: 2h = {:.4} mm is Nafion 117's nominal 178 µm membrane; the sample's \"almost\" 0.2 mm includes the two Pt layers (t_h each, ≈ {:.0} µm if they make up the difference), within the one-figure precision; h read as the whole thickness (0.0889 mm) would be off by {:.3}",
+            1e3 * p.h,
+            2e3 * p.h,
+            0.5e6 * (sample - 2.0 * p.h),
+            (p.h - sample).abs() / sample
+        ),
+    ))
+}
+
+/// The sample thickness §III.A states \[m\] ("almost 28 × 6 × 0.2 mm³").
+const SAMPLE_THICKNESS: f64 = 0.2e-3;
 
 /// Eq (53) vs Eq (51): U1 part only (Ψ = 0).
 fn eq53_vs_eq51(c: &Ctx, z_factor: ZFactorReading, reading: Eq53Reading) -> Result<Outcome> {

@@ -13,7 +13,7 @@ use super::{LedgerInputs, Verdict, IDENTITY_TOL};
 use crate::error::{Error, Result};
 use ipmc3d::model::basis::{gram_matrix, max_off_diagonal_ratio, SineBasis};
 use ipmc3d::model::coefficients::{CoefficientReading, Coefficients};
-use ipmc3d::model::psi::Psi;
+use ipmc3d::model::psi::{Monomial, Psi};
 use ipmc3d::params::Params;
 use ipmc3d::quadrature::Rule;
 
@@ -222,6 +222,17 @@ pub(super) const TOPIC: Topic<Ctx> = Topic {
             eval: |c| source_converges(c, CoefficientReading::Eq27),
         },
         ClaimDecl {
+            id: "eq27_source_converges_to_2psi_odd",
+            equations: "22, 27, 28",
+            statement: "with a_mnp of Eq (27) as printed, the truncated source S_N converges to 2Ψ_odd (the printed normalisation counts the half-interval twice)",
+            paper: "§II.B, Eq (27): a_mnp as printed",
+            regime: N_TO_INF,
+            judgement: HoldsIf("the limit read as 2Ψ_odd, not Ψ: the printed a_mnp converge, to twice the odd-in-x part of Ψ"),
+            threshold: 0.9,
+            pin: pin(Verdict::HoldsIf, 0.718294),
+            eval: source_converges_to_2psi_odd,
+        },
+        ClaimDecl {
             id: "eq27_source_converges_gram_projection",
             equations: "22, 27, 28",
             statement: SOURCE_CONVERGES,
@@ -253,6 +264,17 @@ pub(super) const TOPIC: Topic<Ctx> = Topic {
             threshold: 0.9,
             pin: pin(Verdict::HoldsIf, 0.717581),
             eval: corrected_series_converges_to_psi,
+        },
+        ClaimDecl {
+            id: "corrected_u2_blocking",
+            equations: "6, 12, 22, 27",
+            statement: "the corrected U2 (K̂ = a², complete x-basis) carries no ion flux through the electrodes x = ±h, the blocking condition of the exact, FD and PNP engines",
+            paper: "§II.A–B: the electrodes are metal (no cation crosses them); U2 with a_mnp of Eq (27) carries the source Ψ of Eq (29)",
+            regime: "the corrected model in its N → ∞ limit, linearised flux J = (dκe/F)∇(∇²φ − a²φ); the x-free part of the scene's Ψ",
+            judgement: HoldsIf("∂ₙΨ = 0 on the electrodes (∂xΨ = 0 at x = ±h): with K̂ = a², ∇²U2 − a²U2 = −a²Ψ makes J = −(σ/F)∇Ψ, σ = F²dC⁻/(RT), so any Ψ with ∂xΨ ≠ 0 there drives a steady ion current through a blocking electrode"),
+            threshold: IDENTITY_TOL,
+            pin: pin(Verdict::HoldsIf, 0.0),
+            eval: corrected_u2_blocking,
         },
     ],
 };
@@ -288,6 +310,90 @@ fn source_converges(c: &Ctx, reading: CoefficientReading) -> Result<Outcome> {
         e2 / e1,
         format!(
             "convergence factor ‖S_2N − Ψ_odd‖/‖S_N − Ψ_odd‖ with N = {n}: errors {e1:.3e} → {e2:.3e} (Eq 27 as printed normalises a frame of two orthogonal bases by one norm and converges to 2Ψ_odd)"
+        ),
+    ))
+}
+
+/// The printed Eq (27) converges too, to 2Ψ_odd: the convergence factor
+/// N → 2N against that target.
+fn source_converges_to_2psi_odd(c: &Ctx) -> Result<Outcome> {
+    if !nonzero(&c.odd) {
+        return Ok(Outcome::Absent);
+    }
+    let (p, n) = (&c.p, c.p.harmonics);
+    let twice = Psi::from_terms(
+        c.odd
+            .terms()
+            .iter()
+            .map(|t| Monomial {
+                coef: 2.0 * t.coef,
+                ..*t
+            })
+            .collect(),
+    )?;
+    let r = CoefficientReading::Eq27;
+    let e1 = source_error(p, &c.psi, &twice, n, r)?;
+    let e2 = source_error(p, &c.psi, &twice, 2 * n, r)?;
+    Ok(Outcome::measured(
+        e2 / e1,
+        format!(
+            "convergence factor ‖S_2N − 2Ψ_odd‖/‖S_N − 2Ψ_odd‖ with N = {n}: errors {e1:.3e} → {e2:.3e}; the sines sin((m+1)πx/2h) are two complete orthogonal families on [0, h] (odd and even m), each of norm h, so the one-norm coefficients of Eq (27) add the odd part twice; 2^(−1/2) = 0.707 is the N^(−1/2) rate"
+        ),
+    ))
+}
+
+/// ∂xΨ on the electrode faces and |∇Ψ| in the box, at 3 × 3 face points and
+/// the 45 sample points.
+fn face_flux(p: &Params, psi: &Psi) -> (f64, f64) {
+    let grad = |x: f64, y: f64, z: f64| -> [f64; 3] {
+        let mut g = [0.0; 3];
+        for t in psi.terms() {
+            let v = |u: f64, k: u8| if k == 0 { 1.0 } else { u.powi(k as i32) };
+            let d = |u: f64, k: u8| if k == 0 { 0.0 } else { k as f64 * v(u, k - 1) };
+            g[0] += t.coef * d(x, t.px) * v(y, t.py) * v(z, t.pz);
+            g[1] += t.coef * v(x, t.px) * d(y, t.py) * v(z, t.pz);
+            g[2] += t.coef * v(x, t.px) * v(y, t.py) * d(z, t.pz);
+        }
+        g
+    };
+    let mut face: f64 = 0.0;
+    for x in [-p.h, p.h] {
+        for y in [0.2 * p.w, 0.5 * p.w, 0.85 * p.w] {
+            for z in [0.1 * p.l, 0.5 * p.l, 0.9 * p.l] {
+                face = face.max(grad(x, y, z)[0].abs());
+            }
+        }
+    }
+    let mut bulk: f64 = 0.0;
+    let debye = p.derived().map(|d| d.debye_length()).unwrap_or(0.0);
+    for (x, y, z) in super::sample_points(p, debye) {
+        let g = grad(x, y, z);
+        bulk = bulk.max((g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
+    }
+    (face, bulk)
+}
+
+/// The corrected U2's ion flux through the electrodes, J·n = −(σ/F)∂xΨ.
+fn corrected_u2_blocking(c: &Ctx) -> Result<Outcome> {
+    let p = &c.p;
+    let x_free = Psi::from_terms(
+        c.psi
+            .terms()
+            .iter()
+            .filter(|t| t.px == 0)
+            .copied()
+            .collect(),
+    )?;
+    let (face, bulk) = face_flux(p, &x_free);
+    let (face_s, bulk_s) = face_flux(p, &c.psi);
+    let sigma = p.faraday * p.faraday * p.d * p.c_minus / (p.gas_constant * p.temperature);
+    Ok(Outcome::measured(
+        if bulk > 0.0 { face / bulk } else { 0.0 },
+        format!(
+            "max |∂xΨ| on the faces x = ±h / max |∇Ψ| in the box, for the x-free part of the scene's Ψ: {face:.3e} / {bulk:.3e}. The scene's whole Ψ gives {:.4} ({face_s:.3e} / {bulk_s:.3e} V/m): an ion flux J·n = −(σ/F)∂xΨ = {:.4e} mol/(m²·s), a current density {:.4e} A/m² through each electrode (σ = F²dC⁻/(RT) = {sigma:.4e} S/m), steady in time since λ = 0 — what the blocking exact, FD and PNP solutions forbid",
+            if bulk_s > 0.0 { face_s / bulk_s } else { 0.0 },
+            -sigma / p.faraday * face_s,
+            -sigma * face_s
         ),
     ))
 }
