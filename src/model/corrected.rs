@@ -68,6 +68,30 @@
 //! basis U2_N = S_N = 0 on every face, so ψ = k1e^{−λt}K̂(U1 − Ψ) there, for
 //! every N — the FD field is one field whose gap to φ_N falls with N (scene
 //! `corrected-vs-fd`, checks `corrected_u2_fd_*`, `fd_series_gap_limit_*`).
+//!
+//! # The corrected U2 is not blocking
+//!
+//! The linearised cation flux (Eq 6 with v = 0 and Eq 12's C⁺∇φ ≈ C⁻∇φ) is
+//! J = −d(∇c + (FC⁻/RT)∇φ) with c = −(κe/F)∇²φ, so
+//!
+//! ```text
+//! J = (dκe/F)·∇(∇²φ − a²φ),   a² = F²C⁻/(RTκe) (Eq 18).
+//! ```
+//!
+//! With K̂ = a² (the default, λ = 0), U1 has ∇²U1 = a²U1 and carries no
+//! flux; U2 has ∇²U2 − a²U2 = −a²Ψ in the limit, so it carries the steady
+//! ion current
+//!
+//! ```text
+//! J = −(σ/F)·∇Ψ,   σ = F²dC⁻/(RT)   (4.7e-2 S/m for Table 1),
+//! ```
+//!
+//! through the electrodes x = ±h wherever ∂ₙΨ = ∂xΨ ≠ 0 (Υ1 = 1000 V/m
+//! drives 47 A/m² through each face). The exact, FD and PNP engines impose
+//! J·n = 0 there (blocking electrodes); the corrected U2 meets that only for
+//! a Ψ with ∂xΨ = 0 at x = ±h (ledger claim `corrected_u2_blocking`,
+//! `holds_if` that condition). A Ψ with an x-gradient is a source the
+//! physical problem does not have.
 
 use serde::{Deserialize, Serialize};
 

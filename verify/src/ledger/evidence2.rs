@@ -218,3 +218,55 @@ fn eq30_meets_eq19(c: &Ctx) -> Result<Outcome> {
         ),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ipmc3d::params::Params;
+
+    fn ctx() -> Ctx {
+        let p = Params::default();
+        let alpha = p.derived().unwrap().k_hat.sqrt();
+        Ctx {
+            h: p.h,
+            kappa_e: p.kappa_e,
+            u1: 1e3,
+            peak: 2.3,
+            alpha,
+            mode: Mode::Hyperbolic(alpha),
+        }
+    }
+
+    /// The closed-form 1D limit of the printed series is the series: the
+    /// direct sum to b_k = 30α agrees to its truncation (≈ (α/b_K)², a few
+    /// 1e-6 of Υ1h) in the bulk and inside the Debye layer.
+    #[test]
+    fn evidence2_closed_form_limit_is_the_printed_series() {
+        let c = ctx();
+        for x in [
+            0.25 * c.h,
+            0.5 * c.h,
+            c.h - 5.0 / c.alpha,
+            c.h - 1.0 / c.alpha,
+        ] {
+            let (a, b) = (c.u2_closed(x, c.u1).unwrap(), c.u2_series(x, c.u1));
+            assert!((a - b).abs() < 1e-5 * c.u1 * c.h, "x = {x}: {a} vs {b}");
+        }
+        // U2 → 2Υ1x in the bulk (the source 2Ψ_odd), not Υ1x.
+        let x = 0.5 * c.h;
+        assert!((c.u2_closed(x, c.u1).unwrap() - 2.0 * c.u1 * x).abs() < 1e-12 * c.u1 * c.h);
+    }
+
+    /// The form residual is 0 at Υ1* for any V and scales out of V.
+    #[test]
+    fn evidence2_form_residual_zero_only_at_upsilon_star() {
+        let c = ctx();
+        for v in [1e-3, 2.3, -4.0] {
+            assert!(c.form_residual(v, c.u1_star(v)) < 1e-14);
+            assert!(c.form_residual(v, 0.5 * c.u1_star(v)) > 0.1);
+        }
+        let r1 = c.form_residual(1e-3, 1e3 * 1e-3);
+        let r2 = c.form_residual(2.3, 1e3 * 2.3);
+        assert!((r1 - r2).abs() < 1e-12, "{r1} vs {r2}");
+    }
+}

@@ -200,14 +200,14 @@ fn ledger_out_of_scope_never_counts_as_a_fail() {
     assert_eq!(n.total(), l.len());
     assert_eq!(
         (n.holds, n.holds_if, n.fails, n.undefined, n.out_of_scope),
-        (17, 13, 20, 4, 8) // 5 of the holds_if are the corrected formulas
+        (20, 16, 30, 4, 10) // 6 of the holds_if are the corrected formulas
     );
     // The residuals docs/ledger.md quotes for them, to 1 % (each would fail
     // its threshold if it were in scope).
     for (id, quoted) in [
         ("evidence3_linear_limit_kl_1", 0.0877),
         ("eq16_by_eq20_with_u2", 1.0),
-        ("evidence2_eq30_form", 0.847),
+        ("evidence4_eq70_error_kl_0_5", 0.0944),
         ("eq41_vs_eq39", 0.176),
         ("eq16_by_eq20_with_u2_termwise_trend", 1.32),
     ] {
@@ -265,33 +265,42 @@ fn ledger_measures_the_papers_inconsistencies() {
     ));
 }
 
-/// Evidence 2: the 1D limit of Eq (20) has Eq (30)'s form only at V = 0, and
-/// Eq (30)'s own ρ(h) is −ρ0 (misfit 0.85 at 2.3 V; 0 to rounding at 0 V).
+/// Evidence 2: under the printed Eq (27) the 1D limit of Eq (20) has Eq
+/// (30)'s form exactly at Υ1* = −V/(2(h − tanh(αh)/α)), α = √K̂, at any V
+/// (Eq 20 is linear in V and Υ1): `holds_if` that Υ1, named in the detail.
+/// Eq (30) then meets no electrode value of Eq (19) (φ(±h) = 0), and its own
+/// ρ(h) is −ρ0.
 #[test]
-fn ledger_evidence2_holds_only_for_zero_voltage() {
+fn ledger_evidence2_holds_if_upsilon_star() {
     let mut params = Params::default();
     params.upsilon[0] = 1e3;
-    let run = |v: f64| {
-        ledger(&LedgerInputs {
+    let alpha = params.derived().unwrap().k_hat.sqrt();
+    for v in [1e-3, 2.3] {
+        let l = ledger(&LedgerInputs {
             params: params.clone(),
             input: VoltageInput::Constant { value: v },
             options: ModelOptions::default(),
         })
-        .unwrap()
-    };
-    let driven = run(2.3);
-    let shorted = run(0.0);
-    assert!(within(
-        residual(&driven, "evidence2_eq30_form"),
-        0.8465,
-        1e-3
-    ));
-    assert!(residual(&shorted, "evidence2_eq30_form") < 1e-12);
-    assert!(within(
-        residual(&driven, "eq30_rho0_is_boundary_value"),
-        2.0,
-        1e-12
-    ));
+        .unwrap();
+        let c = find(&l, "evidence2_eq30_form");
+        assert_eq!(c.verdict, Verdict::HoldsIf, "{}", c.detail);
+        assert!(residual(&l, "evidence2_eq30_form") < 1e-12);
+        let star = -v / (2.0 * (params.h - (alpha * params.h).tanh() / alpha));
+        assert!(
+            c.detail.contains(&format!("Υ1* = {star:.6e} V/m")),
+            "{}",
+            c.detail
+        );
+        // The scene's Υ1 = 1000 V/m is not Υ1*: the form fails there.
+        assert!(c.detail.contains("gives 1.0000 (fails)"), "{}", c.detail);
+        assert_eq!(find(&l, "eq30_meets_eq19").verdict, Verdict::Fails);
+        assert!(within(residual(&l, "eq30_meets_eq19"), 1.0, 1e-12));
+        assert!(within(
+            residual(&l, "eq30_rho0_is_boundary_value"),
+            2.0,
+            1e-12
+        ));
+    }
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
@@ -331,8 +340,8 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
     let (code, r) = run_edited("asis", |_| {});
     assert_eq!(code, 0);
     let n = &r["series"]["claims_by_verdict"];
-    assert_eq!(n["fails"], 20);
-    assert_eq!(n["out_of_scope"], 8);
+    assert_eq!(n["fails"], 30);
+    assert_eq!(n["out_of_scope"], 10);
     let c = check(&r, "claim_evidence3_linear_limit_kl_1");
     assert_eq!(c["pass"], true);
     assert!(c["note"].as_str().unwrap().contains("OUT_OF_SCOPE"));
@@ -341,7 +350,7 @@ fn verify_paper_claims_passes_as_pinned_and_counts_by_verdict() {
         .unwrap()
         .to_string();
     assert!(
-        note.contains("20 fails") && note.contains("8 out_of_scope"),
+        note.contains("30 fails") && note.contains("10 out_of_scope"),
         "{note}"
     );
 }
