@@ -291,8 +291,14 @@ fn ledger_evidence2_holds_if_upsilon_star() {
             "{}",
             c.detail
         );
-        // The scene's Υ1 = 1000 V/m is not Υ1*: the form fails there.
-        assert!(c.detail.contains("gives 1.0000 (fails)"), "{}", c.detail);
+        // The scene's Υ1 = 1000 V/m is not Υ1*: the form fails there
+        // (|P + Qh|/(|P| + |Q|h) = 0.336 at 1 mV, 1.000 at 2.3 V).
+        let want = if v < 0.01 {
+            "gives 0.3358 (fails)"
+        } else {
+            "gives 1.0000 (fails)"
+        };
+        assert!(c.detail.contains(want), "{}", c.detail);
         assert_eq!(find(&l, "eq30_meets_eq19").verdict, Verdict::Fails);
         assert!(within(residual(&l, "eq30_meets_eq19"), 1.0, 1e-12));
         assert!(within(
