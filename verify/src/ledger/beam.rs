@@ -620,7 +620,7 @@ mod tests {
             },
             options: ModelOptions::default(),
         };
-        let claims = TOPIC.evaluate(&inputs).unwrap();
+        let claims = TOPIC.evaluate(&inputs, false).unwrap();
         let mut seen = 0;
         for claim in &claims {
             for part in claim.detail.split("h·κ = ").skip(1) {
