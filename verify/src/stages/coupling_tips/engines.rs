@@ -71,6 +71,8 @@ pub(super) struct InputRun {
     pub fd_cells: [usize; 3],
     /// Largest |κL| = |M|L/(YI) of the PNP's uniform moment, per coupling name.
     pub pnp_kappa_l_max: Vec<(&'static str, f64)>,
+    /// The 1D PNP's uniform moment M(t) \[N·m\] at the sample times, per coupling name.
+    pub pnp_moments: Vec<(&'static str, Vec<f64>)>,
 }
 
 impl InputRun {
@@ -122,6 +124,7 @@ pub(super) fn run_input(ctx: &Ctx, input: &VoltageInput, eig: Coupling) -> Resul
         fd_c_plus_min: fd.c_plus_min,
         fd_cells: c.fd_cells,
         pnp_kappa_l_max: pnp.kappa_l_max,
+        pnp_moments: pnp.moments,
     })
 }
 
@@ -277,6 +280,7 @@ fn exact_trajectories(st: &Setup) -> Result<Vec<Trajectory>> {
 struct PnpRun {
     trajectories: Vec<Trajectory>,
     kappa_l_max: Vec<(&'static str, f64)>,
+    moments: Vec<(&'static str, Vec<f64>)>,
 }
 
 /// The 1D nonlinear PNP; `eig` gives its α0.
@@ -296,6 +300,7 @@ fn pnp_trajectories(st: &Setup, eig: Coupling) -> Result<PnpRun> {
     // stays a shape even where the small-deflection M L²/(2YI) would exceed L.
     let mut trajectories = Vec::new();
     let mut kappa_l_max = Vec::new();
+    let mut all_moments = Vec::new();
     for cp in st.couplings {
         let moments = run
             .fields
@@ -313,6 +318,7 @@ fn pnp_trajectories(st: &Setup, eig: Coupling) -> Result<PnpRun> {
             .iter()
             .fold(0.0f64, |a, m| a.max((m / beam.yi * beam.length).abs()));
         kappa_l_max.push((cp.name(), kl));
+        all_moments.push((cp.name(), moments));
         trajectories.push(Trajectory {
             engine: "pnp",
             coupling: cp.name(),
@@ -323,5 +329,6 @@ fn pnp_trajectories(st: &Setup, eig: Coupling) -> Result<PnpRun> {
     Ok(PnpRun {
         trajectories,
         kappa_l_max,
+        moments: all_moments,
     })
 }

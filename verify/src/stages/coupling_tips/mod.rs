@@ -21,7 +21,9 @@
 
 pub mod config;
 mod engines;
+mod operating_point;
 mod plot;
+pub(crate) mod pnp3d;
 mod validate;
 
 use std::path::Path;
@@ -40,6 +42,9 @@ pub const CHECKS: &[&str] = &[
     "coupling_pnp_linear_ratio_*",
     "coupling_electrode_profile_ratio_*",
     "coupling_volts_over_thermal",
+    "coupling_eq39_pnp_*",
+    "coupling_eigenstress_pnp_*",
+    "coupling_pnp3d_*",
 ];
 
 /// The `coupling_tips` stage.
@@ -82,19 +87,26 @@ impl Stage for CouplingTipsStage {
             * steps
             * (2.0 + 640.0 / c.chirp_exact_stride as f64);
         let other = steps * inputs * (c.pnp_cells as f64 * 40.0 + 2e3);
+        let pnp3 = c.pnp_3d.as_ref().map_or(0.0, pnp3d::node_steps);
         Work {
-            units: fd + exact + other,
-            unit: "cell-steps + mode-inversions + 1D node-steps",
-            seconds: fd * SECONDS_PER_CELL_STEP + (exact + other) * SECONDS_PER_SMALL_UNIT * 0.2,
+            units: fd + exact + other + pnp3,
+            unit: "cell-steps + mode-inversions + 1D node-steps + 3D PNP node-steps",
+            seconds: fd * SECONDS_PER_CELL_STEP
+                + (exact + other) * SECONDS_PER_SMALL_UNIT * 0.2
+                + pnp3 * pnp3d::SECONDS_PER_NODE_STEP,
         }
     }
 
     fn files(&self, s: &Scene) -> Vec<String> {
-        s.coupling_tips
-            .inputs_or_paper()
+        let inputs = s.coupling_tips.inputs_or_paper();
+        let mut v: Vec<String> = inputs
             .iter()
             .map(|i| format!("coupling_tips_{}.png", i.kind_name()))
-            .collect()
+            .collect();
+        if inputs.iter().any(|i| i.kind_name() == "sine") {
+            v.push("coupling_tips_pnp_moment_sine.png".into());
+        }
+        v
     }
 
     fn run(&self, ctx: &mut Ctx) -> Result<()> {
@@ -129,9 +141,16 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         format!("largest |V_I| / (RT/F) over the inputs (RT/F = {vt:.5} V): the linear engines (model, FD, exact) are far outside Eq (12)'s validity above ~2; the PNP is the nonlinear ground truth"),
     );
     let mut rows = Vec::new();
+    let mut moments = Vec::new();
+    let mut pnp_3d = Vec::new();
+    let beam = ipmc3d::beam::Beam::from_params(&s.params, s.beam.inertia)?;
     for input in &inputs {
         let name = input.kind_name();
         let r = run_input(ctx, input, eig)?;
+        moments.push(operating_point::eq39_moments(ctx, name, input, &r, &beam)?);
+        if let (Some(n3), ipmc3d::signal::VoltageInput::Sine { .. }) = (&s.coupling_tips.pnp_3d, input) {
+            pnp_3d.push(operating_point::pnp_3d(ctx, n3, input, &r, &beam, eig)?);
+        }
         if let Some((c, at)) = r.fd_c_plus_min {
             let [nx, ny, nz] = r.fd_cells;
             ctx.c_plus_min(
@@ -144,6 +163,10 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         emit_checks(ctx, name, &r, eig);
         plot::draw(ctx, name, input, &r)?;
         rows.push(serde_json::json!({"input": name, "trajectories": r.trajectories}));
+    }
+    ctx.series("coupling_tips", "pnp_moments", &moments)?;
+    if !pnp_3d.is_empty() {
+        ctx.series("coupling_tips", "pnp_3d", &pnp_3d)?;
     }
     ctx.series("coupling_tips", "tip_trajectories", &rows)
 }

@@ -136,6 +136,9 @@ pub struct FdConfig {
     /// Physical family: run the chain of comparisons that takes the
     /// model–FD gap apart (`scene/fd/gap.rs`) instead of the per-input runs.
     pub gap_decomposition: bool,
+    /// With `gap_decomposition`: the nonlinear rows (3D PNP); absent = not run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap_nonlinear: Option<super::gap::config::GapNonlinear>,
     /// Physical family: the inputs to run (empty = the scene's input).
     pub inputs: Vec<VoltageInput>,
     /// Also run a manufactured solution on the same grids (the FD's own order check).
@@ -230,6 +233,7 @@ impl Default for FdConfig {
             electrode: FdElectrode::Uniform,
             side_faces: FdSideFaces::Insulating,
             gap_decomposition: false,
+            gap_nonlinear: None,
             inputs: Vec::new(),
             manufactured: true,
             series_gap: None,

@@ -134,10 +134,14 @@ impl Stage for FdStage {
                 .sum(),
             FdBoundary::Physical => 0.0,
         };
+        // The gap decomposition's two nonlinear rows (3D PNP node-steps).
+        let pnp3 = gap::config::pnp3d_node_steps(s);
         Work {
-            units: w + boundary,
-            unit: "cell-steps + boundary point-harmonic terms",
-            seconds: w * SECONDS_PER_CELL_STEP + boundary * SECONDS_PER_BOUNDARY_TERM,
+            units: w + boundary + pnp3,
+            unit: "cell-steps + boundary point-harmonic terms + 3D PNP node-steps",
+            seconds: w * SECONDS_PER_CELL_STEP
+                + boundary * SECONDS_PER_BOUNDARY_TERM
+                + pnp3 * gap::config::SECONDS_PER_PNP3D_NODE_STEP,
         }
     }
 

@@ -156,6 +156,7 @@ fn check_stage(file: &Path, s: &Scene) -> Result<()> {
     if fd.gap_decomposition {
         gap_checks(file, s)?;
     }
+    super::gap::config::validate(file, s)?;
     if fd.boundary == FdBoundary::Physical
         && fd.electrode == FdElectrode::Linear
         && !matches!(s.params.a_l, Attenuation::Constant(_))

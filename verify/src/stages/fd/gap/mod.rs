@@ -20,10 +20,30 @@
 //! |φ_row − φ_model|/(V/2) (V the amplitude), `phi_step_max` the same for
 //! |φ_row − φ_previous row|, and a least-squares sinusoid fit of the tip
 //! series over the whole periods after the first (`ipmc3d::fit`): amplitude
-//! over the model's, phase lag behind the model's. Shares are telescoping:
-//! share_phi = phi_step/Σ phi_step; share_amplitude = Δratio/(ratio_final − 1);
-//! share_phase = Δlag/lag_final (a step can have a negative share or one
-//! above 1 — the uniform detour of the electrode steps does).
+//! over the model's, phase lag behind the model's.
+//!
+//! Shares. The *direct path* is the chain without the `uniform` detour
+//! (model → grid → side_faces → dynamics → start_state → linear: the
+//! electrode data changed once, model trace → A(z)); `uniform` is reported
+//! but is on no path.
+//! - `log_share_amplitude` = ln(r_step/r_prev)/ln(r_final) on the direct
+//!   path: the factors multiply to r_final exactly, so the log shares sum to
+//!   1 in any order of the steps (an order changes a step's factor only as
+//!   far as the steps do not commute: `fd_gap_log_share_dynamics_order_diff`
+//!   measures the charging's share both ways);
+//! - `share_amplitude` = Δratio/(r_final − 1) along the chain as listed: an
+//!   additive share that depends on the order of the rows (the charging
+//!   applied after the electrode change has about half the share:
+//!   `fd_gap_share_amplitude_dynamics_electrodes_first`); kept with that caveat;
+//! - `share_phi` = phi_step/Σ phi_step on the direct path (the `linear` row's
+//!   step measured from `start_state`, `phi_step_direct`): shares of the
+//!   path's length in the max norm, which exceeds the net phi_diff of the
+//!   `linear` row (triangle inequality), not of the net;
+//! - `share_phase` = Δlag/lag_final.
+//!
+//! The rows `nonlinear` and `nonlinear_double_layer` ([`nonlinear`]) follow
+//! the chain: the 3D nonlinear PNP against the linear FD, each difference
+//! from the `linear` row named in the row.
 //!
 //! Linear-beam estimate. With the Eq (39) coupling the x and y terms of σ
 //! integrate to 0 (ψ odd in x, Y symmetric), so M(z) ∝ ∂zĒ(z) with
@@ -44,7 +64,9 @@
 //! plots the tips.
 
 mod charging;
+pub(super) mod config;
 mod estimate;
+mod nonlinear;
 mod runs;
 
 use ndarray::Array3;
@@ -66,21 +88,34 @@ struct GapRow {
     changed: String,
     phi_diff_max: f64,
     phi_step_max: f64,
-    share_phi: f64,
+    /// The step on the direct path (`linear` from `start_state`; None for `uniform`).
+    phi_step_direct: Option<f64>,
+    share_phi: Option<f64>,
     tip_amplitude_ratio: f64,
     tip_amplitude_ratio_predicted: f64,
+    /// Order-dependent additive share (module doc).
     share_amplitude: f64,
+    /// ln(r_step/r_prev)/ln(r_final) on the direct path (None for `uniform`).
+    log_share_amplitude: Option<f64>,
     tip_phase_lag_deg: Option<f64>,
     tip_phase_lag_deg_predicted: Option<f64>,
     share_phase: Option<f64>,
 }
 
-/// Below this FD/model tip amplitude ratio the FD tip is zero to the
-/// precision of the moment and its phase undefined. The x-term of σ
-/// (r_M ∂xψ across the 17 nm layers) is ~aL ≈ 1e6 times the z-term that
-/// bends the strip and cancels between the two layers only to the grid's
-/// round-off: with uniform electrodes (exactly zero bending under Eq 39) the
-/// residue is 7e-5 of the model tip.
+/// A row of the report key: the chain's or a nonlinear one.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum AnyRow<'r> {
+    Chain(&'r GapRow),
+    Nonlinear(&'r nonlinear::NonlinearRow),
+}
+
+/// Below this FD/model tip amplitude ratio the FD tip is taken as zero and
+/// its phase undefined. With uniform electrodes Eq (39) bends the strip
+/// only through the x-even part of ψ (the r_M term h(ψ(h) + ψ(−h)) − ∫ψ dx
+/// of each column; the z-term needs ∂zĒ ≠ 0): the residual tip is measured
+/// against that even part, the (y, z) variation and a halved step
+/// (`fd_gap_uniform_*`).
 const ZERO_TIP: f64 = 1e-3;
 
 /// Runs the chain on the finest level of the plan, then the charging time:
@@ -93,11 +128,17 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     let tau = charging::measure(setup.scene, &setup.grid)?;
     let estimate = Estimate::new(&setup, tau.pole.tau)?;
     let rows = chain_rows(&setup.window, &traces, &estimate)?;
+    let nl_rows = nonlinear::rows(&setup)?;
     charging::emit_checks(ctx, &tau);
     estimate.emit_check(ctx);
     emit_checks(ctx, &rows, &setup.window, &estimate);
+    emit_arithmetic_checks(ctx, &rows, &traces, &setup.window, &estimate)?;
+    nonlinear::emit_checks(ctx, &nl_rows);
     plot(ctx, &setup.window, &traces)?;
-    ctx.report.set_gap_decomposition(&rows)?;
+    let all: Vec<AnyRow> = (rows.iter().map(AnyRow::Chain))
+        .chain(nl_rows.iter().map(AnyRow::Nonlinear))
+        .collect();
+    ctx.report.set_gap_decomposition(&all)?;
     Ok(())
 }
 
@@ -183,24 +224,30 @@ fn chain_rows(window: &Window, traces: &Traces, est: &Estimate) -> Result<Vec<Ga
         changed: "reference: the closed form (quasi-static: φ follows V_I(t) at once)".into(),
         phi_diff_max: 0.0,
         phi_step_max: 0.0,
-        share_phi: 0.0,
+        phi_step_direct: Some(0.0),
+        share_phi: Some(0.0),
         tip_amplitude_ratio: 1.0,
         tip_amplitude_ratio_predicted: 1.0,
         share_amplitude: 0.0,
+        log_share_amplitude: Some(0.0),
         tip_phase_lag_deg: Some(0.0),
         tip_phase_lag_deg_predicted: Some(0.0),
         share_phase: Some(0.0),
     }];
     let mut prev_phi: &[Array3<f64>] = model_phi;
+    // The direct path's previous field (the `uniform` detour skipped).
+    let mut prev_direct: &[Array3<f64>] = model_phi;
     let mut prev_fit: Sinusoid = model_fit;
     for st in &chain(traces, est) {
-        let (diff, step, fit) = match st.trace {
+        let detour = st.step == "uniform";
+        let (diff, step, direct, fit) = match st.trace {
             Some(tr) => (
                 max_diff(&tr.phi, model_phi, half),
                 max_diff(&tr.phi, prev_phi, half),
+                (!detour).then(|| max_diff(&tr.phi, prev_direct, half)),
                 fit_sinusoid(&window.times, &tr.tip, window.frequency)?,
             ),
-            None => (rows.last().map_or(0.0, |r| r.phi_diff_max), 0.0, prev_fit),
+            None => (rows.last().map_or(0.0, |r| r.phi_diff_max), 0.0, Some(0.0), prev_fit),
         };
         let ratio = fit.amplitude / model_fit.amplitude;
         let lag = (ratio > ZERO_TIP).then(|| phase_lag_deg(&model_fit, &fit));
@@ -209,16 +256,21 @@ fn chain_rows(window: &Window, traces: &Traces, est: &Estimate) -> Result<Vec<Ga
             changed: st.changed.into(),
             phi_diff_max: diff,
             phi_step_max: step,
-            share_phi: 0.0,
+            phi_step_direct: direct,
+            share_phi: None,
             tip_amplitude_ratio: ratio,
             tip_amplitude_ratio_predicted: st.predicted_ratio,
             share_amplitude: 0.0,
+            log_share_amplitude: None,
             tip_phase_lag_deg: lag,
             tip_phase_lag_deg_predicted: st.predicted_lag,
             share_phase: None,
         });
         if let Some(tr) = st.trace {
             prev_phi = &tr.phi;
+            if !detour {
+                prev_direct = &tr.phi;
+            }
         }
         prev_fit = fit;
     }
@@ -226,14 +278,21 @@ fn chain_rows(window: &Window, traces: &Traces, est: &Estimate) -> Result<Vec<Ga
     Ok(rows)
 }
 
-/// The telescoping shares of each step (module doc).
+/// The shares of each step (module doc): direct-path φ and log shares,
+/// the additive amplitude share along the chain, the phase share.
 fn telescope_shares(rows: &mut [GapRow]) {
-    let total_step: f64 = rows.iter().map(|r| r.phi_step_max).sum();
+    let total_direct: f64 = rows.iter().filter_map(|r| r.phi_step_direct).sum();
     let final_ratio = rows.last().map_or(1.0, |r| r.tip_amplitude_ratio);
     let final_lag = rows.last().and_then(|r| r.tip_phase_lag_deg).unwrap_or(0.0);
-    let (mut prev_ratio, mut prev_lag) = (1.0, 0.0);
+    let (mut prev_ratio, mut prev_lag, mut prev_direct) = (1.0, 0.0, 1.0);
     for r in rows.iter_mut().skip(1) {
-        r.share_phi = r.phi_step_max / total_step.max(f64::MIN_POSITIVE);
+        r.share_phi = r
+            .phi_step_direct
+            .map(|d| d / total_direct.max(f64::MIN_POSITIVE));
+        if r.phi_step_direct.is_some() {
+            r.log_share_amplitude = Some((r.tip_amplitude_ratio / prev_direct).ln() / final_ratio.ln());
+            prev_direct = r.tip_amplitude_ratio;
+        }
         r.share_amplitude = (r.tip_amplitude_ratio - prev_ratio) / (final_ratio - 1.0);
         prev_ratio = r.tip_amplitude_ratio;
         if let Some(l) = r.tip_phase_lag_deg {
@@ -307,6 +366,77 @@ fn emit_checks(ctx: &mut Ctx, rows: &[GapRow], window: &Window, est: &Estimate) 
             ),
         }
     }
+}
+
+/// The arithmetic of the shares and the estimate: the log shares, the
+/// order dependence of the additive share, the estimate's factors against
+/// the measured ones, and the cause of the uniform row's residual tip.
+fn emit_arithmetic_checks(
+    ctx: &mut Ctx,
+    rows: &[GapRow],
+    traces: &Traces,
+    window: &Window,
+    est: &Estimate,
+) -> Result<()> {
+    let r = |step: &str| row(rows, step).tip_amplitude_ratio;
+    let (side, dynamics, linear) = (r("side_faces"), r("dynamics"), r("linear"));
+    for step in ["grid", "side_faces", "dynamics", "linear"] {
+        if let Some(v) = row(rows, step).log_share_amplitude {
+            ctx.check(
+                &format!("fd_gap_log_share_amplitude_{step}"),
+                v,
+                format!("ln(r_{step}/r_previous)/ln(r_linear) on the direct path (no `uniform` detour): the log shares sum to 1 whatever the order of the steps"),
+            );
+        }
+    }
+    // The electrodes first: model trace → A(z) quasi-static, then the charging.
+    let fit = |tr: &runs::Trace| fit_sinusoid(&window.times, &tr.tip, window.frequency);
+    let lin_qs = fit(&traces.linear_quasi_static)?.amplitude / traces.model_fit.amplitude;
+    let additive_first = (linear - lin_qs) / (linear - 1.0);
+    ctx.check(
+        "fd_gap_share_amplitude_dynamics_electrodes_first",
+        additive_first,
+        format!("additive share Δratio/(r_linear − 1) of the charging applied after the electrode change (quasi-static FD with A(z): ratio {lin_qs:.6}), against {:.6} in the chain's order: additive shares depend on the order of the rows", row(rows, "dynamics").share_amplitude),
+    );
+    let ln_t = linear.ln();
+    let log_first = (linear / lin_qs).ln() / ln_t;
+    let log_chain = (dynamics / side).ln() / ln_t;
+    ctx.check(
+        "fd_gap_log_share_dynamics_order_diff",
+        log_first - log_chain,
+        format!("log share of the charging with the electrodes changed first ({log_first:.6}) minus in the chain's order ({log_chain:.6}): log shares telescope in either order; a step's own share moves only as far as the charging factor depends on the electrode data"),
+    );
+    let estimate = est.ratio(est.p_linear) * side;
+    let (charge_m, elec_m) = (dynamics / side, linear / dynamics);
+    let (elec_p, charge_p) = (est.p_linear / est.p_model, est.dyn_amp);
+    ctx.check(
+        "fd_gap_estimate_factor_product",
+        estimate,
+        format!("P(linear)/P(model) × 1/√(1 + (ωτ)²) × r_side_faces = {elec_p:.6} × {charge_p:.6} × {side:.6}, against the measured r_linear = {linear:.6} = r_side_faces × charging {charge_m:.6} × electrodes {elec_m:.6} (exactly); the difference is the charging factor ({:+.3} %: the FD's charging of the model's trace is not the one-pole 1/√(1 + (ωτ)²) of the 1D operator) and the electrode factor ({:+.3} %: P(E) assumes one layer shape along z and Eq 39's z-term alone)", 100.0 * (charge_m / charge_p - 1.0), 100.0 * (elec_m / elec_p - 1.0)),
+    );
+    ctx.check(
+        "fd_gap_estimate_product_vs_measured_rel",
+        linear / estimate - 1.0,
+        format!("r_linear / (the estimate's factor product) − 1 = (charging measured/estimated) × (electrodes measured/estimated) − 1: named in `fd_gap_estimate_factor_product`"),
+    );
+    let (u, u2) = (&traces.uniform, &traces.uniform_half_dt);
+    let r_u2 = fit(u2)?.amplitude / traces.model_fit.amplitude;
+    ctx.check(
+        "fd_gap_uniform_tip_ratio_dt_half",
+        r_u2,
+        format!("the `uniform` row's residual tip ratio with half the step ({:e} at dt): a ratio that scales with dt² is the time discretisation's", r("uniform")),
+    );
+    ctx.check(
+        "fd_gap_uniform_psi_even_rel",
+        u.psi_even_rel,
+        format!("max|ψ(x) + ψ(−x)|/max|ψ| of the `uniform` row over the window (dt/2: {:e}; the `linear` row: {:e}): the x-even part of ψ, which alone bends the strip under Eq 39 with uniform electrodes", u2.psi_even_rel, traces.linear.psi_even_rel),
+    );
+    ctx.check(
+        "fd_gap_uniform_psi_yz_rel",
+        u.psi_yz_rel,
+        "max|ψ(x, y, z) − ψ(x, 0, 0)|/max|ψ| of the `uniform` row: its (y, z) variation (the side faces' effect; 0 for a field that is 1D as the data are)",
+    );
+    Ok(())
 }
 
 /// The tip series behind the fits (`gap_decomposition_tips.png`).

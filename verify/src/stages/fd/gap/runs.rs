@@ -130,6 +130,26 @@ impl<'s> Setup<'s> {
 pub(super) struct Trace {
     pub(super) phi: Vec<Array3<f64>>,
     pub(super) tip: Vec<f64>,
+    /// The x-even part of ψ over its size: max|ψ(x) + ψ(−x)|/max|ψ| over the
+    /// nodes and times (0 for a quasi-static row: not measured).
+    pub(super) psi_even_rel: f64,
+    /// The (y, z) variation of ψ over its size: max|ψ(x, y, z) − ψ(x, 0, 0)|/max|ψ|.
+    pub(super) psi_yz_rel: f64,
+}
+
+/// (max|ψ(x) + ψ(−x)|, max|ψ(x, y, z) − ψ(x, 0, 0)|) over max|ψ| of the fields.
+fn symmetry(psi: &[Array3<f64>]) -> (f64, f64) {
+    let (mut even, mut yz, mut size) = (0.0f64, 0.0f64, 0.0f64);
+    for f in psi {
+        let n = f.dim().0 - 1;
+        for ((i, j, k), &v) in f.indexed_iter() {
+            even = even.max((v + f[[n - i, j, k]]).abs());
+            yz = yz.max((v - f[[i, 0, 0]]).abs());
+            size = size.max(v.abs());
+        }
+    }
+    let size = size.max(f64::MIN_POSITIVE);
+    (even / size, yz / size)
 }
 
 /// The runs of every row of the chain (the `start_state` row runs nothing).
@@ -142,6 +162,12 @@ pub(super) struct Traces {
     pub(super) dynamics: Trace,
     pub(super) uniform: Trace,
     pub(super) linear: Trace,
+    /// The `uniform` row again with half the step (the cause of its residual tip).
+    pub(super) uniform_half_dt: Trace,
+    /// The quasi-static FD with the `linear` row's electrode data: the
+    /// electrode change applied before the charging (order dependence of
+    /// the additive shares).
+    pub(super) linear_quasi_static: Trace,
 }
 
 impl Traces {
@@ -149,20 +175,18 @@ impl Traces {
     pub(super) fn compute(ctx: &mut Ctx, setup: &Setup, model: &Model) -> Result<Traces> {
         let (model_trace, model_fit) = model_row(ctx, setup, model)?;
         check_trace_scales(setup, model)?;
-        let side_steady = side_faces_steady(setup)?;
+        let side_steady = side_faces_steady(setup, model_electrodes(setup))?;
         let grid_steady = grid_steady(setup)?;
         let grid = quasi_static(ctx, setup, model, grid_steady, "fd_grid")?;
         let side_faces = quasi_static(ctx, setup, model, side_steady, "fd_side_faces")?;
         let a_l = setup.scene.params.a_l.at(setup.window.amplitude);
-        let dynamics = in_time(ctx, setup, model, model_electrodes(setup), "fd_model")?;
-        let uniform = in_time(ctx, setup, model, ElectrodeProfile::Uniform, "fd_uniform")?;
-        let linear = in_time(
-            ctx,
-            setup,
-            model,
-            ElectrodeProfile::Linear { a_l },
-            "fd_linear",
-        )?;
+        let lin_e = ElectrodeProfile::Linear { a_l };
+        let lin_steady = side_faces_steady(setup, lin_e)?;
+        let linear_quasi_static = quasi_static(ctx, setup, model, lin_steady, "fd_linear_qs")?;
+        let dynamics = in_time(ctx, setup, model, model_electrodes(setup), "fd_model", 1.0)?;
+        let uniform = in_time(ctx, setup, model, ElectrodeProfile::Uniform, "fd_uniform", 1.0)?;
+        let uniform_half_dt = in_time(ctx, setup, model, ElectrodeProfile::Uniform, "fd_uniform_dt2", 0.5)?;
+        let linear = in_time(ctx, setup, model, lin_e, "fd_linear", 1.0)?;
         Ok(Traces {
             model: model_trace,
             model_fit,
@@ -171,6 +195,8 @@ impl Traces {
             dynamics,
             uniform,
             linear,
+            uniform_half_dt,
+            linear_quasi_static,
         })
     }
 }
@@ -194,7 +220,13 @@ fn model_row(ctx: &mut Ctx, setup: &Setup, model: &Model) -> Result<(Trace, Sinu
     }
     let tip = setup.tips(ctx, m, "model");
     let fit = fit_sinusoid(times, &tip, setup.window.frequency)?;
-    Ok((Trace { phi, tip }, fit))
+    let tr = Trace {
+        phi,
+        tip,
+        psi_even_rel: 0.0,
+        psi_yz_rel: 0.0,
+    };
+    Ok((tr, fit))
 }
 
 /// The quasi-static rows scale one steady state with V_I(t)/V0: refused
@@ -232,16 +264,16 @@ fn model_electrodes(setup: &Setup) -> ElectrodeProfile {
 /// A steady state (φ, ψ) at V0.
 type Steady = (Array3<f64>, Array3<f64>);
 
-/// Row `side_faces`' steady state: the physical family with the model's
-/// trace at V0 on the electrodes and insulating side faces.
-fn side_faces_steady(setup: &Setup) -> Result<Steady> {
+/// Row `side_faces`' steady state: the physical family with the electrode
+/// data `e` at V0 (the model's trace for that row) and insulating side faces.
+fn side_faces_steady(setup: &Setup, e: ElectrodeProfile) -> Result<Steady> {
     let v0 = setup.window.amplitude;
     let mut sol = integrate(
         &setup.grid,
         &setup.scene.params,
         BoundaryFamily::Physical {
             input: VoltageInput::Constant { value: v0 },
-            electrodes: model_electrodes(setup),
+            electrodes: e,
             electrode_field: Some(&setup.model_c),
         },
         // Backward Euler with dt = 0.5 s ≈ 3.4τ: each step leaves 1/(1 + dt/τ)
@@ -287,22 +319,31 @@ fn quasi_static(
         .map(|&t| m_steady.iter().map(|m| m * s.input.at(t) / v0).collect())
         .collect();
     let tip = setup.tips(ctx, m, what);
-    Ok(Trace { phi, tip })
+    Ok(Trace {
+        phi,
+        tip,
+        psi_even_rel: 0.0,
+        psi_yz_rel: 0.0,
+    })
 }
 
 /// A row run in time: the physical family under the scene's input with
-/// electrode data `e`, its FD moment and tips at the window's times.
+/// electrode data `e` and the level's step times `dt_scale`, its FD moment
+/// and tips at the window's times.
 fn in_time(
     ctx: &mut Ctx,
     setup: &Setup,
     model: &Model,
     e: ElectrodeProfile,
     what: &str,
+    dt_scale: f64,
 ) -> Result<Trace> {
     let s = setup.scene;
+    let level = &setup.level.options;
     let opts = RunOptions {
         output_times: setup.window.times.clone(),
-        ..setup.level.options.clone()
+        dt: level.dt * dt_scale,
+        ..level.clone()
     };
     let sol = integrate(
         &setup.grid,
@@ -320,5 +361,11 @@ fn in_time(
         .map(|psi| fd_moment(model, &setup.grid, psi))
         .collect::<Result<Vec<_>>>()?;
     let tip = setup.tips(ctx, m, what);
-    Ok(Trace { phi: sol.phi, tip })
+    let (psi_even_rel, psi_yz_rel) = symmetry(&sol.psi);
+    Ok(Trace {
+        phi: sol.phi,
+        tip,
+        psi_even_rel,
+        psi_yz_rel,
+    })
 }
