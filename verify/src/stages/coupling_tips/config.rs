@@ -63,17 +63,37 @@ impl Nonlinear3d {
     /// Range checks; `key` is the section's key (e.g. `coupling_tips.pnp_3d`).
     pub fn check(&self, key: &str) -> std::result::Result<(), (String, String)> {
         let [nx, ny, nz] = self.cells;
-        for (k, v, lo, hi) in [("cells[0]", nx, 8, 512), ("cells[1]", ny, 3, 64), ("cells[2]", nz, 3, 64)] {
+        for (k, v, lo, hi) in [
+            ("cells[0]", nx, 8, 512),
+            ("cells[1]", ny, 3, 64),
+            ("cells[2]", nz, 3, 64),
+        ] {
             if !(lo..=hi).contains(&v) {
-                return Err((format!("{key}.{k}"), format!("{v} is out of range: allowed {lo} ..= {hi}")));
+                return Err((
+                    format!("{key}.{k}"),
+                    format!("{v} is out of range: allowed {lo} ..= {hi}"),
+                ));
             }
         }
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            return Err((format!("{key}.dt"), format!("{} is out of range: allowed (0, 1] s", self.dt)));
+            return Err((
+                format!("{key}.dt"),
+                format!("{} is out of range: allowed (0, 1] s", self.dt),
+            ));
         }
         let n = self.t_end / self.dt;
-        if !(self.t_end.is_finite() && n.round() >= 1.0 && n.round() <= 400.0 && (n - n.round()).abs() <= 1e-9 * n.max(1.0)) {
-            return Err((format!("{key}.t_end"), format!("{} is out of range: allowed k·dt (dt = {}), k in 1 ..= 400", self.t_end, self.dt)));
+        if !(self.t_end.is_finite()
+            && n.round() >= 1.0
+            && n.round() <= 400.0
+            && (n - n.round()).abs() <= 1e-9 * n.max(1.0))
+        {
+            return Err((
+                format!("{key}.t_end"),
+                format!(
+                    "{} is out of range: allowed k·dt (dt = {}), k in 1 ..= 400",
+                    self.t_end, self.dt
+                ),
+            ));
         }
         Ok(())
     }

@@ -148,7 +148,9 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         let name = input.kind_name();
         let r = run_input(ctx, input, eig)?;
         moments.push(operating_point::eq39_moments(ctx, name, input, &r, &beam)?);
-        if let (Some(n3), ipmc3d::signal::VoltageInput::Sine { .. }) = (&s.coupling_tips.pnp_3d, input) {
+        if let (Some(n3), ipmc3d::signal::VoltageInput::Sine { .. }) =
+            (&s.coupling_tips.pnp_3d, input)
+        {
             pnp_3d.push(operating_point::pnp_3d(ctx, n3, input, &r, &beam, eig)?);
         }
         if let Some((c, at)) = r.fd_c_plus_min {

@@ -95,7 +95,11 @@ pub(super) fn eq39_moments(
     for (cp, m) in &r.pnp_moments {
         let bend = Bend::of(m, beam, h);
         let hm = f.and_then(|f| harmonics(&ts, m, f));
-        let tag = if *cp == "paper_eq39" { "eq39" } else { "eigenstress" };
+        let tag = if *cp == "paper_eq39" {
+            "eq39"
+        } else {
+            "eigenstress"
+        };
         if *cp == "paper_eq39" {
             ctx.check(
                 &format!("coupling_eq39_pnp_moment_max_{name}"),
@@ -141,9 +145,12 @@ pub(super) fn eq39_moments(
 fn plot_moments(ctx: &mut Ctx, name: &str, ts: &[f64], r: &InputRun) -> Result<()> {
     let mut series = Vec::new();
     for (cp, m) in &r.pnp_moments {
-        let pk = m.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+        let pk = m
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
         series.push(LineSeries::new(
-            &format!("M(t) ÷ {pk:.3e} N·m, 1D PNP, {cp}"),
+            format!("M(t) ÷ {pk:.3e} N·m, 1D PNP, {cp}"),
             ts.to_vec(),
             m.iter().map(|v| v / pk).collect(),
         ));
@@ -208,7 +215,10 @@ pub(super) fn pnp_3d(
     };
     let pair = run_pair(s, beam, &spec)?;
     let (nl, lin) = (&pair.nonlinear, &pair.linear);
-    let peak = |e: &str| r.get(e, "charge_eigenstress").map_or(0.0, |t| t.peak().0.abs());
+    let peak = |e: &str| {
+        r.get(e, "charge_eigenstress")
+            .map_or(0.0, |t| t.peak().0.abs())
+    };
     let (model, pnp1, lin1, exact) = (peak("model"), peak("pnp"), peak("linear_1d"), peak("exact"));
     let nl_ratio = nl.tip_eigenstress / lin.tip_eigenstress;
     let factor_1d = pnp1 / lin1;

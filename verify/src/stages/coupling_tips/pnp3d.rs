@@ -37,11 +37,12 @@ use ipmc3d::params::Params;
 use ipmc3d::pnp::{sweep_axis, DoubleLayer, Field3d, Options3d, Pnp1d, Pnp3d, StepOptions};
 use ipmc3d::signal::VoltageInput;
 
-/// Seconds per node-step of the 3D PNP at 2.3 V (TR-BDF2, ~4 Newton
-/// iterations per stage, ~15 GMRES per Newton; measured 1.8e-4 s on a
-/// 65×4×5-node grid, dt = 0.05 s, 2 shared cores), with its linear FD and
-/// 1D checks.
-pub(crate) const SECONDS_PER_NODE_STEP: f64 = 1.8e-4;
+/// Seconds per node-step of a 3D PNP run at 2.3 V with its linear
+/// counterpart and its checks (TR-BDF2 with fixed dt = 0.1 s, ~20 Newton
+/// iterations and ~300 GMRES iterations per step, a few step splits):
+/// measured ≈ 18 s of CPU for the gap decomposition's two rows on 49×4×4
+/// nodes × 17 steps on 2 shared cores, i.e. ≈ 6.8e-4; taken as 6e-4.
+pub(crate) const SECONDS_PER_NODE_STEP: f64 = 6e-4;
 
 /// Node-steps of a 3D PNP run.
 pub(crate) fn node_steps(n: &super::config::Nonlinear3d) -> f64 {
@@ -266,7 +267,8 @@ pub(crate) fn dt_halving_rel(scene: &Scene, spec: &Spec3d) -> Result<f64> {
         y: Axis::new("grid.y", 0.0, p.w, 3, Spacing::Uniform)?,
         z: Axis::new("grid.z", 0.0, p.l, 3, Spacing::Uniform)?,
     };
-    let s3 = Pnp3d::new(p, &grid, ElectrodeProfile::Uniform)?.with_double_layer(spec.double_layer)?;
+    let s3 =
+        Pnp3d::new(p, &grid, ElectrodeProfile::Uniform)?.with_double_layer(spec.double_layer)?;
     let o = Options3d::default();
     let q = |dt: f64, steps: usize| -> Result<Vec<f64>> {
         let run = s3.run(&spec.input, dt, steps, Scheme::TrBdf2, &o)?;
@@ -274,7 +276,10 @@ pub(crate) fn dt_halving_rel(scene: &Scene, spec: &Spec3d) -> Result<f64> {
     };
     let a = q(spec.dt, spec.steps)?;
     let b = q(0.5 * spec.dt, 2 * spec.steps)?;
-    let size = a.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let size = a
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let diff = a
         .iter()
         .enumerate()

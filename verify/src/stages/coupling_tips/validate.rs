@@ -91,7 +91,8 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
         }
     }
     if let Some(n3) = &c.pnp_3d {
-        n3.check("coupling_tips.pnp_3d").or_else(|(k, m)| err(&k, m))?;
+        n3.check("coupling_tips.pnp_3d")
+            .or_else(|(k, m)| err(&k, m))?;
     }
     let uniform = 2.0 * s.params.h / nx as f64;
     if !(c.fd_first_cell_m.is_finite() && c.fd_first_cell_m > 0.0 && c.fd_first_cell_m < uniform) {

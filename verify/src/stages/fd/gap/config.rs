@@ -48,9 +48,9 @@ pub(in crate::stages::fd) const SECONDS_PER_PNP3D_NODE_STEP: f64 =
 
 /// Node-steps of the two nonlinear rows (0 without `fd.gap_nonlinear`).
 pub(in crate::stages::fd) fn pnp3d_node_steps(s: &Scene) -> f64 {
-    s.fd.gap_nonlinear
-        .as_ref()
-        .map_or(0.0, |g| 2.0 * crate::stages::coupling_tips::pnp3d::node_steps(&g.run()))
+    s.fd.gap_nonlinear.as_ref().map_or(0.0, |g| {
+        2.0 * crate::stages::coupling_tips::pnp3d::node_steps(&g.run())
+    })
 }
 
 /// Range checks of `fd.gap_nonlinear` (with `fd.gap_decomposition` only).
@@ -62,14 +62,20 @@ pub(in crate::stages::fd) fn validate(file: &Path, s: &Scene) -> Result<()> {
     if !s.fd.gap_decomposition {
         return err(
             "fd.gap_nonlinear",
-            "given without fd.gap_decomposition: allowed only with fd.gap_decomposition = true".into(),
+            "given without fd.gap_decomposition: allowed only with fd.gap_decomposition = true"
+                .into(),
         );
     }
-    g.run().check("fd.gap_nonlinear").or_else(|(k, m)| err(&k, m))?;
+    g.run()
+        .check("fd.gap_nonlinear")
+        .or_else(|(k, m)| err(&k, m))?;
     if !(g.alpha0.is_finite() && g.alpha0 != 0.0) {
         return err(
             "fd.gap_nonlinear.alpha0",
-            format!("{} is out of range: allowed finite and ≠ 0 Pa·m³/C", g.alpha0),
+            format!(
+                "{} is out of range: allowed finite and ≠ 0 Pa·m³/C",
+                g.alpha0
+            ),
         );
     }
     let dl = g.double_layer;

@@ -247,7 +247,12 @@ fn chain_rows(window: &Window, traces: &Traces, est: &Estimate) -> Result<Vec<Ga
                 (!detour).then(|| max_diff(&tr.phi, prev_direct, half)),
                 fit_sinusoid(&window.times, &tr.tip, window.frequency)?,
             ),
-            None => (rows.last().map_or(0.0, |r| r.phi_diff_max), 0.0, Some(0.0), prev_fit),
+            None => (
+                rows.last().map_or(0.0, |r| r.phi_diff_max),
+                0.0,
+                Some(0.0),
+                prev_fit,
+            ),
         };
         let ratio = fit.amplitude / model_fit.amplitude;
         let lag = (ratio > ZERO_TIP).then(|| phase_lag_deg(&model_fit, &fit));
@@ -290,7 +295,8 @@ fn telescope_shares(rows: &mut [GapRow]) {
             .phi_step_direct
             .map(|d| d / total_direct.max(f64::MIN_POSITIVE));
         if r.phi_step_direct.is_some() {
-            r.log_share_amplitude = Some((r.tip_amplitude_ratio / prev_direct).ln() / final_ratio.ln());
+            r.log_share_amplitude =
+                Some((r.tip_amplitude_ratio / prev_direct).ln() / final_ratio.ln());
             prev_direct = r.tip_amplitude_ratio;
         }
         r.share_amplitude = (r.tip_amplitude_ratio - prev_ratio) / (final_ratio - 1.0);
@@ -362,7 +368,7 @@ fn emit_checks(ctx: &mut Ctx, rows: &[GapRow], window: &Window, est: &Estimate) 
             None => ctx.check_holds(
                 &lag_name,
                 true,
-                format!("undefined: the FD tip with {name} electrodes is zero to round-off (amplitude ratio {:e} < {ZERO_TIP:e}; the Eq 39 coupling bends only through ∂zĒ, and Ē is constant)", r.tip_amplitude_ratio),
+                format!("undefined: the FD tip with {name} electrodes is taken as zero (amplitude ratio {:e} < {ZERO_TIP:e}): Eq 39 bends a strip with uniform electrodes only through the x-even part of ψ, which the linear problem does not have; the residual is the even part the stage solves leave (`fd_gap_uniform_*`)", r.tip_amplitude_ratio),
             ),
         }
     }
@@ -417,7 +423,7 @@ fn emit_arithmetic_checks(
     ctx.check(
         "fd_gap_estimate_product_vs_measured_rel",
         linear / estimate - 1.0,
-        format!("r_linear / (the estimate's factor product) − 1 = (charging measured/estimated) × (electrodes measured/estimated) − 1: named in `fd_gap_estimate_factor_product`"),
+        "r_linear / (the estimate's factor product) − 1 = (charging measured/estimated) × (electrodes measured/estimated) − 1: named in `fd_gap_estimate_factor_product`",
     );
     let (u, u2) = (&traces.uniform, &traces.uniform_half_dt);
     let r_u2 = fit(u2)?.amplitude / traces.model_fit.amplitude;
@@ -430,6 +436,11 @@ fn emit_arithmetic_checks(
         "fd_gap_uniform_psi_even_rel",
         u.psi_even_rel,
         format!("max|ψ(x) + ψ(−x)|/max|ψ| of the `uniform` row over the window (dt/2: {:e}; the `linear` row: {:e}): the x-even part of ψ, which alone bends the strip under Eq 39 with uniform electrodes", u2.psi_even_rel, traces.linear.psi_even_rel),
+    );
+    ctx.check(
+        "fd_gap_uniform_psi_even_growth_dt_half",
+        u2.psi_even_rel / u.psi_even_rel.max(f64::MIN_POSITIVE),
+        "the x-even part of the `uniform` row's ψ with half the step over that at the scene's step: a time-discretisation error would shrink (×1/4 for TR-BDF2); error accumulated over the steps grows with their number (×√2 for independent per-step errors, ×2 for systematic ones)",
     );
     ctx.check(
         "fd_gap_uniform_psi_yz_rel",

@@ -84,7 +84,12 @@ fn dl_name(dl: &DoubleLayer) -> String {
     }
 }
 
-fn row(setup: &Setup, g: &GapNonlinear, step: &'static str, dl: DoubleLayer) -> Result<NonlinearRow> {
+fn row(
+    setup: &Setup,
+    g: &GapNonlinear,
+    step: &'static str,
+    dl: DoubleLayer,
+) -> Result<NonlinearRow> {
     let s = setup.scene;
     let p = &s.params;
     let fd = &s.fd;

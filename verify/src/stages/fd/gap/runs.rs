@@ -184,8 +184,22 @@ impl Traces {
         let lin_steady = side_faces_steady(setup, lin_e)?;
         let linear_quasi_static = quasi_static(ctx, setup, model, lin_steady, "fd_linear_qs")?;
         let dynamics = in_time(ctx, setup, model, model_electrodes(setup), "fd_model", 1.0)?;
-        let uniform = in_time(ctx, setup, model, ElectrodeProfile::Uniform, "fd_uniform", 1.0)?;
-        let uniform_half_dt = in_time(ctx, setup, model, ElectrodeProfile::Uniform, "fd_uniform_dt2", 0.5)?;
+        let uniform = in_time(
+            ctx,
+            setup,
+            model,
+            ElectrodeProfile::Uniform,
+            "fd_uniform",
+            1.0,
+        )?;
+        let uniform_half_dt = in_time(
+            ctx,
+            setup,
+            model,
+            ElectrodeProfile::Uniform,
+            "fd_uniform_dt2",
+            0.5,
+        )?;
         let linear = in_time(ctx, setup, model, lin_e, "fd_linear", 1.0)?;
         Ok(Traces {
             model: model_trace,
