@@ -43,6 +43,7 @@ pub mod keys;
 pub mod linearisation;
 pub mod moments;
 mod pareto;
+pub mod pnp3d;
 pub mod probes;
 pub mod ranges;
 mod registry;

@@ -23,7 +23,6 @@ pub mod config;
 mod engines;
 mod operating_point;
 mod plot;
-pub(crate) mod pnp3d;
 mod validate;
 
 use std::path::Path;
@@ -87,13 +86,16 @@ impl Stage for CouplingTipsStage {
             * steps
             * (2.0 + 640.0 / c.chirp_exact_stride as f64);
         let other = steps * inputs * (c.pnp_cells as f64 * 40.0 + 2e3);
-        let pnp3 = c.pnp_3d.as_ref().map_or(0.0, pnp3d::node_steps);
+        let pnp3 = c
+            .pnp_3d
+            .as_ref()
+            .map_or(0.0, crate::stages::pnp3d::node_steps);
         Work {
             units: fd + exact + other + pnp3,
             unit: "cell-steps + mode-inversions + 1D node-steps + 3D PNP node-steps",
             seconds: fd * SECONDS_PER_CELL_STEP
                 + (exact + other) * SECONDS_PER_SMALL_UNIT * 0.2
-                + pnp3 * pnp3d::SECONDS_PER_NODE_STEP,
+                + pnp3 * crate::stages::pnp3d::SECONDS_PER_NODE_STEP,
         }
     }
 

@@ -9,7 +9,7 @@
 //!   in V for the symmetric cell — so the moment has no f content and
 //!   follows |V|: the bend does not follow the sign of V. The charge
 //!   eigenstress (odd, ∝ the dipole) is the contrast.
-//! - **The 3D PNP** ([`super::pnp3d`]) with the linear A(z) electrodes on
+//! - **The 3D PNP** ([`crate::stages::pnp3d`]) with the linear A(z) electrodes on
 //!   the sine, beside the linear FD on the same grid and steps: the measured
 //!   counterpart of today's estimate PNP/model = (1D PNP/linear) × (uniform/
 //!   profiled electrodes) ≈ 0.29 × 1.65 ≈ 0.48, which assumes that the
@@ -17,11 +17,10 @@
 
 use serde::Serialize;
 
-use super::config::Nonlinear3d;
 use super::engines::InputRun;
-use super::pnp3d::{dt_halving_rel, run_pair, Bend, Spec3d};
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
+use crate::stages::pnp3d::{dt_halving_rel, run_pair, Bend, Nonlinear3d, Spec3d};
 use crate::stages::Ctx;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::Coupling;
@@ -270,4 +269,31 @@ pub(super) fn pnp_3d(
         "c_plus_min": nl.c_plus_min, "c_plus_min_linear": lin.c_plus_min,
         "newton_iterations": pair.work.0, "gmres_iterations": pair.work.1, "step_splits": pair.work.2,
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::harmonics;
+
+    /// M = 3 sin(ωt) over two periods: |M_f| = 3, no mean, no 2f; M = |sin ωt|
+    /// (even in the sign of sin): mean 2/π, |M_f| = 0, |M_2f| = 4/(3π). The
+    /// rectangle rule over whole periods is exact for the sine; for |sin| the
+    /// 64 samples a period alias the harmonics 2(32j ± 1) onto f and 2f, whose
+    /// amplitudes 4/(π(4m² − 1)) sum to ≈ 1e-3 (seen 1.0e-3): tolerance 2e-3.
+    #[test]
+    fn harmonics_of_odd_and_even_responses() {
+        let f = 0.25;
+        let n = 128;
+        let t: Vec<f64> = (0..=n).map(|k| k as f64 * 4.0 / 64.0).collect();
+        let w = 2.0 * std::f64::consts::PI * f;
+        let odd: Vec<f64> = t.iter().map(|t| 3.0 * (w * t).sin()).collect();
+        let h = harmonics(&t, &odd, f).unwrap();
+        assert!((h.a_f - 3.0).abs() < 1e-12 && h.a_2f < 1e-12 && h.mean.abs() < 1e-12);
+        let even: Vec<f64> = t.iter().map(|t| (w * t).sin().abs()).collect();
+        let h = harmonics(&t, &even, f).unwrap();
+        let pi = std::f64::consts::PI;
+        assert!(h.a_f < 1e-12, "{}", h.a_f);
+        assert!((h.mean - 2.0 / pi).abs() < 2e-3, "{}", h.mean);
+        assert!((h.a_2f - 4.0 / (3.0 * pi)).abs() < 2e-3, "{}", h.a_2f);
+    }
 }

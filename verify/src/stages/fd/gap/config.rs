@@ -5,14 +5,14 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 use crate::error::{scene_error, Result};
-use crate::stages::coupling_tips::config::Nonlinear3d;
+use crate::stages::pnp3d::Nonlinear3d;
 use crate::stages::Scene;
 use ipmc3d::pnp::DoubleLayer;
 
 /// The rows `nonlinear` (dilute) and `nonlinear_double_layer` (the
 /// `double_layer` named here) of the gap decomposition: the 3D nonlinear PNP
 /// with the `linear` row's electrode data, input and x spacing, beside the
-/// linear FD on the same grid and steps (`stages/coupling_tips/pnp3d.rs`).
+/// linear FD on the same grid and steps (`stages/pnp3d.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GapNonlinear {
@@ -42,15 +42,15 @@ impl GapNonlinear {
     }
 }
 
-/// Seconds per 3D PNP node-step (`stages/coupling_tips/pnp3d.rs`).
+/// Seconds per 3D PNP node-step (`stages/pnp3d.rs`).
 pub(in crate::stages::fd) const SECONDS_PER_PNP3D_NODE_STEP: f64 =
-    crate::stages::coupling_tips::pnp3d::SECONDS_PER_NODE_STEP;
+    crate::stages::pnp3d::SECONDS_PER_NODE_STEP;
 
 /// Node-steps of the two nonlinear rows (0 without `fd.gap_nonlinear`).
 pub(in crate::stages::fd) fn pnp3d_node_steps(s: &Scene) -> f64 {
-    s.fd.gap_nonlinear.as_ref().map_or(0.0, |g| {
-        2.0 * crate::stages::coupling_tips::pnp3d::node_steps(&g.run())
-    })
+    s.fd.gap_nonlinear
+        .as_ref()
+        .map_or(0.0, |g| 2.0 * crate::stages::pnp3d::node_steps(&g.run()))
 }
 
 /// Range checks of `fd.gap_nonlinear` (with `fd.gap_decomposition` only).

@@ -1,7 +1,7 @@
 //! The gap decomposition's nonlinear rows: `nonlinear` (the dilute 3D PNP)
 //! and `nonlinear_double_layer` (the scene's Stern or steric setting), each
 //! beside the linear FD on the same grid, steps, input and electrode data
-//! A(z) as the chain's `linear` row (`stages/coupling_tips/pnp3d.rs`).
+//! A(z) as the chain's `linear` row (`stages/pnp3d.rs`).
 //!
 //! Tips use the charge eigenstress σ = α0ρ: Eq (39) was derived for a
 //! linear, odd C⁺, and its moment of a nonlinear C⁺ is even in V (the row
@@ -14,7 +14,7 @@ use serde::Serialize;
 use super::config::GapNonlinear;
 use super::runs::Setup;
 use crate::error::Result;
-use crate::stages::coupling_tips::pnp3d::{dt_halving_rel, run_pair, x_axis_rel, Bend, Spec3d};
+use crate::stages::pnp3d::{dt_halving_rel, run_pair, x_axis_rel, Bend, Spec3d};
 use crate::stages::Ctx;
 use ipmc3d::mesh::Grid;
 use ipmc3d::pnp::DoubleLayer;

@@ -1,6 +1,7 @@
 //! The 3D nonlinear PNP ([`ipmc3d::pnp::Pnp3d`]) beside its linear
-//! counterpart on the same grid, steps and electrode data: shared by this
-//! stage (engine `pnp_3d`) and the gap decomposition's `nonlinear` rows.
+//! counterpart on the same grid, steps and electrode data: shared by the
+//! `coupling_tips` stage (engine `pnp_3d`) and the gap decomposition's
+//! `nonlinear` rows; a leaf (it imports no stage).
 //!
 //! ```text
 //! nonlinear:  Pnp3d (dilute, or the scene's Stern/steric), TR-BDF2, fixed steps dt
@@ -25,6 +26,8 @@
 //! `linearisation` ([`x_axis_rel`]).
 
 use ndarray::Array3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::stages::moments::{elastica_tip, fd_moments};
@@ -45,9 +48,69 @@ use ipmc3d::signal::VoltageInput;
 pub(crate) const SECONDS_PER_NODE_STEP: f64 = 6e-4;
 
 /// Node-steps of a 3D PNP run.
-pub(crate) fn node_steps(n: &super::config::Nonlinear3d) -> f64 {
+pub(crate) fn node_steps(n: &Nonlinear3d) -> f64 {
     let nodes: f64 = n.cells.iter().map(|&c| c as f64 + 1.0).product();
     nodes * n.steps() as f64
+}
+
+/// A 3D nonlinear PNP run ([`ipmc3d::pnp::Pnp3d`]) and its linear FD
+/// counterpart on one grid (tanh-graded x as the stage's FD, uniform y, z)
+/// with fixed TR-BDF2 steps from t = 0 to `t_end`, where its moments and
+/// tips are taken (put it at the tip's peak).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Nonlinear3d {
+    /// Cells \[nx, ny, nz\]: nx 8 ..= 512, ny and nz 3 ..= 64.
+    pub cells: [usize; 3],
+    /// Fixed step \[s\] in (0, 1\].
+    pub dt: f64,
+    /// End time \[s\], a multiple of `dt`, at most 400 steps.
+    pub t_end: f64,
+}
+
+impl Nonlinear3d {
+    /// The number of steps t_end/dt.
+    pub fn steps(&self) -> usize {
+        (self.t_end / self.dt).round() as usize
+    }
+
+    /// Range checks; `key` is the section's key (e.g. `coupling_tips.pnp_3d`).
+    pub fn check(&self, key: &str) -> std::result::Result<(), (String, String)> {
+        let [nx, ny, nz] = self.cells;
+        for (k, v, lo, hi) in [
+            ("cells[0]", nx, 8, 512),
+            ("cells[1]", ny, 3, 64),
+            ("cells[2]", nz, 3, 64),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err((
+                    format!("{key}.{k}"),
+                    format!("{v} is out of range: allowed {lo} ..= {hi}"),
+                ));
+            }
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            return Err((
+                format!("{key}.dt"),
+                format!("{} is out of range: allowed (0, 1] s", self.dt),
+            ));
+        }
+        let n = self.t_end / self.dt;
+        if !(self.t_end.is_finite()
+            && n.round() >= 1.0
+            && n.round() <= 400.0
+            && (n - n.round()).abs() <= 1e-9 * n.max(1.0))
+        {
+            return Err((
+                format!("{key}.t_end"),
+                format!(
+                    "{} is out of range: allowed k·dt (dt = {}), k in 1 ..= 400",
+                    self.t_end, self.dt
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// One engine's numbers (nonlinear or its linear counterpart).
