@@ -21,9 +21,9 @@
 //! with uniform electrodes at the input's full amplitude (the box's
 //! highest-voltage column; 3 × 3 cells in y, z, where the preconditioner is
 //! exact and a run is cheap): the largest change of the charge at the common
-//! times ([`dt_halving_rel`]). The x axis is checked by the adaptive 1D
+//! times (`dt_halving_rel`). The x axis is checked by the adaptive 1D
 //! driver ([`Pnp1d`]) on the grid's x axis against the fine axis of scene
-//! `linearisation` ([`x_axis_rel`]).
+//! `linearisation` (`x_axis_rel`).
 
 use ndarray::Array3;
 use schemars::JsonSchema;
