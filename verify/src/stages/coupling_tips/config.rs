@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use ipmc3d::signal::VoltageInput;
 
+use crate::stages::pnp3d::Nonlinear3d;
 use crate::stages::PAPER_VOLTS;
 
 /// The `coupling_tips` section: tip trajectories of both couplings from the
@@ -33,6 +34,10 @@ pub struct CouplingTipsConfig {
     pub chirp_exact_stride: usize,
     /// Cells of the 1D PNP axis ([`ipmc3d::pnp::sweep_axis`]), 50 ..= 20000.
     pub pnp_cells: usize,
+    /// The 3D nonlinear PNP with the linear A(z) electrodes beside its
+    /// linear FD counterpart, the sine input only; absent = not run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pnp_3d: Option<Nonlinear3d>,
 }
 
 impl CouplingTipsConfig {
@@ -76,6 +81,7 @@ impl Default for CouplingTipsConfig {
             talbot_nodes: 24,
             chirp_exact_stride: 10,
             pnp_cells: 400,
+            pnp_3d: None,
         }
     }
 }
