@@ -133,7 +133,7 @@ pub(super) fn run(ctx: &mut Ctx, model: &Model) -> Result<()> {
     estimate.emit_check(ctx);
     emit_checks(ctx, &rows, &setup.window, &estimate);
     emit_arithmetic_checks(ctx, &rows, &traces, &setup.window, &estimate)?;
-    nonlinear::emit_checks(ctx, &nl_rows);
+    nonlinear::emit_checks(ctx, &nl_rows, &setup.beam);
     plot(ctx, &setup.window, &traces)?;
     let all: Vec<AnyRow> = (rows.iter().map(AnyRow::Chain))
         .chain(nl_rows.iter().map(AnyRow::Nonlinear))

@@ -16,6 +16,7 @@ use super::runs::Setup;
 use crate::error::Result;
 use crate::stages::pnp3d::{dt_halving_rel, run_pair, x_axis_rel, Bend, Spec3d};
 use crate::stages::Ctx;
+use ipmc3d::beam::Beam;
 use ipmc3d::mesh::Grid;
 use ipmc3d::pnp::DoubleLayer;
 
@@ -151,8 +152,11 @@ fn row(
 }
 
 /// The checks of the nonlinear rows.
-pub(super) fn emit_checks(ctx: &mut Ctx, rows: &[NonlinearRow]) {
+pub(super) fn emit_checks(ctx: &mut Ctx, rows: &[NonlinearRow], beam: &Beam) {
+    let h = ctx.scene.params.h;
     for r in rows {
+        ctx.record_double_layer(&r.double_layer);
+        ctx.record_tip(&format!("{}_charge_eigenstress", r.step), r.bend.m_max, beam, Some(h));
         let sfx = r.step.trim_start_matches("nonlinear");
         let dl = dl_name(&r.double_layer);
         for (what, v, note) in [
