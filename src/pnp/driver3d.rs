@@ -101,9 +101,9 @@ pub struct Run3d {
 
 /// The 3D cation-only PNP problem on a graded tensor grid.
 pub struct Pnp3d {
-    scales: Scales,
-    mesh: Mesh3,
-    modes: Modes,
+    pub(crate) scales: Scales,
+    pub(crate) mesh: Mesh3,
+    pub(crate) modes: Modes,
     z: Vec<f64>,
     law: Option<Attenuation>,
 }
@@ -145,7 +145,7 @@ impl Pnp3d {
     }
 
     /// ϕ on the upper electrode plane at V_I = `volts` (the lower holds −ϕ).
-    fn phi_electrode(&self, volts: f64) -> Vec<f64> {
+    pub(crate) fn phi_electrode(&self, volts: f64) -> Vec<f64> {
         let (_, ny, _) = self.mesh.shape();
         let v = 0.5 * volts / self.scales.thermal_voltage;
         let a = self.law.map(|l| l.at(volts));
@@ -161,14 +161,28 @@ impl Pnp3d {
     /// The consistent field at t with cations `c`: ϕ solves Poisson with the
     /// electrode data (one exact separable solve: P is exact for θk = 0).
     pub fn consistent(&self, t: f64, volts: f64, c: Vec<f64>) -> Field3d {
-        let n = self.mesh.nodes();
         let pe = self.phi_electrode(volts);
+        self.consistent_with(t, volts, &pe, None, c)
+    }
+
+    /// [`Pnp3d::consistent`] with the upper-plane electrode data `pe` and
+    /// optional sources (c rows, ϕ rows) of [`Stage3::src`].
+    pub(crate) fn consistent_with(
+        &self,
+        t: f64,
+        volts: f64,
+        pe: &[f64],
+        src: Option<(&[f64], &[f64])>,
+        c: Vec<f64>,
+    ) -> Field3d {
+        let n = self.mesh.nodes();
         let st = Stage3 {
             mesh: &self.mesh,
             mass: 1.0,
             theta_k: 0.0,
             rhs: &c,
-            phi_e: &pe,
+            phi_e: pe,
+            src,
         };
         let mut u = c.clone();
         u.resize(2 * n, 0.0);
@@ -188,13 +202,27 @@ impl Pnp3d {
 
     /// dc/dτ = −D/V^x at the nodes.
     fn rate(&self, c: &[f64], phi: &[f64]) -> Vec<f64> {
+        self.rate_with(c, phi, None)
+    }
+
+    /// dc/dτ = (−D + s)/V^x with the optional c-row sources `src` (per in-plane area).
+    pub(crate) fn rate_with(&self, c: &[f64], phi: &[f64], src: Option<&[f64]>) -> Vec<f64> {
         let (_, ny, nz) = self.mesh.shape();
         let mut d = vec![0.0; c.len()];
         self.mesh.divergence(c, phi, &mut d);
-        d.iter()
-            .enumerate()
-            .map(|(p, d)| -d / self.mesh.x.vol[p / (ny * nz)])
-            .collect()
+        match src {
+            None => d
+                .iter()
+                .enumerate()
+                .map(|(p, d)| -d / self.mesh.x.vol[p / (ny * nz)])
+                .collect(),
+            Some(s) => d
+                .iter()
+                .zip(s)
+                .enumerate()
+                .map(|(p, (d, s))| (s - d) / self.mesh.x.vol[p / (ny * nz)])
+                .collect(),
+        }
     }
 
     /// The same problem with the double-layer options `dl` (validated):
@@ -238,12 +266,33 @@ impl Pnp3d {
         step: f64,
     ) -> Result<()> {
         let pe = self.phi_electrode(volts);
+        self.solve_stage(t, &pe, None, tk, rhs, u, Some(total), o, stats, step)
+    }
+
+    /// One implicit stage V(c − rhs) = θk·(rate) at time t \[s\] with the
+    /// electrode data `pe` and optional sources, solved in place from the
+    /// guess u = \[c; ϕ\]; `step` \[s\] names the step in the error.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_stage(
+        &self,
+        t: f64,
+        pe: &[f64],
+        src: Option<(&[f64], &[f64])>,
+        tk: f64,
+        rhs: &[f64],
+        u: &mut [f64],
+        total: Option<f64>,
+        o: &Options3d,
+        stats: &mut KrylovStats,
+        step: f64,
+    ) -> Result<()> {
         let st = Stage3 {
             mesh: &self.mesh,
             mass: 1.0,
             theta_k: tk,
             rhs,
-            phi_e: &pe,
+            phi_e: pe,
+            src,
         };
         newton3d::solve(&st, &self.modes, u, total, &o.newton, &o.krylov, stats).map_err(
             |residuals| Error::NewtonFailed {

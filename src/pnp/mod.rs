@@ -144,6 +144,7 @@
 //! - `[HoseaShampine1996]` M. E. Hosea, L. F. Shampine, *Analysis and
 //!   implementation of TR-BDF2*, Appl. Numer. Math. 20 (1996) 21–37.
 
+pub mod adaptive3d;
 pub(crate) mod bernoulli;
 pub mod coupling;
 pub mod double_layer;
@@ -153,6 +154,7 @@ pub mod equilibrium;
 pub mod equilibrium_layer;
 pub(crate) mod grid3d;
 pub mod linear;
+pub mod mms3d;
 pub mod newton;
 pub(crate) mod newton3d;
 pub(crate) mod operator;
@@ -162,6 +164,7 @@ pub mod steady;
 pub mod stepper;
 pub mod sweep;
 
+pub use adaptive3d::{AdaptiveRun3d, StepOptions3d};
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
 pub use double_layer::{bikerman_c, g_first_integral_steric, DoubleLayer, Faradaic, Steric, Stern};

@@ -32,6 +32,10 @@ pub(crate) struct Stage3<'a> {
     pub rhs: &'a [f64],
     /// ϕ on the upper electrode plane (ny·nz); the lower one holds −ϕ.
     pub phi_e: &'a [f64],
+    /// Optional sources per in-plane area (c rows, ϕ rows: V^x_i·S at the
+    /// nodes), added to the rate and to Poisson's right-hand side (the
+    /// manufactured-solution forcing of `mms3d.rs`); `None` in every run.
+    pub src: Option<(&'a [f64], &'a [f64])>,
 }
 
 /// Work counters of the Newton–Krylov solves.
@@ -61,6 +65,15 @@ impl Stage3<'_> {
         m.divergence(c, phi, oc);
         m.neg_laplacian(phi, op);
         let (mass, tk) = (self.mass, self.theta_k);
+        if let Some((sc, sp)) = self.src {
+            oc.par_iter_mut()
+                .zip(op.par_iter_mut())
+                .enumerate()
+                .for_each(|(p, (rc, rp))| {
+                    *rc -= sc[p];
+                    *rp -= sp[p];
+                });
+        }
         oc.par_iter_mut()
             .zip(op.par_iter_mut())
             .enumerate()
@@ -140,8 +153,8 @@ struct Stage3d<'s, 'a> {
     trial: Vec<f64>,
     /// Residual at the last evaluated iterate.
     r: Vec<f64>,
-    /// The conserved Σ V c.
-    total: f64,
+    /// The conserved Σ V c (`None` with sources: nothing is conserved).
+    total: Option<f64>,
     lin: Option<(Faces, Precond<'s>)>,
 }
 
@@ -238,9 +251,10 @@ impl NewtonSystem for Stage3d<'_, '_> {
                 self.u[q] + lambda * d
             };
         }
-        let s = mesh.integral(&self.trial[..n]);
-        let total = self.total;
-        self.trial[..n].iter_mut().for_each(|c| *c *= total / s);
+        if let Some(total) = self.total {
+            let s = mesh.integral(&self.trial[..n]);
+            self.trial[..n].iter_mut().for_each(|c| *c *= total / s);
+        }
         self.stage.residual(&self.trial, &mut self.r);
         norm2(&self.r)
     }
@@ -272,13 +286,13 @@ impl NewtonSystem for Stage3d<'_, '_> {
 }
 
 /// Solves the stage in place from the guess u = \[c; ϕ\] by
-/// [`damped_newton`]; `total` is the conserved Σ V c. Ok(()) or Err(residual
-/// history).
+/// [`damped_newton`]; `total` is the conserved Σ V c (`None`: no
+/// rescaling). Ok(()) or Err(residual history).
 pub(crate) fn solve(
     stage: &Stage3,
     modes: &Modes,
     u: &mut [f64],
-    total: f64,
+    total: Option<f64>,
     o: &NewtonOptions,
     kp: &GmresParams,
     stats: &mut KrylovStats,

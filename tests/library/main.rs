@@ -22,6 +22,7 @@ mod fd_time;
 mod fd_traces;
 mod krylov;
 mod pnp3d;
+mod pnp3d_mms;
 mod pnp_double_layer;
 mod series_common;
 mod series_derivatives;
