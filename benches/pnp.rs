@@ -19,6 +19,7 @@ use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::pnp::{
     linearisation_sweep, sweep_axis, sweep_voltages, Options3d, Pnp1d, Pnp3d, StepOptions,
+    StepOptions3d,
 };
 use ipmc3d::signal::VoltageInput;
 
@@ -75,8 +76,8 @@ fn newton_step_3d(c: &mut Criterion) {
     let st = run.stats;
     println!(
         "256x64x180 graded, 2.3 V, linear A(z), dt = {dt:e} s: linear FD TR-BDF2 step {t_lin:.3} s; \
-         3D Newton-Krylov TR-BDF2 step {t_nl:.3} s (+ setup {t_setup:.3} s), ratio {:.1}; \
-         Newton iterations {} (2 stages), GMRES {} ({:.2} per Newton, max {}), simplified-correction GMRES {}, splits {}",
+         3D Newton-Krylov TR-BDF2 step (run) {t_nl:.3} s (+ setup {t_setup:.3} s), ratio {:.1}; \
+         Newton iterations {} (2 stages), GMRES {} ({:.2} per Newton, max {}), simplified corrections {}, splits {}",
         t_nl / t_lin,
         st.newton_iterations,
         st.krylov_iterations,
@@ -85,7 +86,75 @@ fn newton_step_3d(c: &mut Criterion) {
         st.krylov_iterations_simplified,
         st.step_splits
     );
+    // The same step through the adaptive driver's stages (fixed step:
+    // predictors, contraction stop, GMRES to 1e-6), then a second step,
+    // whose first stage has the previous step as predictor.
+    let fixed = StepOptions3d {
+        fixed_step: Some(dt),
+        ..StepOptions3d::default()
+    };
+    let mut per_step = vec![];
+    for steps in [1usize, 2] {
+        let times: Vec<f64> = (0..=steps).map(|i| i as f64 * dt).collect();
+        let t3 = Instant::now();
+        let run = s3
+            .run_adaptive(&input, &times, &fixed)
+            .expect("adaptive-path step");
+        let secs = t3.elapsed().as_secs_f64();
+        let k = run.krylov;
+        println!(
+            "  adaptive-path, {steps} fixed step(s): {secs:.3} s; Newton {}, GMRES {}, simplified {}",
+            k.newton_iterations, k.krylov_iterations, k.krylov_iterations_simplified
+        );
+        per_step.push(secs);
+    }
+    let second = per_step[1] - per_step[0];
+    println!(
+        "  adaptive-path step from rest: ratio {:.1}; a step with a previous step (2 steps − 1 step): {second:.3} s, ratio {:.1}",
+        per_step[0] / t_lin,
+        second / t_lin
+    );
 }
 
-criterion_group!(benches, bench, newton_step_3d);
+/// The adaptive 3D run of the gap-decomposition scene's nonlinear row
+/// (printed): 128×4×16, x tanh toward both electrodes with a 2 nm first
+/// cell, linear A(z), the paper's 2.3 V, 0.16 Hz sine over 12.5 s with
+/// outputs every 1/32 s. Run alone: `cargo bench --bench pnp -- adaptive_3d_gap`.
+fn adaptive_3d_gap(c: &mut Criterion) {
+    if !std::env::args().any(|a| a.contains("adaptive_3d_gap")) {
+        return;
+    }
+    let _ = c;
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [128, 4, 16], 2e-9).expect("grid");
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).expect("problem");
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 0.16,
+        phase: 0.0,
+    };
+    let times: Vec<f64> = (0..=400).map(|i| i as f64 * 0.03125).collect();
+    let t0 = Instant::now();
+    let run = s3
+        .run_adaptive(&input, &times, &StepOptions3d::default())
+        .expect("adaptive run");
+    let secs = t0.elapsed().as_secs_f64();
+    let (st, kr) = (run.steps, run.krylov);
+    println!(
+        "adaptive 3D 128x4x16, 2.3 V sine 0.16 Hz to 12.5 s (rtol 1e-4, atol 1e-6): {secs:.2} s; \
+         steps {}, rejections {}, Newton failures {}, Newton iterations {} (max {} per stage), GMRES {} (+{} simplified); \
+         q(12.5 s) = {:.4e} C, min C+ {:.3e}",
+        st.steps,
+        st.rejections,
+        st.newton_failures,
+        st.newton_iterations,
+        st.max_newton_per_stage,
+        kr.krylov_iterations,
+        kr.krylov_iterations_simplified,
+        run.samples.last().expect("sample").q_upper,
+        run.samples.iter().fold(f64::INFINITY, |m, s| m.min(s.c_plus_min)),
+    );
+}
+
+criterion_group!(benches, bench, newton_step_3d, adaptive_3d_gap);
 criterion_main!(benches);

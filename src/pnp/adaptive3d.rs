@@ -24,6 +24,12 @@
 //! with [`Error::StepSizeTooSmall`], more than `max_steps` attempts with
 //! [`Error::NoConvergence`]: no hang.
 //!
+//! Every stage is one Newton–Krylov solve ([`super::newton3d`]) that may
+//! also stop on its contraction estimate (two successive full steps with
+//! contraction θ and θ/(1 − θ)·‖Δ‖ ≤ tol), from a predictor: the first
+//! stage extrapolates the last step linearly in time, the second the first
+//! stage (c kept within a factor 2).
+//!
 //! Start: C⁺ = C⁻ and ϕ consistent with V_I(0) (a constant or a sine input:
 //! whatever its value at t = 0). A [`VoltageInput::Step`] with t0 > 0 is two
 //! constant segments (0 V, then the value) with ϕ re-projected at t0 and the
@@ -34,6 +40,7 @@ use super::newton3d::KrylovStats;
 use super::precond3d::Precond;
 use super::stepper::StepStats;
 use crate::error::{Error, Result};
+use crate::linalg::GmresParams;
 use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
 use crate::signal::VoltageInput;
 
@@ -90,7 +97,10 @@ pub struct StepOptions3d {
 
 impl Default for StepOptions3d {
     /// The 1D defaults (rtol 1e-4, atol 1e-6, first step 1e-10 s, unbounded
-    /// steps), min step 1e-15 s, 100 000 attempts.
+    /// steps), min step 1e-15 s, 100 000 attempts; the Newton defaults of
+    /// [`Options3d`] with GMRES to 1e-6 relative (an inexact Newton
+    /// correction: its error, 1e-6 of an update that is itself below the
+    /// Newton tolerance at the end, is far below that tolerance).
     fn default() -> Self {
         StepOptions3d {
             rtol: 1e-4,
@@ -100,7 +110,13 @@ impl Default for StepOptions3d {
             min_step: 1e-15,
             max_steps: 100_000,
             fixed_step: None,
-            solver: Options3d::default(),
+            solver: Options3d {
+                krylov: GmresParams {
+                    tol: 1e-6,
+                    ..GmresParams::default()
+                },
+                ..Options3d::default()
+            },
         }
     }
 }
@@ -151,10 +167,12 @@ pub struct AdaptiveRun3d {
     pub krylov: KrylovStats,
 }
 
-/// The state between steps: the field and f = dc/dτ at its time.
+/// The state between steps: the field and f = dc/dτ at its time, and the
+/// previous step's (t, \[c; ϕ\]) for the first stage's predictor.
 pub(crate) struct State3 {
     pub field: Field3d,
     pub f: Vec<f64>,
+    pub previous: Option<(f64, Vec<f64>)>,
 }
 
 /// One adaptive integration over a forcing.
@@ -185,7 +203,11 @@ impl Integrator3<'_> {
         let f = self
             .pnp
             .rate_with(&field.c, &field.phi, src.as_ref().map(|s| &s.0[..]));
-        State3 { field, f }
+        State3 {
+            field,
+            f,
+            previous: None,
+        }
     }
 
     /// One stage at t \[s\] with θk = `tk` from the guess `u`; returns f there.
@@ -206,6 +228,7 @@ impl Integrator3<'_> {
             &self.o.solver,
             &mut self.krylov,
             dt,
+            true,
         )?;
         let it = self.krylov.newton_iterations - before;
         self.steps.newton_iterations += it;
@@ -229,15 +252,21 @@ impl Integrator3<'_> {
             .zip(&s.f)
             .map(|(c, f)| c + th * f)
             .collect();
-        let mut ug = s.field.c.clone();
-        ug.extend_from_slice(&s.field.phi);
+        let mut un = s.field.c.clone();
+        un.extend_from_slice(&s.field.phi);
+        let mut ug = match &s.previous {
+            Some((tp, up)) if *tp < t => extrapolate(up, &un, g * dt / (t - tp), n, pnp.mesh.nu),
+            _ => un,
+        };
         let fg = self.stage(t + g * dt, th, &rhs, &mut ug, dt)?;
         let rhs: Vec<f64> = ug[..n]
             .iter()
             .zip(&s.field.c)
             .map(|(a, b)| BDF2_SCALE * (a - BDF2_HISTORY * b))
             .collect();
-        let mut u1 = ug.clone();
+        let mut un = s.field.c.clone();
+        un.extend_from_slice(&s.field.phi);
+        let mut u1 = extrapolate(&un, &ug, (1.0 - g) / g, n, pnp.mesh.nu);
         let f1 = self.stage(t + dt, BDF2_THETA * k, &rhs, &mut u1, dt)?;
         let cst = (-3.0 * g * g + 4.0 * g - 2.0) / (12.0 * (2.0 - g));
         let nu = pnp.mesh.nu;
@@ -272,7 +301,14 @@ impl Integrator3<'_> {
             c: u1,
             phi,
         };
-        Ok((State3 { field, f: f1 }, err))
+        let mut prev = s.field.c.clone();
+        prev.extend_from_slice(&s.field.phi);
+        let state = State3 {
+            field,
+            f: f1,
+            previous: Some((t, prev)),
+        };
+        Ok((state, err))
     }
 
     fn too_small(&self, t: f64, dt: f64) -> Error {
@@ -355,6 +391,30 @@ impl Integrator3<'_> {
         }
         Ok(())
     }
+}
+
+/// The predictor u_to + ratio·(u_to − u_from) of a stage's Newton guess
+/// (linear extrapolation in time), c = u\[..n\] clamped to \[½, 2\] times
+/// its value at u_to (and below the midpoint to 1/ν with a steric limit ν):
+/// the guess stays admissible, Newton corrects the rest.
+pub(crate) fn extrapolate(from: &[f64], to: &[f64], ratio: f64, n: usize, nu: f64) -> Vec<f64> {
+    to.iter()
+        .zip(from)
+        .enumerate()
+        .map(|(q, (t, f))| {
+            let v = t + ratio * (t - f);
+            if q < n {
+                let hi = if nu > 0.0 {
+                    (2.0 * t).min(0.5 * (t + 1.0 / nu))
+                } else {
+                    2.0 * t
+                };
+                v.clamp(0.5 * t, hi.max(0.5 * t))
+            } else {
+                v
+            }
+        })
+        .collect()
 }
 
 /// Output times: finite, ≥ 0, non-decreasing.

@@ -8,6 +8,7 @@
 //! stage formulas of the 1D [`super::stepper`]). Every stage is one
 //! Newton–Krylov solve ([`super::newton3d`]).
 
+use super::adaptive3d::extrapolate;
 use super::double_layer::DoubleLayer;
 use super::grid3d::Mesh3;
 use super::newton::NewtonOptions;
@@ -266,12 +267,14 @@ impl Pnp3d {
         step: f64,
     ) -> Result<()> {
         let pe = self.phi_electrode(volts);
-        self.solve_stage(t, &pe, None, tk, rhs, u, Some(total), o, stats, step)
+        self.solve_stage(t, &pe, None, tk, rhs, u, Some(total), o, stats, step, false)
     }
 
     /// One implicit stage V(c − rhs) = θk·(rate) at time t \[s\] with the
     /// electrode data `pe` and optional sources, solved in place from the
-    /// guess u = \[c; ϕ\]; `step` \[s\] names the step in the error.
+    /// guess u = \[c; ϕ\]; `step` \[s\] names the step in the error;
+    /// `contraction_stop`: Newton may also stop on its contraction estimate
+    /// (`newton3d::contraction_newton`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_stage(
         &self,
@@ -285,6 +288,7 @@ impl Pnp3d {
         o: &Options3d,
         stats: &mut KrylovStats,
         step: f64,
+        contraction_stop: bool,
     ) -> Result<()> {
         let st = Stage3 {
             mesh: &self.mesh,
@@ -294,14 +298,22 @@ impl Pnp3d {
             phi_e: pe,
             src,
         };
-        newton3d::solve(&st, &self.modes, u, total, &o.newton, &o.krylov, stats).map_err(
-            |residuals| Error::NewtonFailed {
-                solver: "pnp3d Newton–Krylov stage".into(),
-                time: t,
-                step,
-                residuals,
-            },
+        newton3d::solve(
+            &st,
+            &self.modes,
+            u,
+            total,
+            &o.newton,
+            &o.krylov,
+            stats,
+            contraction_stop,
         )
+        .map_err(|residuals| Error::NewtonFailed {
+            solver: "pnp3d Newton–Krylov stage".into(),
+            time: t,
+            step,
+            residuals,
+        })
     }
 
     /// One step of `dt` from `f`; on a Newton failure (or a non-positive c)
@@ -378,6 +390,9 @@ impl Pnp3d {
                     .zip(&f.c)
                     .map(|(a, b)| w * (a - g1 * b))
                     .collect();
+                let mut un = f.c.clone();
+                un.extend_from_slice(&f.phi);
+                u = extrapolate(&un, &u, (1.0 - GAMMA) / GAMMA, n, self.mesh.nu);
                 let th = BDF2_THETA * k;
                 self.stage(
                     t + dt,

@@ -36,8 +36,50 @@
 
 use rayon::prelude::*;
 
-use super::bernoulli::{bernoulli, bernoulli_derivative};
 use crate::mesh::{Axis, Grid};
+
+/// (B(δ), B(−δ)) from one `exp_m1` at |δ|: B(|δ|) = |δ|/(e^{|δ|} − 1) and
+/// B(−|δ|) = B(|δ|) + |δ| (a sum of positive terms, no cancellation); the
+/// values of [`super::bernoulli`] to rounding.
+#[inline]
+fn bernoulli_pair(d: f64) -> (f64, f64) {
+    let x = d.abs();
+    let (small, large) = if x < 1e-12 {
+        (1.0 - 0.5 * x, 1.0 + 0.5 * x)
+    } else {
+        let b = x / x.exp_m1();
+        (b, b + x)
+    };
+    if d >= 0.0 {
+        (small, large)
+    } else {
+        (large, small)
+    }
+}
+
+/// (B(δ), B(−δ), B′(δ), B′(−δ)) from one `exp_m1`: B′(x) = B(x)(1 − B(x) − x)/x
+/// at x = |δ| (the series of [`super::bernoulli_derivative`] for |δ| < 0.1,
+/// at both signs) and B′(−x) = −1 − B′(x).
+#[inline]
+fn bernoulli_quad(d: f64) -> (f64, f64, f64, f64) {
+    let x = d.abs();
+    if x < 0.1 {
+        let (b, bm) = bernoulli_pair(d);
+        let series = |x: f64| {
+            let x2 = x * x;
+            -0.5 + x * (1.0 / 6.0 + x2 * (-1.0 / 180.0 + x2 * (1.0 / 5040.0 - x2 / 151_200.0)))
+        };
+        return (b, bm, series(d), series(-d));
+    }
+    let b = x / x.exp_m1();
+    let bp = b * (1.0 - b - x) / x;
+    let (bl, bpl) = (b + x, -1.0 - bp);
+    if d >= 0.0 {
+        (b, bl, bp, bpl)
+    } else {
+        (bl, b, bpl, bp)
+    }
+}
 
 /// One nondimensional axis: nodes, cell widths Δ and dual lengths V.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,12 +184,13 @@ impl Mesh3 {
         let coef = |p: usize, q: usize, dx: f64| -> FaceCoef {
             let d = self.face_drop(c, phi, p, q);
             let inv = 1.0 / dx;
-            let g = (bernoulli_derivative(-d) * c[q] + bernoulli_derivative(d) * c[p]) * inv;
+            let (b, bm, bp, bpm) = bernoulli_quad(d);
+            let g = (bpm * c[q] + bp * c[p]) * inv;
             if nu == 0.0 {
-                [bernoulli(d) * inv, bernoulli(-d) * inv, g]
+                [b * inv, bm * inv, g]
             } else {
                 let (sp, sq) = (nu / (1.0 - nu * c[p]), nu / (1.0 - nu * c[q]));
-                [bernoulli(d) * inv - g * sp, bernoulli(-d) * inv - g * sq, g]
+                [b * inv - g * sp, bm * inv - g * sq, g]
             }
         };
         let n = nx * ny * nz;
@@ -181,8 +224,8 @@ impl Mesh3 {
     pub fn divergence(&self, c: &[f64], phi: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.shape();
         let flux = |p: usize, q: usize, dx: f64| {
-            let d = self.face_drop(c, phi, p, q);
-            -(bernoulli(-d) * c[q] - bernoulli(d) * c[p]) / dx
+            let (b, bm) = bernoulli_pair(self.face_drop(c, phi, p, q));
+            -(bm * c[q] - b * c[p]) / dx
         };
         out.par_iter_mut().enumerate().for_each(|(p, o)| {
             let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);

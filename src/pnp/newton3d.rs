@@ -5,8 +5,8 @@
 //! The globalisation is the 1D one ([`crate::ode::newton::damped_newton`]): the step is
 //! shortened so that no cᵢ falls below a tenth of its value, then halved
 //! until the natural monotonicity test \[Deuflhard2004\] holds, the
-//! simplified correction J⁻¹R(u + λδ) being a second (looser) GMRES solve
-//! with the same Jacobian (to 1e-2 relative: only its norm is used). Convergence: a full step whose update is below
+//! simplified correction J⁻¹R(u + λδ) being approximated by one application
+//! of the kept preconditioner, P⁻¹R(u + λδ) (only its norm is used). Convergence: a full step whose update is below
 //! `tol` in the weighted max norm of [`NewtonOptions`].
 //!
 //! **Conservation.** The exact Jacobian's c-rows sum (with weights
@@ -45,7 +45,8 @@ pub struct KrylovStats {
     pub newton_iterations: usize,
     /// GMRES iterations of the Newton corrections.
     pub krylov_iterations: usize,
-    /// GMRES iterations of the simplified corrections (monotonicity test).
+    /// Simplified corrections of the monotonicity test (one preconditioner
+    /// application each).
     pub krylov_iterations_simplified: usize,
     /// Largest GMRES count of one Newton correction.
     pub max_krylov_per_newton: usize,
@@ -145,9 +146,8 @@ struct Stage3d<'s, 'a> {
     stage: &'s Stage3<'a>,
     modes: &'s Modes,
     o: &'s NewtonOptions,
-    /// GMRES settings of the Newton correction and of the simplified one.
+    /// GMRES settings of the Newton correction.
     kp: &'s GmresParams,
-    loose: GmresParams,
     stats: &'s mut KrylovStats,
     u: &'s mut [f64],
     trial: Vec<f64>,
@@ -259,13 +259,21 @@ impl NewtonSystem for Stage3d<'_, '_> {
         norm2(&self.r)
     }
 
+    /// P⁻¹R(trial) with the kept preconditioner of the current iterate in
+    /// place of the loose GMRES solve J⁻¹R(trial): P is within ~1e-3 of J
+    /// (GMRES converges to 1e-10 in a few iterations; exactly J for a state
+    /// constant in (y, z)), closer than the 1e-2 that only the norm needs.
     fn simplified_norm(&mut self) -> f64 {
-        match self.gmres_kept(&self.loose) {
-            Some((simp, iterations, _)) => {
-                self.stats.krylov_iterations_simplified += iterations;
-                wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
-            }
-            None => f64::INFINITY,
+        let Some((_, pc)) = self.lin.as_ref() else {
+            return f64::INFINITY;
+        };
+        let mut simp = vec![0.0; self.r.len()];
+        pc.apply(&self.r, &mut simp);
+        self.stats.krylov_iterations_simplified += 1;
+        if simp.iter().all(|v| v.is_finite()) {
+            wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
+        } else {
+            f64::INFINITY
         }
     }
 
@@ -286,8 +294,9 @@ impl NewtonSystem for Stage3d<'_, '_> {
 }
 
 /// Solves the stage in place from the guess u = \[c; ϕ\] by
-/// [`damped_newton`]; `total` is the conserved Σ V c (`None`: no
-/// rescaling). Ok(()) or Err(residual history).
+/// [`damped_newton`] (or, with `contraction_stop`, [`contraction_newton`]);
+/// `total` is the conserved Σ V c (`None`: no rescaling). Ok(()) or
+/// Err(residual history).
 pub(crate) fn solve(
     stage: &Stage3,
     modes: &Modes,
@@ -296,6 +305,7 @@ pub(crate) fn solve(
     o: &NewtonOptions,
     kp: &GmresParams,
     stats: &mut KrylovStats,
+    contraction_stop: bool,
 ) -> std::result::Result<(), Vec<f64>> {
     let n = stage.mesh.nodes();
     let mut sys = Stage3d {
@@ -303,10 +313,6 @@ pub(crate) fn solve(
         modes,
         o,
         kp,
-        loose: GmresParams {
-            tol: kp.tol.max(1e-2),
-            ..*kp
-        },
         stats,
         u,
         trial: vec![0.0; 2 * n],
@@ -314,5 +320,71 @@ pub(crate) fn solve(
         total,
         lin: None,
     };
-    damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    if contraction_stop {
+        contraction_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    } else {
+        damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    }
+}
+
+/// Halvings of λ after the admissible one (as [`damped_newton`]).
+const TRIALS: usize = 7;
+
+/// [`damped_newton`] with one more way to stop: after two successive full
+/// steps with update norms ‖Δ_{k−1}‖, ‖Δ_k‖ and contraction
+/// θ = ‖Δ_k‖/‖Δ_{k−1}‖ < 1, the distance to the solution is estimated by
+/// θ/(1 − θ)·‖Δ_k‖ \[HairerWanner1996, §IV.8 Eq (8.10)\]; the iteration
+/// stops when that is ≤ `tol`, instead of taking one more solve only to see
+/// an update below `tol`. The same tolerance in the same norm: the iterate
+/// is as close to the stage solution as the update test asks (the estimate
+/// of a quadratically converging iteration is pessimistic).
+fn contraction_newton<S: NewtonSystem>(
+    sys: &mut S,
+    max_iter: usize,
+    tol: f64,
+) -> std::result::Result<usize, Vec<f64>> {
+    let mut history = vec![sys.residual()];
+    let mut previous: Option<f64> = None;
+    for it in 1..=max_iter {
+        let Some(dx) = sys.correction() else {
+            history.push(f64::INFINITY);
+            return Err(history);
+        };
+        let mut lambda = sys.max_damping(&dx);
+        let full = sys.correction_norm(&dx);
+        let mut new_res = f64::INFINITY;
+        for _ in 0..TRIALS {
+            new_res = sys.try_step(&dx, lambda);
+            if !new_res.is_finite() {
+                lambda *= 0.5;
+                continue;
+            }
+            if full <= tol || sys.simplified_norm() <= (1.0 - 0.25 * lambda) * full {
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !new_res.is_finite() {
+            history.push(new_res);
+            return Err(history);
+        }
+        let upd = sys.update_norm(&dx, lambda);
+        sys.accept();
+        history.push(new_res);
+        if lambda == 1.0 {
+            if upd <= tol {
+                return Ok(it);
+            }
+            if let Some(p) = previous {
+                let theta = upd / p;
+                if theta < 1.0 && theta / (1.0 - theta) * upd <= tol {
+                    return Ok(it);
+                }
+            }
+            previous = Some(upd);
+        } else {
+            previous = None;
+        }
+    }
+    Err(history)
 }

@@ -18,11 +18,11 @@
 //! depend on (y, z) (uniform electrodes: GMRES converges in one iteration),
 //! and at c = 1, ϕ = 0 it is the linear physical family's stage operator.
 
-use ndarray::Array3;
+use ndarray::ArrayViewMut2;
 use rayon::prelude::*;
 
 use super::grid3d::{Faces, Mesh3};
-use crate::linalg::{solve_block2, transform_yz, Direction, Eigen1d};
+use crate::linalg::{solve_block2, transform_plane, Direction, Eigen1d};
 
 /// The in-plane transforms, shared by every preconditioner of a problem.
 pub(crate) struct Modes {
@@ -156,20 +156,23 @@ impl<'a> Precond<'a> {
         }
     }
 
-    /// out = P⁻¹ r, r = \[r_c; r_ϕ\] (2N, node order (i, j, k)).
+    /// out = P⁻¹ r, r = \[r_c; r_ϕ\] (2N, node order (i, j, k)). In place in
+    /// `out` and one gather buffer: the in-plane transforms plane by plane,
+    /// the x-solves per mode, the inverse transforms.
     pub fn apply(&self, r: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.mesh.shape();
         let n = nx * ny * nz;
         let modes = ny * nz;
-        let fwd = |s: &[f64]| {
-            let u = Array3::from_shape_vec((nx, ny, nz), s.to_vec()).expect("shape");
-            transform_yz(&u, &self.modes.ey, &self.modes.ez, Direction::Forward)
+        let (ey, ez) = (&self.modes.ey, &self.modes.ez);
+        out.copy_from_slice(r);
+        let transform = |u: &mut [f64], dir: Direction| {
+            u.par_chunks_mut(modes).for_each(|plane| {
+                let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
+                transform_plane(&mut v, ey, ez, dir);
+            });
         };
-        let (rc, rp) = (fwd(&r[..n]), fwd(&r[n..]));
-        let (rc, rp) = (
-            rc.as_slice().expect("layout"),
-            rp.as_slice().expect("layout"),
-        );
+        transform(out, Direction::Forward);
+        let (rc, rp) = out.split_at(n);
         let mut cols = vec![[0.0f64; 2]; modes * nx];
         cols.par_chunks_mut(nx).enumerate().for_each(|(m, col)| {
             let mu = self.modes.mu[m];
@@ -184,26 +187,16 @@ impl<'a> Precond<'a> {
             }
             solve_block2(&self.a, &b, &self.c, col);
         });
-        let mut hc = Array3::zeros((nx, ny, nz));
-        let mut hp = Array3::zeros((nx, ny, nz));
-        {
-            let (sc, sp) = (
-                hc.as_slice_mut().expect("layout"),
-                hp.as_slice_mut().expect("layout"),
-            );
-            sc.par_iter_mut()
-                .zip(sp.par_iter_mut())
-                .enumerate()
-                .for_each(|(q, (c, p))| {
-                    let (i, m) = (q / modes, q % modes);
-                    let v = cols[m * nx + i];
-                    *c = v[0];
-                    *p = v[1];
-                });
-        }
-        let uc = transform_yz(&hc, &self.modes.ey, &self.modes.ez, Direction::Inverse);
-        let up = transform_yz(&hp, &self.modes.ey, &self.modes.ez, Direction::Inverse);
-        out[..n].copy_from_slice(uc.as_slice().expect("layout"));
-        out[n..].copy_from_slice(up.as_slice().expect("layout"));
+        let (sc, sp) = out.split_at_mut(n);
+        sc.par_iter_mut()
+            .zip(sp.par_iter_mut())
+            .enumerate()
+            .for_each(|(q, (c, p))| {
+                let (i, m) = (q / modes, q % modes);
+                let v = cols[m * nx + i];
+                *c = v[0];
+                *p = v[1];
+            });
+        transform(out, Direction::Inverse);
     }
 }

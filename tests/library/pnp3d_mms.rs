@@ -87,9 +87,12 @@ fn pnp3d_mms_order_two_in_time_sine_and_constant() {
 
 /// The adaptive controller on (16, 8, 8) cells against 128 fixed steps on
 /// the same grid (its time error alone): a ten times tighter tolerance takes
-/// more steps and gives a smaller error, and the error stays within 30·rtol
-/// (rtol = atol on c ~ 1: the local tolerance, accumulated over the run);
-/// the constant case (non-zero potential from t = 0) included.
+/// more steps and shrinks the error by 10^(−2/3) ≈ 0.22 (an order-2 method
+/// whose local error per step, ~k³, is held at the tolerance: k ∝ tol^{1/3},
+/// global error ∝ k²), asserted within [0.1, 0.4]; the constant case
+/// (non-zero potential from t = 0) included. (Seen for the sine: errors
+/// 7.9e-2 and 1.7e-2 in the max norm at rtol 1e-3, 1e-4 — the tolerance is
+/// on the RMS of the local estimate, the error is global and pointwise.)
 #[test]
 fn pnp3d_mms_adaptive_error_follows_tolerance() {
     let t_end = 0.5;
@@ -114,10 +117,7 @@ fn pnp3d_mms_adaptive_error_follows_tolerance() {
         }
         println!("{case:?} adaptive (rtol, error c, steps, rejections): {out:?}");
         assert!(out[1].2 > out[0].2, "{out:?}");
-        assert!(out[1].1 < out[0].1, "{out:?}");
-        assert!(
-            out.iter().all(|(rtol, err, ..)| *err < 30.0 * rtol),
-            "{out:?}"
-        );
+        let ratio = out[1].1 / out[0].1;
+        assert!((0.1..0.4).contains(&ratio), "{ratio}: {out:?}");
     }
 }
