@@ -7,8 +7,37 @@
 //! `newton_step_3d` (one-shot timings, printed; not criterion samples): one
 //! 3D TR-BDF2 step (two Newton–Krylov stages) at 2.3 V with linearly
 //! attenuated electrodes on the physical 256×64×180 grid from t = 0, against
-//! one linear TR-BDF2 step of the physical FD on the same grid and step.
+//! one linear TR-BDF2 step of the physical FD on the same grid and step,
+//! then the same step through the adaptive driver's stages (fixed step),
+//! once from rest and once with a previous step as predictor.
 //! Run alone: `cargo bench --bench pnp -- newton_step_3d`.
+//!
+//! Measured 2026-12-22 on the shared 2-core machine, every figure one run
+//! (each phase of a run sees the same load, so the ratio is the figure; the
+//! wall times are not):
+//! - before (load 5–9): linear step 3.61 s, 3D step 115.1 s, ratio 31.9;
+//!   6 Newton iterations, 17 GMRES (max 3), 4 simplified-correction GMRES
+//!   (a second run at load ~10: ratio 25.1). Profile (perf, flat): the
+//!   residual/face/Jacobian-product closures and `exp_m1` ≈ 35 %, page
+//!   faults and zeroing of fresh 2N vectors ≈ 20 %, the 2×2-block x-sweeps
+//!   8 %, the in-plane transforms ≈ 5 %; user + sys CPU was a third of the
+//!   wall time (the machine was shared).
+//! - after (load 13–18): linear step 6.00 s; `run` 104.2 s, ratio 17.4
+//!   (5 Newton, 15 GMRES, 3 simplified corrections, now one preconditioner
+//!   application each); adaptive-path step from rest 90.5 s, ratio 15.1
+//!   (4 Newton, 8 GMRES); a step with a previous step 88.8 s, ratio 14.8.
+//!   The 5× target is not reached: at one to two GMRES iterations per Newton
+//!   iteration the step is bounded by its ~4 Newton iterations, each one face
+//!   linearisation, two residuals and three to four applications of the
+//!   separable preconditioner, each about a linear FD stage solve.
+//!
+//! `adaptive_3d_gap` (printed): `Pnp3d::run_adaptive` on the gap
+//! decomposition's nonlinear row (128×4×16, 2 nm tanh, linear A(z), 2.3 V
+//! 0.16 Hz sine, 12.5 s, outputs every 1/32 s, `StepOptions3d::default()`).
+//! Seen (load 10–14, another 3D run alongside): 621 s, 492 steps, 26
+//! rejections, 0 Newton failures, 2215 Newton iterations (max 12 per stage),
+//! 19 747 GMRES (about 9 per Newton iteration: the preconditioner drops the
+//! lateral variation of a state with min C⁺ ~ 1e-62), q(12.5 s) = −7.67e-4 C.
 
 use std::hint::black_box;
 use std::time::Instant;

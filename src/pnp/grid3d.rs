@@ -346,3 +346,33 @@ impl Mesh3 {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{bernoulli_pair, bernoulli_quad};
+    use crate::pnp::{bernoulli, bernoulli_derivative};
+
+    /// The one-`exp_m1` pairs equal the separate evaluations to a few ulps
+    /// (relative 1e-14; absolute 1e-300 where B underflows) across the range,
+    /// on both sides of the series switches at 1e-12 and 0.1.
+    #[test]
+    fn bernoulli_pairs_match_separate_evaluations() {
+        for &d in &[
+            -800.0, -700.0, -30.0, -1.0, -0.1000001, -0.0999999, -1e-6, -1e-13, 0.0, 1e-13, 1e-6,
+            0.0999999, 0.1000001, 1.0, 30.0, 700.0, 800.0,
+        ] {
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1e-300 / 1e-14);
+            let (b, bm) = bernoulli_pair(d);
+            assert!(close(b, bernoulli(d)) && close(bm, bernoulli(-d)), "{d}");
+            let (b, bm, bp, bpm) = bernoulli_quad(d);
+            assert!(close(b, bernoulli(d)) && close(bm, bernoulli(-d)), "{d}");
+            assert!(
+                (bp - bernoulli_derivative(d)).abs() <= 1e-13
+                    && (bpm - bernoulli_derivative(-d)).abs() <= 1e-13,
+                "{d}: {bp} {} {bpm} {}",
+                bernoulli_derivative(d),
+                bernoulli_derivative(-d)
+            );
+        }
+    }
+}

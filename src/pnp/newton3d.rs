@@ -297,6 +297,7 @@ impl NewtonSystem for Stage3d<'_, '_> {
 /// [`damped_newton`] (or, with `contraction_stop`, [`contraction_newton`]);
 /// `total` is the conserved Σ V c (`None`: no rescaling). Ok(()) or
 /// Err(residual history).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     stage: &Stage3,
     modes: &Modes,

@@ -272,3 +272,48 @@ fn pnp3d_unsupported_scheme_refused_typed() {
         }
     }
 }
+
+/// The cost of the adaptive 3D run on the gap decomposition's grid
+/// (128×4×16, 2 nm tanh, linear A(z), 2.3 V 0.16 Hz sine) over its first
+/// second, for GMRES tolerances 1e-6 (the default of `StepOptions3d`) and
+/// 1e-3 (counts printed; minutes under load): `cargo test --release --test
+/// library pnp3d_adaptive_gap_cost -- --ignored --nocapture`. Seen (load
+/// 12–15 on 2 cores): 1e-6: 29 s, 61 steps, 3 rejections, 275 Newton, 2008
+/// GMRES; 1e-3: 60 s, 95 steps, 573 Newton, 4937 GMRES (the looser
+/// corrections cost Newton iterations and make the estimate noisier); the
+/// charges at 1 s agree to 5e-7.
+#[test]
+#[ignore]
+fn pnp3d_adaptive_gap_cost() {
+    use ipmc3d::pnp::StepOptions3d;
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [128, 4, 16], 2e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
+    let input = VoltageInput::Sine {
+        amplitude: 2.3,
+        frequency: 0.16,
+        phase: 0.0,
+    };
+    let times: Vec<f64> = (0..=32).map(|i| i as f64 * 0.03125).collect();
+    let mut q = vec![];
+    for tol in [1e-6, 1e-3] {
+        let mut o = StepOptions3d::default();
+        o.solver.krylov.tol = tol;
+        let t0 = std::time::Instant::now();
+        let run = s3.run_adaptive(&input, &times, &o).unwrap();
+        let (st, kr) = (run.steps, run.krylov);
+        println!(
+            "gmres tol {tol:e}: {:.1} s, steps {}, rejections {}, newton {}, gmres {} (max {} per newton), simplified {}",
+            t0.elapsed().as_secs_f64(),
+            st.steps,
+            st.rejections,
+            st.newton_iterations,
+            kr.krylov_iterations,
+            kr.max_krylov_per_newton,
+            kr.krylov_iterations_simplified
+        );
+        q.push(run.samples.last().unwrap().q_upper);
+    }
+    println!("q(1 s): {q:?}, rel diff {:.2e}", (q[1] / q[0] - 1.0).abs());
+    assert!((q[1] / q[0] - 1.0).abs() < 1e-3);
+}
