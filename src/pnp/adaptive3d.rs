@@ -1,5 +1,5 @@
 //! Error-controlled TR-BDF2 for the 3D PNP problem: the 1D method of
-//! [`super::stepper`] on the 3D stages of [`super::newton3d`].
+//! [`super::stepper`] on the 3D stages of (`newton3d.rs`).
 //!
 //! ```text
 //! TR:    c_γ − (γk/2) f_γ = cₙ + (γk/2) fₙ                     at t + γk
@@ -12,7 +12,7 @@
 //! `est` ≈ C k³ c‴ is the embedded estimate of \[HoseaShampine1996\]; the 1D
 //! stepper filters it by one solve with the BDF2 stage matrix (M − θkJ); in
 //! 3D the filter is one application of the separable stage preconditioner
-//! ([`super::precond3d`]) built at (c₁, ϕ₁) — the exact stage matrix of a
+//! (`precond3d.rs`) built at (c₁, ϕ₁) — the exact stage matrix of a
 //! state constant in (y, z), a close one otherwise (it only scales the
 //! estimate's stiff components, as in 1D).
 //!
@@ -24,7 +24,7 @@
 //! with [`Error::StepSizeTooSmall`], more than `max_steps` attempts with
 //! [`Error::NoConvergence`]: no hang.
 //!
-//! Every stage is one Newton–Krylov solve ([`super::newton3d`]) that may
+//! Every stage is one Newton–Krylov solve (`newton3d.rs`) that may
 //! also stop on its contraction estimate (two successive full steps with
 //! contraction θ and θ/(1 − θ)·‖Δ‖ ≤ tol), from a predictor: the first
 //! stage extrapolates the last step linearly in time, the second the first
