@@ -35,7 +35,7 @@
 //! constant segments (0 V, then the value) with ϕ re-projected at t0 and the
 //! step restarted at `first_step`, as in 1D.
 
-use super::driver3d::{Field3d, Options3d, Pnp3d, Sample3d};
+use super::driver3d::{extrapolate, Field3d, Options3d, Pnp3d, Sample3d};
 use super::newton3d::KrylovStats;
 use super::precond3d::Precond;
 use super::stepper::StepStats;
@@ -391,30 +391,6 @@ impl Integrator3<'_> {
         }
         Ok(())
     }
-}
-
-/// The predictor u_to + ratio·(u_to − u_from) of a stage's Newton guess
-/// (linear extrapolation in time), c = u\[..n\] clamped to \[½, 2\] times
-/// its value at u_to (and below the midpoint to 1/ν with a steric limit ν):
-/// the guess stays admissible, Newton corrects the rest.
-pub(crate) fn extrapolate(from: &[f64], to: &[f64], ratio: f64, n: usize, nu: f64) -> Vec<f64> {
-    to.iter()
-        .zip(from)
-        .enumerate()
-        .map(|(q, (t, f))| {
-            let v = t + ratio * (t - f);
-            if q < n {
-                let hi = if nu > 0.0 {
-                    (2.0 * t).min(0.5 * (t + 1.0 / nu))
-                } else {
-                    2.0 * t
-                };
-                v.clamp(0.5 * t, hi.max(0.5 * t))
-            } else {
-                v
-            }
-        })
-        .collect()
 }
 
 /// Output times: finite, ≥ 0, non-decreasing.

@@ -8,7 +8,6 @@
 //! stage formulas of the 1D [`super::stepper`]). Every stage is one
 //! Newton–Krylov solve ([`super::newton3d`]).
 
-use super::adaptive3d::extrapolate;
 use super::double_layer::DoubleLayer;
 use super::grid3d::Mesh3;
 use super::newton::NewtonOptions;
@@ -98,6 +97,30 @@ pub struct Run3d {
     pub field: Field3d,
     /// Newton–Krylov work.
     pub stats: KrylovStats,
+}
+
+/// The predictor u_to + ratio·(u_to − u_from) of a stage's Newton guess
+/// (linear extrapolation in time), c = u\[..n\] clamped to \[½, 2\] times
+/// its value at u_to (and below the midpoint to 1/ν with a steric limit ν):
+/// the guess stays admissible, Newton corrects the rest.
+pub(crate) fn extrapolate(from: &[f64], to: &[f64], ratio: f64, n: usize, nu: f64) -> Vec<f64> {
+    to.iter()
+        .zip(from)
+        .enumerate()
+        .map(|(q, (t, f))| {
+            let v = t + ratio * (t - f);
+            if q < n {
+                let hi = if nu > 0.0 {
+                    (2.0 * t).min(0.5 * (t + 1.0 / nu))
+                } else {
+                    2.0 * t
+                };
+                v.clamp(0.5 * t, hi.max(0.5 * t))
+            } else {
+                v
+            }
+        })
+        .collect()
 }
 
 /// The 3D cation-only PNP problem on a graded tensor grid.
