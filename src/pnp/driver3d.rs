@@ -99,11 +99,35 @@ pub struct Run3d {
     pub stats: KrylovStats,
 }
 
+/// The predictor u_to + ratio·(u_to − u_from) of a stage's Newton guess
+/// (linear extrapolation in time), c = u\[..n\] clamped to \[½, 2\] times
+/// its value at u_to (and below the midpoint to 1/ν with a steric limit ν):
+/// the guess stays admissible, Newton corrects the rest.
+pub(crate) fn extrapolate(from: &[f64], to: &[f64], ratio: f64, n: usize, nu: f64) -> Vec<f64> {
+    to.iter()
+        .zip(from)
+        .enumerate()
+        .map(|(q, (t, f))| {
+            let v = t + ratio * (t - f);
+            if q < n {
+                let hi = if nu > 0.0 {
+                    (2.0 * t).min(0.5 * (t + 1.0 / nu))
+                } else {
+                    2.0 * t
+                };
+                v.clamp(0.5 * t, hi.max(0.5 * t))
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
 /// The 3D cation-only PNP problem on a graded tensor grid.
 pub struct Pnp3d {
-    scales: Scales,
-    mesh: Mesh3,
-    modes: Modes,
+    pub(crate) scales: Scales,
+    pub(crate) mesh: Mesh3,
+    pub(crate) modes: Modes,
     z: Vec<f64>,
     law: Option<Attenuation>,
 }
@@ -145,7 +169,7 @@ impl Pnp3d {
     }
 
     /// ϕ on the upper electrode plane at V_I = `volts` (the lower holds −ϕ).
-    fn phi_electrode(&self, volts: f64) -> Vec<f64> {
+    pub(crate) fn phi_electrode(&self, volts: f64) -> Vec<f64> {
         let (_, ny, _) = self.mesh.shape();
         let v = 0.5 * volts / self.scales.thermal_voltage;
         let a = self.law.map(|l| l.at(volts));
@@ -161,14 +185,28 @@ impl Pnp3d {
     /// The consistent field at t with cations `c`: ϕ solves Poisson with the
     /// electrode data (one exact separable solve: P is exact for θk = 0).
     pub fn consistent(&self, t: f64, volts: f64, c: Vec<f64>) -> Field3d {
-        let n = self.mesh.nodes();
         let pe = self.phi_electrode(volts);
+        self.consistent_with(t, volts, &pe, None, c)
+    }
+
+    /// [`Pnp3d::consistent`] with the upper-plane electrode data `pe` and
+    /// optional sources (c rows, ϕ rows) of [`Stage3::src`].
+    pub(crate) fn consistent_with(
+        &self,
+        t: f64,
+        volts: f64,
+        pe: &[f64],
+        src: Option<(&[f64], &[f64])>,
+        c: Vec<f64>,
+    ) -> Field3d {
+        let n = self.mesh.nodes();
         let st = Stage3 {
             mesh: &self.mesh,
             mass: 1.0,
             theta_k: 0.0,
             rhs: &c,
-            phi_e: &pe,
+            phi_e: pe,
+            src,
         };
         let mut u = c.clone();
         u.resize(2 * n, 0.0);
@@ -188,13 +226,27 @@ impl Pnp3d {
 
     /// dc/dτ = −D/V^x at the nodes.
     fn rate(&self, c: &[f64], phi: &[f64]) -> Vec<f64> {
+        self.rate_with(c, phi, None)
+    }
+
+    /// dc/dτ = (−D + s)/V^x with the optional c-row sources `src` (per in-plane area).
+    pub(crate) fn rate_with(&self, c: &[f64], phi: &[f64], src: Option<&[f64]>) -> Vec<f64> {
         let (_, ny, nz) = self.mesh.shape();
         let mut d = vec![0.0; c.len()];
         self.mesh.divergence(c, phi, &mut d);
-        d.iter()
-            .enumerate()
-            .map(|(p, d)| -d / self.mesh.x.vol[p / (ny * nz)])
-            .collect()
+        match src {
+            None => d
+                .iter()
+                .enumerate()
+                .map(|(p, d)| -d / self.mesh.x.vol[p / (ny * nz)])
+                .collect(),
+            Some(s) => d
+                .iter()
+                .zip(s)
+                .enumerate()
+                .map(|(p, (d, s))| (s - d) / self.mesh.x.vol[p / (ny * nz)])
+                .collect(),
+        }
     }
 
     /// The same problem with the double-layer options `dl` (validated):
@@ -238,21 +290,53 @@ impl Pnp3d {
         step: f64,
     ) -> Result<()> {
         let pe = self.phi_electrode(volts);
+        self.solve_stage(t, &pe, None, tk, rhs, u, Some(total), o, stats, step, false)
+    }
+
+    /// One implicit stage V(c − rhs) = θk·(rate) at time t \[s\] with the
+    /// electrode data `pe` and optional sources, solved in place from the
+    /// guess u = \[c; ϕ\]; `step` \[s\] names the step in the error;
+    /// `contraction_stop`: Newton may also stop on its contraction estimate
+    /// (`newton3d::contraction_newton`).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_stage(
+        &self,
+        t: f64,
+        pe: &[f64],
+        src: Option<(&[f64], &[f64])>,
+        tk: f64,
+        rhs: &[f64],
+        u: &mut [f64],
+        total: Option<f64>,
+        o: &Options3d,
+        stats: &mut KrylovStats,
+        step: f64,
+        contraction_stop: bool,
+    ) -> Result<()> {
         let st = Stage3 {
             mesh: &self.mesh,
             mass: 1.0,
             theta_k: tk,
             rhs,
-            phi_e: &pe,
+            phi_e: pe,
+            src,
         };
-        newton3d::solve(&st, &self.modes, u, total, &o.newton, &o.krylov, stats).map_err(
-            |residuals| Error::NewtonFailed {
-                solver: "pnp3d Newton–Krylov stage".into(),
-                time: t,
-                step,
-                residuals,
-            },
+        newton3d::solve(
+            &st,
+            &self.modes,
+            u,
+            total,
+            &o.newton,
+            &o.krylov,
+            stats,
+            contraction_stop,
         )
+        .map_err(|residuals| Error::NewtonFailed {
+            solver: "pnp3d Newton–Krylov stage".into(),
+            time: t,
+            step,
+            residuals,
+        })
     }
 
     /// One step of `dt` from `f`; on a Newton failure (or a non-positive c)
@@ -329,6 +413,9 @@ impl Pnp3d {
                     .zip(&f.c)
                     .map(|(a, b)| w * (a - g1 * b))
                     .collect();
+                let mut un = f.c.clone();
+                un.extend_from_slice(&f.phi);
+                u = extrapolate(&un, &u, (1.0 - GAMMA) / GAMMA, n, self.mesh.nu);
                 let th = BDF2_THETA * k;
                 self.stage(
                     t + dt,

@@ -5,8 +5,8 @@
 //! The globalisation is the 1D one ([`crate::ode::newton::damped_newton`]): the step is
 //! shortened so that no cᵢ falls below a tenth of its value, then halved
 //! until the natural monotonicity test \[Deuflhard2004\] holds, the
-//! simplified correction J⁻¹R(u + λδ) being a second (looser) GMRES solve
-//! with the same Jacobian (to 1e-2 relative: only its norm is used). Convergence: a full step whose update is below
+//! simplified correction J⁻¹R(u + λδ) being approximated by one application
+//! of the kept preconditioner, P⁻¹R(u + λδ) (only its norm is used). Convergence: a full step whose update is below
 //! `tol` in the weighted max norm of [`NewtonOptions`].
 //!
 //! **Conservation.** The exact Jacobian's c-rows sum (with weights
@@ -32,6 +32,10 @@ pub(crate) struct Stage3<'a> {
     pub rhs: &'a [f64],
     /// ϕ on the upper electrode plane (ny·nz); the lower one holds −ϕ.
     pub phi_e: &'a [f64],
+    /// Optional sources per in-plane area (c rows, ϕ rows: V^x_i·S at the
+    /// nodes), added to the rate and to Poisson's right-hand side (the
+    /// manufactured-solution forcing of `mms3d.rs`); `None` in every run.
+    pub src: Option<(&'a [f64], &'a [f64])>,
 }
 
 /// Work counters of the Newton–Krylov solves.
@@ -41,7 +45,8 @@ pub struct KrylovStats {
     pub newton_iterations: usize,
     /// GMRES iterations of the Newton corrections.
     pub krylov_iterations: usize,
-    /// GMRES iterations of the simplified corrections (monotonicity test).
+    /// Simplified corrections of the monotonicity test (one preconditioner
+    /// application each).
     pub krylov_iterations_simplified: usize,
     /// Largest GMRES count of one Newton correction.
     pub max_krylov_per_newton: usize,
@@ -61,6 +66,15 @@ impl Stage3<'_> {
         m.divergence(c, phi, oc);
         m.neg_laplacian(phi, op);
         let (mass, tk) = (self.mass, self.theta_k);
+        if let Some((sc, sp)) = self.src {
+            oc.par_iter_mut()
+                .zip(op.par_iter_mut())
+                .enumerate()
+                .for_each(|(p, (rc, rp))| {
+                    *rc -= sc[p];
+                    *rp -= sp[p];
+                });
+        }
         oc.par_iter_mut()
             .zip(op.par_iter_mut())
             .enumerate()
@@ -132,16 +146,15 @@ struct Stage3d<'s, 'a> {
     stage: &'s Stage3<'a>,
     modes: &'s Modes,
     o: &'s NewtonOptions,
-    /// GMRES settings of the Newton correction and of the simplified one.
+    /// GMRES settings of the Newton correction.
     kp: &'s GmresParams,
-    loose: GmresParams,
     stats: &'s mut KrylovStats,
     u: &'s mut [f64],
     trial: Vec<f64>,
     /// Residual at the last evaluated iterate.
     r: Vec<f64>,
-    /// The conserved Σ V c.
-    total: f64,
+    /// The conserved Σ V c (`None` with sources: nothing is conserved).
+    total: Option<f64>,
     lin: Option<(Faces, Precond<'s>)>,
 }
 
@@ -238,20 +251,29 @@ impl NewtonSystem for Stage3d<'_, '_> {
                 self.u[q] + lambda * d
             };
         }
-        let s = mesh.integral(&self.trial[..n]);
-        let total = self.total;
-        self.trial[..n].iter_mut().for_each(|c| *c *= total / s);
+        if let Some(total) = self.total {
+            let s = mesh.integral(&self.trial[..n]);
+            self.trial[..n].iter_mut().for_each(|c| *c *= total / s);
+        }
         self.stage.residual(&self.trial, &mut self.r);
         norm2(&self.r)
     }
 
+    /// P⁻¹R(trial) with the kept preconditioner of the current iterate in
+    /// place of the loose GMRES solve J⁻¹R(trial): P is within ~1e-3 of J
+    /// (GMRES converges to 1e-10 in a few iterations; exactly J for a state
+    /// constant in (y, z)), closer than the 1e-2 that only the norm needs.
     fn simplified_norm(&mut self) -> f64 {
-        match self.gmres_kept(&self.loose) {
-            Some((simp, iterations, _)) => {
-                self.stats.krylov_iterations_simplified += iterations;
-                wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
-            }
-            None => f64::INFINITY,
+        let Some((_, pc)) = self.lin.as_ref() else {
+            return f64::INFINITY;
+        };
+        let mut simp = vec![0.0; self.r.len()];
+        pc.apply(&self.r, &mut simp);
+        self.stats.krylov_iterations_simplified += 1;
+        if simp.iter().all(|v| v.is_finite()) {
+            wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
+        } else {
+            f64::INFINITY
         }
     }
 
@@ -272,16 +294,19 @@ impl NewtonSystem for Stage3d<'_, '_> {
 }
 
 /// Solves the stage in place from the guess u = \[c; ϕ\] by
-/// [`damped_newton`]; `total` is the conserved Σ V c. Ok(()) or Err(residual
-/// history).
+/// [`damped_newton`] (or, with `contraction_stop`, [`contraction_newton`]);
+/// `total` is the conserved Σ V c (`None`: no rescaling). Ok(()) or
+/// Err(residual history).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     stage: &Stage3,
     modes: &Modes,
     u: &mut [f64],
-    total: f64,
+    total: Option<f64>,
     o: &NewtonOptions,
     kp: &GmresParams,
     stats: &mut KrylovStats,
+    contraction_stop: bool,
 ) -> std::result::Result<(), Vec<f64>> {
     let n = stage.mesh.nodes();
     let mut sys = Stage3d {
@@ -289,10 +314,6 @@ pub(crate) fn solve(
         modes,
         o,
         kp,
-        loose: GmresParams {
-            tol: kp.tol.max(1e-2),
-            ..*kp
-        },
         stats,
         u,
         trial: vec![0.0; 2 * n],
@@ -300,5 +321,71 @@ pub(crate) fn solve(
         total,
         lin: None,
     };
-    damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    if contraction_stop {
+        contraction_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    } else {
+        damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
+    }
+}
+
+/// Halvings of λ after the admissible one (as [`damped_newton`]).
+const TRIALS: usize = 7;
+
+/// [`damped_newton`] with one more way to stop: after two successive full
+/// steps with update norms ‖Δ_{k−1}‖, ‖Δ_k‖ and contraction
+/// θ = ‖Δ_k‖/‖Δ_{k−1}‖ < 1, the distance to the solution is estimated by
+/// θ/(1 − θ)·‖Δ_k‖ \[HairerWanner1996, §IV.8 Eq (8.10)\]; the iteration
+/// stops when that is ≤ `tol`, instead of taking one more solve only to see
+/// an update below `tol`. The same tolerance in the same norm: the iterate
+/// is as close to the stage solution as the update test asks (the estimate
+/// of a quadratically converging iteration is pessimistic).
+fn contraction_newton<S: NewtonSystem>(
+    sys: &mut S,
+    max_iter: usize,
+    tol: f64,
+) -> std::result::Result<usize, Vec<f64>> {
+    let mut history = vec![sys.residual()];
+    let mut previous: Option<f64> = None;
+    for it in 1..=max_iter {
+        let Some(dx) = sys.correction() else {
+            history.push(f64::INFINITY);
+            return Err(history);
+        };
+        let mut lambda = sys.max_damping(&dx);
+        let full = sys.correction_norm(&dx);
+        let mut new_res = f64::INFINITY;
+        for _ in 0..TRIALS {
+            new_res = sys.try_step(&dx, lambda);
+            if !new_res.is_finite() {
+                lambda *= 0.5;
+                continue;
+            }
+            if full <= tol || sys.simplified_norm() <= (1.0 - 0.25 * lambda) * full {
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !new_res.is_finite() {
+            history.push(new_res);
+            return Err(history);
+        }
+        let upd = sys.update_norm(&dx, lambda);
+        sys.accept();
+        history.push(new_res);
+        if lambda == 1.0 {
+            if upd <= tol {
+                return Ok(it);
+            }
+            if let Some(p) = previous {
+                let theta = upd / p;
+                if theta < 1.0 && theta / (1.0 - theta) * upd <= tol {
+                    return Ok(it);
+                }
+            }
+            previous = Some(upd);
+        } else {
+            previous = None;
+        }
+    }
+    Err(history)
 }
