@@ -95,6 +95,30 @@ pub enum Error {
         /// The schemes it supports, by name.
         supported: String,
     },
+    /// A data file breaks its contract (see [`crate::identify::Dataset`]).
+    #[error("data file {file}, line {line}, column {column}: {message}")]
+    DataFile {
+        /// The file as given.
+        file: String,
+        /// 1-based line (0: the file as a whole).
+        line: usize,
+        /// 1-based column (0: the line as a whole).
+        column: usize,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// A parameter fit ended without converging; carries its cost history.
+    #[error("{solver} did not converge after {iterations} iterations: {reason}; cost history {history:?}")]
+    FitFailed {
+        /// Which fit.
+        solver: String,
+        /// Why it stopped.
+        reason: String,
+        /// Iterations taken.
+        iterations: usize,
+        /// Cost ½‖r‖² after each accepted step (first = start).
+        history: Vec<f64>,
+    },
     /// The caller's cancellation hook asked a long computation to stop (see
     /// [`crate::fd::integrate_cancellable`]); nothing half-done is returned.
     #[error("interrupted in {during} before step {step}")]

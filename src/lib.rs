@@ -42,6 +42,7 @@ pub mod exact;
 pub mod fd;
 pub mod field;
 pub mod fit;
+pub mod identify;
 pub mod linalg;
 pub mod mesh;
 pub mod model;

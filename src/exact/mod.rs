@@ -103,6 +103,7 @@
 //!   Comput. 3 (1982) 357–366.
 
 pub mod charging;
+pub mod distributed_rc;
 pub mod grid;
 pub mod inversion;
 pub mod kernel;
@@ -116,6 +117,7 @@ pub mod tip_elastica;
 mod tests;
 
 pub use charging::{ChargingTime, LowFrequency};
+pub use distributed_rc::DistributedRc;
 pub use grid::GridField;
 pub use inversion::Inversion;
 pub use kernel::Physics;

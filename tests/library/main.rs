@@ -20,6 +20,7 @@ mod fd_solvers;
 mod fd_stiffness;
 mod fd_time;
 mod fd_traces;
+mod identify;
 mod krylov;
 mod pnp3d;
 mod pnp_double_layer;
