@@ -282,6 +282,11 @@ pub struct Report {
     /// tip_amplitude_ratio, tip_phase_lag_deg, share_…}` (absent when empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub gap_decomposition: Vec<serde_json::Value>,
+    /// The `identify` stage's section `{estimates, correlation,
+    /// weakest_direction, chi2_per_dof, iterations, converged, …}` (absent
+    /// without the stage).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub identify: Option<serde_json::Value>,
     /// The regime of the linear results (filled by the runner).
     #[serde(default)]
     pub validity: regime::Validity,
@@ -372,6 +377,12 @@ impl Report {
             serde_json::Value::Array(a) => a,
             other => vec![other],
         };
+        Ok(())
+    }
+
+    /// Records the `identify` section (non-finite numbers refused).
+    pub fn set_identify<T: Serialize + ?Sized>(&mut self, section: &T) -> Result<()> {
+        self.identify = Some(checked_value("identify", "identify", section)?);
         Ok(())
     }
 

@@ -39,6 +39,7 @@ pub mod ctx;
 mod extremes;
 mod fd;
 mod frequency;
+mod identify;
 pub mod keys;
 pub mod linearisation;
 pub mod moments;
@@ -236,5 +237,9 @@ registry::registry! {
         CouplingTips = "coupling_tips" => coupling_tips::CouplingTipsStage, section
             /// `coupling_tips` stage.
             coupling_tips: coupling_tips::config::CouplingTipsConfig;
+        /// Parameters fitted to measured data with the exact engine.
+        Identify = "identify" => identify::IdentifyStage, section
+            /// `identify` stage.
+            identify: identify::config::IdentifyConfig;
     }
 }

@@ -41,6 +41,35 @@ impl FrequencySource {
     }
 }
 
+/// The reduced-order rational fits of the `frequency` stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReducedOrderConfig {
+    /// Poles of each model, 2 ..= 8: the impedance gets a pole at 0 and
+    /// `poles − 1` real ones, the tip `poles` real ones.
+    pub poles: usize,
+    /// Lowest frequency of the band \[Hz\].
+    pub f_min_hz: f64,
+    /// Highest frequency of the band \[Hz\].
+    pub f_max_hz: f64,
+    /// Log-spaced fit frequencies, 8 ..= 2000.
+    pub fit_points: usize,
+    /// Log-spaced check frequencies (between the fit ones), 8 ..= 20000.
+    pub check_points: usize,
+}
+
+impl Default for ReducedOrderConfig {
+    fn default() -> Self {
+        ReducedOrderConfig {
+            poles: 4,
+            f_min_hz: 1e-3,
+            f_max_hz: 10.0,
+            fit_points: 41,
+            check_points: 400,
+        }
+    }
+}
+
 /// The `frequency` stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
@@ -66,6 +95,10 @@ pub struct FrequencyConfig {
     /// Charge-eigenstress coefficient α0 \[Pa·m³/C\] for the tip (σ = α0ρ);
     /// absent: the paper's Eq (39) coupling.
     pub alpha0: Option<f64>,
+    /// Reduced-order rational fits of the exact impedance and tip (and, with
+    /// the sheet electrode, the closed-form line against the exact engine);
+    /// absent: none (needs the `exact` source).
+    pub reduced_order: Option<ReducedOrderConfig>,
 }
 
 impl Default for FrequencyConfig {
@@ -85,6 +118,7 @@ impl Default for FrequencyConfig {
                 FrequencySource::Model,
             ],
             alpha0: None,
+            reduced_order: None,
         }
     }
 }

@@ -26,6 +26,7 @@ mod bode;
 mod circuit;
 pub mod config;
 mod model;
+mod reduced;
 mod row;
 mod sweep;
 mod validate;
@@ -49,6 +50,11 @@ pub const CHECKS: &[&str] = &[
     "frequency_rc_time_s",
     "frequency_rc_time_pole_vs_rc_rel",
     "frequency_model_phase_dev_deg_max",
+    "frequency_reduced_z_rel_max",
+    "frequency_reduced_tip_rel_max",
+    "frequency_chen_tan_z_rel_max",
+    "frequency_chen_tan_tip_rel_max",
+    "frequency_chen_tan_tip_eq39_rel_max",
 ];
 
 /// The `frequency` stage.
@@ -109,7 +115,54 @@ fn run(ctx: &mut Ctx) -> Result<()> {
     emit_checks(ctx, &sweep, &circuit);
     bode::plot(ctx, &sweep.rows, circuit.corner_hz, sweep.coupling)?;
     ctx.series("frequency", "frequency_circuit", &circuit)?;
+    if let Some(cfg) = &ctx.scene.frequency.reduced_order {
+        let beam = ipmc3d::beam::Beam::from_params(&ctx.scene.params, ctx.scene.beam.inertia)?;
+        let ro = reduced::compute(ctx.scene, cfg, &sweep.exact, sweep.coupling, &beam)?;
+        reduced_checks(ctx, &ro);
+        ctx.series("frequency", "frequency_reduced_order", &ro)?;
+    }
     ctx.report.add_frequency_rows("frequency", sweep.rows)
+}
+
+/// The reduced-order fits' errors and the closed-form line's agreement.
+fn reduced_checks(ctx: &mut Ctx, ro: &reduced::ReducedOrder) {
+    for f in &ro.fits {
+        let name = if f.quantity.starts_with("impedance") {
+            "frequency_reduced_z_rel_max"
+        } else {
+            "frequency_reduced_tip_rel_max"
+        };
+        ctx.check(
+            name,
+            f.max_rel_error,
+            format!(
+                "max |H_fit − H_exact|/|H_exact| of {}, {} … {} Hz; poles {:?} 1/s",
+                f.quantity, ro.f_min_hz, ro.f_max_hz, f.poles
+            ),
+        );
+    }
+    let band = format!("{} … {} Hz", ro.f_min_hz, ro.f_max_hz);
+    if let Some(v) = ro.chen_tan_z_rel_max {
+        ctx.check(
+            "frequency_chen_tan_z_rel_max",
+            v,
+            format!("max |Z_exact − γ coth(γL)/(W Y)|/|Z|, {band} (the closed-form distributed RC line)"),
+        );
+    }
+    if let Some(v) = ro.chen_tan_tip_rel_max {
+        ctx.check(
+            "frequency_chen_tan_tip_rel_max",
+            v,
+            format!("max |tip_exact − tip_line|/|tip_line|, σ = α0ρ, {band} (cosine-series truncation of E and the in-plane q the line drops)"),
+        );
+    }
+    if let Some(v) = ro.chen_tan_tip_eq39_rel_max {
+        ctx.check(
+            "frequency_chen_tan_tip_eq39_rel_max",
+            v,
+            format!("the same for the paper's Eq (39) coupling, {band} (its modal sum converges as 1/nz)"),
+        );
+    }
 }
 
 /// FD against exact, the low-frequency circuit, the charging corner and

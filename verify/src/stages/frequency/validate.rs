@@ -89,6 +89,46 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
             );
         }
     }
+    if let Some(r) = &f.reduced_order {
+        if !f.sources.contains(&FrequencySource::Exact) {
+            return err(
+                "reduced_order",
+                "needs the `exact` source in `sources`".into(),
+            );
+        }
+        if !(2..=8).contains(&r.poles) {
+            return err(
+                "reduced_order.poles",
+                format!("{} is out of range: allowed 2 ..= 8", r.poles),
+            );
+        }
+        if !(r.f_min_hz.is_finite()
+            && r.f_min_hz > 0.0
+            && r.f_max_hz.is_finite()
+            && r.f_max_hz > r.f_min_hz
+            && r.f_max_hz <= 1e9)
+        {
+            return err(
+                "reduced_order.f_max_hz",
+                format!(
+                    "band {} … {} Hz is out of range: allowed 0 < f_min_hz < f_max_hz ≤ 1e9",
+                    r.f_min_hz, r.f_max_hz
+                ),
+            );
+        }
+        if !(8..=2000).contains(&r.fit_points) {
+            return err(
+                "reduced_order.fit_points",
+                format!("{} is out of range: allowed 8 ..= 2000", r.fit_points),
+            );
+        }
+        if !(8..=20_000).contains(&r.check_points) {
+            return err(
+                "reduced_order.check_points",
+                format!("{} is out of range: allowed 8 ..= 20000", r.check_points),
+            );
+        }
+    }
     if f.sources.is_empty() {
         return err(
             "sources",
