@@ -20,9 +20,9 @@
 //!    V(z) = V₀ cosh(γ(L − z))/cosh(γL),   γ² = r g = 2 R_s Y(s)
 //!    Z(s) = V₀/I(0) = √(r/g) coth(γL) = γ coth(γL)/(W Y(s))
 //!    ```
-//!    As R_s → 0: Z → 1/(W L Y), the uniform strip; at low s, coth x = 1/x
-//!    + x/3: Z = 1/(W L Y) + 2R_s L/(3W), the third of the line resistance
-//!    the `frequency-sheet` scene checks.
+//!    As R_s → 0: Z → 1/(W L Y), the uniform strip; at low s, coth x =
+//!    1/x + x/3, so Z = 1/(W L Y) + 2R_s L/(3W), the third of the line
+//!    resistance the `frequency-sheet` scene checks.
 //! 3. The bending (Chen–Tan: stress proportional to the charge,
 //!    σ = α0ρ, the `charge_eigenstress` coupling): the moment per length at
 //!    z is M(z) = −α0 κe W X1(s) V(z), X1 the first x-moment of ψ̂ of the 1D

@@ -195,18 +195,26 @@ pub fn fit(setup: &FitSetup, data: &[Dataset]) -> Result<FitResult> {
     } else {
         chi2_per_dof
     };
-    let svd = out.jacobian.clone().svd(false, true);
-    let v_t = svd.v_t.ok_or_else(|| Error::NonFinite {
+    let no_svd = || Error::NonFinite {
         stage: "identify".into(),
         quantity: "SVD of the Jacobian".into(),
         value: f64::NAN,
-    })?;
+    };
+    let svd = nalgebra::linalg::SVD::try_new(
+        out.jacobian.clone(),
+        false,
+        true,
+        5.0 * f64::EPSILON,
+        10_000,
+    )
+    .ok_or_else(no_svd)?;
+    let v_t = svd.v_t.ok_or_else(no_svd)?;
     let sv = &svd.singular_values;
     let smax = sv.max();
     let inv2: Vec<f64> = sv
         .iter()
         .map(|&s| {
-            let s = s.max(smax * 1e-300_f64.max(f64::EPSILON * 1e-6));
+            let s = s.max(smax * 1e-22);
             (s2 / (s * s)).min(STD_CAP * STD_CAP)
         })
         .collect();

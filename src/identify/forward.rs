@@ -90,8 +90,8 @@ pub fn predict(p: &Params, data: &Dataset, opts: &ForwardOptions) -> Result<Vec<
         DataKind::Current => {
             let mut y = trace(&ex, &Quantity::CurrentRegular, data, opts.talbot_nodes)?;
             let c_geo = ex.geometric_capacitance();
-            for i in 1..data.len() {
-                y[i] += c_geo * (data.a[i] - data.a[i - 1]) / (data.x[i] - data.x[i - 1]);
+            for (i, yi) in y.iter_mut().enumerate().skip(1) {
+                *yi += c_geo * (data.a[i] - data.a[i - 1]) / (data.x[i] - data.x[i - 1]);
             }
             y
         }

@@ -16,6 +16,12 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
 
+/// The residual vector r(θ) of a problem.
+pub type Residuals<'a> = dyn Fn(&DVector<f64>) -> Result<DVector<f64>> + 'a;
+
+/// The Jacobian ∂r/∂θ at θ, given r(θ).
+pub type Jacobian<'a> = dyn Fn(&DVector<f64>, &DVector<f64>) -> Result<DMatrix<f64>> + 'a;
+
 /// Stopping rules.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LmOptions {
@@ -58,8 +64,8 @@ pub struct LmOutcome {
 pub fn minimise(
     solver: &str,
     theta0: DVector<f64>,
-    residuals: &dyn Fn(&DVector<f64>) -> Result<DVector<f64>>,
-    jacobian: &dyn Fn(&DVector<f64>, &DVector<f64>) -> Result<DMatrix<f64>>,
+    residuals: &Residuals<'_>,
+    jacobian: &Jacobian<'_>,
     opts: LmOptions,
 ) -> Result<LmOutcome> {
     let mut theta = theta0;

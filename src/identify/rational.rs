@@ -94,14 +94,19 @@ fn target(h: &[C64]) -> DVector<f64> {
 }
 
 fn solve_linear(a: &DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>> {
-    a.clone()
-        .svd(true, true)
+    let fail = |what: String| Error::NonFinite {
+        stage: "identify.rational".into(),
+        quantity: format!("linear residue solve: {what}"),
+        value: f64::NAN,
+    };
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(fail("non-finite basis".into()));
+    }
+    // Bounded iterations: an SVD that does not converge is an error, not a hang.
+    nalgebra::linalg::SVD::try_new(a.clone(), true, true, 5.0 * f64::EPSILON, 10_000)
+        .ok_or_else(|| fail("SVD did not converge".into()))?
         .solve(b, 1e-13)
-        .map_err(|e| Error::NonFinite {
-            stage: "identify.rational".into(),
-            quantity: format!("linear residue solve: {e}"),
-            value: f64::NAN,
-        })
+        .map_err(|e| fail(e.to_string()))
 }
 
 /// Fits up to `n_poles` real poles (plus a pole at 0 when `pole_at_zero`)
@@ -164,6 +169,14 @@ fn fit_exactly(
         |theta: &DVector<f64>| -> Vec<f64> { theta.iter().map(|t| lam_min + t.exp()).collect() };
     let residual = |theta: &DVector<f64>| -> Result<DVector<f64>> {
         let lam = poles_of(theta);
+        // A pole driven off to |λ| ≫ every ω (or a NaN step) is a rejected trial.
+        if lam.iter().any(|l| !(l.is_finite() && *l < 1e250)) {
+            return Err(Error::NonFinite {
+                stage: "identify.rational".into(),
+                quantity: "trial pole".into(),
+                value: lam.iter().cloned().fold(0.0, f64::max),
+            });
+        }
         let a = basis(s, h, &lam, pole_at_zero);
         let x = solve_linear(&a, &b)?;
         let r = a * x - &b;
