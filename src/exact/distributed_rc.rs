@@ -184,7 +184,7 @@ mod tests {
     /// the in-plane wavenumber q = kπ/L of each mode that the line model
     /// drops (T_q = q coth qh instead of 1/h: relative (qh)²/3), so the gap
     /// scales as (h/L)². Observed at nz = 64: 8.3e-6 at Table 1's L, and
-    /// with L × 10 (R_s/100, the same γL) 8.3e-8 (ratio 100).
+    /// with L × 10 (R_s/100, the same γL) 9.5e-8 (ratio 87).
     #[test]
     fn sheet_engine_tip_equals_closed_form_line_as_h_over_l_vanishes() {
         let gap = |scale: f64| {

@@ -53,13 +53,24 @@ fn load(file: &Path, bytes: &[u8], quick: bool) -> Result<bool, TestCaseError> {
 /// The default scenes plus a few small valid ones: the corpus to mutate.
 fn corpus() -> Vec<Value> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut v: Vec<Value> = std::fs::read_dir(dir)
+    let mut v: Vec<Value> = std::fs::read_dir(&dir)
         .unwrap()
         .flatten()
         .map(|e| e.path())
         .filter(|p| ipmc3d_verify::scene::json_schema::is_scene_file(p))
         .map(|p| serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap())
         .collect();
+    // The scenes are loaded from a temporary file: data files named relative
+    // to the scene file (`identify.data[].file`) are made absolute.
+    for s in &mut v {
+        if let Some(Value::Array(data)) = s.pointer_mut("/identify/data") {
+            for d in data {
+                if let Some(f) = d["file"].as_str() {
+                    d["file"] = Value::String(dir.join(f).display().to_string());
+                }
+            }
+        }
+    }
     v.sort_by_key(|s| s["name"].to_string());
     v.push(json!({"name": "s", "stages": ["stability", "pareto"],
         "stability": {"k_dt": [1.0], "cells": 8},
