@@ -55,11 +55,97 @@
 //! small-signal susceptibility dc/dμ = 1 − ν at c = 1, so the small-V diffuse
 //! charge is √(1 − ν) times the dilute one.
 //!
-//! # Faradaic leak (declared, not yet solved)
+//! # Faradaic leak
 //!
-//! `faradaic: {"r_f_ohm_m2": R_F}` is validated and carried; the solvers
-//! refuse it ([`crate::error::Error::Unsupported`]) until the leak current
-//! density (φ_e − φ_s)/R_F is implemented.
+//! `faradaic: {"r_f_ohm_m2": R_F}`: a linear charge-transfer reaction at each
+//! electrode that produces (anode) or consumes (cathode) the mobile cation,
+//! with current density i = η/R_F \[A/m²\], R_F \[Ω·m²\] the area
+//! charge-transfer resistance. The overpotential η is the electrode potential
+//! φ_e over the electrochemical potential of the reacting cation at the
+//! reaction plane (the outer edge of the compact layer, the first node of the
+//! diffuse problem, where φ = φ_s):
+//!
+//! ```text
+//! η = φ_e − μ̃_s/F,   μ̃_s/F = φ_s + (RT/F)[ln c_s − ln(1 − νc_s) + ln(1 − ν)]
+//! ```
+//!
+//! (μ̃ is normalised to 0 in the bulk, c = 1, φ = 0, so η = 0 at zero bias.)
+//! This is the compact-layer drop φ_e − φ_s of a Frumkin-corrected linear
+//! Butler–Volmer law plus the concentration term that makes it vanish at
+//! equilibrium. Where the diffuse layer is in quasi-equilibrium (μ̃ constant
+//! across it) η is the whole double-layer drop, electrode to the bulk edge
+//! of the layer: the charge-transfer resistor sits in parallel with the full
+//! double-layer capacitance (a Randles interface). The bare drop φ_e − φ_s
+//! alone would give no leak at all without a Stern layer (φ_s = φ_e), and it
+//! would make a diffuse layer at equilibrium leak; both are unphysical.
+//!
+//! **Boundary conditions.** The electrode faces stop being blocking; the
+//! cation flux J (mol/m²/s, +x) through them is the reaction rate:
+//!
+//! ```text
+//! x = +h (anode for V > 0):  F·J = −i₊ = −η₊/R_F,   η₊ = +V/2 − μ̃_s₊/F
+//! x = −h:                    F·J = +i₋ = +η₋/R_F,   η₋ = −V/2 − μ̃_s₋/F
+//! ```
+//!
+//! i± are the oxidation currents (cations produced into the electrolyte).
+//! Poisson's electrode rows are unchanged (Dirichlet, or the Stern Robin rows):
+//! the reaction moves charge across the interface, it does not change how
+//! the electrode charge Q₊ = κe∂xφ(h) (= C_S(φ_e − φ_s) with a Stern layer)
+//! relates to the field.
+//!
+//! **Charge balance.** The total current density F·J − ∂t(κe∂xφ) (conduction
+//! plus displacement, +x) is uniform in x (continuity plus Poisson); at the
+//! electrode x = +h it gives the external current into that electrode,
+//!
+//! ```text
+//! I₊ = dQ₊/dt + i₊        [A/m²]
+//! ```
+//!
+//! so the electrode charge now relaxes through the leak. The cation number
+//! changes, d/dt ∫C⁺dx = J(−h) − J(h) = (i₊ + i₋)/F — it is constant only
+//! where i₊ = −i₋, as at steady state (J uniform, i₊ the cell current) — and the two
+//! electrode charges need no longer be opposite (Q₊ + Q₋ = −∫ρ dx).
+//!
+//! **Scaling.** With i₀ = F d C⁻ a = K q₀ (the current scale; κe a² RT/F =
+//! F C⁻), J̃ = J/(d C⁻ a) and η̃ = η/(RT/F):
+//!
+//! ```text
+//! J̃(+a h) = −g η̃₊,   J̃(−a h) = g η̃₋,   g = 1/r̃,   r̃ = σ a R_F = κe K a R_F
+//! ```
+//!
+//! r̃ is R_F over the resistance 1/(σa) of one Debye length of bulk (σ = κe K
+//! = F²C⁻d/RT). Discretely these are the fluxes of the electrode faces of the
+//! finite volumes (`operator.rs`); the Jacobian gains θk g(∂μ/∂c, 1) on the
+//! two electrode diagonal blocks (∂μ/∂c = 1/(c(1 − νc))), still
+//! block-tridiagonal. The steady state is found directly (`steady.rs`).
+//!
+//! **Linear limit (the independent reference).** Linearising at c = 1, ϕ = 0
+//! with ρ̃ = c − 1 and ψ = ρ̃ + ϕ (the linearised μ): J̃ = −∂ξψ,
+//! ∂τρ̃ = −∂ξJ̃, −∂ξ²ϕ = ρ̃. *Steady state:* J̃ uniform ⇒ ψ = −J̃ξ, and the
+//! leak rows give J̃(r̃ + L) = −v/2 (L = a h), i.e.
+//!
+//! ```text
+//! i = V/(2R_F + R_bulk),   R_bulk = 2h/σ          (exact for any δ)
+//! ```
+//!
+//! exactly on the grid as well (the linearised Scharfetter–Gummel flux is
+//! −Δψ/Δξ, so ψ is discretely linear); the nonlinear steady current differs
+//! at O(v²) (it is odd in v). *Time scale:* for a response e^{s̃τ}, ρ̃ =
+//! α sinh βξ, β = √(1 + s̃), ϕ = −α sinh(βξ)/β² + bξ, J̃ = −(α s̃ cosh(βξ)/β + b),
+//! q̃₊ = ϕ′(L); the Stern row ϕ + δϕ′ = v/2 and the leak row at ξ = L give,
+//! divided by cosh βL (T = tanh βL), the dispersion relation
+//!
+//! ```text
+//! D(s̃) = (T/β² + δ/β)(r̃ + L) + (L + δ) s̃ (r̃/β + T/β²) = 0
+//! ```
+//!
+//! whose root nearest 0 is the charging pole ([`linear_leak_pole`]). For
+//! r̃ → ∞ and δ = 0 it is the exact engine's 1/L + s̃β coth βL = 0
+//! ([`crate::exact::ExactSolution::charging_time`]); for β ≈ T ≈ 1 it is the
+//! circuit R_bulk in series with two (C ∥ R_F): τ = R_bulk C R_F/(2R_F + R_bulk)
+//! per unit C, i.e. τ(R_F)/τ(∞) ≈ 2R_F/(2R_F + R_bulk)·(1 + δ)-corrections.
+//!
+//! The 3D driver refuses the leak ([`crate::error::Error::Unsupported`]).
 //!
 //! # References
 //!
@@ -160,7 +246,8 @@ impl DoubleLayer {
         self.steric.map_or(0.0, |s| s.nu)
     }
 
-    /// Refuses the options the solvers do not implement yet (the Faradaic leak).
+    /// Refuses the options a solver does not implement (the Faradaic leak in
+    /// the 3D driver and the layer equilibrium).
     pub(crate) fn require_solvable(&self, solver: &str) -> Result<()> {
         match self.faradaic {
             Some(f) => Err(Error::Unsupported {
@@ -208,4 +295,69 @@ pub fn g_first_integral_steric(u: f64, nu: f64) -> f64 {
     } else {
         u + (nu * (-u).exp_m1()).ln_1p() / nu
     }
+}
+
+/// The slowest pole s₁ \[1/s\] (negative) of the linear 1D problem with a
+/// Stern layer `delta` and a Faradaic leak `r_f_ohm_m2` (∞: blocking): the
+/// root nearest 0 of the dispersion relation D(s̃) of the module doc,
+/// bracketed by a geometric scan from −1e-3/(a h) (ratio 1.05) and bisected
+/// to 1e-15 relative; s₁ = K s̃.
+///
+/// ```
+/// use ipmc3d::params::Params;
+/// use ipmc3d::pnp::{linear_leak_pole, Scales};
+/// let sc = Scales::new(&Params::default()).unwrap();
+/// let blocking = linear_leak_pole(&sc, 0.0, f64::INFINITY).unwrap();
+/// assert!((-1.0 / blocking - 0.1475683).abs() < 1e-6); // the exact engine's pole
+/// ```
+pub fn linear_leak_pole(s: &super::Scales, delta: f64, r_f_ohm_m2: f64) -> Result<f64> {
+    if !(delta.is_finite() && delta >= 0.0) {
+        return Err(Error::invalid("stern.delta", delta, ">= 0"));
+    }
+    if r_f_ohm_m2.is_nan() || r_f_ohm_m2 <= 0.0 {
+        return Err(Error::invalid("faradaic.r_f_ohm_m2", r_f_ohm_m2, "> 0 (or ∞)"));
+    }
+    let l = s.a * s.h;
+    let r = s.kappa_e * s.k * s.a * r_f_ohm_m2;
+    // D/r̃ for a blocking electrode (r̃ = ∞), D otherwise (the same root).
+    let d = |st: f64| {
+        let b = (1.0 + st).sqrt();
+        let t = (b * l).tanh();
+        if r.is_infinite() {
+            (t / (b * b) + delta / b) + (l + delta) * st / b
+        } else {
+            (t / (b * b) + delta / b) * (r + l) + (l + delta) * st * (r / b + t / (b * b))
+        }
+    };
+    let mut hi = -1e-3 / l;
+    if d(hi) <= 0.0 {
+        return Err(Error::NoConvergence {
+            solver: "linear_leak_pole: a root above −1e-3/(a h)".into(),
+            iterations: 0,
+            residual: d(hi),
+            tolerance: 0.0,
+        });
+    }
+    let mut lo = hi;
+    while d(lo) > 0.0 {
+        hi = lo;
+        lo *= 1.05;
+        if lo < -1.0 {
+            return Err(Error::NoConvergence {
+                solver: "linear_leak_pole: no root in (−1, 0)·K".into(),
+                iterations: 0,
+                residual: d(-1.0),
+                tolerance: 0.0,
+            });
+        }
+    }
+    while (hi - lo) > 1e-15 * lo.abs() {
+        let mid = 0.5 * (hi + lo);
+        if d(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (hi + lo) * s.k)
 }

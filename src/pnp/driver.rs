@@ -9,7 +9,7 @@
 
 use super::double_layer::DoubleLayer;
 use super::newton::NewtonOptions;
-use super::operator::{charge_lower, charge_upper};
+use super::operator::{charge_lower, charge_upper, leak_fluxes};
 use super::scales::{Mesh, Scales};
 use super::stepper::{Forcing, Integrator, State, StepStats, TauOptions};
 use crate::error::{Error, Result};
@@ -168,9 +168,9 @@ impl Pnp1d {
         })
     }
 
-    /// The same problem with the double-layer options `dl` (validated): Stern
-    /// and steric in every solver (steady, linear counterpart, time runs);
-    /// the Faradaic leak is refused by the solvers (not implemented).
+    /// The same problem with the double-layer options `dl` (validated): Stern,
+    /// steric and the Faradaic leak in the steady solver and the time runs;
+    /// the linear counterpart ([`Pnp1d::steady_linear`]) takes the Stern layer.
     pub fn with_double_layer(mut self, dl: DoubleLayer) -> Result<Pnp1d> {
         dl.validate()?;
         self.double_layer = dl;
@@ -180,6 +180,28 @@ impl Pnp1d {
     /// The double-layer options (all off by default).
     pub fn double_layer(&self) -> &DoubleLayer {
         &self.double_layer
+    }
+
+    /// The scaled Faradaic conductance g = 1/r̃, r̃ = σ a R_F = κe K a R_F
+    /// (R_F over the resistance of one Debye length of bulk; 0 without a
+    /// leak) — see [`super::double_layer`].
+    pub fn leak(&self) -> f64 {
+        self.double_layer.faradaic.map_or(0.0, |f| {
+            1.0 / (self.scales.kappa_e * self.scales.k * self.scales.a * f.r_f_ohm_m2)
+        })
+    }
+
+    /// The Faradaic current densities (i₊, i₋) \[A/m²\] of `f` at its voltage:
+    /// i₊ = η₊/R_F the oxidation current of the electrode x = +h (cations
+    /// produced, positive for V > 0), i₋ = η₋/R_F that of x = −h (negative for
+    /// V > 0: cations consumed); (0, 0) without a leak. At a steady state
+    /// i₊ = −i₋ is the cell current.
+    pub fn faradaic_current(&self, f: &Field) -> (f64, f64) {
+        let v = f.voltage / self.scales.thermal_voltage;
+        let (lo, up) = leak_fluxes(&self.double_layer, self.leak(), v, &f.c, &f.phi);
+        // i = F·J_phys = K q₀ J̃; J̃(+h) = −g η₊, J̃(−h) = g η₋.
+        let i0 = self.scales.k * self.scales.q0;
+        (-i0 * up, i0 * lo)
     }
 
     /// The physical scales.
@@ -230,7 +252,6 @@ impl Pnp1d {
     pub fn run(&self, input: &VoltageInput, times: &[f64], o: &StepOptions) -> Result<Run> {
         input.validate()?;
         o.validate()?;
-        self.double_layer.require_solvable("pnp run")?;
         if !times.windows(2).all(|w| w[1] >= w[0])
             || times.iter().any(|t| !(t.is_finite() && *t >= 0.0))
         {
@@ -258,7 +279,7 @@ impl Pnp1d {
         let mut stats = StepStats::default();
         let mut kprop = o.tau(k).fixed_step.unwrap_or(o.first_step * k);
         let mut st = Integrator::new(&self.mesh, &forcing, o.tau(k))
-            .with_layer(self.double_layer)
+            .with_layer(self.double_layer, self.leak())
             .consistent(0.0, vec![1.0; self.mesh.len()]);
         let (mut samples, mut fields) = (Vec::new(), Vec::new());
         let mut seg = 0;
@@ -268,7 +289,7 @@ impl Pnp1d {
                 let next_break = segments.get(seg + 1).map(|s| s.0).filter(|&b| b <= tau_out);
                 let target = next_break.unwrap_or(tau_out);
                 let mut it =
-                    Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer);
+                    Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer, self.leak());
                 it.k = kprop;
                 it.stats = stats;
                 it.advance(&mut st, target)?;
@@ -278,7 +299,7 @@ impl Pnp1d {
                     seg += 1;
                     forcing.hold = segments[seg].1;
                     let it = Integrator::new(&self.mesh, &forcing, o.tau(k))
-                        .with_layer(self.double_layer);
+                        .with_layer(self.double_layer, self.leak());
                     st = it.consistent(target, std::mem::take(&mut st.c));
                     kprop = o.tau(k).fixed_step.unwrap_or(o.first_step * k);
                 } else {
@@ -311,7 +332,6 @@ impl Pnp1d {
         o: &StepOptions,
     ) -> Result<(Field, StepStats)> {
         o.validate()?;
-        self.double_layer.require_solvable("pnp run_to_steady")?;
         if !(tol.is_finite() && tol > 0.0) {
             return Err(Error::invalid("pnp.steady_tol", tol, "finite and > 0"));
         }
@@ -322,7 +342,7 @@ impl Pnp1d {
             vt: self.scales.thermal_voltage,
             hold: None,
         };
-        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer);
+        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer, self.leak());
         let mut st = it.consistent(0.0, vec![1.0; self.mesh.len()]);
         let t_rc = self.scales.half_width();
         loop {

@@ -44,9 +44,11 @@
 //! [`DoubleLayer`] adds, each off by default, a Stern layer (Robin electrode
 //! rows ϕ ± δ∂ξϕ = ±v/2), a Bikerman steric limit (the modified
 //! Scharfetter–Gummel flux whose zero-flux state is the Bikerman profile) and
-//! a declared, not yet solved, Faradaic leak — derivations in
-//! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
-//! In 1D every solver takes Stern and steric ([`Pnp1d::with_double_layer`]);
+//! a linear Faradaic leak (reaction fluxes through the electrode faces) —
+//! derivations in [`double_layer`], the independent equilibrium in
+//! [`equilibrium_layer`], the bias-dependent small-signal response in
+//! [`small_signal`]. In 1D every solver takes all three
+//! ([`Pnp1d::with_double_layer`]; the leak: 1D only);
 //! so does the 3D driver ([`Pnp3d::with_double_layer`]: the modified flux
 //! face by face, the Robin rows on the electrode planes, and the same rows in
 //! the separable preconditioner, so P stays exact for a 1D state). With every
@@ -158,13 +160,16 @@ pub(crate) mod newton3d;
 pub(crate) mod operator;
 pub(crate) mod precond3d;
 pub mod scales;
+pub mod small_signal;
 pub mod steady;
 pub mod stepper;
 pub mod sweep;
 
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
-pub use double_layer::{bikerman_c, g_first_integral_steric, DoubleLayer, Faradaic, Steric, Stern};
+pub use double_layer::{
+    bikerman_c, g_first_integral_steric, linear_leak_pole, DoubleLayer, Faradaic, Steric, Stern,
+};
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
 pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
@@ -175,6 +180,7 @@ pub use linear::{
 pub use newton::NewtonOptions;
 pub use newton3d::KrylovStats;
 pub use scales::{Mesh, Scales};
+pub use small_signal::{SmallSignal, SmallSignalPole};
 pub use stepper::StepStats;
 pub use sweep::{
     linearisation_sweep, linearisation_sweep_cancellable, sweep_axis, sweep_voltages,

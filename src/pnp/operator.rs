@@ -20,6 +20,14 @@
 //! Rᵠ₀ = ϕ₀ + v/2 + δ q̃₋,   q̃₋ = −(ϕ₁ − ϕ₀)/Δ₀ − V₀(c₀ − 1)
 //! Rᵠₙ = ϕₙ − v/2 + δ q̃₊,   q̃₊ = (ϕₙ − ϕₙ₋₁)/Δₙ₋₁ − Vₙ(cₙ − 1)
 //! ```
+//!
+//! A Faradaic leak of scaled conductance g = 1/r̃ (`Stage::leak`) replaces
+//! the blocking electrode faces by the linear reaction fluxes
+//!
+//! ```text
+//! F_{−½} = g η₋,   F_{n+½} = −g η₊,   η₋ = −v/2 − μ₀,   η₊ = v/2 − μₙ
+//! μᵢ = ϕᵢ + ln cᵢ − ln(1 − νcᵢ) + ln(1 − ν)      (cation electrochemical potential)
+//! ```
 
 use super::bernoulli::{bernoulli, bernoulli_derivative};
 use super::double_layer::DoubleLayer;
@@ -42,6 +50,27 @@ pub(crate) struct Stage<'a> {
     pub source: Option<&'a (Vec<f64>, Vec<f64>)>,
     /// Double-layer options (Stern rows, steric flux).
     pub layer: DoubleLayer,
+    /// Scaled Faradaic conductance g = 1/r̃ of each electrode (0: blocking).
+    pub leak: f64,
+}
+
+/// The cation's electrochemical potential μ(c, ϕ) (0 in the bulk, c = 1, ϕ = 0)
+/// and ∂μ/∂c = 1/(c(1 − νc)).
+fn mu(nu: f64, c: f64, phi: f64) -> (f64, f64) {
+    let m = phi + c.ln() - (-nu * c).ln_1p() + (-nu).ln_1p();
+    (m, 1.0 / (c * (1.0 - nu * c)))
+}
+
+/// The electrode-face fluxes (F_{−½}, F_{n+½}) of a leak g at voltage v
+/// (both 0 for g = 0, the blocking electrodes).
+pub(crate) fn leak_fluxes(layer: &DoubleLayer, g: f64, v: f64, c: &[f64], phi: &[f64]) -> (f64, f64) {
+    if g == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (n, nu) = (c.len() - 1, layer.nu());
+    let eta_lo = -0.5 * v - mu(nu, c[0], phi[0]).0;
+    let eta_up = 0.5 * v - mu(nu, c[n], phi[n]).0;
+    (g * eta_lo, -g * eta_up)
 }
 
 /// The SG argument δᵢ: ϕ_{i+1} − ϕᵢ, or ψ_{i+1} − ψᵢ with ψ = ϕ − ln(1 − νc).
@@ -61,10 +90,19 @@ pub(crate) fn fluxes(mesh: &Mesh, layer: &DoubleLayer, c: &[f64], phi: &[f64], o
     }));
 }
 
-/// dc/dτ at every node: (−(F_{i+½} − F_{i−½}) + sᶜᵢ)/Vᵢ.
+/// The leak of a stage: scaled conductance g (0: blocking) at voltage v.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Leak {
+    pub g: f64,
+    pub v: f64,
+}
+
+/// dc/dτ at every node: (−(F_{i+½} − F_{i−½}) + sᶜᵢ)/Vᵢ, the electrode faces
+/// carrying the `leak` fluxes.
 pub(crate) fn rate(
     mesh: &Mesh,
     layer: &DoubleLayer,
+    leak: Leak,
     c: &[f64],
     phi: &[f64],
     src: Option<&(Vec<f64>, Vec<f64>)>,
@@ -72,10 +110,11 @@ pub(crate) fn rate(
     let mut f = Vec::new();
     fluxes(mesh, layer, c, phi, &mut f);
     let n = mesh.dx.len();
+    let (f_lo, f_up) = leak_fluxes(layer, leak.g, leak.v, c, phi);
     (0..=n)
         .map(|i| {
-            let up = if i < n { f[i] } else { 0.0 };
-            let lo = if i > 0 { f[i - 1] } else { 0.0 };
+            let up = if i < n { f[i] } else { f_up };
+            let lo = if i > 0 { f[i - 1] } else { f_lo };
             let s = src.map_or(0.0, |s| s.0[i]);
             (lo - up + s) / mesh.vol[i]
         })
@@ -90,10 +129,11 @@ impl Stage<'_> {
         let mut f = Vec::with_capacity(n);
         fluxes(m, &self.layer, c, phi, &mut f);
         let delta = self.layer.delta();
+        let (f_lo, f_up) = leak_fluxes(&self.layer, self.leak, self.v, c, phi);
         out.clear();
         for i in 0..=n {
-            let up = if i < n { f[i] } else { 0.0 };
-            let lo = if i > 0 { f[i - 1] } else { 0.0 };
+            let up = if i < n { f[i] } else { f_up };
+            let lo = if i > 0 { f[i - 1] } else { f_lo };
             let (sc, sp) = self.source.map_or((0.0, 0.0), |s| (s.0[i], s.1[i]));
             let rc = self.mass * m.vol[i] * (c[i] - self.rhs[i]) + self.theta_k * (up - lo - sc);
             let rp = if i == 0 {
@@ -155,6 +195,15 @@ impl Stage<'_> {
             a[j + 1][1] -= -tk * g;
             b[j + 1][0] -= tk * dfdc_r;
             b[j + 1][1] -= tk * g;
+        }
+        if self.leak > 0.0 {
+            // F_{n+½} = −g(v/2 − μₙ) enters row n with +θk, F_{−½} = g(−v/2 − μ₀)
+            // row 0 with −θk: both add θk·g·(∂μ/∂c, 1) to the diagonal block.
+            for i in [0, n] {
+                let dmu = mu(nu, c[i], phi[i]).1;
+                b[i][0] += tk * self.leak * dmu;
+                b[i][1] += tk * self.leak;
+            }
         }
         for i in 0..=n {
             if i == 0 || i == n {

@@ -21,9 +21,20 @@
 //! ϕₙ + δ q̃₊ = v/2, ϕ₀ + δ q̃₋ = −v/2, q̃± the half-cell Poisson balances;
 //! without a guess it continues from the state at v/2 (recursively, down to
 //! |v| ≤ 4).
+//!
+//! With a Faradaic leak the steady state carries a uniform current and is no
+//! longer a Boltzmann (zero-flux) state: it is the root of the stage residual
+//! of [`super::operator`] with zero mass, R(c, ϕ) = 0 (flux divergence with the
+//! leak faces, Poisson with the electrode rows), by the damped Newton of the
+//! time stages ([`super::newton`]), started from the blocking steady state at
+//! the same voltage and, if that fails, continued in v from v = 0 (c = 1,
+//! ϕ = 0) with halved increments. Zero mass is admissible here: the leak fixes
+//! the cation number, so the Jacobian is regular.
 
-use super::double_layer::bikerman_c;
+use super::double_layer::{bikerman_c, DoubleLayer};
 use super::driver::{Field, Pnp1d};
+use super::newton::{self, NewtonOptions};
+use super::operator::Stage;
 use crate::error::{Error, Result};
 use crate::linalg::thomas;
 
@@ -42,7 +53,11 @@ impl Pnp1d {
                 &format!("|V| <= 400 RT/F = {:.3} V", 400.0 * vt),
             ));
         }
-        if guess.is_none() && self.double_layer().delta() > 0.0 && v.abs() > 4.0 {
+        if guess.is_none()
+            && self.double_layer().faradaic.is_none()
+            && self.double_layer().delta() > 0.0
+            && v.abs() > 4.0
+        {
             // Continuation in v: from the Dirichlet start the Robin rows see
             // C⁺ ~ e^{|v|/2} at the electrode, where ∂(mass)/∂μ cancels to
             // rounding; from the half-voltage state the start is mild.
@@ -71,7 +86,9 @@ impl Pnp1d {
             }
         };
         let dl = *self.double_layer();
-        dl.require_solvable("pnp steady")?;
+        if dl.faradaic.is_some() {
+            return self.steady_with_leak(volts);
+        }
         let (delta, nu) = (dl.delta(), dl.nu());
         // c(ϕ, μ) and dc/dμ; the dilute branch is the historical expression.
         let conc = |p: f64, mu: f64| match dl.steric {
@@ -194,5 +211,73 @@ impl Pnp1d {
             c,
             phi: r,
         }
+    }
+}
+
+/// Newton settings of the leaky steady state: updates below 1e-10 relative
+/// (1e-12 absolute), well above the rounding floor of the Debye-layer updates.
+const LEAK_NEWTON: NewtonOptions = NewtonOptions {
+    max_iter: 60,
+    tol: 1.0,
+    atol_c: 1e-12,
+    atol_phi: 1e-12,
+    rtol: 1e-10,
+};
+
+impl Pnp1d {
+    /// The steady state with a Faradaic leak at `volts` (see the module doc).
+    fn steady_with_leak(&self, volts: f64) -> Result<Field> {
+        let vt = self.scales().thermal_voltage;
+        let blocking = self.clone().with_double_layer(DoubleLayer {
+            faradaic: None,
+            ..*self.double_layer()
+        })?;
+        let guess = blocking.steady(volts, None)?;
+        let solve = |v: f64, c: &mut Vec<f64>, phi: &mut Vec<f64>| {
+            let zero = vec![0.0; c.len()];
+            let st = Stage {
+                mesh: self.mesh(),
+                mass: 0.0,
+                theta_k: 1.0,
+                rhs: &zero,
+                v: v / vt,
+                source: None,
+                layer: *self.double_layer(),
+                leak: self.leak(),
+            };
+            newton::solve(&st, c, phi, &LEAK_NEWTON).is_ok()
+        };
+        let (mut c, mut phi) = (guess.c, guess.phi);
+        if !solve(volts, &mut c, &mut phi) {
+            // Continuation from the exact v = 0 state.
+            let n = self.mesh().len();
+            let (mut c0, mut p0, mut at, mut dv) = (vec![1.0; n], vec![0.0; n], 0.0, volts);
+            let mut halvings = 0;
+            while at != volts {
+                let next = if (volts - at).abs() <= dv.abs() { volts } else { at + dv };
+                let (mut c1, mut p1) = (c0.clone(), p0.clone());
+                if solve(next, &mut c1, &mut p1) {
+                    (c0, p0, at) = (c1, p1, next);
+                } else {
+                    halvings += 1;
+                    dv *= 0.5;
+                    if halvings > 40 {
+                        return Err(Error::NoConvergence {
+                            solver: "pnp steady with a Faradaic leak (continuation in V)".into(),
+                            iterations: halvings,
+                            residual: at,
+                            tolerance: volts,
+                        });
+                    }
+                }
+            }
+            (c, phi) = (c0, p0);
+        }
+        Ok(Field {
+            t: f64::INFINITY,
+            voltage: volts,
+            c,
+            phi,
+        })
     }
 }

@@ -16,7 +16,7 @@
 
 use super::double_layer::DoubleLayer;
 use super::newton::{self, NewtonOptions};
-use super::operator::{poisson, rate, Stage};
+use super::operator::{poisson, rate, Leak, Stage};
 use super::scales::Mesh;
 use crate::error::{Error, Result};
 use crate::linalg::solve_block2;
@@ -80,6 +80,8 @@ pub(crate) struct Integrator<'a, F: Forcing> {
     pub k: f64,
     /// Double-layer options of every stage.
     pub layer: DoubleLayer,
+    /// Scaled Faradaic conductance g = 1/r̃ of every stage (0: blocking).
+    pub leak: f64,
 }
 
 impl<'a, F: Forcing> Integrator<'a, F> {
@@ -92,13 +94,23 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             stats: StepStats::default(),
             k,
             layer: DoubleLayer::default(),
+            leak: 0.0,
         }
     }
 
-    /// The same integrator with the double-layer options `layer`.
-    pub fn with_layer(mut self, layer: DoubleLayer) -> Self {
+    /// The same integrator with the double-layer options `layer` and the
+    /// scaled Faradaic conductance `leak` (0 without a leak).
+    pub fn with_layer(mut self, layer: DoubleLayer, leak: f64) -> Self {
         self.layer = layer;
+        self.leak = leak;
         self
+    }
+
+    fn leak_at(&self, tau: f64) -> Leak {
+        Leak {
+            g: self.leak,
+            v: self.forcing.voltage(tau),
+        }
     }
 
     /// The consistent state at τ with cations `c`: ϕ from Poisson, f from the fluxes.
@@ -111,7 +123,14 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             src.as_ref().map(|s| &s.1[..]),
             self.layer.stern.map(|s| s.delta),
         );
-        let f = rate(self.mesh, &self.layer, &c, &phi, src.as_ref());
+        let f = rate(
+            self.mesh,
+            &self.layer,
+            self.leak_at(tau),
+            &c,
+            &phi,
+            src.as_ref(),
+        );
         State { tau, c, phi, f }
     }
 
@@ -132,11 +151,19 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             v: self.forcing.voltage(tau),
             source: src.as_ref(),
             layer: self.layer,
+            leak: self.leak,
         };
         let it = newton::solve(&st, c, phi, &self.o.newton)?;
         self.stats.newton_iterations += it;
         self.stats.max_newton_per_stage = self.stats.max_newton_per_stage.max(it);
-        Ok(rate(self.mesh, &self.layer, c, phi, src.as_ref()))
+        Ok(rate(
+            self.mesh,
+            &self.layer,
+            self.leak_at(tau),
+            c,
+            phi,
+            src.as_ref(),
+        ))
     }
 
     /// One TR-BDF2 attempt of size k: Ok((state, err)) or Err(Newton history).
@@ -175,6 +202,7 @@ impl<'a, F: Forcing> Integrator<'a, F> {
             v: 0.0,
             source: None,
             layer: self.layer,
+            leak: self.leak,
         };
         let (mut ja, mut jb, mut jc) = (vec![], vec![], vec![]);
         st.jacobian(&c1, &p1, &mut ja, &mut jb, &mut jc);

@@ -136,6 +136,7 @@ fn mms_steady_errors(n: usize, graded: bool) -> (f64, f64) {
             v: 2.0,
             source: Some(&src),
             layer: DoubleLayer::default(),
+            leak: 0.0,
         };
         newton::solve(&st, &mut c, &mut phi, &tight()).unwrap();
     }

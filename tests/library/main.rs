@@ -23,6 +23,7 @@ mod fd_traces;
 mod krylov;
 mod pnp3d;
 mod pnp_double_layer;
+mod pnp_small_signal;
 mod series_common;
 mod series_derivatives;
 mod series_identities;

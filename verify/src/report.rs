@@ -285,6 +285,10 @@ pub struct Report {
     /// The regime of the linear results (filled by the runner).
     #[serde(default)]
     pub validity: regime::Validity,
+    /// The `double_layer` stage's section `{rows, small_signal, …}` (absent
+    /// when the stage did not run; see that stage's module doc).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub double_layer: Option<serde_json::Value>,
 }
 
 /// Converts `data` to JSON, refusing any non-finite float in it.
@@ -372,6 +376,12 @@ impl Report {
             serde_json::Value::Array(a) => a,
             other => vec![other],
         };
+        Ok(())
+    }
+
+    /// Records the `double_layer` section (non-finite numbers refused).
+    pub fn set_double_layer<T: Serialize>(&mut self, section: &T) -> Result<()> {
+        self.double_layer = Some(checked_value("double_layer", "double_layer", section)?);
         Ok(())
     }
 

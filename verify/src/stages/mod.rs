@@ -36,6 +36,7 @@ mod claims;
 pub mod cost;
 mod coupling_tips;
 pub mod ctx;
+mod double_layer;
 mod extremes;
 mod fd;
 mod frequency;
@@ -231,6 +232,11 @@ registry::registry! {
         Frequency = "frequency" => frequency::FrequencyStage, section
             /// `frequency` stage.
             frequency: frequency::config::FrequencyConfig;
+        /// The 1D PNP double layer (Stern, steric, Faradaic leak) and its
+        /// bias-dependent small-signal charging time.
+        DoubleLayer = "double_layer" => double_layer::DoubleLayerStage, section
+            /// `double_layer` stage.
+            double_layer: double_layer::config::DoubleLayerConfig;
         /// Tip trajectories of both couplings from the model, FD, exact and
         /// nonlinear PNP engines.
         CouplingTips = "coupling_tips" => coupling_tips::CouplingTipsStage, section

@@ -52,8 +52,8 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // The 16 default scene files, each full and quick.
-    assert_eq!(n, 32);
+    // The 17 default scene files, each full and quick.
+    assert_eq!(n, 34);
 }
 
 #[test]
