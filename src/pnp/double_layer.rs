@@ -315,7 +315,11 @@ pub fn linear_leak_pole(s: &super::Scales, delta: f64, r_f_ohm_m2: f64) -> Resul
         return Err(Error::invalid("stern.delta", delta, ">= 0"));
     }
     if r_f_ohm_m2.is_nan() || r_f_ohm_m2 <= 0.0 {
-        return Err(Error::invalid("faradaic.r_f_ohm_m2", r_f_ohm_m2, "> 0 (or ∞)"));
+        return Err(Error::invalid(
+            "faradaic.r_f_ohm_m2",
+            r_f_ohm_m2,
+            "> 0 (or ∞)",
+        ));
     }
     let l = s.a * s.h;
     let r = s.kappa_e * s.k * s.a * r_f_ohm_m2;

@@ -288,8 +288,8 @@ impl Pnp1d {
             loop {
                 let next_break = segments.get(seg + 1).map(|s| s.0).filter(|&b| b <= tau_out);
                 let target = next_break.unwrap_or(tau_out);
-                let mut it =
-                    Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer, self.leak());
+                let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k))
+                    .with_layer(self.double_layer, self.leak());
                 it.k = kprop;
                 it.stats = stats;
                 it.advance(&mut st, target)?;
@@ -342,7 +342,8 @@ impl Pnp1d {
             vt: self.scales.thermal_voltage,
             hold: None,
         };
-        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k)).with_layer(self.double_layer, self.leak());
+        let mut it = Integrator::new(&self.mesh, &forcing, o.tau(k))
+            .with_layer(self.double_layer, self.leak());
         let mut st = it.consistent(0.0, vec![1.0; self.mesh.len()]);
         let t_rc = self.scales.half_width();
         loop {

@@ -24,7 +24,8 @@
 //! electrode nodes. Unknowns (cᵢ, ϕᵢ) per node: every implicit stage is one
 //! 2×2-block tridiagonal Newton system ([`newton`]).
 //!
-//! **Conservation.** The electrode faces carry zero flux, so Σᵢ Vᵢ ċᵢ = 0
+//! **Conservation.** The electrode faces carry zero flux (blocking; a
+//! Faradaic leak, [`double_layer`], replaces them by reaction fluxes), so Σᵢ Vᵢ ċᵢ = 0
 //! telescopes exactly, and because the Newton Jacobian's c-rows sum to the
 //! mass term, every full Newton update preserves Σ Vᵢ cᵢ (= the trapezoid
 //! integral of C⁺) to rounding, converged or not.

@@ -63,7 +63,13 @@ fn mu(nu: f64, c: f64, phi: f64) -> (f64, f64) {
 
 /// The electrode-face fluxes (F_{−½}, F_{n+½}) of a leak g at voltage v
 /// (both 0 for g = 0, the blocking electrodes).
-pub(crate) fn leak_fluxes(layer: &DoubleLayer, g: f64, v: f64, c: &[f64], phi: &[f64]) -> (f64, f64) {
+pub(crate) fn leak_fluxes(
+    layer: &DoubleLayer,
+    g: f64,
+    v: f64,
+    c: &[f64],
+    phi: &[f64],
+) -> (f64, f64) {
     if g == 0.0 {
         return (0.0, 0.0);
     }

@@ -161,9 +161,9 @@ impl SmallSignal {
         };
         let vol = &self.pnp.mesh().vol;
         let (mut num, mut den) = (T::from(0.0), 0.0);
-        for i in 0..x.len() {
-            num = num + x[i][0] * vol[i];
-            den += z[i][0] * vol[i];
+        for ((xi, zi), v) in x.iter().zip(z).zip(vol) {
+            num = num + xi[0] * *v;
+            den += zi[0] * v;
         }
         let alpha = num / den;
         for (xi, zi) in x.iter_mut().zip(z) {
@@ -180,7 +180,12 @@ impl SmallSignal {
     /// (q̂̃₊, η̂₊) per unit scaled voltage from the response x̂ (real or complex parts).
     fn outputs<T>(&self, x: &[[T; 2]]) -> (T, T)
     where
-        T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T> + std::ops::Neg<Output = T> + std::ops::Add<Output = T> + From<f64>,
+        T: Copy
+            + std::ops::Sub<Output = T>
+            + std::ops::Mul<f64, Output = T>
+            + std::ops::Neg<Output = T>
+            + std::ops::Add<Output = T>
+            + From<f64>,
     {
         let m = self.pnp.mesh();
         let n = x.len() - 1;
@@ -319,7 +324,7 @@ impl SmallSignal {
         // pole |q̂̃| is large on both sides of the bracket, at a zero small.
         let at = self.charge_real(hi).abs().min(self.charge_real(lo).abs());
         solves += 2;
-        if !(at > 100.0 * c0) {
+        if at.is_nan() || at <= 100.0 * c0 {
             return Err(Error::NoConvergence {
                 solver: "pnp small-signal pole: the sign change is not a pole".into(),
                 iterations: solves,
@@ -396,7 +401,12 @@ fn solve_block2_complex(a: &[CBlock], b: &[CBlock], c: &[CBlock], r: &mut [[C64;
     r[0] = cmulv(&bi, r[0]);
     for i in 1..n {
         let ac = cmul(&a[i], &cp[i - 1]);
-        let bt = [b[i][0] - ac[0], b[i][1] - ac[1], b[i][2] - ac[2], b[i][3] - ac[3]];
+        let bt = [
+            b[i][0] - ac[0],
+            b[i][1] - ac[1],
+            b[i][2] - ac[2],
+            b[i][3] - ac[3],
+        ];
         bi = cinv(&bt);
         if i + 1 < n {
             cp[i] = cmul(&bi, &c[i]);

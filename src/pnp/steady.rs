@@ -27,9 +27,12 @@
 //! of [`super::operator`] with zero mass, R(c, ϕ) = 0 (flux divergence with the
 //! leak faces, Poisson with the electrode rows), by the damped Newton of the
 //! time stages ([`super::newton`]), started from the blocking steady state at
-//! the same voltage and, if that fails, continued in v from v = 0 (c = 1,
-//! ϕ = 0) with halved increments. Zero mass is admissible here: the leak fixes
-//! the cation number, so the Jacobian is regular.
+//! the same voltage; the result is accepted only if it carries one current
+//! (i₊ = −i₋ to 1e-8). Otherwise (Newton stalls at high bias, e.g. 2.3 V
+//! without a Stern layer) the state comes from time stepping to steady state
+//! ([`Pnp1d::run_to_steady`], tol 1e-9), polished by the same Newton. Zero
+//! mass is admissible: the leak fixes the cation number, so the Jacobian is
+//! regular.
 
 use super::double_layer::{bikerman_c, DoubleLayer};
 use super::driver::{Field, Pnp1d};
@@ -233,51 +236,54 @@ impl Pnp1d {
             ..*self.double_layer()
         })?;
         let guess = blocking.steady(volts, None)?;
-        let solve = |v: f64, c: &mut Vec<f64>, phi: &mut Vec<f64>| {
+        let solve = |c: &mut Vec<f64>, phi: &mut Vec<f64>| {
             let zero = vec![0.0; c.len()];
             let st = Stage {
                 mesh: self.mesh(),
                 mass: 0.0,
                 theta_k: 1.0,
                 rhs: &zero,
-                v: v / vt,
+                v: volts / vt,
                 source: None,
                 layer: *self.double_layer(),
                 leak: self.leak(),
             };
             newton::solve(&st, c, phi, &LEAK_NEWTON).is_ok()
         };
+        // A steady state carries one current: i₊ = −i₋ (to 1e-8). Newton from
+        // the blocking state can stall on a state that is not one at high
+        // bias (seen at 2.3 V without a Stern layer: i₋ = 0); the check
+        // catches it.
+        let steady = |c: &[f64], phi: &[f64]| {
+            let f = Field {
+                t: f64::INFINITY,
+                voltage: volts,
+                c: c.to_vec(),
+                phi: phi.to_vec(),
+            };
+            let (ip, im) = self.faradaic_current(&f);
+            (ip.is_finite() && (ip + im).abs() <= 1e-8 * ip.abs().max(im.abs())).then_some(f)
+        };
         let (mut c, mut phi) = (guess.c, guess.phi);
-        if !solve(volts, &mut c, &mut phi) {
-            // Continuation from the exact v = 0 state.
-            let n = self.mesh().len();
-            let (mut c0, mut p0, mut at, mut dv) = (vec![1.0; n], vec![0.0; n], 0.0, volts);
-            let mut halvings = 0;
-            while at != volts {
-                let next = if (volts - at).abs() <= dv.abs() { volts } else { at + dv };
-                let (mut c1, mut p1) = (c0.clone(), p0.clone());
-                if solve(next, &mut c1, &mut p1) {
-                    (c0, p0, at) = (c1, p1, next);
-                } else {
-                    halvings += 1;
-                    dv *= 0.5;
-                    if halvings > 40 {
-                        return Err(Error::NoConvergence {
-                            solver: "pnp steady with a Faradaic leak (continuation in V)".into(),
-                            iterations: halvings,
-                            residual: at,
-                            tolerance: volts,
-                        });
-                    }
-                }
+        if solve(&mut c, &mut phi) {
+            if let Some(f) = steady(&c, &phi) {
+                return Ok(f);
             }
-            (c, phi) = (c0, p0);
         }
-        Ok(Field {
-            t: f64::INFINITY,
-            voltage: volts,
-            c,
-            phi,
+        // Otherwise: time stepping to steady state (adaptive TR-BDF2 from
+        // C⁺ = C⁻), polished by the same Newton.
+        let (f, _) = self.run_to_steady(volts, 1e-9, &super::StepOptions::default())?;
+        let (mut c, mut phi) = (f.c.clone(), f.phi.clone());
+        if solve(&mut c, &mut phi) {
+            if let Some(p) = steady(&c, &phi) {
+                return Ok(p);
+            }
+        }
+        steady(&f.c, &f.phi).ok_or_else(|| Error::NoConvergence {
+            solver: "pnp steady with a Faradaic leak (i₊ = −i₋ after time stepping)".into(),
+            iterations: 0,
+            residual: volts,
+            tolerance: 1e-8,
         })
     }
 }

@@ -23,7 +23,7 @@ pub struct DoubleLayerConfig {
     /// \[0, 5\], 2 ..= 40 entries, the first 0.
     pub bias: Vec<f64>,
     /// The Faradaic leak's R_F \[Ω·m²\] (finite, in \[1e-6, 1e6\]) of the leak
-    /// checks against the linear circuit.
+    /// checks (0.01 ≈ 2.7 R_bulk at Table 1: the leak visibly shortens τ).
     pub r_f_ohm_m2: f64,
 }
 
@@ -36,7 +36,7 @@ impl Default for DoubleLayerConfig {
             stern_steric: vec![[1.0, 0.25]],
             voltages: vec![0.01, 0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 2.3, 3.0],
             bias: vec![0.0, 0.575, 1.15, 2.3],
-            r_f_ohm_m2: 1.0,
+            r_f_ohm_m2: 0.01,
         }
     }
 }

@@ -91,7 +91,10 @@ impl Stage for DoubleLayerStage {
     }
 
     fn files(&self, _s: &Scene) -> Vec<String> {
-        vec!["double_layer_charge.png".into(), "double_layer_tau.png".into()]
+        vec![
+            "double_layer_charge.png".into(),
+            "double_layer_tau.png".into(),
+        ]
     }
 
     fn run(&self, ctx: &mut Ctx) -> Result<()> {

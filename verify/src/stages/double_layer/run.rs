@@ -22,6 +22,7 @@ struct Row {
     q_nonlinear: f64,
     q_linear: f64,
     q_equilibrium: f64,
+    q_ratio: f64,
     v_over_rt_f: f64,
     regime: String,
 }
@@ -69,15 +70,17 @@ struct Section {
 
 /// Which options are on, in words.
 fn regime(dl: &DoubleLayer) -> String {
-    let stern = dl
-        .stern
-        .map_or("no Stern layer".to_string(), |s| format!("Stern δ = {}", s.delta));
-    let steric = dl
-        .steric
-        .map_or("no steric limit".to_string(), |s| format!("Bikerman ν = {}", s.nu));
-    let far = dl.faradaic.map_or("no Faradaic leak (blocking)".to_string(), |f| {
-        format!("Faradaic R_F = {} Ω·m²", f.r_f_ohm_m2)
+    let stern = dl.stern.map_or("no Stern layer".to_string(), |s| {
+        format!("Stern δ = {}", s.delta)
     });
+    let steric = dl.steric.map_or("no steric limit".to_string(), |s| {
+        format!("Bikerman ν = {}", s.nu)
+    });
+    let far = dl
+        .faradaic
+        .map_or("no Faradaic leak (blocking)".to_string(), |f| {
+            format!("Faradaic R_F = {} Ω·m²", f.r_f_ohm_m2)
+        });
     format!("{stern}, {steric}, {far}")
 }
 
@@ -95,7 +98,11 @@ fn models(ctx: &Ctx) -> Vec<(&'static str, DoubleLayer)> {
     let mut m = vec![("dilute", DoubleLayer::default())];
     m.extend(c.delta.iter().map(|&d| ("stern", layer(d, 0.0))));
     m.extend(c.nu.iter().map(|&n| ("steric", layer(0.0, n))));
-    m.extend(c.stern_steric.iter().map(|p| ("stern_steric", layer(p[0], p[1]))));
+    m.extend(
+        c.stern_steric
+            .iter()
+            .map(|p| ("stern_steric", layer(p[0], p[1]))),
+    );
     m
 }
 
@@ -123,13 +130,16 @@ pub(super) fn run(ctx: &mut Ctx) -> Result<()> {
         let mut prev: Option<Field> = None;
         for &v in &cfg.voltages {
             let f = steady(&pnp, v, prev.as_ref())?;
+            let q_nonlinear = pnp.sample(&f).q_upper;
+            let q_linear = pnp.sample(&pnp.steady_linear(v)).q_upper;
             rows.push(Row {
                 model: name,
                 delta: dl.delta(),
                 nu: dl.nu(),
                 v,
-                q_nonlinear: pnp.sample(&f).q_upper,
-                q_linear: pnp.sample(&pnp.steady_linear(v)).q_upper,
+                q_nonlinear,
+                q_linear,
+                q_ratio: q_nonlinear / q_linear,
                 q_equilibrium: equilibrium_double_layer(&sc, v, &dl)?.q,
                 v_over_rt_f: v / vt,
                 regime: regime(&dl),
@@ -137,11 +147,18 @@ pub(super) fn run(ctx: &mut Ctx) -> Result<()> {
             prev = Some(f);
         }
     }
-    // Small signal: the dilute model and the first of each other kind.
+    // Small signal: the dilute model and one of each other kind (δ = 1 and
+    // ν = 0.25 where the section has them, else the first).
     let mut ss_models = vec![("dilute", DoubleLayer::default())];
     for kind in ["stern", "steric", "stern_steric"] {
-        if let Some(m) = models(ctx).into_iter().find(|m| m.0 == kind) {
-            ss_models.push(m);
+        let of_kind: Vec<(&'static str, DoubleLayer)> =
+            models(ctx).into_iter().filter(|m| m.0 == kind).collect();
+        let pick = of_kind
+            .iter()
+            .find(|m| m.1.delta() == 1.0 || m.1.nu() == 0.25)
+            .or(of_kind.first());
+        if let Some(m) = pick {
+            ss_models.push(*m);
         }
     }
     let ex = ExactSolution::new(&p, ElectrodeProfile::Uniform, ModeCounts { ny: 1, nz: 1 })?;
@@ -278,7 +295,10 @@ fn emit_checks(
         eq,
         format!("max over every model and voltage of |q_nonlinear/q_equilibrium − 1| (the independent semi-analytic layer equilibrium; FV grid error, order 2, {cells} cells)"),
     );
-    let stern: Vec<(f64, f64)> = ratios_at(rows, "stern").iter().map(|r| (r.0, r.2)).collect();
+    let stern: Vec<(f64, f64)> = ratios_at(rows, "stern")
+        .iter()
+        .map(|r| (r.0, r.2))
+        .collect();
     if stern.len() >= 2 {
         ctx.check(
             "double_layer_stern_ratio_increasing",
@@ -286,7 +306,10 @@ fn emit_checks(
             format!("min over ascending δ of the step in the 2.3 V ratio q_nonlinear/q_linear (> 0: a Stern layer takes more of the drop, the diffuse layer is less nonlinear; ratios {stern:.4?})"),
         );
     }
-    let steric: Vec<(f64, f64)> = ratios_at(rows, "steric").iter().map(|r| (r.1, r.2)).collect();
+    let steric: Vec<(f64, f64)> = ratios_at(rows, "steric")
+        .iter()
+        .map(|r| (r.1, r.2))
+        .collect();
     if steric.len() >= 2 {
         ctx.check(
             "double_layer_steric_ratio_decreasing",
@@ -305,7 +328,10 @@ fn emit_checks(
         worst,
         "min over every model of the relative step of q_nonlinear between consecutive voltages (> 0: the charge grows with V)",
     );
-    if let Some(d0) = small.iter().find(|r| r.model == "dilute" && r.v_bias == 0.0) {
+    if let Some(d0) = small
+        .iter()
+        .find(|r| r.model == "dilute" && r.v_bias == 0.0)
+    {
         ctx.check(
             "double_layer_tau0_vs_exact_pole",
             (d0.tau_s / exact_tau - 1.0).abs(),
@@ -318,7 +344,10 @@ fn emit_checks(
         "max over ω = 1 … 1e5 rad/s (5 per decade) of |Z/Z_exact − 1| at V_bias = 0, dilute, per area",
     );
     let dil: Vec<&SmallSignalRow> = small.iter().filter(|r| r.model == "dilute").collect();
-    if let Some(r) = dil.iter().find(|r| (r.v_bias / PAPER_VOLTS - 1.0).abs() < 1e-9) {
+    if let Some(r) = dil
+        .iter()
+        .find(|r| (r.v_bias / PAPER_VOLTS - 1.0).abs() < 1e-9)
+    {
         ctx.check(
             "double_layer_tau_ratio_at_2_3v",
             r.tau_ratio,

@@ -80,8 +80,16 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
         unit,
         ascending,
     };
-    check_list(file, &rule("delta", 1..=16, (0.0, false), 1e3, "", false), &c.delta)?;
-    check_list(file, &rule("nu", 1..=16, (0.0, false), 0.9, "", false), &c.nu)?;
+    check_list(
+        file,
+        &rule("delta", 1..=16, (0.0, false), 1e3, "", false),
+        &c.delta,
+    )?;
+    check_list(
+        file,
+        &rule("nu", 1..=16, (0.0, false), 0.9, "", false),
+        &c.nu,
+    )?;
     if !(1..=16).contains(&c.stern_steric.len()) {
         return err(
             "stern_steric",
@@ -113,7 +121,11 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
             "must include 2.3 V (the rows at the paper's voltage)".into(),
         );
     }
-    check_list(file, &rule("bias", 2..=40, (0.0, true), 5.0, "V", true), &c.bias)?;
+    check_list(
+        file,
+        &rule("bias", 2..=40, (0.0, true), 5.0, "V", true),
+        &c.bias,
+    )?;
     if c.bias[0] != 0.0 {
         return err(
             "bias[0]",
@@ -126,10 +138,7 @@ pub(super) fn validate(file: &Path, s: &Scene) -> Result<()> {
     if !(c.r_f_ohm_m2.is_finite() && (1e-6..=1e6).contains(&c.r_f_ohm_m2)) {
         return err(
             "r_f_ohm_m2",
-            format!(
-                "{} is out of range: allowed [1e-6, 1e6] Ω·m²",
-                c.r_f_ohm_m2
-            ),
+            format!("{} is out of range: allowed [1e-6, 1e6] Ω·m²", c.r_f_ohm_m2),
         );
     }
     Ok(())
