@@ -77,7 +77,10 @@ impl Stage for DoubleLayerStage {
 
     /// ~40 Newton iterations per steady state (models × voltages, the biases
     /// of four models, the leak), ~100 block solves per charging time, ~40
-    /// per impedance sweep; each an O(n) sweep, counted in cell-steps.
+    /// per impedance sweep; each an O(n) sweep, counted in cell-steps. At
+    /// [`SECONDS_PER_SMALL_UNIT`] this over-predicts ≈ 13× (default scene:
+    /// 12 s predicted, 0.9 s measured on 2 cores idle; a node of a tridiagonal
+    /// sweep costs far less than an ODE step): a safe bound.
     fn work(&self, s: &Scene) -> Work {
         let c = &s.double_layer;
         let n = c.cells as f64 + 1.0;
