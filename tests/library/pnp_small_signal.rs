@@ -47,9 +47,9 @@ fn r_bulk_area() -> f64 {
 }
 
 /// τ(0) of the linearised dilute state → the exact engine's pole at order 2.
-/// Seen (n = 500, 1000, 2000): 3.24e-4, 8.11e-5, 2.26e-5 (orders 2.00,
-/// 1.84; at n = 4000 the difference is −4.2e-6, below a floor of a few 1e-6
-/// of the real-axis solves, so the table stops at 2000).
+/// Seen (n = 500, 1000, 2000): 3.24e-4, 8.11e-5, 2.23e-5 (orders 2.00,
+/// 1.86; at n = 4000 the difference was −4.2e-6, below a floor of a few
+/// 1e-6 of the real-axis solves, so the table stops at 2000).
 #[test]
 fn pnp_small_signal_tau0_converges_to_exact_pole() {
     let tau = exact().charging_time(0.0).unwrap().tau;
@@ -68,7 +68,7 @@ fn pnp_small_signal_tau0_converges_to_exact_pole() {
 
 /// Z(iω) at V_bias = 0 against the exact impedance per area, ω = 1 … 1e5
 /// rad/s (through the corner 1/τ ≈ 6.8 and up to 3K). Seen: max relative
-/// 3.2e-4 (n = 500), 8.3e-5 (1000), 2.4e-5 (2000), at ω = 1.
+/// 3.2e-4 (n = 500), 8.0e-5 (1000), 2.2e-5 (2000), at ω = 1.
 #[test]
 fn pnp_small_signal_impedance_at_zero_bias_matches_exact() {
     let ex = exact();
@@ -215,7 +215,10 @@ fn pnp_faradaic_run_to_steady_matches_direct_steady_at_2v3() {
 
 /// The direct leaky steady state at 2.3 V without a Stern layer against time
 /// stepping, and against the blocking state it starts from (it must move:
-/// the leak current changes the layers).
+/// the leak current changes the layers). Seen (2000 cells, R_F = 0.01 Ω·m²):
+/// q = 24.364 C/m² both ways (blocking 25.890), i₊ = −i₋ = 26.24 A/m² (the
+/// linear circuit V/(2R_F + R_bulk) would give 96.8): here Newton from the
+/// blocking state stalls and the time-stepping fallback delivers the state.
 #[test]
 fn pnp_faradaic_direct_steady_without_stern_at_2v3() {
     let p = Params::default();
