@@ -4,7 +4,7 @@
 //!
 //! # Linearisation
 //!
-//! The discrete problem is the DAE of [`super::operator`]: for the c rows
+//! The discrete problem is the DAE of `operator.rs`: for the c rows
 //! V ċ = −D(c, ϕ, v) (D the flux divergence, electrode faces blocking or
 //! leaking), for the ϕ rows 0 = P(c, ϕ, v) (Poisson, Dirichlet or Stern
 //! rows). Its residual with mass m and θk = 1 is R_m = m V(c − r) + D, P,

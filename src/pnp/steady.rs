@@ -24,7 +24,7 @@
 //!
 //! With a Faradaic leak the steady state carries a uniform current and is no
 //! longer a Boltzmann (zero-flux) state: it is the root of the stage residual
-//! of [`super::operator`] with zero mass, R(c, ϕ) = 0 (flux divergence with the
+//! of `operator.rs` with zero mass, R(c, ϕ) = 0 (flux divergence with the
 //! leak faces, Poisson with the electrode rows), by the damped Newton of the
 //! time stages ([`super::newton`]), started from the blocking steady state at
 //! the same voltage; the result is accepted only if it carries one current
