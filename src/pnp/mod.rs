@@ -24,7 +24,8 @@
 //! electrode nodes. Unknowns (cᵢ, ϕᵢ) per node: every implicit stage is one
 //! 2×2-block tridiagonal Newton system ([`newton`]).
 //!
-//! **Conservation.** The electrode faces carry zero flux, so Σᵢ Vᵢ ċᵢ = 0
+//! **Conservation.** The electrode faces carry zero flux (blocking; a
+//! Faradaic leak, [`double_layer`], replaces them by reaction fluxes), so Σᵢ Vᵢ ċᵢ = 0
 //! telescopes exactly, and because the Newton Jacobian's c-rows sum to the
 //! mass term, every full Newton update preserves Σ Vᵢ cᵢ (= the trapezoid
 //! integral of C⁺) to rounding, converged or not.
@@ -44,9 +45,11 @@
 //! [`DoubleLayer`] adds, each off by default, a Stern layer (Robin electrode
 //! rows ϕ ± δ∂ξϕ = ±v/2), a Bikerman steric limit (the modified
 //! Scharfetter–Gummel flux whose zero-flux state is the Bikerman profile) and
-//! a declared, not yet solved, Faradaic leak — derivations in
-//! [`double_layer`], the independent equilibrium in [`equilibrium_layer`].
-//! In 1D every solver takes Stern and steric ([`Pnp1d::with_double_layer`]);
+//! a linear Faradaic leak (reaction fluxes through the electrode faces) —
+//! derivations in [`double_layer`], the independent equilibrium in
+//! [`equilibrium_layer`], the bias-dependent small-signal response in
+//! [`small_signal`]. In 1D every solver takes all three
+//! ([`Pnp1d::with_double_layer`]; the leak: 1D only);
 //! so does the 3D driver ([`Pnp3d::with_double_layer`]: the modified flux
 //! face by face, the Robin rows on the electrode planes, and the same rows in
 //! the separable preconditioner, so P stays exact for a 1D state). With every
@@ -160,6 +163,7 @@ pub(crate) mod newton3d;
 pub(crate) mod operator;
 pub(crate) mod precond3d;
 pub mod scales;
+pub mod small_signal;
 pub mod steady;
 pub mod stepper;
 pub mod sweep;
@@ -167,7 +171,9 @@ pub mod sweep;
 pub use adaptive3d::{AdaptiveRun3d, StepOptions3d};
 pub use bernoulli::{bernoulli, bernoulli_derivative};
 pub use coupling::tip_small_deflection;
-pub use double_layer::{bikerman_c, g_first_integral_steric, DoubleLayer, Faradaic, Steric, Stern};
+pub use double_layer::{
+    bikerman_c, g_first_integral_steric, linear_leak_pole, DoubleLayer, Faradaic, Steric, Stern,
+};
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
 pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
@@ -178,6 +184,7 @@ pub use linear::{
 pub use newton::NewtonOptions;
 pub use newton3d::KrylovStats;
 pub use scales::{Mesh, Scales};
+pub use small_signal::{SmallSignal, SmallSignalPole};
 pub use stepper::StepStats;
 pub use sweep::{
     linearisation_sweep, linearisation_sweep_cancellable, sweep_axis, sweep_voltages,

@@ -21,9 +21,23 @@
 //! ϕₙ + δ q̃₊ = v/2, ϕ₀ + δ q̃₋ = −v/2, q̃± the half-cell Poisson balances;
 //! without a guess it continues from the state at v/2 (recursively, down to
 //! |v| ≤ 4).
+//!
+//! With a Faradaic leak the steady state carries a uniform current and is no
+//! longer a Boltzmann (zero-flux) state: it is the root of the stage residual
+//! of `operator.rs` with zero mass, R(c, ϕ) = 0 (flux divergence with the
+//! leak faces, Poisson with the electrode rows), by the damped Newton of the
+//! time stages ([`super::newton`]), started from the blocking steady state at
+//! the same voltage; the result is accepted only if it carries one current
+//! (i₊ = −i₋ to 1e-8). Otherwise (Newton stalls at high bias, e.g. 2.3 V
+//! without a Stern layer) the state comes from time stepping to steady state
+//! ([`Pnp1d::run_to_steady`], tol 1e-9), polished by the same Newton. Zero
+//! mass is admissible: the leak fixes the cation number, so the Jacobian is
+//! regular.
 
-use super::double_layer::bikerman_c;
+use super::double_layer::{bikerman_c, DoubleLayer};
 use super::driver::{Field, Pnp1d};
+use super::newton::{self, NewtonOptions};
+use super::operator::Stage;
 use crate::error::{Error, Result};
 use crate::linalg::thomas;
 
@@ -42,7 +56,11 @@ impl Pnp1d {
                 &format!("|V| <= 400 RT/F = {:.3} V", 400.0 * vt),
             ));
         }
-        if guess.is_none() && self.double_layer().delta() > 0.0 && v.abs() > 4.0 {
+        if guess.is_none()
+            && self.double_layer().faradaic.is_none()
+            && self.double_layer().delta() > 0.0
+            && v.abs() > 4.0
+        {
             // Continuation in v: from the Dirichlet start the Robin rows see
             // C⁺ ~ e^{|v|/2} at the electrode, where ∂(mass)/∂μ cancels to
             // rounding; from the half-voltage state the start is mild.
@@ -71,7 +89,9 @@ impl Pnp1d {
             }
         };
         let dl = *self.double_layer();
-        dl.require_solvable("pnp steady")?;
+        if dl.faradaic.is_some() {
+            return self.steady_with_leak(volts);
+        }
         let (delta, nu) = (dl.delta(), dl.nu());
         // c(ϕ, μ) and dc/dμ; the dilute branch is the historical expression.
         let conc = |p: f64, mu: f64| match dl.steric {
@@ -194,5 +214,76 @@ impl Pnp1d {
             c,
             phi: r,
         }
+    }
+}
+
+/// Newton settings of the leaky steady state: updates below 1e-10 relative
+/// (1e-12 absolute), well above the rounding floor of the Debye-layer updates.
+const LEAK_NEWTON: NewtonOptions = NewtonOptions {
+    max_iter: 60,
+    tol: 1.0,
+    atol_c: 1e-12,
+    atol_phi: 1e-12,
+    rtol: 1e-10,
+};
+
+impl Pnp1d {
+    /// The steady state with a Faradaic leak at `volts` (see the module doc).
+    fn steady_with_leak(&self, volts: f64) -> Result<Field> {
+        let vt = self.scales().thermal_voltage;
+        let blocking = self.clone().with_double_layer(DoubleLayer {
+            faradaic: None,
+            ..*self.double_layer()
+        })?;
+        let guess = blocking.steady(volts, None)?;
+        let solve = |c: &mut Vec<f64>, phi: &mut Vec<f64>| {
+            let zero = vec![0.0; c.len()];
+            let st = Stage {
+                mesh: self.mesh(),
+                mass: 0.0,
+                theta_k: 1.0,
+                rhs: &zero,
+                v: volts / vt,
+                source: None,
+                layer: *self.double_layer(),
+                leak: self.leak(),
+            };
+            newton::solve(&st, c, phi, &LEAK_NEWTON).is_ok()
+        };
+        // A steady state carries one current: i₊ = −i₋ (to 1e-8). Newton from
+        // the blocking state can stall on a state that is not one at high
+        // bias (seen at 2.3 V without a Stern layer: i₋ = 0); the check
+        // catches it.
+        let steady = |c: &[f64], phi: &[f64]| {
+            let f = Field {
+                t: f64::INFINITY,
+                voltage: volts,
+                c: c.to_vec(),
+                phi: phi.to_vec(),
+            };
+            let (ip, im) = self.faradaic_current(&f);
+            (ip.is_finite() && (ip + im).abs() <= 1e-8 * ip.abs().max(im.abs())).then_some(f)
+        };
+        let (mut c, mut phi) = (guess.c, guess.phi);
+        if solve(&mut c, &mut phi) {
+            if let Some(f) = steady(&c, &phi) {
+                return Ok(f);
+            }
+        }
+        // Otherwise: time stepping to steady state (adaptive TR-BDF2 from
+        // C⁺ = C⁻), polished by the same Newton.
+        let (f, _) = self.run_to_steady(volts, 1e-9, &super::StepOptions::default())?;
+        let (mut c, mut phi) = (f.c.clone(), f.phi.clone());
+        if solve(&mut c, &mut phi) {
+            if let Some(p) = steady(&c, &phi) {
+                return Ok(p);
+            }
+        }
+        steady(&f.c, &f.phi).ok_or_else(|| Error::NoConvergence {
+            solver: "pnp steady with a Faradaic leak (i₊ = −i₋ after time stepping)".into(),
+            iterations: 0,
+            residual: volts,
+            tolerance: 1e-8,
+        })
     }
 }

@@ -25,6 +25,7 @@ mod krylov;
 mod pnp3d;
 mod pnp3d_mms;
 mod pnp_double_layer;
+mod pnp_small_signal;
 mod series_common;
 mod series_derivatives;
 mod series_identities;
