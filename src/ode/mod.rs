@@ -16,6 +16,9 @@
 //!   Runge–Kutta formulae*, J. Comput. Appl. Math. 6 (1980) 19–26.
 //! - `[Hairer1993]` E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
 //!   Differential Equations I*, 2nd ed., Springer 1993 (§II.4–II.6, code DOPRI5).
+//! - `[Hairer1996]` E. Hairer, G. Wanner, *Solving Ordinary Differential
+//!   Equations II*, 2nd ed., Springer 1996 (§IV.8: the contraction estimate
+//!   of a Newton iteration).
 //! - `[Bank1985]` R. E. Bank, W. M. Coughran, W. Fichtner, E. H. Grosse,
 //!   D. J. Rose, R. K. Smith, *Transient simulation of silicon devices and
 //!   circuits*, IEEE Trans. CAD 4 (1985) 436–451.

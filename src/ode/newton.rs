@@ -90,7 +90,26 @@ pub fn damped_newton<S: NewtonSystem>(
     max_iter: usize,
     tol: f64,
 ) -> std::result::Result<usize, Vec<f64>> {
+    damped_newton_with(sys, max_iter, tol, false)
+}
+
+/// [`damped_newton`] with, when `contraction_stop`, one more way to stop:
+/// after two successive full steps with update norms ‖Δ_{k−1}‖, ‖Δ_k‖ and
+/// contraction θ = ‖Δ_k‖/‖Δ_{k−1}‖ < 1, the distance to the solution is
+/// estimated by θ/(1 − θ)·‖Δ_k‖ \[Hairer1996\] §IV.8 Eq (8.10); the iteration
+/// stops when that is ≤ `tol`, instead of taking one more solve only to see
+/// an update below `tol`. The same tolerance in the same norm: the iterate
+/// is as close to the solution as the update test asks (the estimate of a
+/// quadratically converging iteration is pessimistic). The 3D PNP's
+/// adaptive path uses it.
+pub fn damped_newton_with<S: NewtonSystem>(
+    sys: &mut S,
+    max_iter: usize,
+    tol: f64,
+    contraction_stop: bool,
+) -> std::result::Result<usize, Vec<f64>> {
     let mut history = vec![sys.residual()];
+    let mut previous: Option<f64> = None;
     for it in 1..=max_iter {
         let Some(dx) = sys.correction() else {
             history.push(f64::INFINITY);
@@ -117,8 +136,19 @@ pub fn damped_newton<S: NewtonSystem>(
         let upd = sys.update_norm(&dx, lambda);
         sys.accept();
         history.push(new_res);
-        if lambda == 1.0 && upd <= tol {
-            return Ok(it);
+        if lambda == 1.0 {
+            if upd <= tol {
+                return Ok(it);
+            }
+            if let Some(p) = previous.filter(|_| contraction_stop) {
+                let theta = upd / p;
+                if theta < 1.0 && theta / (1.0 - theta) * upd <= tol {
+                    return Ok(it);
+                }
+            }
+            previous = Some(upd);
+        } else {
+            previous = None;
         }
     }
     Err(history)

@@ -31,6 +31,33 @@ pub const BDF2_SCALE: f64 = 1.0 / (GAMMA * (2.0 - GAMMA));
 /// (1 − γ)²: the weight of uⁿ in the BDF2 stage's right-hand side \[Hosea1996\] Eq (2.2).
 pub const BDF2_HISTORY: f64 = (1.0 - GAMMA) * (1.0 - GAMMA);
 
+/// The next step over the last one, `h_next/h`, from the embedded error
+/// estimate `err` of an accepted (`err ≤ 1`) or rejected step, in the norm
+/// where 1 is the tolerance: the order-2 method's local error is O(h³), so
+/// the elementary controller is 0.9·err^(−1/3) \[Hairer1993\] §II.4, clamped to
+/// \[0.2, 5\] after an accepted step and to \[0.2, 0.9\] after a rejection (at
+/// most 5 when the estimate is exactly 0). Every adaptive TR-BDF2 of the crate
+/// (the 1D and the 3D PNP) uses it.
+///
+/// ```
+/// use ipmc3d::ode::trbdf2::step_factor;
+/// assert!((step_factor(1.0, true) - 0.9).abs() < 1e-15);
+/// assert_eq!(step_factor(0.0, true), 5.0);
+/// assert_eq!(step_factor(1e6, false), 0.2);
+/// ```
+pub fn step_factor(err: f64, accepted: bool) -> f64 {
+    let fac = if err > 0.0 {
+        0.9 * err.powf(-1.0 / 3.0)
+    } else {
+        5.0
+    };
+    if accepted {
+        fac.clamp(0.2, 5.0)
+    } else {
+        fac.clamp(0.2, 0.9)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -41,7 +41,7 @@ use super::precond3d::Precond;
 use super::stepper::StepStats;
 use crate::error::{Error, Result};
 use crate::linalg::GmresParams;
-use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
+use crate::ode::trbdf2::{step_factor, BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
 use crate::signal::VoltageInput;
 
 /// Time-dependent data of a 3D problem: electrode potential and optional sources.
@@ -361,21 +361,16 @@ impl Integrator3<'_> {
                         self.steps.steps += 1;
                         return Ok(());
                     }
-                    let fac = if err > 0.0 {
-                        0.9 * err.powf(-1.0 / 3.0)
-                    } else {
-                        5.0
-                    };
                     if err <= 1.0 {
                         *s = new;
                         self.steps.steps += 1;
                         if !last {
-                            self.dt = h * fac.clamp(0.2, 5.0);
+                            self.dt = h * step_factor(err, true);
                         }
                         return Ok(());
                     }
                     self.steps.rejections += 1;
-                    self.dt = h * fac.clamp(0.2, 0.9);
+                    self.dt = h * step_factor(err, false);
                     if self.dt < self.o.min_step {
                         return Err(self.too_small(t, self.dt));
                     }

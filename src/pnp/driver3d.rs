@@ -297,7 +297,7 @@ impl Pnp3d {
     /// electrode data `pe` and optional sources, solved in place from the
     /// guess u = \[c; ϕ\]; `step` \[s\] names the step in the error;
     /// `contraction_stop`: Newton may also stop on its contraction estimate
-    /// (`newton3d::contraction_newton`).
+    /// (`ode::newton::damped_newton_with`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_stage(
         &self,

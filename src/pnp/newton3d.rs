@@ -20,7 +20,7 @@ use super::grid3d::{Faces, Mesh3};
 use super::newton::NewtonOptions;
 use super::precond3d::{Modes, Precond};
 use crate::linalg::{gmres, GmresParams};
-use crate::ode::newton::{damped_newton, NewtonSystem};
+use crate::ode::newton::{damped_newton_with, NewtonSystem};
 use rayon::prelude::*;
 
 /// One implicit stage m·V(c − r) = θk·(rate) with Poisson at the electrode
@@ -294,7 +294,7 @@ impl NewtonSystem for Stage3d<'_, '_> {
 }
 
 /// Solves the stage in place from the guess u = \[c; ϕ\] by
-/// [`damped_newton`] (or, with `contraction_stop`, [`contraction_newton`]);
+/// [`crate::ode::newton::damped_newton`] (with `contraction_stop`, its contraction stop: [`damped_newton_with`]);
 /// `total` is the conserved Σ V c (`None`: no rescaling). Ok(()) or
 /// Err(residual history).
 #[allow(clippy::too_many_arguments)]
@@ -321,71 +321,5 @@ pub(crate) fn solve(
         total,
         lin: None,
     };
-    if contraction_stop {
-        contraction_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
-    } else {
-        damped_newton(&mut sys, o.max_iter, o.tol).map(|_| ())
-    }
-}
-
-/// Halvings of λ after the admissible one (as [`damped_newton`]).
-const TRIALS: usize = 7;
-
-/// [`damped_newton`] with one more way to stop: after two successive full
-/// steps with update norms ‖Δ_{k−1}‖, ‖Δ_k‖ and contraction
-/// θ = ‖Δ_k‖/‖Δ_{k−1}‖ < 1, the distance to the solution is estimated by
-/// θ/(1 − θ)·‖Δ_k‖ \[HairerWanner1996, §IV.8 Eq (8.10)\]; the iteration
-/// stops when that is ≤ `tol`, instead of taking one more solve only to see
-/// an update below `tol`. The same tolerance in the same norm: the iterate
-/// is as close to the stage solution as the update test asks (the estimate
-/// of a quadratically converging iteration is pessimistic).
-fn contraction_newton<S: NewtonSystem>(
-    sys: &mut S,
-    max_iter: usize,
-    tol: f64,
-) -> std::result::Result<usize, Vec<f64>> {
-    let mut history = vec![sys.residual()];
-    let mut previous: Option<f64> = None;
-    for it in 1..=max_iter {
-        let Some(dx) = sys.correction() else {
-            history.push(f64::INFINITY);
-            return Err(history);
-        };
-        let mut lambda = sys.max_damping(&dx);
-        let full = sys.correction_norm(&dx);
-        let mut new_res = f64::INFINITY;
-        for _ in 0..TRIALS {
-            new_res = sys.try_step(&dx, lambda);
-            if !new_res.is_finite() {
-                lambda *= 0.5;
-                continue;
-            }
-            if full <= tol || sys.simplified_norm() <= (1.0 - 0.25 * lambda) * full {
-                break;
-            }
-            lambda *= 0.5;
-        }
-        if !new_res.is_finite() {
-            history.push(new_res);
-            return Err(history);
-        }
-        let upd = sys.update_norm(&dx, lambda);
-        sys.accept();
-        history.push(new_res);
-        if lambda == 1.0 {
-            if upd <= tol {
-                return Ok(it);
-            }
-            if let Some(p) = previous {
-                let theta = upd / p;
-                if theta < 1.0 && theta / (1.0 - theta) * upd <= tol {
-                    return Ok(it);
-                }
-            }
-            previous = Some(upd);
-        } else {
-            previous = None;
-        }
-    }
-    Err(history)
+    damped_newton_with(&mut sys, o.max_iter, o.tol, contraction_stop).map(|_| ())
 }

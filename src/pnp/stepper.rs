@@ -21,7 +21,7 @@ use super::scales::Mesh;
 use crate::error::{Error, Result};
 use crate::linalg::solve_block2;
 
-use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
+use crate::ode::trbdf2::{step_factor, BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
 
 /// Time-dependent data of a problem: electrode voltage and optional sources.
 pub(crate) trait Forcing {
@@ -272,21 +272,16 @@ impl<'a, F: Forcing> Integrator<'a, F> {
                         self.stats.steps += 1;
                         return Ok(());
                     }
-                    let fac = if err > 0.0 {
-                        0.9 * err.powf(-1.0 / 3.0)
-                    } else {
-                        5.0
-                    };
                     if err <= 1.0 {
                         *s = new;
                         self.stats.steps += 1;
                         if !last {
-                            self.k = kk * fac.clamp(0.2, 5.0);
+                            self.k = kk * step_factor(err, true);
                         }
                         return Ok(());
                     }
                     self.stats.rejections += 1;
-                    self.k = kk * fac.clamp(0.2, 0.9);
+                    self.k = kk * step_factor(err, false);
                 }
             }
         }

@@ -214,8 +214,18 @@ pub(super) fn pnp_3d(
     };
     let pair = run_pair(s, beam, &spec)?;
     let (nl, lin) = (&pair.nonlinear, &pair.linear);
-    ctx.record_tip_table("pnp_3d_charge_eigenstress", &nl.m_eigenstress, beam, Some(p.h));
-    ctx.record_tip_table("pnp_3d_linear_fd_charge_eigenstress", &lin.m_eigenstress, beam, Some(p.h));
+    ctx.record_tip_table(
+        "pnp_3d_charge_eigenstress",
+        &nl.m_eigenstress,
+        beam,
+        Some(p.h),
+    );
+    ctx.record_tip_table(
+        "pnp_3d_linear_fd_charge_eigenstress",
+        &lin.m_eigenstress,
+        beam,
+        Some(p.h),
+    );
     let peak = |e: &str| {
         r.get(e, "charge_eigenstress")
             .map_or(0.0, |t| t.peak().0.abs())

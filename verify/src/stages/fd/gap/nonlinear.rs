@@ -156,7 +156,12 @@ pub(super) fn emit_checks(ctx: &mut Ctx, rows: &[NonlinearRow], beam: &Beam) {
     let h = ctx.scene.params.h;
     for r in rows {
         ctx.record_double_layer(&r.double_layer);
-        ctx.record_tip(&format!("{}_charge_eigenstress", r.step), r.bend.m_max, beam, Some(h));
+        ctx.record_tip(
+            &format!("{}_charge_eigenstress", r.step),
+            r.bend.m_max,
+            beam,
+            Some(h),
+        );
         let sfx = r.step.trim_start_matches("nonlinear");
         let dl = dl_name(&r.double_layer);
         for (what, v, note) in [
