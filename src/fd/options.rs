@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::scheme::Scheme;
-use crate::linalg::PcgParams;
+use crate::linalg::{LineParams, PcgParams};
 
 /// Which linear solver the verification family uses (the physical family
 /// always uses the monolithic separable block solver).
@@ -18,6 +18,12 @@ pub enum SolverChoice {
     Separable,
     /// PCG on the assembled operator.
     Pcg(PcgParams),
+    /// The matrix-free x-line Jacobi iteration ([`crate::linalg::Line`]).
+    Line(LineParams),
+    /// Per operator: the line solver when its measured off-line coupling is
+    /// small ([`crate::linalg::SolverDecision::decide`]), the separable solver
+    /// otherwise.
+    Auto,
 }
 
 /// A named probe point \[m\].

@@ -18,7 +18,9 @@ use super::options::SolverChoice;
 use super::stepper::{tally, Problem, State};
 use crate::error::Result;
 use crate::field::{Field, Point};
-use crate::linalg::{prolong_into, restrict, AxisBc, LinearSolver, Pcg, Separable};
+use crate::linalg::{
+    prolong_into, restrict, AxisBc, Line, LineParams, LinearSolver, Pcg, Separable, SolverDecision,
+};
 use crate::mesh::Grid;
 
 const BC: [AxisBc; 3] = [AxisBc::Dirichlet; 3];
@@ -73,6 +75,11 @@ pub(crate) fn make_solver(
     Ok(match choice {
         SolverChoice::Separable => Box::new(Separable::new(grid, bc, alpha, beta)?),
         SolverChoice::Pcg(params) => Box::new(Pcg::new(grid, bc, alpha, beta, params)?),
+        SolverChoice::Line(params) => Box::new(Line::new(grid, bc, alpha, beta, params)?),
+        SolverChoice::Auto => match SolverDecision::decide(grid, bc, alpha, beta)?.solver {
+            "line" => Box::new(Line::new(grid, bc, alpha, beta, LineParams::default())?),
+            _ => Box::new(Separable::new(grid, bc, alpha, beta)?),
+        },
     })
 }
 
@@ -172,6 +179,8 @@ impl Problem for Verification<'_> {
         match self.choice {
             SolverChoice::Separable => "separable",
             SolverChoice::Pcg { .. } => "pcg",
+            SolverChoice::Line(_) => "line",
+            SolverChoice::Auto => "auto",
         }
     }
 }

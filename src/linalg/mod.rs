@@ -10,15 +10,18 @@
 //! on the *unknown* nodes of a grid: all nodes of an axis with
 //! [`AxisBc::Neumann`] closure, the interior nodes of an axis with
 //! [`AxisBc::Dirichlet`] closure (boundary values lifted into r by the caller).
-//! Two implementations of [`LinearSolver`]: the exact separable direct solver
-//! [`Separable`] and preconditioned CG [`Pcg`] on the `sprs`-assembled,
-//! volume-weighted (hence symmetric) operator. Beside them, restarted
+//! Three implementations of [`LinearSolver`]: the exact separable direct solver
+//! [`Separable`], preconditioned CG [`Pcg`] on the `sprs`-assembled,
+//! volume-weighted (hence symmetric) operator, and the matrix-free x-line
+//! Jacobi iteration [`Line`] for grids whose off-line coupling is small
+//! ([`SolverDecision`] measures it and picks between `Line` and `Separable`). Beside them, restarted
 //! right-preconditioned [`gmres`] on closures, for the nonsymmetric Newton
 //! systems of the 3D PNP driver.
 
 pub mod assemble;
 mod eigen1d;
 mod gmres;
+mod line;
 mod parity;
 mod pcg;
 mod reduce;
@@ -27,6 +30,7 @@ mod tridiag;
 
 pub use eigen1d::{Direction, Eigen1d};
 pub use gmres::{gmres, GmresInfo, GmresParams};
+pub use line::{Coupling, Line, LineParams, SolverDecision, AUTO_MAX_BOUND};
 pub use pcg::{Pcg, PcgParams, Preconditioner};
 pub use reduce::dot;
 pub use separable::{
