@@ -29,7 +29,10 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, Criterion};
 use ipmc3d::fd::manufactured::Mms;
 use ipmc3d::fd::{integrate, laplacian, BoundaryFamily, ElectrodeProfile, RunOptions, Scheme};
-use ipmc3d::linalg::{AxisBc, LinearSolver, Pcg, PcgParams, Preconditioner, Separable};
+use ipmc3d::linalg::{
+    AxisBc, Line, LineParams, LinearSolver, Pcg, PcgParams, Preconditioner, Separable,
+    SolverDecision,
+};
 use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ipmc3d::signal::VoltageInput;
@@ -172,5 +175,92 @@ fn stage_solves(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, roofline, stage_solves);
+/// Arrays of 8·N bytes the line solver must move in `passes` passes: pass 0
+/// reads r and writes δ_0; a middle pass reads δ and writes δ′ and u (plus
+/// reading u from the third pass on); the last pass (predicted one pass
+/// ahead) reads δ and writes u (plus reading u from the third pass on). The
+/// y-neighbour and back-substitution re-reads are taken as cache hits, and
+/// write-allocate is not counted (the STREAM convention of the triad).
+fn line_arrays(passes: usize) -> usize {
+    match passes {
+        0 => 0,
+        1 => 2,
+        p => {
+            2 + (1..p - 1)
+                .map(|k| if k == 1 { 3 } else { 4 })
+                .sum::<usize>()
+                + if p == 2 { 2 } else { 3 }
+        }
+    }
+}
+
+/// The graded 256×64×181 TR stage: separable vs the x-line solver in one run,
+/// and the line solver against its streaming floor (bytes it must move over
+/// the triad bandwidth measured here).
+fn line_vs_separable(c: &mut Criterion) {
+    let (p, g) = physical_grid();
+    let k = p.derived().unwrap().k;
+    let bc = [AxisBc::Dirichlet; 3];
+    let th = 1e-3 * ipmc3d::ode::trbdf2::TR_THETA;
+    let (alpha, beta) = (1.0 + th * k, th * p.d);
+    let (nx, ny, nz) = g.shape();
+    let shape = (nx - 2, ny - 2, nz - 2);
+    let n = shape.0 * shape.1 * shape.2;
+    let r = Array3::from_shape_fn(shape, |(i, j, k)| ((i * 7 + j * 3 + k) % 11) as f64 - 5.0);
+    let sep = Separable::new(&g, bc, alpha, beta).unwrap();
+    let line = Line::new(&g, bc, alpha, beta, LineParams::default()).unwrap();
+    let d = SolverDecision::decide(&g, bc, alpha, beta).unwrap();
+    println!("graded 256x64x181 auto: {} ({})", d.solver, d.reason);
+    let b = vec![1.0f64; n];
+    let cc = vec![2.0f64; n];
+    let mut a = vec![0.0f64; n];
+    for threads in [1, 2] {
+        let tp = pool(threads);
+        tp.install(|| {
+            let t_triad = best(10, || {
+                triad(&mut a, &b, &cc);
+                black_box(&a);
+            });
+            let bw = 24.0 * n as f64 / t_triad;
+            let (us, _) = sep.solve(&r).unwrap();
+            let (ul, info) = line.solve(&r).unwrap();
+            let diff = ul.iter().zip(&us).fold(0.0, |m: f64, (x, y)| m.max((x - y).abs()))
+                / us.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+            let t_sep = best(5, || {
+                black_box(sep.solve(&r).unwrap());
+            });
+            let t_line = best(10, || {
+                black_box(line.solve(&r).unwrap());
+            });
+            let bytes = 8.0 * (n * line_arrays(info.iterations)) as f64;
+            let floor = bytes / bw;
+            println!(
+                "threads {threads} graded 256x64x181 TR stage: separable {t_sep:.4} s, line {t_line:.4} s \
+                 ({} passes, residual bound {:.1e}, rel. diff to separable {diff:.1e}); separable/line {:.1}x; \
+                 triad {:.2} GB/s, line moves {:.1} MB, floor {:.4} s, line/floor {:.2}",
+                info.iterations,
+                info.residual,
+                t_sep / t_line,
+                bw / 1e9,
+                bytes / 1e6,
+                floor,
+                t_line / floor
+            );
+        });
+        let mut grp = c.benchmark_group(format!("line_t{threads}"));
+        grp.sample_size(10);
+        grp.bench_function("separable_graded_256x64x181", |bch| {
+            bch.iter(|| tp.install(|| sep.solve(&r).unwrap()))
+        });
+        grp.bench_function("line_graded_256x64x181", |bch| {
+            bch.iter(|| tp.install(|| line.solve(&r).unwrap()))
+        });
+        grp.bench_function("triad", |bch| {
+            bch.iter(|| tp.install(|| triad(&mut a, &b, &cc)))
+        });
+        grp.finish();
+    }
+}
+
+criterion_group!(benches, line_vs_separable, roofline, stage_solves);
 criterion_main!(benches);

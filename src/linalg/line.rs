@@ -52,6 +52,8 @@
 //! rayon; every value is computed by the same operations whatever the
 //! number of threads, so the result is deterministic.
 
+use std::sync::Mutex;
+
 use ndarray::Array3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -152,7 +154,7 @@ impl SolverDecision {
 }
 
 /// The factored x-line solver (see the module doc).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Line {
     bc: [AxisBc; 3],
     dims: (usize, usize, usize),
@@ -174,6 +176,9 @@ pub struct Line {
     nnorm: f64,
     coupling: Coupling,
     params: LineParams,
+    /// Increment arrays kept between solves (every element is overwritten
+    /// by the pass that uses one, so their contents never matter).
+    spare: Mutex<Vec<Array3<f64>>>,
 }
 
 /// A raw pointer to an output array; tasks write disjoint (j) slabs.
@@ -345,7 +350,23 @@ impl Line {
             nnorm,
             coupling: Coupling { ratio, bound },
             params,
+            spare: Mutex::new(Vec::new()),
         })
+    }
+
+    /// A spare increment array (reused across solves: no page faults).
+    fn take(&self) -> Array3<f64> {
+        let spare = self.spare.lock().ok().and_then(|mut v| v.pop());
+        spare.unwrap_or_else(|| Array3::zeros(self.dims))
+    }
+
+    /// Returns an increment array to the spares (two are kept).
+    fn give(&self, a: Array3<f64>) {
+        if let Ok(mut v) = self.spare.lock() {
+            if v.len() < 2 {
+                v.push(a);
+            }
+        }
     }
 
     /// The measured off-line coupling and the contraction bound.
@@ -395,7 +416,9 @@ impl Line {
                         } else {
                             row.copy_from_slice(&src[base..base + mz]);
                         }
-                        st.res = row.iter().fold(st.res, |m, v| m.max(v.abs()));
+                        if residual {
+                            st.res = st.res.max(max_abs(row).0);
+                        }
                         if r == 0 {
                             for (v, p) in row.iter_mut().zip(piv) {
                                 *v *= p;
@@ -420,8 +443,9 @@ impl Line {
                     for r in 0..mx {
                         let base = r * plane + j * mz;
                         let row = &f[r * mz..(r + 1) * mz];
-                        st.delta = row.iter().fold(st.delta, |m, v| m.max(v.abs()));
-                        st.bad |= row.iter().any(|v| !v.is_finite());
+                        let (m, finite) = max_abs(row);
+                        st.bad |= !finite;
+                        st.delta = st.delta.max(m);
                         // SAFETY: base..base + mz lies in the (r, j, ·) z-line of an
                         // array of mx·my·mz elements; only the task of this j writes it.
                         unsafe {
@@ -472,12 +496,41 @@ impl Line {
         let n = out.len();
         let (zm, zp) = (&self.wzm[..n], &self.wzp[..n]);
         let (c, ym, yp) = (&c[..n], &ym[..n], &yp[..n]);
-        for k in 0..n {
-            let left = if k > 0 { c[k - 1] } else { 0.0 };
-            let right = if k + 1 < n { c[k + 1] } else { 0.0 };
-            out[k] = wm * ym[k] + wp * yp[k] + zm[k] * left + zp[k] * right - dj * c[k];
+        let y = |k: usize| wm * ym[k] + wp * yp[k] - dj * c[k];
+        if n == 1 {
+            out[0] = y(0);
+            return;
+        }
+        out[0] = y(0) + zp[0] * c[1];
+        out[n - 1] = y(n - 1) + zm[n - 1] * c[n - 2];
+        let m = n - 2;
+        let (cl, cc, cr) = (&c[..m], &c[1..n - 1], &c[2..]);
+        let (ym, yp, zm, zp) = (&ym[1..n - 1], &yp[1..n - 1], &zm[1..n - 1], &zp[1..n - 1]);
+        let o = &mut out[1..n - 1];
+        for k in 0..m {
+            o[k] = wm * ym[k] + wp * yp[k] - dj * cc[k] + zm[k] * cl[k] + zp[k] * cr[k];
         }
     }
+}
+
+/// (max |v|, all finite) over a slice, eight lanes at a time so that it
+/// vectorises: the max skips NaN, so finiteness is the sum of v·0 (NaN as
+/// soon as one value is NaN or ±inf).
+fn max_abs(v: &[f64]) -> (f64, bool) {
+    let mut lanes = [0.0f64; 8];
+    let mut zero = [0.0f64; 8];
+    let mut it = v.chunks_exact(8);
+    for ch in &mut it {
+        for ((l, z), x) in lanes.iter_mut().zip(&mut zero).zip(ch) {
+            let a = x.abs();
+            *l = if a > *l { a } else { *l };
+            *z += x * 0.0;
+        }
+    }
+    let rest = it.remainder();
+    let tail = rest.iter().fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
+    let z = zero.iter().sum::<f64>() + rest.iter().map(|x| x * 0.0).sum::<f64>();
+    (lanes.iter().fold(tail, |m, &l| if l > m { l } else { m }), z.is_finite())
 }
 
 impl LinearSolver for Line {
@@ -491,13 +544,13 @@ impl LinearSolver for Line {
         }
         let rs = rhs.as_standard_layout();
         let r = rs.as_slice().expect("standard layout");
-        let rn = r.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let rn = max_abs(r).0;
         if rn == 0.0 {
             return Ok((Array3::zeros(self.dims), SolveInfo::default()));
         }
         let LineParams { tol, max_iter } = self.params;
         let q = self.coupling.bound;
-        let mut dprev = Array3::zeros(self.dims);
+        let mut dprev = self.take();
         let st = self.pass(r, false, Some(Out(dprev.as_mut_ptr())), UMode::Skip);
         if st.bad {
             return Err(nonfinite());
@@ -508,7 +561,9 @@ impl LinearSolver for Line {
         loop {
             let bound = self.nnorm * dmax / rn;
             if bound <= tol {
-                return Ok(done(u.unwrap_or(dprev), iterations, bound));
+                let u = u.unwrap_or_else(|| dprev.clone());
+                self.give(dprev);
+                return Ok(done(u, iterations, bound));
             }
             if iterations >= max_iter {
                 return Err(Error::NoConvergence {
@@ -521,18 +576,19 @@ impl LinearSolver for Line {
             // The next pass is the last when its increment is bound to be small
             // enough (factor 2 of margin for rounding): it then writes u only.
             let last = q < 1.0 && 2.0 * self.nnorm * q * dmax <= tol * rn;
-            let mut dnext = if last {
-                None
-            } else {
-                Some(Array3::zeros(self.dims))
-            };
+            let mut dnext = if last { None } else { Some(self.take()) };
             let dout = dnext.as_mut().map(|d| Out(d.as_mut_ptr()));
             let src = dprev.as_slice().expect("fresh array");
             let st = match u.as_mut() {
                 None => {
-                    let mut un = Array3::zeros(self.dims);
-                    let st = self.pass(src, true, dout, UMode::Init(src, Out(un.as_mut_ptr())));
-                    u = Some(un);
+                    // Uninitialised: the pass writes every element (no memset,
+                    // and no page faults when the allocator reuses memory).
+                    let mut un = Array3::<f64>::uninit(self.dims);
+                    let out = Out(un.as_mut_ptr().cast::<f64>());
+                    let st = self.pass(src, true, dout, UMode::Init(src, out));
+                    // SAFETY: UMode::Init wrote u(r, j, k) for every r, j, k (every
+                    // task j writes all r and k of its slab, and every j has a task).
+                    u = Some(unsafe { un.assume_init() });
                     st
                 }
                 Some(uu) => self.pass(src, true, dout, UMode::Add(Out(uu.as_mut_ptr()))),
@@ -553,14 +609,19 @@ impl LinearSolver for Line {
                         tolerance: tol,
                     });
                 }
+                self.give(dprev);
                 return Ok(done(u.expect("set above"), iterations, bound));
             }
             // The measured residual of the previous iterate already meets tol:
             // the iterate just formed is at least as good.
             if measured <= tol {
+                self.give(dprev);
+                if let Some(d) = dnext {
+                    self.give(d);
+                }
                 return Ok(done(u.expect("set above"), iterations, measured));
             }
-            dprev = dnext.expect("not the last pass");
+            self.give(std::mem::replace(&mut dprev, dnext.expect("not the last pass")));
         }
     }
 
