@@ -293,10 +293,10 @@ impl Line {
         let mut ratio: f64 = 0.0;
         let off_z: Vec<f64> = (0..mz).map(|k| wzm[k].max(wzp[k])).collect();
         for (c, &rep) in reps.iter().enumerate() {
-            for k in 0..mz {
+            for (k, &czk) in cz.iter().enumerate() {
                 let mut prev_cp = 0.0;
                 for r in 0..mx {
-                    let d = dx[r] + beta * (rep + cz[k]);
+                    let d = dx[r] + beta * (rep + czk);
                     let x_off = if r > 0 { sub[r].abs() } else { 0.0 }
                         + if r + 1 < mx { sup[r].abs() } else { 0.0 };
                     excess = excess.min(d - x_off);
@@ -310,10 +310,10 @@ impl Line {
         }
         for j in 0..my {
             let off_y = wym[j].max(wyp[j]);
-            for k in 0..mz {
+            for (&czk, &ozk) in cz.iter().zip(&off_z) {
                 for &dxr in &dx {
-                    let d = dxr + beta * (cy[j] + cz[k]);
-                    ratio = ratio.max(off_y.max(off_z[k]) / d);
+                    let d = dxr + beta * (cy[j] + czk);
+                    ratio = ratio.max(off_y.max(ozk) / d);
                 }
             }
         }
@@ -528,9 +528,14 @@ fn max_abs(v: &[f64]) -> (f64, bool) {
         }
     }
     let rest = it.remainder();
-    let tail = rest.iter().fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
+    let tail = rest
+        .iter()
+        .fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
     let z = zero.iter().sum::<f64>() + rest.iter().map(|x| x * 0.0).sum::<f64>();
-    (lanes.iter().fold(tail, |m, &l| if l > m { l } else { m }), z.is_finite())
+    (
+        lanes.iter().fold(tail, |m, &l| if l > m { l } else { m }),
+        z.is_finite(),
+    )
 }
 
 impl LinearSolver for Line {
@@ -621,7 +626,10 @@ impl LinearSolver for Line {
                 }
                 return Ok(done(u.expect("set above"), iterations, measured));
             }
-            self.give(std::mem::replace(&mut dprev, dnext.expect("not the last pass")));
+            self.give(std::mem::replace(
+                &mut dprev,
+                dnext.expect("not the last pass"),
+            ));
         }
     }
 
