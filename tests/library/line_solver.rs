@@ -56,7 +56,7 @@ fn graded(cells: [usize; 3]) -> (Grid, f64, f64) {
 
 #[test]
 fn graded_line_agrees_with_separable_and_auto_picks_it() {
-    let (g, a, b) = graded([128, 32, 64]);
+    let (g, a, b) = graded([96, 16, 150]); // 149 z unknowns: three z blocks
     for bc in [
         [AxisBc::Dirichlet; 3],
         [AxisBc::Dirichlet, AxisBc::Neumann, AxisBc::Neumann],
@@ -91,7 +91,7 @@ fn graded_line_agrees_with_separable_and_auto_picks_it() {
 
 #[test]
 fn line_is_deterministic_across_thread_counts() {
-    let (g, a, b) = graded([64, 16, 32]);
+    let (g, a, b) = graded([48, 8, 140]);
     let bc = [AxisBc::Dirichlet; 3];
     let r = noise(unknowns(&g, bc), 3);
     let line = Line::new(&g, bc, a, b, LineParams::default()).unwrap();
