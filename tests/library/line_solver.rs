@@ -56,7 +56,7 @@ fn graded(cells: [usize; 3]) -> (Grid, f64, f64) {
 
 #[test]
 fn graded_line_agrees_with_separable_and_auto_picks_it() {
-    let (g, a, b) = graded([96, 16, 150]); // 149 z unknowns: three z blocks
+    let (g, a, b) = graded([96, 16, 150]);
     for bc in [
         [AxisBc::Dirichlet; 3],
         [AxisBc::Dirichlet, AxisBc::Neumann, AxisBc::Neumann],
