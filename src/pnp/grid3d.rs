@@ -36,6 +36,18 @@
 
 use rayon::prelude::*;
 
+/// Nodes below which a per-node loop runs on one thread: rayon's split and
+/// join cost more than the work of a few thousand nodes (on the 48×3×3
+/// grids of the default scenes two threads spent a third of the time in
+/// `sched_yield`). Only the task size changes, never the arithmetic: every
+/// parallel loop here writes its own entries, so the results are the same.
+pub(crate) const PAR_MIN_NODES: usize = 8192;
+
+/// The minimum number of `chunk`-sized items per rayon task.
+pub(crate) fn par_min_len(chunk: usize) -> usize {
+    (PAR_MIN_NODES / chunk.max(1)).max(1)
+}
+
 use crate::mesh::{Axis, Grid};
 
 /// (B(δ), B(−δ)) from one `exp_m1` at |δ|: B(|δ|) = |δ|/(e^{|δ|} − 1) and
@@ -161,6 +173,7 @@ impl Mesh3 {
         let plane = ny * nz;
         let parts: Vec<f64> = u
             .par_chunks(plane)
+            .with_min_len(par_min_len(plane))
             .enumerate()
             .map(|(i, p)| {
                 let mut s = 0.0;
@@ -199,6 +212,7 @@ impl Mesh3 {
         let mut fz = vec![[0.0; 3]; n];
         fx.par_iter_mut()
             .zip(fy.par_iter_mut().zip(fz.par_iter_mut()))
+            .with_min_len(PAR_MIN_NODES)
             .enumerate()
             .for_each(|(p, (fx, (fy, fz)))| {
                 let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
@@ -227,67 +241,73 @@ impl Mesh3 {
             let (b, bm) = bernoulli_pair(self.face_drop(c, phi, p, q));
             -(bm * c[q] - b * c[p]) / dx
         };
-        out.par_iter_mut().enumerate().for_each(|(p, o)| {
-            let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
-            let (sx, sy, sz) = (ny * nz, nz, 1);
-            let mut s = 0.0;
-            if i + 1 < nx {
-                s += flux(p, p + sx, self.x.dx[i]);
-            }
-            if i > 0 {
-                s -= flux(p - sx, p, self.x.dx[i - 1]);
-            }
-            let mut t = 0.0;
-            if j + 1 < ny {
-                t += flux(p, p + sy, self.y.dx[j]);
-            }
-            if j > 0 {
-                t -= flux(p - sy, p, self.y.dx[j - 1]);
-            }
-            s += t * self.x.vol[i] / self.y.vol[j];
-            let mut u = 0.0;
-            if k + 1 < nz {
-                u += flux(p, p + sz, self.z.dx[k]);
-            }
-            if k > 0 {
-                u -= flux(p - sz, p, self.z.dx[k - 1]);
-            }
-            s += u * self.x.vol[i] / self.z.vol[k];
-            *o = s;
-        });
+        out.par_iter_mut()
+            .with_min_len(PAR_MIN_NODES)
+            .enumerate()
+            .for_each(|(p, o)| {
+                let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
+                let (sx, sy, sz) = (ny * nz, nz, 1);
+                let mut s = 0.0;
+                if i + 1 < nx {
+                    s += flux(p, p + sx, self.x.dx[i]);
+                }
+                if i > 0 {
+                    s -= flux(p - sx, p, self.x.dx[i - 1]);
+                }
+                let mut t = 0.0;
+                if j + 1 < ny {
+                    t += flux(p, p + sy, self.y.dx[j]);
+                }
+                if j > 0 {
+                    t -= flux(p - sy, p, self.y.dx[j - 1]);
+                }
+                s += t * self.x.vol[i] / self.y.vol[j];
+                let mut u = 0.0;
+                if k + 1 < nz {
+                    u += flux(p, p + sz, self.z.dx[k]);
+                }
+                if k > 0 {
+                    u -= flux(p - sz, p, self.z.dx[k - 1]);
+                }
+                s += u * self.x.vol[i] / self.z.vol[k];
+                *o = s;
+            });
     }
 
     /// Σ_nb A(ϕ_p − ϕ_nb)/Δ per in-plane area (−∇²ϕ volume-integrated) at every node.
     pub fn neg_laplacian(&self, phi: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.shape();
-        out.par_iter_mut().enumerate().for_each(|(p, o)| {
-            let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
-            let (sx, sy) = (ny * nz, nz);
-            let mut s = 0.0;
-            if i + 1 < nx {
-                s += (phi[p] - phi[p + sx]) / self.x.dx[i];
-            }
-            if i > 0 {
-                s += (phi[p] - phi[p - sx]) / self.x.dx[i - 1];
-            }
-            let mut t = 0.0;
-            if j + 1 < ny {
-                t += (phi[p] - phi[p + sy]) / self.y.dx[j];
-            }
-            if j > 0 {
-                t += (phi[p] - phi[p - sy]) / self.y.dx[j - 1];
-            }
-            s += t * self.x.vol[i] / self.y.vol[j];
-            let mut u = 0.0;
-            if k + 1 < nz {
-                u += (phi[p] - phi[p + 1]) / self.z.dx[k];
-            }
-            if k > 0 {
-                u += (phi[p] - phi[p - 1]) / self.z.dx[k - 1];
-            }
-            s += u * self.x.vol[i] / self.z.vol[k];
-            *o = s;
-        });
+        out.par_iter_mut()
+            .with_min_len(PAR_MIN_NODES)
+            .enumerate()
+            .for_each(|(p, o)| {
+                let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
+                let (sx, sy) = (ny * nz, nz);
+                let mut s = 0.0;
+                if i + 1 < nx {
+                    s += (phi[p] - phi[p + sx]) / self.x.dx[i];
+                }
+                if i > 0 {
+                    s += (phi[p] - phi[p - sx]) / self.x.dx[i - 1];
+                }
+                let mut t = 0.0;
+                if j + 1 < ny {
+                    t += (phi[p] - phi[p + sy]) / self.y.dx[j];
+                }
+                if j > 0 {
+                    t += (phi[p] - phi[p - sy]) / self.y.dx[j - 1];
+                }
+                s += t * self.x.vol[i] / self.y.vol[j];
+                let mut u = 0.0;
+                if k + 1 < nz {
+                    u += (phi[p] - phi[p + 1]) / self.z.dx[k];
+                }
+                if k > 0 {
+                    u += (phi[p] - phi[p - 1]) / self.z.dx[k - 1];
+                }
+                s += u * self.x.vol[i] / self.z.vol[k];
+                *o = s;
+            });
     }
 
     /// The linearised divergence dD = Σ_faces dF_out per in-plane area for
@@ -297,34 +317,37 @@ impl Mesh3 {
         let df = |cf: &FaceCoef, p: usize, q: usize| {
             cf[0] * dc[p] - cf[1] * dc[q] + cf[2] * (dphi[q] - dphi[p])
         };
-        out.par_iter_mut().enumerate().for_each(|(p, o)| {
-            let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
-            let (sx, sy) = (ny * nz, nz);
-            let mut s = 0.0;
-            if i + 1 < nx {
-                s += df(&f.x[p], p, p + sx);
-            }
-            if i > 0 {
-                s -= df(&f.x[p - sx], p - sx, p);
-            }
-            let mut t = 0.0;
-            if j + 1 < ny {
-                t += df(&f.y[p], p, p + sy);
-            }
-            if j > 0 {
-                t -= df(&f.y[p - sy], p - sy, p);
-            }
-            s += t * self.x.vol[i] / self.y.vol[j];
-            let mut u = 0.0;
-            if k + 1 < nz {
-                u += df(&f.z[p], p, p + 1);
-            }
-            if k > 0 {
-                u -= df(&f.z[p - 1], p - 1, p);
-            }
-            s += u * self.x.vol[i] / self.z.vol[k];
-            *o = s;
-        });
+        out.par_iter_mut()
+            .with_min_len(PAR_MIN_NODES)
+            .enumerate()
+            .for_each(|(p, o)| {
+                let (i, j, k) = (p / (ny * nz), (p / nz) % ny, p % nz);
+                let (sx, sy) = (ny * nz, nz);
+                let mut s = 0.0;
+                if i + 1 < nx {
+                    s += df(&f.x[p], p, p + sx);
+                }
+                if i > 0 {
+                    s -= df(&f.x[p - sx], p - sx, p);
+                }
+                let mut t = 0.0;
+                if j + 1 < ny {
+                    t += df(&f.y[p], p, p + sy);
+                }
+                if j > 0 {
+                    t -= df(&f.y[p - sy], p - sy, p);
+                }
+                s += t * self.x.vol[i] / self.y.vol[j];
+                let mut u = 0.0;
+                if k + 1 < nz {
+                    u += df(&f.z[p], p, p + 1);
+                }
+                if k > 0 {
+                    u -= df(&f.z[p - 1], p - 1, p);
+                }
+                s += u * self.x.vol[i] / self.z.vol[k];
+                *o = s;
+            });
     }
 
     /// Electrode charge on x = +h, Σ_jk V^y_j V^z_k q̃_jk with the half-cell

@@ -16,7 +16,7 @@
 //! c ← c·N₀/Σ V c to the conserved total N₀ (a change of order η, below the
 //! Newton tolerance; it keeps c > 0). The total is then exact to rounding.
 
-use super::grid3d::{Faces, Mesh3};
+use super::grid3d::{Faces, Mesh3, PAR_MIN_NODES};
 use super::newton::NewtonOptions;
 use super::precond3d::{Modes, Precond};
 use crate::linalg::{gmres, GmresParams};
@@ -69,6 +69,7 @@ impl Stage3<'_> {
         if let Some((sc, sp)) = self.src {
             oc.par_iter_mut()
                 .zip(op.par_iter_mut())
+                .with_min_len(PAR_MIN_NODES)
                 .enumerate()
                 .for_each(|(p, (rc, rp))| {
                     *rc -= sc[p];
@@ -77,6 +78,7 @@ impl Stage3<'_> {
         }
         oc.par_iter_mut()
             .zip(op.par_iter_mut())
+            .with_min_len(PAR_MIN_NODES)
             .enumerate()
             .for_each(|(p, (rc, rp))| {
                 let i = p / plane;
@@ -111,6 +113,7 @@ impl Stage3<'_> {
         let (mass, tk) = (self.mass, self.theta_k);
         oc.par_iter_mut()
             .zip(op.par_iter_mut())
+            .with_min_len(PAR_MIN_NODES)
             .enumerate()
             .for_each(|(p, (jc, jp))| {
                 let i = p / plane;

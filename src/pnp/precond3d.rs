@@ -21,7 +21,7 @@
 use ndarray::ArrayViewMut2;
 use rayon::prelude::*;
 
-use super::grid3d::{Faces, Mesh3};
+use super::grid3d::{par_min_len, Faces, Mesh3, PAR_MIN_NODES};
 use crate::linalg::{solve_block2, transform_plane, Direction, Eigen1d};
 
 /// The in-plane transforms, shared by every preconditioner of a problem.
@@ -83,6 +83,7 @@ impl<'a> Precond<'a> {
         };
         let stats: Vec<([f64; 3], f64)> = (0..nx)
             .into_par_iter()
+            .with_min_len(par_min_len(plane))
             .map(|i| {
                 let cbar = mean(i, &|p| c[p]);
                 let cf = match faces {
@@ -166,30 +167,36 @@ impl<'a> Precond<'a> {
         let (ey, ez) = (&self.modes.ey, &self.modes.ez);
         out.copy_from_slice(r);
         let transform = |u: &mut [f64], dir: Direction| {
-            u.par_chunks_mut(modes).for_each(|plane| {
-                let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
-                transform_plane(&mut v, ey, ez, dir);
-            });
+            u.par_chunks_mut(modes)
+                .with_min_len(par_min_len(modes))
+                .for_each(|plane| {
+                    let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
+                    transform_plane(&mut v, ey, ez, dir);
+                });
         };
         transform(out, Direction::Forward);
         let (rc, rp) = out.split_at(n);
         let mut cols = vec![[0.0f64; 2]; modes * nx];
-        cols.par_chunks_mut(nx).enumerate().for_each(|(m, col)| {
-            let mu = self.modes.mu[m];
-            let b: Vec<[f64; 4]> = self
-                .b
-                .iter()
-                .zip(&self.lat)
-                .map(|(b, l)| [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]])
-                .collect();
-            for (i, v) in col.iter_mut().enumerate() {
-                *v = [rc[i * modes + m], rp[i * modes + m]];
-            }
-            solve_block2(&self.a, &b, &self.c, col);
-        });
+        cols.par_chunks_mut(nx)
+            .with_min_len(par_min_len(nx))
+            .enumerate()
+            .for_each(|(m, col)| {
+                let mu = self.modes.mu[m];
+                let b: Vec<[f64; 4]> = self
+                    .b
+                    .iter()
+                    .zip(&self.lat)
+                    .map(|(b, l)| [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]])
+                    .collect();
+                for (i, v) in col.iter_mut().enumerate() {
+                    *v = [rc[i * modes + m], rp[i * modes + m]];
+                }
+                solve_block2(&self.a, &b, &self.c, col);
+            });
         let (sc, sp) = out.split_at_mut(n);
         sc.par_iter_mut()
             .zip(sp.par_iter_mut())
+            .with_min_len(PAR_MIN_NODES)
             .enumerate()
             .for_each(|(q, (c, p))| {
                 let (i, m) = (q / modes, q % modes);
