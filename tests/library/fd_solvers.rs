@@ -13,7 +13,7 @@ use ipmc3d::params::Params;
 use ndarray::Array3;
 
 /// Deterministic pseudo-random field in [−1, 1] (SplitMix64-style hash).
-fn noise(shape: (usize, usize, usize), seed: u64) -> Array3<f64> {
+pub(crate) fn noise(shape: (usize, usize, usize), seed: u64) -> Array3<f64> {
     Array3::from_shape_fn(shape, |(i, j, k)| {
         let mut x = seed ^ ((i as u64) << 40) ^ ((j as u64) << 20) ^ k as u64;
         x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);

@@ -15,17 +15,7 @@ use ipmc3d::mesh::Grid;
 use ipmc3d::params::Params;
 use ndarray::Array3;
 
-/// Deterministic pseudo-random field in [−1, 1] (SplitMix64-style hash).
-fn noise(shape: (usize, usize, usize), seed: u64) -> Array3<f64> {
-    Array3::from_shape_fn(shape, |(i, j, k)| {
-        let mut x = seed ^ ((i as u64) << 40) ^ ((j as u64) << 20) ^ k as u64;
-        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        x ^= x >> 31;
-        (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    })
-}
+use super::fd_solvers::noise;
 
 /// max |a − b| / max |b|.
 fn rel(a: &Array3<f64>, b: &Array3<f64>) -> f64 {

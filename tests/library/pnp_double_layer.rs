@@ -15,7 +15,7 @@ use ipmc3d::pnp::{
 
 /// The Table 1 problem on `n` tanh-graded cells (stretch 9 at both
 /// electrodes, as the dilute equilibrium test) with the options `dl`.
-fn graded(n: usize, dl: DoubleLayer) -> Pnp1d {
+pub(crate) fn graded(n: usize, dl: DoubleLayer) -> Pnp1d {
     let p = Params::default();
     let sp = Spacing::Tanh {
         toward: Side::Both,

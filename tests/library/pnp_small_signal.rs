@@ -7,21 +7,10 @@
 
 use ipmc3d::convergence::{ConvergenceTable, RateFormula};
 use ipmc3d::exact::{ElectrodeProfile, ExactSolution, ModeCounts, C64};
-use ipmc3d::mesh::{Axis, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 use ipmc3d::pnp::{linear_leak_pole, DoubleLayer, Faradaic, Pnp1d, Scales, Stern};
 
-/// The Table 1 problem on `n` tanh-graded cells (stretch 9 at both
-/// electrodes, as the double-layer tests) with the options `dl`.
-fn graded(n: usize, dl: DoubleLayer) -> Pnp1d {
-    let p = Params::default();
-    let sp = Spacing::Tanh {
-        toward: Side::Both,
-        stretch: Stretch::Factor(9.0),
-    };
-    let ax = Axis::new("x", -p.h, p.h, n, sp).unwrap();
-    Pnp1d::new(&p, &ax).unwrap().with_double_layer(dl).unwrap()
-}
+use super::pnp_double_layer::graded;
 
 fn exact() -> ExactSolution {
     ExactSolution::new(
