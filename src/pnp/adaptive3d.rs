@@ -188,26 +188,30 @@ pub(crate) struct Integrator3<'a> {
     pub dt: f64,
 }
 
+/// The consistent state at t with cations `c`: ϕ from Poisson with the
+/// forcing's electrode data at t, and the rate f there.
+fn consistent_state(pnp: &Pnp3d, forcing: &dyn Forcing3, t: f64, c: Vec<f64>) -> State3 {
+    let pe = forcing.phi_e(t);
+    let src = forcing.sources(t);
+    let field = pnp.consistent_with(
+        t,
+        forcing.volts(t),
+        &pe,
+        src.as_ref().map(|s| (&s.0[..], &s.1[..])),
+        c,
+    );
+    let f = pnp.rate_with(&field.c, &field.phi, src.as_ref().map(|s| &s.0[..]));
+    State3 {
+        field,
+        f,
+        previous: None,
+    }
+}
+
 impl Integrator3<'_> {
     /// The consistent state at t with cations `c`.
     pub fn consistent(&self, t: f64, c: Vec<f64>) -> State3 {
-        let pe = self.forcing.phi_e(t);
-        let src = self.forcing.sources(t);
-        let field = self.pnp.consistent_with(
-            t,
-            self.forcing.volts(t),
-            &pe,
-            src.as_ref().map(|s| (&s.0[..], &s.1[..])),
-            c,
-        );
-        let f = self
-            .pnp
-            .rate_with(&field.c, &field.phi, src.as_ref().map(|s| &s.0[..]));
-        State3 {
-            field,
-            f,
-            previous: None,
-        }
+        consistent_state(self.pnp, self.forcing, t, c)
     }
 
     /// One stage at t \[s\] with θk = `tk` from the guess `u`; returns f there.
@@ -477,16 +481,7 @@ impl Pnp3d {
                 if next_break.is_some() {
                     seg += 1;
                     forcing.hold = segments[seg].1;
-                    let it = Integrator3 {
-                        pnp: self,
-                        forcing: &forcing,
-                        o: *o,
-                        total,
-                        steps,
-                        krylov,
-                        dt,
-                    };
-                    state = Some(it.consistent(target, st.field.c));
+                    state = Some(consistent_state(self, &forcing, target, st.field.c));
                     dt = o.first_step;
                 } else {
                     state = Some(st);
