@@ -317,3 +317,43 @@ fn pnp3d_adaptive_gap_cost() {
     println!("q(1 s): {q:?}, rel diff {:.2e}", (q[1] / q[0] - 1.0).abs());
     assert!((q[1] / q[0] - 1.0).abs() < 1e-3);
 }
+
+/// A step that starts at t0 > 0 runs as two segments (rest, then the held
+/// value from a consistent state at t0). The system is time-invariant, so the
+/// delayed run must be the undelayed one shifted by t0: it takes the same
+/// step sequence from the same state, and only the rounding of t0 + t
+/// differs (hence 1e-9 relative, far below the controller's tolerance).
+/// Before t0 nothing moves: the electrode charge is zero to round-off (seen:
+/// 2.5e-12 of the step's charge; bound 1e-9).
+#[test]
+fn pnp3d_adaptive_delayed_step_is_the_step_shifted() {
+    use ipmc3d::pnp::StepOptions3d;
+    let p = Params::default();
+    let g = Grid::electrode_graded(&p, [16, 3, 3], 2e-9).unwrap();
+    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Uniform).unwrap();
+    let (value, t0) = (0.05, 0.02);
+    let taus = [0.01, 0.05];
+    let o = StepOptions3d::default();
+    let now = VoltageInput::Step { value, t0: 0.0 };
+    let later = VoltageInput::Step { value, t0 };
+    let run_now = s3.run_adaptive(&now, &taus, &o).unwrap();
+    let times_later = [0.01, t0 + taus[0], t0 + taus[1]];
+    let run_later = s3.run_adaptive(&later, &times_later, &o).unwrap();
+    let scale = run_now.samples[1].q_upper.abs();
+    assert!(scale > 0.0);
+    assert!(
+        run_later.samples[0].q_upper.abs() <= 1e-9 * scale,
+        "{:?}",
+        run_later.samples[0]
+    );
+    for (a, b) in run_now.samples.iter().zip(&run_later.samples[1..]) {
+        let rel = (a.q_upper - b.q_upper).abs() / scale;
+        assert!(
+            rel < 1e-9,
+            "q at τ = {}: {} vs {} (rel {rel:e})",
+            a.t,
+            a.q_upper,
+            b.q_upper
+        );
+    }
+}
