@@ -44,10 +44,13 @@ pub fn fd_bytes(cells: [usize; 3], outputs: usize, pcg: bool) -> f64 {
 pub const SECONDS_PER_CELL_STEP: f64 = 2.5e-7;
 
 /// Seconds per boundary point-harmonic term of the verification family: every
-/// step re-evaluates the model's φ, ψ and forcing (with their derivatives) at
-/// each boundary node, point-wise over the N³ harmonics. Measured
-/// ≈ 20 ms a step on 8³ cells at N = 16 (386 boundary nodes × 4096 terms):
-/// 1.3e-8 s.
+/// stage time of a step (two for TR-BDF2) re-evaluates the model's φ, ψ and
+/// forcing (with their derivatives) at each boundary node, point-wise over
+/// the N³ harmonics. Measured ≈ 20 ms a step on 8³ cells at N = 16 (386
+/// boundary nodes × 4096 terms): 1.3e-8 s. Checked against the committed
+/// `series-vs-fd` (N = 8) and `u1-vs-fd` (N = 1) finest levels, the same
+/// 64×32×32 grid and 32 TR-BDF2 steps: 5.08 s against 1.10 s, 4.0 s for
+/// 10242 boundary nodes × 512 terms × 65 stage times, 1.2e-8 s.
 pub const SECONDS_PER_BOUNDARY_TERM: f64 = 1.3e-8;
 
 /// Seconds per ledger point-harmonic term (one (m, n, p) term of one point
@@ -78,3 +81,70 @@ pub const SECONDS_PER_SMALL_UNIT: f64 = 1e-6;
 pub fn contraction(n: f64, g: [f64; 3]) -> f64 {
     n.powi(3) * g[2] + n * n * g[1] * g[2] + n * g[0] * g[1] * g[2]
 }
+
+/// Seconds of one rendered 1000×700 plot panel (drawing, PNG encoding,
+/// writing): the `beam-references` beam stage took 7 ms for ~60 elastica
+/// solves of ~10 µs each (its report's `tolerance_sweep.seconds`) and one
+/// plot; 6 ms.
+pub const SECONDS_PER_PLOT: f64 = 6e-3;
+
+/// Seconds per node of one Newton iteration of the 1D PNP's time stepping
+/// (Scharfetter–Gummel assembly and the 2×2 block-tridiagonal solve), the
+/// unit the `linearisation` and `double_layer` estimates count in. Their
+/// committed default runs (load ≈ 1.8): 1.31 s for 3201 nodes × ≈ 2040
+/// iterations, 0.40 s for 2001 nodes × ≈ 1720 (see [`pnp1d`] for the
+/// counts): 2.0e-7 and 1.2e-7; the larger, so neither is under-predicted.
+pub const SECONDS_PER_PNP1D_NODE_ITERATION: f64 = 2.0e-7;
+
+/// What the 1D PNP's solves cost, in Newton iterations of its time stepping
+/// per node ([`SECONDS_PER_PNP1D_NODE_ITERATION`]). The adaptive runs'
+/// counts are `StepStats::newton_iterations` (deterministic; on the sweep
+/// axis of 2000 and 3200 cells at Table 1–2); the others are the solve's
+/// time over one time-stepping iteration's (0.6–0.9 ms on 2001 nodes),
+/// timed on 2001 nodes in two runs minutes apart at load 6–8, so they carry
+/// that load's noise (≈ 1.5×).
+pub mod pnp1d {
+    /// The 2.3 V step from rest to t = 1 s, adaptive TR-BDF2 with the
+    /// default tolerances: 621 and 610 iterations (86 steps).
+    pub const STEP_RUN: f64 = 620.0;
+    /// One period of the paper's 2.3 V, 0.16 Hz sine from rest: 1382 and
+    /// 1305 iterations (≈ 150 steps, ~20 Newton failures retried).
+    pub const SINE_PERIOD: f64 = 1350.0;
+    /// One steady state continued from the previous voltage (the
+    /// Poisson–Boltzmann Newton on ϕ alone): 2.2 ms against 0.9 ms.
+    pub const STEADY: f64 = 2.5;
+    /// The small-signal analysis at one bias (steady state, linearised
+    /// operator, slowest pole): 27 ms against 0.9 ms.
+    pub const SMALL_SIGNAL: f64 = 30.0;
+    /// One small-signal impedance Z(iω) per area: 0.4 ms against 0.9 ms.
+    pub const IMPEDANCE: f64 = 0.5;
+    /// The steady state with a Faradaic leak at the paper's 2.3 V: Newton
+    /// from the blocking state stalls there, so it time-steps to steady
+    /// state (`Pnp1d::run_to_steady`): 0.88 s against 0.9 ms.
+    pub const LEAK_AT_PAPER_VOLTS: f64 = 1000.0;
+}
+
+/// Seconds per elastica solve (Dormand–Prince in arc length, one moment
+/// table): 4.5–13 µs at tolerances 1e-4 … 1e-12 (the committed
+/// `beam-references` report, `tolerance_sweep.seconds`); 1e-5.
+pub const SECONDS_PER_ELASTICA_SOLVE: f64 = 1e-5;
+
+/// Seconds per point of a moment table M(z_k, t) from the model (the x
+/// quadrature of Eq 51 at one z, or Eq 52 at one z): the `table1-physical`
+/// trajectories, 1203 samples of two 33-point tables and two elastica
+/// solves each, took 0.10 s with their plot: ≈ 0.9 µs a point; 1e-6.
+pub const SECONDS_PER_MOMENT_POINT: f64 = 1e-6;
+
+/// Seconds per mode-node term of the exact engine's field on a grid
+/// (`ExactSolution::fields_on_grid`: per z mode and fixed-Talbot node, the
+/// closed-form x profile at every x node): the committed `fd-vs-exact`
+/// report's `seconds_exact`, 0.056 s … 0.434 s for 4001 modes × 24 nodes ×
+/// 17 … 129 x nodes; 3.5e-8.
+pub const SECONDS_PER_EXACT_MODE_NODE: f64 = 3.5e-8;
+
+/// Seconds per evaluation of one data row by the exact engine at one
+/// Laplace-domain point (an impedance row, or one fixed-Talbot node of a
+/// trace row), uniform electrodes: the committed `identify-synthetic`
+/// identify stage, 0.079 s for ≈ 62 forward evaluations × 1015 points and
+/// five plots: 0.8 µs; 1e-6.
+pub const SECONDS_PER_EXACT_EVAL: f64 = 1e-6;

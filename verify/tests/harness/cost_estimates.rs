@@ -7,6 +7,14 @@
 //! `#[ignore]`d:
 //! `cargo test --release -p ipmc3d-verify --test harness cost_estimates -- --ignored --nocapture`.
 //! The load average at the start and end is printed with the ratios.
+//!
+//! `cost_estimates_match_the_committed_default_timings` is the cheap,
+//! always-run half: every default scene's estimate against the seconds its
+//! committed `results/<scene>/report.json` measured (`resources.<stage>.seconds`),
+//! nothing run. It catches an estimate that drifts from what its stage does;
+//! results regenerated on a loaded machine stretch the measured side (a
+//! ratio falls by the slowdown), which is why the estimates sit at
+//! 0.8–1.8× the idle times rather than at the band's edges.
 
 use std::path::Path;
 
@@ -74,4 +82,44 @@ fn cost_estimates_within_half_to_three_times_measured() {
         bad.is_empty(),
         "estimates outside [0.5, 3]× measured (load {start} … {end}): {bad:?}"
     );
+}
+
+/// (scene, stage, predicted s, committed measured s) of every stage of every
+/// default scene, the measured seconds read from the committed
+/// `results/<scene>/report.json`.
+fn committed_rows() -> Vec<(String, String, f64, f64)> {
+    let root = root();
+    let mut files: Vec<_> = std::fs::read_dir(root.join("verify/scenes"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json") && !p.ends_with("scene.schema.json"))
+        .collect();
+    files.sort();
+    let mut rows = Vec::new();
+    for f in &files {
+        let scene = ipmc3d_verify::scene::load_scene(f, false).unwrap();
+        let r = report(&root.join("results"), &scene.name);
+        for e in ipmc3d_verify::scene::resources::estimates(&scene) {
+            let name = e.stage.name();
+            let measured = r["resources"][name]["seconds"].as_f64().unwrap();
+            rows.push((scene.name.clone(), name.to_string(), e.seconds, measured));
+        }
+    }
+    rows
+}
+
+#[test]
+fn cost_estimates_match_the_committed_default_timings() {
+    let rows = committed_rows();
+    assert!(rows.len() >= 18, "{rows:?}");
+    let mut bad = Vec::new();
+    for (scene, stage, predicted, measured) in &rows {
+        let ratio = predicted / measured;
+        eprintln!("{scene:24} {stage:14} predicted {predicted:8.3} s measured {measured:8.3} s ratio {ratio:5.2}");
+        if !(0.5..=3.0).contains(&ratio) {
+            bad.push(format!("{scene}/{stage}: {ratio:.2}"));
+        }
+    }
+    assert!(bad.is_empty(), "estimates outside [0.5, 3]× the committed measured seconds: {bad:?}");
 }

@@ -10,7 +10,7 @@ mod validate;
 
 use std::path::Path;
 
-use super::cost::SECONDS_PER_SMALL_UNIT;
+use super::cost::{SECONDS_PER_ELASTICA_SOLVE, SECONDS_PER_MOMENT_POINT, SECONDS_PER_PLOT};
 use super::{Ctx, Memory, Scene, Stage, Work};
 use crate::error::Result;
 use config::BeamCase;
@@ -25,6 +25,11 @@ pub const CHECKS: &[&str] = &[
     "beam_trajectory_*",
     "beam_yi_*",
 ];
+
+/// Elastica solves per tip load of the estimate: the shooting of the
+/// committed `beam-references` took 4–12 Newton iterations (mean 7.3) for
+/// α = 0.1 … 10.
+const SHOOTING_SOLVES: f64 = 8.0;
 
 /// The `beam` stage.
 pub struct BeamStage;
@@ -49,12 +54,39 @@ impl Stage for BeamStage {
         }))
     }
 
+    /// Elastica solves and moment-table points, case by case: one solve per
+    /// κL and per tolerance, [`SHOOTING_SOLVES`] per tip load; per sample
+    /// of a trajectory (every input × [`trajectory::sample_times`]) two
+    /// solves (Eq 51, Eq 52) on two moment tables of
+    /// [`trajectory::Z_INTERVALS`] + 1 points; plus one plot panel for the
+    /// tolerance sweep and three for the trajectories.
     fn work(&self, s: &Scene) -> Work {
-        let units = 1e4 * s.beam.cases.len().max(1) as f64;
+        let (mut solves, mut points, mut panels) = (0.0, 0.0, 0.0);
+        for case in &s.beam.cases {
+            match case {
+                BeamCase::UniformMoment { kappa_l } => solves += kappa_l.len() as f64,
+                BeamCase::TipLoad { alpha } => solves += SHOOTING_SOLVES * alpha.len() as f64,
+                BeamCase::ToleranceSweep { tolerances } => {
+                    solves += tolerances.len() as f64;
+                    panels += 1.0;
+                }
+                BeamCase::Trajectory { times, inputs, dt } => {
+                    let samples = (inputs.len().max(1)
+                        * trajectory::sample_times(times, *dt).len())
+                        as f64;
+                    solves += 2.0 * samples;
+                    points += 2.0 * samples * (trajectory::Z_INTERVALS + 1) as f64;
+                    panels += 3.0;
+                }
+                BeamCase::ClosedForm { times, .. } => points += times.len() as f64,
+            }
+        }
         Work {
-            units,
-            unit: "ODE steps",
-            seconds: units * SECONDS_PER_SMALL_UNIT,
+            units: solves + points,
+            unit: "elastica solves + moment-table points",
+            seconds: solves * SECONDS_PER_ELASTICA_SOLVE
+                + points * SECONDS_PER_MOMENT_POINT
+                + panels * SECONDS_PER_PLOT,
         }
     }
 

@@ -16,7 +16,7 @@ use ipmc3d::model::printed_moment::PrintedMoment;
 use ipmc3d::signal::VoltageInput;
 
 /// Intervals of the z table of the moments.
-const Z_INTERVALS: usize = 32;
+pub(super) const Z_INTERVALS: usize = 32;
 
 /// One input at one time.
 #[derive(Serialize)]

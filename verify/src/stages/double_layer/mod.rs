@@ -28,7 +28,7 @@ mod validate;
 
 use std::path::Path;
 
-use super::cost::SECONDS_PER_SMALL_UNIT;
+use super::cost::{pnp1d, SECONDS_PER_PLOT, SECONDS_PER_PNP1D_NODE_ITERATION};
 use super::{Ctx, Memory, Scene, Stage, Work};
 use crate::error::Result;
 
@@ -75,21 +75,28 @@ impl Stage for DoubleLayerStage {
         m.with_plots(true)
     }
 
-    /// ~40 Newton iterations per steady state (models × voltages, the biases
-    /// of four models, the leak), ~100 block solves per charging time, ~40
-    /// per impedance sweep; each an O(n) sweep, counted in cell-steps. At
-    /// [`SECONDS_PER_SMALL_UNIT`] this over-predicts ≈ 13× (default scene:
-    /// 12 s predicted, 0.9 s measured on 2 cores idle; a node of a tridiagonal
-    /// sweep costs far less than an ODE step): a safe bound.
+    /// What [`run::run`] solves, in Newton iterations of the 1D PNP per
+    /// node ([`pnp1d`]): every model's continued sweep over the voltages
+    /// (each steady state beside its one linear solve, negligible), the
+    /// small-signal analysis at every bias of the dilute model and of one
+    /// model of each other kind present, the 26 impedances of the dilute
+    /// model at zero bias, and the leak (its 1 mV steady state, its pole, and
+    /// its 2.3 V steady state, which time-steps to steady state); plus the
+    /// two plots.
     fn work(&self, s: &Scene) -> Work {
         let c = &s.double_layer;
         let n = c.cells as f64 + 1.0;
-        let steady = models(s) * c.voltages.len() as f64 + 4.0 * c.bias.len() as f64 + 4.0;
-        let units = n * (40.0 * steady + 100.0 * 4.0 * c.bias.len() as f64 + 3.0 * 40.0);
+        let kinds = [!c.delta.is_empty(), !c.nu.is_empty(), !c.stern_steric.is_empty()];
+        let small_signal_models = 1.0 + kinds.iter().filter(|&&k| k).count() as f64;
+        let sweep = models(s) * c.voltages.len() as f64 * pnp1d::STEADY;
+        let small_signal = small_signal_models * c.bias.len() as f64 * pnp1d::SMALL_SIGNAL
+            + 26.0 * pnp1d::IMPEDANCE;
+        let leak = pnp1d::STEADY + pnp1d::SMALL_SIGNAL + pnp1d::LEAK_AT_PAPER_VOLTS;
+        let units = n * (sweep + small_signal + leak);
         Work {
             units,
-            unit: "1D cell-steps",
-            seconds: units * SECONDS_PER_SMALL_UNIT,
+            unit: "1D PNP node-iterations",
+            seconds: units * SECONDS_PER_PNP1D_NODE_ITERATION + 2.0 * SECONDS_PER_PLOT,
         }
     }
 

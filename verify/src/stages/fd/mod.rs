@@ -24,7 +24,10 @@ mod vs_exact;
 
 use std::path::Path;
 
-use super::cost::{fd_bytes, series_bytes, SECONDS_PER_BOUNDARY_TERM, SECONDS_PER_CELL_STEP};
+use super::cost::{
+    fd_bytes, series_bytes, SECONDS_PER_BOUNDARY_TERM, SECONDS_PER_CELL_STEP,
+    SECONDS_PER_EXACT_MODE_NODE,
+};
 use super::probes::{model_probes, FD_KEYS, MODEL_KEYS};
 use super::{Ctx, Memory, ProbeSpec, Scene, Stage, Work};
 use crate::error::Result;
@@ -122,14 +125,37 @@ impl Stage for FdStage {
                     .map(|dt| nodes * ((t / dt).ceil() + 1.0))
                     .sum()
             });
+        // fd.exact: the exact field on every level's grid at t_end and on the
+        // time study's grid at each of its times, per z mode and Talbot node
+        // a closed-form x profile at every x node.
+        let exact_terms = fd.exact.as_ref().map_or(0.0, |e| {
+            let modes = if fd.electrode == config::FdElectrode::Linear {
+                e.modes_z as f64
+            } else {
+                1.0
+            };
+            let x_nodes: f64 = fd.grids.iter().map(|g| g[0] as f64 + 1.0).sum::<f64>()
+                + e.time.as_ref().map_or(0.0, |tm| {
+                    tm.times.len() as f64 * (tm.cells[0] as f64 + 1.0)
+                });
+            modes * e.talbot_nodes as f64 * x_nodes
+        });
         // The verification family's model run evaluates the series at the
-        // boundary nodes every step (the manufactured run is closed form).
+        // boundary nodes at every stage time (two a step for TR-BDF2, one for
+        // the one-stage schemes; the manufactured run is closed form).
+        let stage_times = if fd.scheme == ipmc3d::fd::Scheme::TrBdf2 {
+            2.0
+        } else {
+            1.0
+        };
         let boundary: f64 = match fd.boundary {
             FdBoundary::Verification => (0..fd.grids.len())
                 .map(|i| {
                     let g = fd.grids[i].map(|c| c as f64 + 1.0);
                     let inner: f64 = g.iter().map(|&c| (c - 2.0).max(0.0)).product();
-                    (g.iter().product::<f64>() - inner) * n.powi(3) * (fd_steps(s, i) + 1.0)
+                    (g.iter().product::<f64>() - inner)
+                        * n.powi(3)
+                        * (stage_times * fd_steps(s, i) + 1.0)
                 })
                 .sum(),
             FdBoundary::Physical => 0.0,
@@ -137,11 +163,12 @@ impl Stage for FdStage {
         // The gap decomposition's two nonlinear rows (3D PNP node-steps).
         let pnp3 = gap::config::pnp3d_node_steps(s);
         Work {
-            units: w + boundary + pnp3,
-            unit: "cell-steps + boundary point-harmonic terms + 3D PNP node-steps",
+            units: w + boundary + pnp3 + exact_terms,
+            unit: "cell-steps + boundary point-harmonic terms + 3D PNP node-steps + exact mode-node terms",
             seconds: w * SECONDS_PER_CELL_STEP
                 + boundary * SECONDS_PER_BOUNDARY_TERM
-                + pnp3 * gap::config::SECONDS_PER_PNP3D_NODE_STEP,
+                + pnp3 * gap::config::SECONDS_PER_PNP3D_NODE_STEP
+                + exact_terms * SECONDS_PER_EXACT_MODE_NODE,
         }
     }
 

@@ -23,7 +23,7 @@ use ipmc3d::exact::{ElectrodeProfile, ModeCounts};
 use ipmc3d::identify::{fit, keys, DataKind, FitResult, FitSetup, ForwardOptions, LmOptions};
 use serde_json::json;
 
-use super::cost::SECONDS_PER_SMALL_UNIT;
+use super::cost::{SECONDS_PER_EXACT_EVAL, SECONDS_PER_PLOT};
 use super::{Ctx, Memory, Scene, Stage, Work};
 use crate::error::Result;
 use config::IdentifyElectrode;
@@ -39,6 +39,10 @@ pub const CHECKS: &[&str] = &[
 
 /// Cosine modes along z for the non-uniform electrodes (as the `frequency` stage).
 const NZ_MODES: usize = 64;
+
+/// Levenberg–Marquardt iterations of the estimate: the committed
+/// `identify-synthetic` fit of three parameters from a start 2× off took 7.
+const LM_ITERATIONS: f64 = 8.0;
 
 /// The `identify` stage.
 pub struct IdentifyStage;
@@ -63,24 +67,32 @@ impl Stage for IdentifyStage {
         .with_plots(true)
     }
 
-    /// ~20 iterations of 2n + 1 forward evaluations; an impedance row is one
-    /// unit, a trace row ~50 (its step and ramp inversions at 24 Talbot nodes
-    /// over the distinct lags). Measured 0.3 s idle for the default scene.
+    /// Forward evaluations × the Laplace-domain points of one: the
+    /// Levenberg–Marquardt run takes [`LM_ITERATIONS`] iterations of a
+    /// central-difference Jacobian (2 evaluations per free parameter) and a
+    /// trial step, and the covariance one more Jacobian; an impedance row is
+    /// one point, a trace row one per fixed-Talbot node, each point once per
+    /// z mode of the electrode ([`forward_options`]); plus the plots
+    /// ([`plot::files`]).
     fn work(&self, s: &Scene) -> Work {
         let c = &s.identify;
+        let fo = forward_options(s);
         let per_eval: f64 = c
             .loaded
             .iter()
             .map(|d| match d.kind {
                 DataKind::Impedance => d.len() as f64,
-                _ => 50.0 * d.len() as f64,
+                _ => fo.talbot_nodes as f64 * d.len() as f64,
             })
-            .sum();
-        let units = 20.0 * (2.0 * c.free.len() as f64 + 1.0) * per_eval;
+            .sum::<f64>()
+            * fo.modes.nz as f64;
+        let jacobian = 2.0 * c.free.len() as f64;
+        let evaluations = LM_ITERATIONS * (jacobian + 1.0) + jacobian;
+        let units = evaluations * per_eval;
         Work {
             units,
-            unit: "forward row evaluations",
-            seconds: units * SECONDS_PER_SMALL_UNIT,
+            unit: "exact-engine point evaluations",
+            seconds: units * SECONDS_PER_EXACT_EVAL + plot::files(s).len() as f64 * SECONDS_PER_PLOT,
         }
     }
 

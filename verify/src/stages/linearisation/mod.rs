@@ -29,7 +29,7 @@ mod sweep;
 
 use std::path::Path;
 
-use super::cost::SECONDS_PER_SMALL_UNIT;
+use super::cost::{pnp1d, SECONDS_PER_PLOT, SECONDS_PER_PNP1D_NODE_ITERATION};
 use super::{Ctx, Memory, Scene, Stage, Work, PAPER_VOLTS};
 use crate::error::Result;
 use sweep::Sweep;
@@ -69,17 +69,26 @@ impl Stage for LinearisationStage {
         m.with_plots(true)
     }
 
-    /// ~30 Newton iterations per steady solve, ~2000 cell-steps per output
-    /// of a run.
+    /// What the stage solves, in Newton iterations of the 1D PNP per node
+    /// ([`pnp1d`]): the continued steady sweep over the voltages (each
+    /// beside its linear solve, negligible), the adaptive step run and, when
+    /// the scene's input is a sine, `sine_periods` periods of it; plus the
+    /// two plots.
     fn work(&self, s: &Scene) -> Work {
         let c = &s.linearisation;
         let n = c.cells as f64 + 1.0;
-        let runs = c.step.outputs as f64 + 60.0 * c.step.sine_periods;
-        let units = n * (30.0 * c.voltages.len() as f64 + 2000.0 + 20.0 * runs);
+        let sine = match s.input {
+            ipmc3d::signal::VoltageInput::Sine { .. } => c.step.sine_periods,
+            _ => 0.0,
+        };
+        let iterations = c.voltages.len() as f64 * pnp1d::STEADY
+            + pnp1d::STEP_RUN
+            + sine * pnp1d::SINE_PERIOD;
+        let units = n * iterations;
         Work {
             units,
-            unit: "1D cell-steps",
-            seconds: units * SECONDS_PER_SMALL_UNIT,
+            unit: "1D PNP node-iterations",
+            seconds: units * SECONDS_PER_PNP1D_NODE_ITERATION + 2.0 * SECONDS_PER_PLOT,
         }
     }
 
