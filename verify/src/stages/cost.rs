@@ -53,6 +53,13 @@ pub const SECONDS_PER_CELL_STEP: f64 = 2.5e-7;
 /// 10242 boundary nodes × 512 terms × 65 stage times, 1.2e-8 s.
 pub const SECONDS_PER_BOUNDARY_TERM: f64 = 1.3e-8;
 
+/// Seconds of one point-wise evaluation of the model's φ apart from its
+/// harmonic terms ([`SECONDS_PER_BOUNDARY_TERM`] each), or of the
+/// manufactured solution: the committed `u1-vs-fd` (N = 1) spent 0.7 s
+/// outside its levels' runs, for the max and L2 error norms of the model and
+/// the manufactured run on 81699 nodes (3.3e5 points): 2e-6 s.
+pub const SECONDS_PER_MODEL_POINT: f64 = 2e-6;
+
 /// Seconds per ledger point-harmonic term (one (m, n, p) term of one point
 /// evaluation of U2): fitted to the `claims` stage with a full Ψ, 4.8 s at
 /// N = 64 and 31 s at N = 128 (with the separable quadrature), T ≈ 1 s + 1.43e-5·N³;

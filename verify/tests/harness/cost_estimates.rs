@@ -109,15 +109,24 @@ fn committed_rows() -> Vec<(String, String, f64, f64)> {
     rows
 }
 
+/// Below this the committed seconds are scheduling noise on the shared
+/// 2-core machine (the 7 ms of `beam-references`' beam stage moves by its
+/// own size between runs): a stage whose estimate and measured time are
+/// both under it passes if they differ by less than it \[s\].
+const NOISE_FLOOR_SECONDS: f64 = 0.02;
+
 #[test]
 fn cost_estimates_match_the_committed_default_timings() {
     let rows = committed_rows();
-    assert!(rows.len() >= 18, "{rows:?}");
+    // 18 default scenes, 20 stages (two scenes run two).
+    assert!(rows.len() >= 20, "{rows:?}");
     let mut bad = Vec::new();
     for (scene, stage, predicted, measured) in &rows {
         let ratio = predicted / measured;
         eprintln!("{scene:24} {stage:14} predicted {predicted:8.3} s measured {measured:8.3} s ratio {ratio:5.2}");
-        if !(0.5..=3.0).contains(&ratio) {
+        let in_noise = predicted.max(*measured) < NOISE_FLOOR_SECONDS
+            && (predicted - measured).abs() < NOISE_FLOOR_SECONDS;
+        if !(0.5..=3.0).contains(&ratio) && !in_noise {
             bad.push(format!("{scene}/{stage}: {ratio:.2}"));
         }
     }

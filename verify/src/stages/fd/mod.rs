@@ -26,7 +26,7 @@ use std::path::Path;
 
 use super::cost::{
     fd_bytes, series_bytes, SECONDS_PER_BOUNDARY_TERM, SECONDS_PER_CELL_STEP,
-    SECONDS_PER_EXACT_MODE_NODE,
+    SECONDS_PER_EXACT_MODE_NODE, SECONDS_PER_MODEL_POINT,
 };
 use super::probes::{model_probes, FD_KEYS, MODEL_KEYS};
 use super::{Ctx, Memory, ProbeSpec, Scene, Stage, Work};
@@ -160,15 +160,30 @@ impl Stage for FdStage {
                 .sum(),
             FdBoundary::Physical => 0.0,
         };
+        // The verification family's error norms (max and L2) of each level
+        // evaluate the model (and the manufactured solution) point-wise at
+        // every node; the series-limit study replaces the levels.
+        let norm_points: f64 = match fd.boundary {
+            FdBoundary::Verification if fd.series_gap.is_none() && fd.t_end > 0.0 => fd
+                .grids
+                .iter()
+                .map(|g| 2.0 * g.iter().map(|&c| c as f64 + 1.0).product::<f64>())
+                .sum(),
+            _ => 0.0,
+        };
+        let norms = norm_points
+            * ((1.0 + f64::from(u8::from(fd.manufactured))) * SECONDS_PER_MODEL_POINT
+                + n.powi(3) * SECONDS_PER_BOUNDARY_TERM);
         // The gap decomposition's two nonlinear rows (3D PNP node-steps).
         let pnp3 = gap::config::pnp3d_node_steps(s);
         Work {
-            units: w + boundary + pnp3 + exact_terms,
-            unit: "cell-steps + boundary point-harmonic terms + 3D PNP node-steps + exact mode-node terms",
+            units: w + boundary + pnp3 + exact_terms + norm_points,
+            unit: "cell-steps + boundary point-harmonic terms + 3D PNP node-steps + exact mode-node terms + norm points",
             seconds: w * SECONDS_PER_CELL_STEP
                 + boundary * SECONDS_PER_BOUNDARY_TERM
                 + pnp3 * gap::config::SECONDS_PER_PNP3D_NODE_STEP
-                + exact_terms * SECONDS_PER_EXACT_MODE_NODE,
+                + exact_terms * SECONDS_PER_EXACT_MODE_NODE
+                + norms,
         }
     }
 
