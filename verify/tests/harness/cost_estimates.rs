@@ -112,7 +112,7 @@ fn committed_rows() -> Vec<(String, String, f64, f64)> {
 /// Below this the committed seconds are scheduling noise on the shared
 /// 2-core machine (the 7 ms of `beam-references`' beam stage moves by its
 /// own size between runs): a stage whose estimate and measured time are
-/// both under it passes if they differ by less than it \[s\].
+/// both under it passes whatever their ratio \[s\].
 const NOISE_FLOOR_SECONDS: f64 = 0.02;
 
 #[test]
@@ -124,11 +124,13 @@ fn cost_estimates_match_the_committed_default_timings() {
     for (scene, stage, predicted, measured) in &rows {
         let ratio = predicted / measured;
         eprintln!("{scene:24} {stage:14} predicted {predicted:8.3} s measured {measured:8.3} s ratio {ratio:5.2}");
-        let in_noise = predicted.max(*measured) < NOISE_FLOOR_SECONDS
-            && (predicted - measured).abs() < NOISE_FLOOR_SECONDS;
+        let in_noise = predicted.max(*measured) < NOISE_FLOOR_SECONDS;
         if !(0.5..=3.0).contains(&ratio) && !in_noise {
             bad.push(format!("{scene}/{stage}: {ratio:.2}"));
         }
     }
-    assert!(bad.is_empty(), "estimates outside [0.5, 3]× the committed measured seconds: {bad:?}");
+    assert!(
+        bad.is_empty(),
+        "estimates outside [0.5, 3]× the committed measured seconds: {bad:?}"
+    );
 }

@@ -71,9 +71,8 @@ impl Stage for BeamStage {
                     panels += 1.0;
                 }
                 BeamCase::Trajectory { times, inputs, dt } => {
-                    let samples = (inputs.len().max(1)
-                        * trajectory::sample_times(times, *dt).len())
-                        as f64;
+                    let samples =
+                        (inputs.len().max(1) * trajectory::sample_times(times, *dt).len()) as f64;
                     solves += 2.0 * samples;
                     points += 2.0 * samples * (trajectory::Z_INTERVALS + 1) as f64;
                     panels += 3.0;

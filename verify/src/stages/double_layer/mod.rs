@@ -86,7 +86,11 @@ impl Stage for DoubleLayerStage {
     fn work(&self, s: &Scene) -> Work {
         let c = &s.double_layer;
         let n = c.cells as f64 + 1.0;
-        let kinds = [!c.delta.is_empty(), !c.nu.is_empty(), !c.stern_steric.is_empty()];
+        let kinds = [
+            !c.delta.is_empty(),
+            !c.nu.is_empty(),
+            !c.stern_steric.is_empty(),
+        ];
         let small_signal_models = 1.0 + kinds.iter().filter(|&&k| k).count() as f64;
         let sweep = models(s) * c.voltages.len() as f64 * pnp1d::STEADY;
         let small_signal = small_signal_models * c.bias.len() as f64 * pnp1d::SMALL_SIGNAL

@@ -135,9 +135,9 @@ impl Stage for FdStage {
                 1.0
             };
             let x_nodes: f64 = fd.grids.iter().map(|g| g[0] as f64 + 1.0).sum::<f64>()
-                + e.time.as_ref().map_or(0.0, |tm| {
-                    tm.times.len() as f64 * (tm.cells[0] as f64 + 1.0)
-                });
+                + e.time
+                    .as_ref()
+                    .map_or(0.0, |tm| tm.times.len() as f64 * (tm.cells[0] as f64 + 1.0));
             modes * e.talbot_nodes as f64 * x_nodes
         });
         // The verification family's model run evaluates the series at the

@@ -92,7 +92,8 @@ impl Stage for IdentifyStage {
         Work {
             units,
             unit: "exact-engine point evaluations",
-            seconds: units * SECONDS_PER_EXACT_EVAL + plot::files(s).len() as f64 * SECONDS_PER_PLOT,
+            seconds: units * SECONDS_PER_EXACT_EVAL
+                + plot::files(s).len() as f64 * SECONDS_PER_PLOT,
         }
     }
 

@@ -81,9 +81,8 @@ impl Stage for LinearisationStage {
             ipmc3d::signal::VoltageInput::Sine { .. } => c.step.sine_periods,
             _ => 0.0,
         };
-        let iterations = c.voltages.len() as f64 * pnp1d::STEADY
-            + pnp1d::STEP_RUN
-            + sine * pnp1d::SINE_PERIOD;
+        let iterations =
+            c.voltages.len() as f64 * pnp1d::STEADY + pnp1d::STEP_RUN + sine * pnp1d::SINE_PERIOD;
         let units = n * iterations;
         Work {
             units,
