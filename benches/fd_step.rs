@@ -175,28 +175,60 @@ fn stage_solves(c: &mut Criterion) {
     }
 }
 
-/// Arrays of 8·N bytes the line solver must move in `passes` passes: pass 0
-/// reads r and writes δ_0; a middle pass reads δ and writes δ′ and u (plus
-/// reading u from the third pass on); the last pass (predicted one pass
-/// ahead) reads δ and writes u (plus reading u from the third pass on). The
-/// y-neighbour and back-substitution re-reads are taken as cache hits, and
-/// write-allocate is not counted (the STREAM convention of the triad).
+/// Arrays of 8·N bytes the line solver must move in `passes` passes. One or
+/// two passes (the a priori bound q^p ≤ tol) run fused in one sweep: r is
+/// read and u written once, the increments stay in cache (the halo slabs
+/// re-read at the ends of each task's range, 2 of 62 rows per task, are not
+/// counted). More passes: pass 0 reads r and writes δ_0; a middle pass
+/// reads δ and writes δ′ and u (plus reading u from the third pass on); the
+/// last pass (predicted one pass ahead) reads δ and writes u (plus reading u
+/// from the third pass on). Write-allocate is not counted (the STREAM
+/// convention of the triad).
 fn line_arrays(passes: usize) -> usize {
     match passes {
         0 => 0,
-        1 => 2,
+        1 | 2 => 2,
         p => {
             2 + (1..p - 1)
                 .map(|k| if k == 1 { 3 } else { 4 })
                 .sum::<usize>()
-                + if p == 2 { 2 } else { 3 }
+                + 3
         }
     }
 }
 
+/// CPU seconds of this process (user + system, all threads) from
+/// `/proc/self/stat` (10 ms ticks; 0 where it cannot be read). Unlike wall
+/// time it does not count the time slices other processes take.
+fn cpu_seconds() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    let f: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let tick = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
+/// CPU seconds per call of `f` over `reps` calls.
+fn cpu_per_call(reps: usize, mut f: impl FnMut()) -> f64 {
+    let c0 = cpu_seconds();
+    for _ in 0..reps {
+        f();
+    }
+    (cpu_seconds() - c0) / reps as f64
+}
+
 /// The graded 256×64×181 TR stage: separable vs the x-line solver in one run,
 /// and the line solver against its streaming floor (bytes it must move over
-/// the triad bandwidth measured here).
+/// the triad bandwidth measured here), in wall time (best of 10) and, on one
+/// thread, in CPU time (the load's time slices excluded). With
+/// `PEER_LINE_JSON=path` the one-thread figures are also written there as
+/// JSON (the `graded_line` entry of `results/peer/results.json`).
 fn line_vs_separable(c: &mut Criterion) {
     let (p, g) = physical_grid();
     let k = p.derived().unwrap().k;
@@ -210,7 +242,15 @@ fn line_vs_separable(c: &mut Criterion) {
     let sep = Separable::new(&g, bc, alpha, beta).unwrap();
     let line = Line::new(&g, bc, alpha, beta, LineParams::default()).unwrap();
     let d = SolverDecision::decide(&g, bc, alpha, beta).unwrap();
-    println!("graded 256x64x181 auto: {} ({})", d.solver, d.reason);
+    println!(
+        "graded 256x64x181 auto: {} ({}); {} line factorisation(s), a priori passes {:?}",
+        d.solver,
+        d.reason,
+        line.factorisations(),
+        line.passes_bound()
+    );
+    let load = || std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let load0 = load();
     let b = vec![1.0f64; n];
     let cc = vec![2.0f64; n];
     let mut a = vec![0.0f64; n];
@@ -246,6 +286,45 @@ fn line_vs_separable(c: &mut Criterion) {
                 floor,
                 t_line / floor
             );
+            if threads == 1 {
+                // One pool thread; the caller sleeps in `install`: the process's
+                // CPU time is the solve's (and the triad's).
+                let c_triad = cpu_per_call(100, || {
+                    triad(&mut a, &b, &cc);
+                    black_box(&a);
+                });
+                let c_line = cpu_per_call(40, || {
+                    black_box(line.solve(&r).unwrap());
+                });
+                let c_floor = bytes / (24.0 * n as f64 / c_triad);
+                println!(
+                    "threads 1 CPU time: triad {c_triad:.4} s ({:.2} GB/s), line {c_line:.4} s, floor {c_floor:.4} s, line/floor {:.2}",
+                    24.0 * n as f64 / c_triad / 1e9,
+                    c_line / c_floor
+                );
+                if let Ok(path) = std::env::var("PEER_LINE_JSON") {
+                    let j = serde_json::json!({
+                        "grid": "graded_256x64x181",
+                        "solver": "linalg::Line (fused two-pass x-line Jacobi), 1 rayon thread",
+                        "passes": info.iterations,
+                        "residual_bound": info.residual,
+                        "max_rel_diff_vs_separable": diff,
+                        "separable_s": t_sep,
+                        "ipmc3d_s": t_line,
+                        "triad_gb_s": bw / 1e9,
+                        "floor_bytes": bytes,
+                        "floor_s": floor,
+                        "ratio_floor": t_line / floor,
+                        "cpu_ipmc3d_s": c_line,
+                        "cpu_triad_gb_s": 24.0 * n as f64 / c_triad / 1e9,
+                        "cpu_floor_s": c_floor,
+                        "cpu_ratio_floor": c_line / c_floor,
+                        "load_start": load0.trim(),
+                        "load_end": load().trim(),
+                    });
+                    std::fs::write(&path, j.to_string()).unwrap();
+                }
+            }
         });
         let mut grp = c.benchmark_group(format!("line_t{threads}"));
         grp.sample_size(10);

@@ -11,7 +11,7 @@ use ipmc3d::field::Field;
 use ipmc3d::linalg::{
     AxisBc, Line, LineParams, LinearSolver, Separable, SolverDecision, AUTO_MAX_BOUND,
 };
-use ipmc3d::mesh::Grid;
+use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::params::Params;
 use ndarray::Array3;
 
@@ -66,10 +66,12 @@ fn graded_line_agrees_with_separable_and_auto_picks_it() {
             info.residual <= 1e-12 && info.iterations <= 4,
             "{bc:?}: {info:?}"
         );
-        // All y rows share one factorisation per z-line: uniform in y, and a
+        // Every line shares one factorisation: uniform in y and z, and a
         // Neumann face row has half the dual cell and one face, the same
-        // c_y = 2/Δy² as an interior row.
-        assert_eq!(line.factorisations(), unknowns(&g, bc).2, "{bc:?}");
+        // c = 2/Δ² as an interior row.
+        assert_eq!(line.factorisations(), 1, "{bc:?}");
+        // q ≈ 1e−7: q² ≤ 1e−12, so the a priori bound promises two passes.
+        assert_eq!(line.passes_bound(), Some(2), "{bc:?}");
         let d = SolverDecision::decide(&g, bc, a, b).unwrap();
         assert_eq!(d.solver, "line", "{}", d.reason);
         assert!(
@@ -171,4 +173,81 @@ fn auto_run_matches_separable_run() {
     assert!(e <= 1e-10, "auto vs separable run {e:e}");
     assert_eq!(sa.stats.solver, "auto");
     assert!(sa.stats.linear_iterations > 0, "{:?}", sa.stats);
+}
+
+/// The Table 1 box itself, 256×64×181 (the peer bench's graded stage,
+/// 2.9 M unknowns): the fused two-pass solve against the separable
+/// solution, and Auto's choice on it.
+#[test]
+fn table1_box_line_agrees_with_separable_to_1e_10() {
+    let (g, a, b) = graded([256, 64, 181]);
+    let bc = [AxisBc::Dirichlet; 3];
+    let r = noise(unknowns(&g, bc), 5);
+    let (us, _) = Separable::new(&g, bc, a, b).unwrap().solve(&r).unwrap();
+    let line = Line::new(&g, bc, a, b, LineParams::default()).unwrap();
+    let (ul, info) = line.solve(&r).unwrap();
+    let e = rel(&ul, &us);
+    eprintln!(
+        "256x64x181: line vs separable {e:e}, {info:?}, {:?}",
+        line.coupling()
+    );
+    assert!(e <= 1e-10, "line vs separable {e:e}");
+    // Two passes (the bound q² ≈ 7e−15 ≤ 1e−12), one shared factorisation.
+    assert_eq!(info.iterations, 2, "{info:?}");
+    assert!(info.residual <= 1e-12, "{info:?}");
+    assert_eq!(line.factorisations(), 1);
+    let d = SolverDecision::decide(&g, bc, a, b).unwrap();
+    assert_eq!(d.solver, "line", "{}", d.reason);
+}
+
+/// Graded in all three axes (y and z toward both faces too): the line
+/// operators differ from row to row and from z point to z point, so the
+/// factors are per (y class, z class) and the hot loop reads them per z. The
+/// fused path (default tolerance, two passes) and the multi-pass iteration
+/// (a tolerance below q², which the a priori bound cannot promise in two
+/// passes) both meet the separable solution.
+#[test]
+fn fully_graded_line_classes_and_both_paths_agree_with_separable() {
+    let p = Params::default();
+    let t = |f: f64| Spacing::Tanh {
+        toward: Side::Both,
+        stretch: Stretch::FirstCell(f),
+    };
+    let g = Grid::new(&p, [48, 12, 40], [t(5e-9), t(1e-4), t(1e-4)]).unwrap();
+    let k = p.derived().unwrap().k;
+    let th = 1e-3 * ipmc3d::ode::trbdf2::TR_THETA;
+    let (a, b) = (1.0 + th * k, th * p.d);
+    let bc = [AxisBc::Dirichlet; 3];
+    let r = noise(unknowns(&g, bc), 9);
+    let (us, _) = Separable::new(&g, bc, a, b).unwrap().solve(&r).unwrap();
+    let fused = Line::new(&g, bc, a, b, LineParams::default()).unwrap();
+    // More than one operator, at most one per (y row, z point).
+    let (my, mz) = (unknowns(&g, bc).1, unknowns(&g, bc).2);
+    let f = fused.factorisations();
+    assert!(f > 1 && f <= my * mz, "{f}");
+    let q = fused.coupling().bound;
+    assert!(q * q <= 1e-12 && q > 1e-16, "{q:e}");
+    let (uf, fi) = fused.solve(&r).unwrap();
+    let multi = Line::new(
+        &g,
+        bc,
+        a,
+        b,
+        LineParams {
+            tol: (q * q) / 10.0,
+            max_iter: 50,
+        },
+    )
+    .unwrap();
+    assert_eq!(multi.passes_bound(), None);
+    let (um, mi) = multi.solve(&r).unwrap();
+    let (ef, em) = (rel(&uf, &us), rel(&um, &us));
+    eprintln!(
+        "fully graded: fused {ef:e} {fi:?}, multi-pass {em:e} {mi:?}, q {q:e}, {f} factorisations"
+    );
+    assert!(
+        ef <= 1e-10 && em <= 1e-10,
+        "fused {ef:e}, multi-pass {em:e}"
+    );
+    assert!(fi.iterations <= 2 && mi.iterations >= 3, "{fi:?} {mi:?}");
 }
