@@ -147,6 +147,12 @@ def main():
     res = {"machine": machine, "summary": summary, "scipy": sc, "fipy": fp, "petsc": ps,
            "scaling": scaling, "mpi": mpi, "parallel_efficiency": kernels,
            "cost_model": petsc_report.cost_model(scaling, mpi) if scaling else None}
+    # The line solver's entry comes from `cargo bench --bench fd_step -- line_t`
+    # (PEER_LINE_JSON), not from this run: keep it.
+    if a.previous and os.path.exists(a.previous):
+        gl = json.load(open(a.previous)).get("graded_line")
+        if gl is not None:
+            res["graded_line"] = gl
     json.dump(res, open(os.path.join(a.out, "results.json"), "w"), indent=1)
     if scaling:
         petsc_report.scaling_plot(scaling, os.path.join(a.out, "scaling.png"))
