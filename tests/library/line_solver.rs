@@ -251,3 +251,31 @@ fn fully_graded_line_classes_and_both_paths_agree_with_separable() {
     );
     assert!(fi.iterations <= 2 && mi.iterations >= 3, "{fi:?} {mi:?}");
 }
+
+/// Off-line coupling below the tolerance (q ≤ tol): one pass, u = M⁻¹r,
+/// written straight from the slab buffer; it still meets the separable
+/// solution, and its residual bound is the measured ‖N‖‖δ_0‖/‖r‖.
+#[test]
+fn one_pass_when_the_bound_is_below_tol() {
+    let p = Params {
+        h: 0.5,
+        w: 1.0,
+        l: 1.0,
+        ..Params::default()
+    };
+    let g = Grid::uniform(&p, [16, 12, 10]).unwrap();
+    let bc = [AxisBc::Dirichlet; 3];
+    // ‖N‖∞ = β·(2/Δy² + 2/Δz²) ≈ 5e-14 against α = 1: q ≈ 5e-14 ≤ 1e-12.
+    let (a, b) = (1.0, 1e-16);
+    let line = Line::new(&g, bc, a, b, LineParams::default()).unwrap();
+    assert_eq!(line.passes_bound(), Some(1), "{:?}", line.coupling());
+    let r = noise(unknowns(&g, bc), 13);
+    let (us, _) = Separable::new(&g, bc, a, b).unwrap().solve(&r).unwrap();
+    let (ul, info) = line.solve(&r).unwrap();
+    let e = rel(&ul, &us);
+    assert!(e <= 1e-10, "{e:e}");
+    assert!(
+        info.iterations == 1 && info.residual > 0.0 && info.residual <= 1e-12,
+        "{info:?}"
+    );
+}
