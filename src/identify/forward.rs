@@ -1,5 +1,7 @@
 //! The forward models of a fit: what the exact engine predicts for each
-//! [`DataKind`], in the space the residuals are formed in.
+//! [`DataKind`], in the space the residuals are formed in (the traces from
+//! the 3D FD instead when [`ForwardOptions::traces`] names it:
+//! [`super::fd_forward`], the same superposition on the FD's step response).
 //!
 //! ```text
 //! impedance:  ln|Z(2πi f)| and arg Z(2πi f) [rad]   (ExactSolution::impedance, any electrode)
@@ -25,6 +27,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use super::data::{DataKind, Dataset};
+use super::fd_forward::{fd_trace, TraceEngine};
 use crate::beam::Beam;
 use crate::error::{finite, Error, Result};
 use crate::exact::inversion::talbot_nodes;
@@ -44,6 +47,8 @@ pub struct ForwardOptions {
     pub inertia: InertiaReading,
     /// Fixed-Talbot nodes of the time-domain kinds.
     pub talbot_nodes: usize,
+    /// The engine of the `current` and `tip` traces (exact, or the FD on a grid).
+    pub traces: TraceEngine,
 }
 
 impl Default for ForwardOptions {
@@ -54,6 +59,7 @@ impl Default for ForwardOptions {
             coupling: Coupling::PaperEq39,
             inertia: InertiaReading::Standard,
             talbot_nodes: 24,
+            traces: TraceEngine::Exact,
         }
     }
 }
@@ -72,8 +78,17 @@ pub fn observed(data: &Dataset) -> Vec<f64> {
     }
 }
 
-/// The exact engine's prediction of `data` at parameters `p`, in the order of [`observed`].
+/// The prediction of `data` at parameters `p`, in the order of [`observed`]:
+/// the exact engine, or for traces the FD when `opts.traces` names it
+/// ([`super::fd_forward`]).
 pub fn predict(p: &Params, data: &Dataset, opts: &ForwardOptions) -> Result<Vec<f64>> {
+    if let (TraceEngine::Fd(fd), DataKind::Current | DataKind::Tip) = (&opts.traces, data.kind) {
+        let out = fd_trace(p, data, opts, fd)?;
+        for v in &out {
+            finite("identify.forward (fd)", data.kind.name(), *v)?;
+        }
+        return Ok(out);
+    }
     let ex = ExactSolution::new(p, opts.electrode, opts.modes)?;
     let out = match data.kind {
         DataKind::Impedance => {
@@ -122,25 +137,40 @@ fn inverse(ex: &ExactSolution, q: &Quantity, u: f64, power: i32, nodes: usize) -
     Ok(acc)
 }
 
-/// The response of `q` to the piecewise-linear voltage of `data` at its sample times.
+/// The exact engine's response of `q` to the piecewise-linear voltage of
+/// `data`: step and ramp responses by Talbot at every distinct lag.
 fn trace(ex: &ExactSolution, q: &Quantity, data: &Dataset, nodes: usize) -> Result<Vec<f64>> {
+    superpose(data, &mut |u| inverse(ex, q, u, 1, nodes), &mut |u| {
+        inverse(ex, q, u, 2, nodes)
+    })
+}
+
+/// The response to the piecewise-linear voltage of `data` at its sample
+/// times (module doc), from the unit step response `step` = g(u) and the
+/// unit ramp response `ramp` = ρ(u) of any engine; each is asked once per
+/// distinct lag u = t_i − t_k ≥ 0.
+pub(crate) fn superpose(
+    data: &Dataset,
+    step: &mut dyn FnMut(f64) -> Result<f64>,
+    ramp: &mut dyn FnMut(f64) -> Result<f64>,
+) -> Result<Vec<f64>> {
     let (t, v) = (&data.x, &data.a);
     let n = t.len();
     let span = t[n - 1] - t[0];
     let quantum = (span.max(t[n - 1]) * 1e-12).max(f64::MIN_POSITIVE);
     let key = |u: f64| (u / quantum).round() as i64;
     // Every lag t_i − t_k, k ≤ i, once.
-    let mut ramp: BTreeMap<i64, f64> = BTreeMap::new();
-    let mut step: BTreeMap<i64, f64> = BTreeMap::new();
+    let mut ramps: BTreeMap<i64, f64> = BTreeMap::new();
+    let mut steps: BTreeMap<i64, f64> = BTreeMap::new();
     for i in 0..n {
         let u = t[i] - t[0];
-        if let std::collections::btree_map::Entry::Vacant(e) = step.entry(key(u)) {
-            e.insert(inverse(ex, q, u, 1, nodes)?);
+        if let std::collections::btree_map::Entry::Vacant(e) = steps.entry(key(u)) {
+            e.insert(step(u)?);
         }
         for tk in &t[..=i] {
             let u = t[i] - tk;
-            if let std::collections::btree_map::Entry::Vacant(e) = ramp.entry(key(u)) {
-                e.insert(inverse(ex, q, u, 2, nodes)?);
+            if let std::collections::btree_map::Entry::Vacant(e) = ramps.entry(key(u)) {
+                e.insert(ramp(u)?);
             }
         }
     }
@@ -153,10 +183,10 @@ fn trace(ex: &ExactSolution, q: &Quantity, data: &Dataset, nodes: usize) -> Resu
     };
     (0..n)
         .map(|i| {
-            let mut y = v[0] * get(&step, t[i] - t[0])?;
+            let mut y = v[0] * get(&steps, t[i] - t[0])?;
             for k in 0..i {
                 let m = (v[k + 1] - v[k]) / (t[k + 1] - t[k]);
-                y += m * (get(&ramp, t[i] - t[k])? - get(&ramp, t[i] - t[k + 1])?);
+                y += m * (get(&ramps, t[i] - t[k])? - get(&ramps, t[i] - t[k + 1])?);
             }
             Ok(y)
         })

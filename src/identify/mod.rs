@@ -31,7 +31,8 @@
 //!    with named columns, refused at read with file, line and column.
 //! 2. Forward models ([`predict`]): the exact engine with its electrode
 //!    profile (sheet resistance included); traces by superposition of
-//!    Talbot-inverted step and ramp responses.
+//!    Talbot-inverted step and ramp responses, or ([`TraceEngine::Fd`]) of
+//!    the 3D FD's step response on a named grid ([`fd_forward`]).
 //! 3. Fit ([`fit()`]): log-parameters θ = ln p, weighted residuals,
 //!    Levenberg–Marquardt ([`lm`]); the Gauss–Newton covariance from the
 //!    SVD of the weighted Jacobian, the correlation, and the weakest
@@ -52,6 +53,7 @@
 //!   pseudorandom number generators*, OOPSLA 2014 (SplitMix64).
 
 pub mod data;
+pub mod fd_forward;
 pub mod fit;
 pub mod forward;
 pub mod keys;
@@ -60,6 +62,7 @@ pub mod noise;
 pub mod rational;
 
 pub use data::{DataKind, Dataset};
+pub use fd_forward::{fd_trace, FdForward, TraceEngine};
 pub use fit::{fit, FitResult, FitSetup, WeakestDirection, IDENTIFIABLE_RELATIVE_STD};
 pub use forward::{observed, predict, ForwardOptions};
 pub use lm::LmOptions;

@@ -21,6 +21,7 @@ mod fd_stiffness;
 mod fd_time;
 mod fd_traces;
 mod identify;
+mod identify_fd;
 mod krylov;
 mod line_solver;
 mod pnp3d;

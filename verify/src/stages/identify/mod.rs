@@ -109,6 +109,7 @@ pub(crate) fn forward_options(s: &Scene) -> ForwardOptions {
         coupling: s.coupling,
         inertia: s.beam.inertia,
         talbot_nodes: 24,
+        traces: ipmc3d::identify::TraceEngine::Exact,
     }
 }
 
