@@ -134,6 +134,40 @@ fn step_series(
 }
 
 /// The FD prediction of a `current` or `tip` trace at parameters `p` (module doc).
+///
+/// ```
+/// use ipmc3d::exact::Coupling;
+/// use ipmc3d::fd::Scheme;
+/// use ipmc3d::identify::{fd_trace, predict, DataKind, Dataset, FdForward, ForwardOptions};
+/// use ipmc3d::mesh::{Side, Spacing, Stretch};
+/// use ipmc3d::params::Params;
+/// let p = Params::default();
+/// // 0 → 0.1 V in 0.1 s, then held; 1 s in steps of 25 ms.
+/// let ts: Vec<f64> = (0..41).map(|i| 0.025 * i as f64).collect();
+/// let data = Dataset {
+///     kind: DataKind::Tip,
+///     file: "ramp".into(),
+///     a: ts.iter().map(|t| 0.1 * (t / 0.1).min(1.0)).collect(),
+///     b: vec![0.0; 41],
+///     lines: vec![0; 41],
+///     x: ts,
+/// };
+/// let opts = ForwardOptions {
+///     coupling: Coupling::ChargeEigenstress { alpha0: 1e-3 },
+///     ..ForwardOptions::default()
+/// };
+/// let tanh = Spacing::Tanh { toward: Side::Both, stretch: Stretch::Factor(5.0) };
+/// let fd = FdForward {
+///     cells: [32, 3, 3],
+///     spacing: [tanh, Spacing::Uniform, Spacing::Uniform],
+///     scheme: Scheme::TrBdf2,
+///     dt: 0.025,
+/// };
+/// let y_fd = fd_trace(&p, &data, &opts, &fd).unwrap();
+/// let y_ex = predict(&p, &data, &opts).unwrap();
+/// // 32 x-cells: the held tip within 6 % (the gap falls at order 2 with the cells).
+/// assert!((y_fd[40] / y_ex[40] - 1.0).abs() < 0.06, "{} vs {}", y_fd[40], y_ex[40]);
+/// ```
 pub fn fd_trace(
     p: &Params,
     data: &Dataset,

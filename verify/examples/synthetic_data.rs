@@ -10,6 +10,11 @@
 //!   1 s of the current under a voltage ramping 0 → 0.1 V in 0.1 s and then
 //!   held (linear in between samples); 0.01 × the full-scale current ×
 //!   N(0, 1), seed 2025.
+//! - `verify/scenes/data/identify-tip-trace.csv` (the heavy scene
+//!   `heavy/identify-tip-fd.json`): the small-deflection tip under the same
+//!   input with the charge-eigenstress coupling α0 = 1e-3 Pa·m³/C, 41
+//!   samples over 1 s; 0.01 × the full-scale tip × N(0, 1), seed 2026 (the
+//!   data of the tip-trace fits in `tests/library/identify_fd.rs`).
 //!
 //! Run: `cargo run --release -p ipmc3d-verify --example synthetic_data`
 //! (deterministic: the files are committed and the run reproduces them byte
@@ -17,6 +22,7 @@
 
 use std::path::Path;
 
+use ipmc3d::exact::Coupling;
 use ipmc3d::identify::{
     log_frequencies, predict, synthetic_impedance, DataKind, Dataset, ForwardOptions, Gaussian,
 };
@@ -59,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cur.b = clean.iter().map(|y| y + 0.01 * full * g.sample()).collect();
     let comments = vec![
         how.to_string(),
-        truth,
+        truth.clone(),
         "input: v ramps 0 → 0.1 V over 0.1 s, then held (piecewise linear between samples)".into(),
         format!("noise: + 0.01·{full:e} A (1 % of full scale)·N(0,1), seed 2025"),
     ];
@@ -67,6 +73,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         dir.join("identify-synthetic-current.csv"),
         cur.to_csv(&comments),
     )?;
+
+    let tip_opts = ForwardOptions {
+        coupling: Coupling::ChargeEigenstress { alpha0: 1e-3 },
+        ..opts
+    };
+    let mut tip = Dataset {
+        kind: DataKind::Tip,
+        file: "identify-tip-trace.csv".into(),
+        ..cur.clone()
+    };
+    let clean = predict(&p, &tip, &tip_opts)?;
+    let full = clean.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut g = Gaussian::new(2026);
+    tip.b = clean.iter().map(|y| y + 0.01 * full * g.sample()).collect();
+    let comments = vec![
+        how.to_string(),
+        truth.clone(),
+        "coupling: charge_eigenstress, alpha0 = 1e-3 Pa·m³/C; small-deflection tip [paper Eq (59)]"
+            .into(),
+        "input: v ramps 0 → 0.1 V over 0.1 s, then held (piecewise linear between samples)".into(),
+        format!("noise: + 0.01·{full:e} m (1 % of full scale)·N(0,1), seed 2026"),
+    ];
+    std::fs::write(dir.join("identify-tip-trace.csv"), tip.to_csv(&comments))?;
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 
 use ipmc3d::identify::{DataKind, Dataset};
+use ipmc3d::mesh::{Side, Spacing, Stretch};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +46,53 @@ pub enum IdentifyElectrode {
     },
 }
 
+/// The forward model of the `current` and `tip` data (impedance rows always
+/// use the exact engine).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum IdentifyForward {
+    /// The exact engine: Talbot-inverted step and ramp responses.
+    #[default]
+    Exact,
+    /// The 3D FD physical family on the grid of `identify.fd` (one
+    /// unit-step run per evaluation, superposed over the data's V(t)).
+    Fd,
+}
+
+impl IdentifyForward {
+    /// The JSON spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            IdentifyForward::Exact => "exact",
+            IdentifyForward::Fd => "fd",
+        }
+    }
+}
+
+/// The x spacing of the FD forward by default: tanh toward both electrodes
+/// with the fixed stretch δ = 5 (on Table 1, 64 cells put the first node
+/// 0.5 nm from the electrode, inside the 17 nm Debye layer).
+pub fn default_fd_x_spacing() -> Spacing {
+    Spacing::Tanh {
+        toward: Side::Both,
+        stretch: Stretch::Factor(5.0),
+    }
+}
+
+/// The grid and step of `forward: "fd"` (TR-BDF2; y and z uniform).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct IdentifyFd {
+    /// Cells \[nx, ny, nz\], each in \[3, 512\], at most 2e5 nodes.
+    pub cells: [usize; 3],
+    /// Node distribution along x (default: tanh toward both, stretch factor 5).
+    #[serde(default = "default_fd_x_spacing")]
+    pub x_spacing: Spacing,
+    /// TR-BDF2 step \[s\]: every lag t_i − t_0 of the trace data a multiple
+    /// of it; at most 20 000 steps.
+    pub dt: f64,
+}
+
 /// The `identify` stage: fit `free` parameters to measured data.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(deny_unknown_fields)]
@@ -61,9 +109,16 @@ pub struct IdentifyConfig {
     /// (χ²/dof scales the covariance) and the report says so.
     #[serde(default)]
     pub noise: Option<NoiseSpec>,
-    /// Electrode of the exact engine (default uniform).
+    /// Electrode of the forward model (default uniform).
     #[serde(default)]
     pub electrode: IdentifyElectrode,
+    /// Forward model of the `current` and `tip` data: `exact` (default) or
+    /// `fd` (the 3D FD on the grid of `fd`).
+    #[serde(default)]
+    pub forward: IdentifyForward,
+    /// The FD grid and step; required with `forward: "fd"`, refused otherwise.
+    #[serde(default)]
+    pub fd: Option<IdentifyFd>,
     /// Known true values (synthetic data only): check
     /// `identify_truth_sigma_max` = max |p̂ − p|/σ.
     #[serde(default)]

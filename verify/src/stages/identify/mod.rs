@@ -4,7 +4,10 @@
 //!
 //! Section `identify` (see `config.rs`): `data` (files relative to the
 //! scene file, read and checked at load), `free`, `start`, `noise`, and the
-//! optional `electrode` and `truth`. The report's section `identify` holds
+//! optional `electrode`, `truth` and `forward` (`exact`, default, or `fd`:
+//! the `current` and `tip` traces from the 3D FD on the grid of `fd`,
+//! [`ipmc3d::identify::fd_forward`]). The report's section `identify` holds
+//! `forward` (and with `fd` the grid `fd`),
 //! `estimates: {key: {value, std}}`, `correlation` (free order),
 //! `weakest_direction: {exponents: {key: e}, relative_std: r}`,
 //! `chi2_per_dof`, `iterations`, `converged`, and `identifiable` with a
@@ -20,13 +23,17 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use ipmc3d::exact::{ElectrodeProfile, ModeCounts};
-use ipmc3d::identify::{fit, keys, DataKind, FitResult, FitSetup, ForwardOptions, LmOptions};
+use ipmc3d::fd::Scheme;
+use ipmc3d::identify::{
+    fit, keys, DataKind, FdForward, FitResult, FitSetup, ForwardOptions, LmOptions, TraceEngine,
+};
+use ipmc3d::mesh::Spacing;
 use serde_json::json;
 
-use super::cost::SECONDS_PER_SMALL_UNIT;
+use super::cost::{fd_bytes, SECONDS_PER_SMALL_UNIT};
 use super::{Ctx, Memory, Scene, Stage, Work};
 use crate::error::Result;
-use config::IdentifyElectrode;
+use config::{IdentifyElectrode, IdentifyForward};
 
 /// Check names this stage produces.
 pub const CHECKS: &[&str] = &[
@@ -40,6 +47,26 @@ pub const CHECKS: &[&str] = &[
 /// Cosine modes along z for the non-uniform electrodes (as the `frequency` stage).
 const NZ_MODES: usize = 64;
 
+/// Seconds per node-step of one FD-forward evaluation (a TR-BDF2 step, the
+/// output Poisson solve and the tip or charge functional at every step; on
+/// small grids the per-step overhead dominates the separable solves, so this
+/// is ~4× the fd stage's `SECONDS_PER_CELL_STEP`). Measured: the heavy scene
+/// `identify-tip-fd` (128 × 3 × 3 cells, 40 steps, 8 iterations of 2 free
+/// keys, ≈ 3.8e6 node-steps) took 2.6 s of CPU (10.4 s wall on the 2 shared,
+/// loaded cores), 6.8e-7 s; rounded up.
+const SECONDS_PER_FD_FORWARD_NODE_STEP: f64 = 1e-6;
+
+/// Steps of one FD-forward evaluation: the longest lag of the trace data
+/// over dt, +1 for the current's central difference.
+fn fd_steps(c: &config::IdentifyConfig, dt: f64) -> f64 {
+    c.loaded
+        .iter()
+        .filter(|d| d.kind != DataKind::Impedance)
+        .map(|d| (d.x[d.len() - 1] - d.x[0]) / dt + 1.0)
+        .fold(0.0, f64::max)
+        .round()
+}
+
 /// The `identify` stage.
 pub struct IdentifyStage;
 
@@ -52,12 +79,19 @@ impl Stage for IdentifyStage {
         validate::validate(file, s)
     }
 
-    /// The Jacobian (rows × free) and the data, a few times over.
+    /// The Jacobian (rows × free) and the data, a few times over; with the
+    /// FD forward, one run storing φ and ψ at every step.
     fn memory(&self, s: &Scene) -> Memory {
         let c = &s.identify;
         let rows: usize = c.loaded.iter().map(|d| d.residual_count()).sum();
+        let fd = match (c.forward, &c.fd) {
+            (IdentifyForward::Fd, Some(fd)) => {
+                fd_bytes(fd.cells, fd_steps(c, fd.dt) as usize + 1, false)
+            }
+            _ => 0.0,
+        };
         Memory::new(
-            8.0 * 8.0 * rows as f64 * (c.free.len() as f64 + 4.0),
+            8.0 * 8.0 * rows as f64 * (c.free.len() as f64 + 4.0) + fd,
             "identify.data",
         )
         .with_plots(true)
@@ -66,8 +100,20 @@ impl Stage for IdentifyStage {
     /// ~20 iterations of 2n + 1 forward evaluations; an impedance row is one
     /// unit, a trace row ~50 (its step and ramp inversions at 24 Talbot nodes
     /// over the distinct lags). Measured 0.3 s idle for the default scene.
+    /// With the FD forward the traces cost one FD run of nodes × steps per
+    /// evaluation instead (about 10 iterations: the tip-trace fit takes 8).
     fn work(&self, s: &Scene) -> Work {
         let c = &s.identify;
+        let evals = 2.0 * c.free.len() as f64 + 1.0;
+        if let (IdentifyForward::Fd, Some(fd)) = (c.forward, &c.fd) {
+            let nodes: f64 = fd.cells.iter().map(|&n| n as f64 + 1.0).product();
+            let units = 10.0 * evals * nodes * fd_steps(c, fd.dt);
+            return Work {
+                units,
+                unit: "FD-forward node-steps",
+                seconds: units * SECONDS_PER_FD_FORWARD_NODE_STEP,
+            };
+        }
         let per_eval: f64 = c
             .loaded
             .iter()
@@ -76,7 +122,7 @@ impl Stage for IdentifyStage {
                 _ => 50.0 * d.len() as f64,
             })
             .sum();
-        let units = 20.0 * (2.0 * c.free.len() as f64 + 1.0) * per_eval;
+        let units = 20.0 * evals * per_eval;
         Work {
             units,
             unit: "forward row evaluations",
@@ -109,7 +155,15 @@ pub(crate) fn forward_options(s: &Scene) -> ForwardOptions {
         coupling: s.coupling,
         inertia: s.beam.inertia,
         talbot_nodes: 24,
-        traces: ipmc3d::identify::TraceEngine::Exact,
+        traces: match (s.identify.forward, &s.identify.fd) {
+            (IdentifyForward::Fd, Some(fd)) => TraceEngine::Fd(FdForward {
+                cells: fd.cells,
+                spacing: [fd.x_spacing, Spacing::Uniform, Spacing::Uniform],
+                scheme: Scheme::TrBdf2,
+                dt: fd.dt,
+            }),
+            _ => TraceEngine::Exact,
+        },
     }
 }
 
@@ -179,7 +233,8 @@ fn section(s: &Scene, r: &FitResult) -> serde_json::Value {
             r.chi2_per_dof
         ),
     };
-    json!({
+    let mut out = json!({
+        "forward": c.forward.name(),
         "free": r.keys,
         "estimates": estimates,
         "correlation": r.correlation,
@@ -194,7 +249,16 @@ fn section(s: &Scene, r: &FitResult) -> serde_json::Value {
         "data": c.data.iter().zip(&c.loaded).map(|(d, l)| json!({
             "kind": d.kind.name(), "file": d.file, "rows": l.len()
         })).collect::<Vec<_>>(),
-    })
+    });
+    if let Some(fd) = &c.fd {
+        out["fd"] = json!({
+            "cells": fd.cells,
+            "x_spacing": fd.x_spacing,
+            "dt": fd.dt,
+            "scheme": Scheme::TrBdf2.name(),
+        });
+    }
+    out
 }
 
 /// Convergence, χ²/dof, the weakest direction, and the truth when known.
