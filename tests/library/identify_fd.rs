@@ -137,24 +137,24 @@ fn identify_recovers_d_and_c_minus_from_a_tip_trace_within_3_sigma() {
     let (r, _) = tip_fit(exact_forward());
     let p = Params::default();
     let truth = [p.d, p.c_minus];
-    for i in 0..2 {
+    for (i, &truth_i) in truth.iter().enumerate() {
         println!(
             "{}: {:e} ± {:e} (truth {:e}, {:.2}σ)",
             r.keys[i],
             r.values[i],
             r.std[i],
-            truth[i],
-            (r.values[i] - truth[i]) / r.std[i]
+            truth_i,
+            (r.values[i] - truth_i) / r.std[i]
         );
         assert!(
-            (r.values[i] - truth[i]).abs() < 3.0 * r.std[i],
+            (r.values[i] - truth_i).abs() < 3.0 * r.std[i],
             "{}: {} ± {} vs {}",
             r.keys[i],
             r.values[i],
             r.std[i],
-            truth[i]
+            truth_i
         );
-        assert!(r.std[i] / truth[i] < 0.05, "{}: σ {}", r.keys[i], r.std[i]);
+        assert!(r.std[i] / truth_i < 0.05, "{}: σ {}", r.keys[i], r.std[i]);
     }
     assert!(
         (r.chi2_per_dof - 1.0).abs() < 0.6,
@@ -216,7 +216,7 @@ fn identify_tip_trace_fd_forward_bias_is_the_projection_of_its_forward_gap() {
         .iter()
         .map(|col| col.iter().zip(&gap).map(|(a, b)| a * b).sum())
         .collect();
-    for i in 0..2 {
+    for (i, &truth_i) in truth.iter().enumerate() {
         let predicted: f64 = -(0..2).map(|j| ex.cov_log[i][j] * jtg[j]).sum::<f64>();
         let observed = (fd.values[i] / ex.values[i]).ln();
         println!(
@@ -227,7 +227,7 @@ fn identify_tip_trace_fd_forward_bias_is_the_projection_of_its_forward_gap() {
             ex.values[i],
             ex.std[i],
             observed * ex.values[i] / ex.std[i],
-            (fd.values[i] - truth[i]) / fd.std[i],
+            (fd.values[i] - truth_i) / fd.std[i],
             fd.iterations
         );
         assert!(
@@ -236,12 +236,12 @@ fn identify_tip_trace_fd_forward_bias_is_the_projection_of_its_forward_gap() {
             fd.keys[i]
         );
         assert!(
-            (fd.values[i] - truth[i]).abs() < 3.0 * fd.std[i],
+            (fd.values[i] - truth_i).abs() < 3.0 * fd.std[i],
             "{}: {} ± {} vs {}",
             fd.keys[i],
             fd.values[i],
             fd.std[i],
-            truth[i]
+            truth_i
         );
     }
 }
