@@ -167,8 +167,28 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
     Ok(idx)
 }
 
-/// E(y_j, z_k) of a static electrode profile on the grid's electrode nodes.
-fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<Array2<f64>> {
+/// E(y_j, z_k) of a static electrode profile on the grid's electrode nodes
+/// (shape (ny, nz)): the electrode data of the physical FD family
+/// ([`BoundaryFamily::Physical`] without `electrode_field`) and of the 3D
+/// PNP ([`crate::pnp::FaceProfile`]), so both engines hold the same numbers.
+/// `Model` is Y(y_j)·Z(z_k) of U1 \[paper Eq (21)\] at its `volts`; a
+/// sheet-resistance electrode has no static profile (it is refused).
+///
+/// ```
+/// use ipmc3d::fd::{electrode_amplitude, ElectrodeProfile};
+/// use ipmc3d::mesh::Grid;
+/// use ipmc3d::params::Params;
+/// let p = Params::default();
+/// let g = Grid::uniform(&p, [4, 2, 4]).unwrap();
+/// let e = electrode_amplitude(&g, &p, ElectrodeProfile::Linear { a_l: 0.5 }).unwrap();
+/// assert_eq!(e.dim(), (3, 5));
+/// assert!((e[[1, 4]] - 0.5).abs() < 1e-15 && e[[0, 0]] == 1.0);
+/// ```
+pub fn electrode_amplitude(
+    grid: &Grid,
+    p: &Params,
+    profile: ElectrodeProfile,
+) -> Result<Array2<f64>> {
     let (ys, zs) = (grid.y.nodes(), grid.z.nodes());
     let shape = (ys.len(), zs.len());
     Ok(match profile {
@@ -186,7 +206,14 @@ fn static_profile(grid: &Grid, p: &Params, profile: ElectrodeProfile) -> Result<
             let [_, fy, fz] = u1.factor_tables(&[], ys, zs)?;
             Array2::from_shape_fn(shape, |(j, k)| fy[j] * fz[k])
         }
-        ElectrodeProfile::Uniform | ElectrodeProfile::SheetResistance { .. } => Array2::ones(shape),
+        ElectrodeProfile::Uniform => Array2::ones(shape),
+        ElectrodeProfile::SheetResistance { .. } => {
+            return Err(Error::invalid(
+                "electrodes",
+                profile.name(),
+                "uniform, linear or model (a sheet-resistance electrode has no static profile)",
+            ))
+        }
     })
 }
 
@@ -272,7 +299,9 @@ pub fn integrate_cancellable(
                         allowed: "uniform, linear or model: the sheet-resistance line is solved in the frequency domain by ipmc3d::exact only".into(),
                     })
                 }
-                (profile, _) => ElectrodeData::Static(static_profile(grid, params, profile)?),
+                (profile, _) => {
+                    ElectrodeData::Static(electrode_amplitude(grid, params, profile)?)
+                }
             };
             Box::new(Physical::new(grid, params.d, dv.k, dv.a, input, data))
         }

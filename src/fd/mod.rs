@@ -79,8 +79,8 @@ mod traced;
 mod verification;
 
 pub use integrate::{
-    integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile, ProbeSeries, RunStats,
-    Solution,
+    electrode_amplitude, integrate, integrate_cancellable, BoundaryFamily, ElectrodeProfile,
+    ProbeSeries, RunStats, Solution,
 };
 pub use options::{ProbePoint, RunOptions, SolverChoice};
 pub use scheme::Scheme;

@@ -1,6 +1,7 @@
 //! The 3D time-dependent driver on the box \[−h, h\] × \[0, W\] × \[0, L\]:
-//! electrodes x = ±h at ±V_I(t)/2·A(z) (uniform or linear attenuation,
-//! [`ElectrodeProfile`]), blocking; insulating y and z faces; C⁺ = C⁻ at
+//! electrodes x = ±h at ±V_I(t)/2·A(y, z) (a [`FaceProfile`]: uniform,
+//! linear attenuation, the model's Y·Z trace of [`ElectrodeProfile`], or any
+//! table on the face nodes), blocking; insulating y and z faces; C⁺ = C⁻ at
 //! t = 0 with ϕ solving Poisson for the electrode data at t = 0.
 //!
 //! Fixed-step time stepping with the schemes of [`SCHEMES_3D`]: backward
@@ -9,6 +10,7 @@
 //! Newton–Krylov solve ([`super::newton3d`]).
 
 use super::double_layer::DoubleLayer;
+use super::electrode3d::FaceProfile;
 use super::grid3d::Mesh3;
 use super::newton::NewtonOptions;
 use super::newton3d::{self, KrylovStats, Stage3};
@@ -19,7 +21,7 @@ use crate::error::{Error, Result};
 use crate::fd::Scheme;
 use crate::linalg::GmresParams;
 use crate::mesh::Grid;
-use crate::params::{Attenuation, Params};
+use crate::params::Params;
 use crate::signal::VoltageInput;
 
 use crate::ode::trbdf2::{BDF2_HISTORY, BDF2_SCALE, BDF2_THETA, GAMMA, TR_THETA};
@@ -128,34 +130,44 @@ pub struct Pnp3d {
     pub(crate) scales: Scales,
     pub(crate) mesh: Mesh3,
     pub(crate) modes: Modes,
-    z: Vec<f64>,
-    law: Option<Attenuation>,
+    face: FaceProfile,
 }
 
 impl Pnp3d {
     /// The problem for `p` on `grid` (the box of `p`) with electrode data
-    /// `profile` (uniform or linear; the model trace is refused).
+    /// `profile` sampled on the face nodes ([`FaceProfile::from_profile`]:
+    /// uniform, linear, or the model's Y·Z trace; sheet resistance refused).
     pub fn new(p: &Params, grid: &Grid, profile: ElectrodeProfile) -> Result<Pnp3d> {
+        grid.check_box(p)?;
+        let face = FaceProfile::from_profile(p, grid, profile)?;
+        Pnp3d::with_face(p, grid, face)
+    }
+
+    /// The problem for `p` on `grid` with the electrode amplitude `face`
+    /// (ϕ = ±V_I(t)/2·A(y_j, z_k) on the planes x = ±h), whose shape must be
+    /// the grid's (y, z) node counts.
+    pub fn with_face(p: &Params, grid: &Grid, face: FaceProfile) -> Result<Pnp3d> {
         let scales = Scales::new(p)?;
         grid.check_box(p)?;
-        let law = match profile {
-            ElectrodeProfile::Uniform => None,
-            ElectrodeProfile::Linear { a_l } => Some(Attenuation::Constant(a_l)),
-            other => {
-                return Err(Error::invalid(
-                    "pnp3d.electrodes",
-                    other.name(),
-                    "uniform or linear",
-                ))
-            }
-        };
+        let (ny, nz) = (grid.y.nodes().len(), grid.z.nodes().len());
+        if face.shape() != (ny, nz) {
+            return Err(Error::invalid(
+                "pnp3d.face_profile",
+                format!("shape {:?}", face.shape()),
+                &format!("the grid's (y, z) node counts ({ny}, {nz})"),
+            ));
+        }
         Ok(Pnp3d {
             mesh: Mesh3::new(grid, scales.a),
             modes: Modes::new(grid, scales.a),
-            z: grid.z.nodes().to_vec(),
             scales,
-            law,
+            face,
         })
+    }
+
+    /// The electrode amplitude A(y_j, z_k) the problem holds.
+    pub fn face(&self) -> &FaceProfile {
+        &self.face
     }
 
     /// The physical scales.
@@ -170,16 +182,7 @@ impl Pnp3d {
 
     /// ϕ on the upper electrode plane at V_I = `volts` (the lower holds −ϕ).
     pub(crate) fn phi_electrode(&self, volts: f64) -> Vec<f64> {
-        let (_, ny, _) = self.mesh.shape();
-        let v = 0.5 * volts / self.scales.thermal_voltage;
-        let a = self.law.map(|l| l.at(volts));
-        let l = self.scales.l;
-        let row: Vec<f64> = self
-            .z
-            .iter()
-            .map(|z| v * a.map_or(1.0, |a| 1.0 + (a - 1.0) * z / l))
-            .collect();
-        (0..ny).flat_map(|_| row.iter().copied()).collect()
+        self.face.scaled(0.5 * volts / self.scales.thermal_voltage)
     }
 
     /// The consistent field at t with cations `c`: ϕ solves Poisson with the

@@ -83,7 +83,8 @@
 //! ```text
 //! ∂tC⁺ = −∇·J,   J = −d(∇C⁺ + (F/RT) C⁺ ∇φ)                [paper Eq (9), ΔV = 0]
 //! −κe ∇²φ = F(C⁺ − C⁻)                                    [paper Eqs (4)–(5)]
-//! x = ±h:  φ = ±V_I(t)/2·A(z),  J·n = 0    A = 1 or 1 + (a_L − 1) z/L  [paper Eq (19)]
+//! x = ±h:  φ = ±V_I(t)/2·A(y, z),  J·n = 0    A = 1, 1 + (a_L − 1) z/L [paper Eq (19)],
+//!                                            Y·Z of U1 [paper Eq (21)] or a table (FaceProfile)
 //! y, z faces:  J·n = 0,  ∂nφ = 0;          C⁺(·, 0) = C⁻
 //! ```
 //!
@@ -153,6 +154,7 @@ pub mod coupling;
 pub mod double_layer;
 pub mod driver;
 pub(crate) mod driver3d;
+pub(crate) mod electrode3d;
 pub mod equilibrium;
 pub mod equilibrium_layer;
 pub(crate) mod grid3d;
@@ -176,6 +178,7 @@ pub use double_layer::{
 };
 pub use driver::{Field, Pnp1d, Run, Sample, StepOptions};
 pub use driver3d::{Field3d, Options3d, Pnp3d, Run3d, Sample3d, SCHEMES_3D};
+pub use electrode3d::FaceProfile;
 pub use equilibrium::{equilibrium, g_first_integral, Equilibrium};
 pub use equilibrium_layer::{equilibrium_double_layer, LayerEquilibrium};
 pub use linear::{

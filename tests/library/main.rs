@@ -24,6 +24,7 @@ mod identify;
 mod krylov;
 mod line_solver;
 mod pnp3d;
+mod pnp3d_face;
 mod pnp3d_mms;
 mod pnp_double_layer;
 mod pnp_small_signal;

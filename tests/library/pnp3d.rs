@@ -10,7 +10,7 @@ use ipmc3d::params::Params;
 use ipmc3d::pnp::{DoubleLayer, Options3d, Pnp1d, Pnp3d, StepOptions, SCHEMES_3D};
 use ipmc3d::signal::VoltageInput;
 
-fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn max_rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     a.iter()
         .zip(b)
@@ -85,14 +85,21 @@ fn pnp3d_uniform_electrodes_equal_1d_driver() {
     assert_eq!(a.max_krylov_per_newton, 1);
 }
 
-/// Total electrode charge from a linear physical FD run, through the same
-/// discrete functional as the nonlinear one: c = 1 − κe ψ/(F C⁻), ϕ = φ F/(RT).
-fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps: usize) -> f64 {
+/// The field of a linear physical FD run with the electrode data `profile`
+/// (constant `volts`, backward Euler, `steps` steps of `dt`) in the PNP's
+/// variables: c = 1 − κe ψ/(F C⁻), ϕ = φ F/(RT).
+pub(crate) fn fd_linear_field(
+    p: &Params,
+    g: &Grid,
+    s3: &Pnp3d,
+    profile: ElectrodeProfile,
+    (volts, dt, steps): (f64, f64, usize),
+) -> ipmc3d::pnp::Field3d {
     use ipmc3d::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
     let o = RunOptions::new(Scheme::BackwardEuler, dt, vec![steps as f64 * dt]);
     let fam = BoundaryFamily::Physical {
         input: VoltageInput::Constant { value: volts },
-        electrodes: ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) },
+        electrodes: profile,
         electrode_field: None,
     };
     let sol = integrate(g, p, fam, &o).unwrap();
@@ -102,13 +109,24 @@ fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps
         .map(|psi| 1.0 - p.kappa_e * psi / (p.faraday * p.c_minus))
         .collect();
     let phi: Vec<f64> = sol.phi[0].iter().map(|v| v / sc.thermal_voltage).collect();
-    let f = ipmc3d::pnp::Field3d {
+    ipmc3d::pnp::Field3d {
         t: 0.0,
         voltage: volts,
         c,
         phi,
-    };
-    s3.sample(&f).q_upper
+    }
+}
+
+/// Total electrode charge of [`fd_linear_field`], through the same discrete
+/// functional as the nonlinear one.
+pub(crate) fn fd_linear_charge(
+    p: &Params,
+    g: &Grid,
+    s3: &Pnp3d,
+    profile: ElectrodeProfile,
+    run: (f64, f64, usize),
+) -> f64 {
+    s3.sample(&fd_linear_field(p, g, s3, profile, run)).q_upper
 }
 
 /// Attenuated electrodes (a_L = 0.5), backward Euler on the same grid and
@@ -120,7 +138,8 @@ fn fd_linear_charge(p: &Params, g: &Grid, s3: &Pnp3d, volts: f64, dt: f64, steps
 fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
     let p = Params::default();
     let g = Grid::electrode_graded(&p, [60, 4, 8], 5e-9).unwrap();
-    let s3 = Pnp3d::new(&p, &g, ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) }).unwrap();
+    let profile = ElectrodeProfile::Linear { a_l: p.a_l.at(1.0) };
+    let s3 = Pnp3d::new(&p, &g, profile).unwrap();
     let vt = s3.scales().thermal_voltage;
     let (dt, steps) = (0.5, 2);
     let mut o = Options3d::default();
@@ -134,7 +153,7 @@ fn pnp3d_small_voltage_limit_rate_two_against_linear_fd() {
             .run(&input, dt, steps, Scheme::BackwardEuler, &o)
             .unwrap();
         let q = run.samples.last().unwrap().q_upper;
-        let ql = fd_linear_charge(&p, &g, &s3, volts, dt, steps);
+        let ql = fd_linear_charge(&p, &g, &s3, profile, (volts, dt, steps));
         diffs.push((q / ql - 1.0).abs());
         kry.push(run.stats.krylov_iterations as f64 / run.stats.newton_iterations as f64);
     }
