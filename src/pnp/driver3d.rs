@@ -149,14 +149,7 @@ impl Pnp3d {
     pub fn with_face(p: &Params, grid: &Grid, face: FaceProfile) -> Result<Pnp3d> {
         let scales = Scales::new(p)?;
         grid.check_box(p)?;
-        let (ny, nz) = (grid.y.nodes().len(), grid.z.nodes().len());
-        if face.shape() != (ny, nz) {
-            return Err(Error::invalid(
-                "pnp3d.face_profile",
-                format!("shape {:?}", face.shape()),
-                &format!("the grid's (y, z) node counts ({ny}, {nz})"),
-            ));
-        }
+        face.check_fits(grid)?;
         Ok(Pnp3d {
             mesh: Mesh3::new(grid, scales.a),
             modes: Modes::new(grid, scales.a),

@@ -58,14 +58,8 @@ impl FaceProfile {
     /// A table `values` of shape (ny, nz), the node counts of `grid`'s y and
     /// z axes; every value finite.
     pub fn from_values(grid: &Grid, values: Array2<f64>) -> Result<FaceProfile> {
-        let (ny, nz) = (grid.y.nodes().len(), grid.z.nodes().len());
-        if values.dim() != (ny, nz) {
-            return Err(Error::invalid(
-                "pnp3d.face_profile",
-                format!("shape {:?}", values.dim()),
-                &format!("the grid's (y, z) node counts ({ny}, {nz})"),
-            ));
-        }
+        check_shape(values.dim(), grid)?;
+        let (ny, nz) = values.dim();
         if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
             return Err(Error::invalid(
                 "pnp3d.face_profile",
@@ -97,9 +91,27 @@ impl FaceProfile {
         (self.ny, self.nz)
     }
 
+    /// Refuses a profile whose shape is not `grid`'s (y, z) node counts.
+    pub(crate) fn check_fits(&self, grid: &Grid) -> Result<()> {
+        check_shape(self.shape(), grid)
+    }
+
     /// half·A at every face node, (j, k) order with k fastest: the upper
     /// plane's ϕ for half = V_I/(2 RT/F).
     pub(crate) fn scaled(&self, half: f64) -> Vec<f64> {
         self.a.iter().map(|a| half * a).collect()
     }
+}
+
+/// The typed refusal of a face table of `shape` other than `grid`'s (ny, nz).
+fn check_shape(shape: (usize, usize), grid: &Grid) -> Result<()> {
+    let (ny, nz) = (grid.y.nodes().len(), grid.z.nodes().len());
+    if shape != (ny, nz) {
+        return Err(Error::invalid(
+            "pnp3d.face_profile",
+            format!("shape {shape:?}"),
+            &format!("the grid's (y, z) node counts ({ny}, {nz})"),
+        ));
+    }
+    Ok(())
 }

@@ -1,13 +1,20 @@
 //! The 3D nonlinear PNP ([`ipmc3d::pnp::Pnp3d`]) beside its linear
 //! counterpart on the same grid, steps and electrode data: shared by the
-//! `coupling_tips` stage (engine `pnp_3d`) and the gap decomposition's
-//! `nonlinear` rows; a leaf (it imports no stage).
+//! `coupling_tips` stage (engine `pnp_3d`, with the linear A(z) and with the
+//! model's Y·Z trace) and the gap decomposition's `nonlinear` rows; a leaf
+//! (it imports no stage).
 //!
 //! ```text
 //! nonlinear:  Pnp3d (dilute, or the scene's Stern/steric), TR-BDF2, fixed steps dt
 //! linear:     the physical FD family (Eq 12 linearised), TR-BDF2, the same dt and grid
-//! both:       x = ±h at ±V_I(t)/2·A(z), A = 1 + (a_L − 1) z/L   [paper Eq (19)]
+//! both:       x = ±h at ±V_I(t)/2·E(y, z), E of the spec's ElectrodeProfile:
+//!             linear  E = 1 + (a_L − 1) z/L                    [paper Eq (19)]
+//!             model   E = Y(y)·Z(z) of U1 at the input's peak  [paper Eq (21)]
 //! ```
+//!
+//! Both engines sample E on the grid's electrode nodes with the one function
+//! [`ipmc3d::fd::electrode_amplitude`] (the PNP through
+//! [`ipmc3d::pnp::FaceProfile`]), so they hold the same numbers.
 //!
 //! Both fields are read through the same discrete functionals: the PNP's
 //! c = C⁺/C⁻ as the FD's ψ = (1 − c)·F C⁻/κe (ρ = −κe ψ, paper Eq (15)), so
@@ -178,7 +185,8 @@ pub(crate) struct Pair3d {
 /// What both runs take.
 pub(crate) struct Spec3d<'a> {
     pub grid: &'a Grid,
-    pub a_l: f64,
+    /// The electrode data of both runs (linear A(z) or the model's Y·Z).
+    pub profile: ElectrodeProfile,
     pub input: VoltageInput,
     pub dt: f64,
     pub steps: usize,
@@ -222,8 +230,7 @@ fn mechanics(
 /// Runs the nonlinear PNP and the linear FD on `spec` (module doc).
 pub(crate) fn run_pair(scene: &Scene, beam: &Beam, spec: &Spec3d) -> Result<Pair3d> {
     let p = &scene.params;
-    let profile = ElectrodeProfile::Linear { a_l: spec.a_l };
-    let s3 = Pnp3d::new(p, spec.grid, profile)?.with_double_layer(spec.double_layer)?;
+    let s3 = Pnp3d::new(p, spec.grid, spec.profile)?.with_double_layer(spec.double_layer)?;
     let run = s3.run(
         &spec.input,
         spec.dt,
@@ -263,7 +270,7 @@ fn linear_counterpart(scene: &Scene, beam: &Beam, spec: &Spec3d, s3: &Pnp3d) -> 
         p,
         BoundaryFamily::Physical {
             input: spec.input,
-            electrodes: ElectrodeProfile::Linear { a_l: spec.a_l },
+            electrodes: spec.profile,
             electrode_field: None,
         },
         &RunOptions::new(Scheme::TrBdf2, spec.dt, times[1..].to_vec()),

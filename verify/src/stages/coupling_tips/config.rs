@@ -34,8 +34,9 @@ pub struct CouplingTipsConfig {
     pub chirp_exact_stride: usize,
     /// Cells of the 1D PNP axis ([`ipmc3d::pnp::sweep_axis`]), 50 ..= 20000.
     pub pnp_cells: usize,
-    /// The 3D nonlinear PNP with the linear A(z) electrodes beside its
-    /// linear FD counterpart, the sine input only; absent = not run.
+    /// The 3D nonlinear PNP beside its linear FD counterpart, twice on this
+    /// grid and steps (electrodes with the linear A(z), and with the model's
+    /// Y·Z trace of U1), the sine input only; absent = not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pnp_3d: Option<Nonlinear3d>,
 }

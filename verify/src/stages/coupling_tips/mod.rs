@@ -15,7 +15,11 @@
 //!   electrodes are uniform (no z-profile): for the paper coupling it has no
 //!   z-gradient term, and its moment comes from the nonlinear asymmetry of
 //!   the layers alone; `linear_1d` (the exact solution with the same uniform
-//!   electrodes) is its linear counterpart.
+//!   electrodes) is its linear counterpart;
+//! - 3D PNP (`pnp_3d`, sine only, [`operating_point`]): nonlinear in 3D on a
+//!   coarse grid, twice — with the linear A(z) electrodes and with the
+//!   model's Y·Z trace of U1 (`coupling_pnp3d_yz_*`) — each beside the
+//!   linear FD holding the same electrode data on the same grid and steps.
 //!
 //! Engines: [`engines`]; the plot: [`plot`].
 
@@ -86,10 +90,12 @@ impl Stage for CouplingTipsStage {
             * steps
             * (2.0 + 640.0 / c.chirp_exact_stride as f64);
         let other = steps * inputs * (c.pnp_cells as f64 * 40.0 + 2e3);
-        let pnp3 = c
-            .pnp_3d
-            .as_ref()
-            .map_or(0.0, crate::stages::pnp3d::node_steps);
+        // Two pairs (linear A(z), the model's Y·Z trace); the Y·Z run took
+        // ~1.5× the GMRES iterations of the A(z) run (11992 against 7763).
+        let pnp3 = 2.5
+            * c.pnp_3d
+                .as_ref()
+                .map_or(0.0, crate::stages::pnp3d::node_steps);
         Work {
             units: fd + exact + other + pnp3,
             unit: "cell-steps + mode-inversions + 1D node-steps + 3D PNP node-steps",
@@ -153,7 +159,7 @@ fn run(ctx: &mut Ctx) -> Result<()> {
         if let (Some(n3), ipmc3d::signal::VoltageInput::Sine { .. }) =
             (&s.coupling_tips.pnp_3d, input)
         {
-            pnp_3d.push(operating_point::pnp_3d(ctx, n3, input, &r, &beam, eig)?);
+            pnp_3d.extend(operating_point::pnp_3d(ctx, n3, input, &r, &beam, eig)?);
         }
         if let Some((c, at)) = r.fd_c_plus_min {
             let [nx, ny, nz] = r.fd_cells;

@@ -9,21 +9,24 @@
 //!   in V for the symmetric cell — so the moment has no f content and
 //!   follows |V|: the bend does not follow the sign of V. The charge
 //!   eigenstress (odd, ∝ the dipole) is the contrast.
-//! - **The 3D PNP** ([`crate::stages::pnp3d`]) with the linear A(z) electrodes on
-//!   the sine, beside the linear FD on the same grid and steps: the measured
-//!   counterpart of today's estimate PNP/model = (1D PNP/linear) × (uniform/
-//!   profiled electrodes) ≈ 0.29 × 1.65 ≈ 0.48, which assumes that the
-//!   nonlinearity factor does not depend on the electrode profile.
+//! - **The 3D PNP** ([`crate::stages::pnp3d`]) on the sine, twice: with the
+//!   linear A(z) electrodes and with the model's Y·Z trace of U1 (the exact
+//!   engine's electrode data), each beside the linear FD holding the same
+//!   data on the same grid and steps: the measured counterpart of the
+//!   estimate PNP/model = (1D PNP/linear) × (uniform/profiled electrodes)
+//!   ≈ 0.29 × 1.65 ≈ 0.48, which assumes that the nonlinearity factor does
+//!   not depend on the electrode profile.
 
 use serde::Serialize;
 
 use super::engines::InputRun;
 use crate::error::Result;
 use crate::plot::{lines, LineSeries, LinesSpec, Scale};
-use crate::stages::pnp3d::{dt_halving_rel, run_pair, Bend, Nonlinear3d, Spec3d};
+use crate::stages::pnp3d::{dt_halving_rel, run_pair, Bend, Nonlinear3d, Pair3d, Spec3d};
 use crate::stages::Ctx;
 use ipmc3d::beam::Beam;
 use ipmc3d::exact::Coupling;
+use ipmc3d::fd::ElectrodeProfile;
 use ipmc3d::mesh::{Grid, Side, Spacing, Stretch};
 use ipmc3d::pnp::DoubleLayer;
 use ipmc3d::signal::VoltageInput;
@@ -182,7 +185,8 @@ fn plot_moments(ctx: &mut Ctx, name: &str, ts: &[f64], r: &InputRun) -> Result<(
     ctx.series("coupling_tips", &format!("pnp_moment_{name}"), &spec)
 }
 
-/// The 3D PNP with A(z) on the sine input: checks and the report row.
+/// The 3D PNP on the sine input with the linear A(z) and with the model's
+/// Y·Z trace (same grid, steps and input): checks and the report rows.
 pub(super) fn pnp_3d(
     ctx: &mut Ctx,
     n3: &Nonlinear3d,
@@ -190,12 +194,12 @@ pub(super) fn pnp_3d(
     r: &InputRun,
     beam: &Beam,
     eig: Coupling,
-) -> Result<serde_json::Value> {
+) -> Result<Vec<serde_json::Value>> {
     let s = ctx.scene;
     let p = &s.params;
     let c = &s.coupling_tips;
     let Coupling::ChargeEigenstress { alpha0 } = eig else {
-        return Ok(serde_json::Value::Null);
+        return Ok(Vec::new());
     };
     let sp = Spacing::Tanh {
         toward: Side::Both,
@@ -203,84 +207,160 @@ pub(super) fn pnp_3d(
     };
     let grid = Grid::new(p, n3.cells, [sp, Spacing::Uniform, Spacing::Uniform])?;
     let a_l = p.a_l.at(input.peak());
-    let spec = Spec3d {
+    let spec = |profile| Spec3d {
         grid: &grid,
-        a_l,
+        profile,
         input: *input,
         dt: n3.dt,
         steps: n3.steps(),
         double_layer: DoubleLayer::default(),
         alpha0,
     };
-    let pair = run_pair(s, beam, &spec)?;
-    let (nl, lin) = (&pair.nonlinear, &pair.linear);
-    ctx.record_tip_table(
-        "pnp_3d_charge_eigenstress",
-        &nl.m_eigenstress,
-        beam,
-        Some(p.h),
-    );
-    ctx.record_tip_table(
-        "pnp_3d_linear_fd_charge_eigenstress",
-        &lin.m_eigenstress,
-        beam,
-        Some(p.h),
-    );
+    let linear = spec(ElectrodeProfile::Linear { a_l });
+    let yz = spec(ElectrodeProfile::Model {
+        reading: s.model.z_factor,
+        volts: input.peak(),
+    });
     let peak = |e: &str| {
         r.get(e, "charge_eigenstress")
             .map_or(0.0, |t| t.peak().0.abs())
     };
-    let (model, pnp1, lin1, exact) = (peak("model"), peak("pnp"), peak("linear_1d"), peak("exact"));
-    let nl_ratio = nl.tip_eigenstress / lin.tip_eigenstress;
-    let factor_1d = pnp1 / lin1;
-    let to_model = nl.tip_eigenstress.abs() / model;
-    let lin_to_model = lin.tip_eigenstress.abs() / model;
-    let estimate = factor_1d * lin_to_model;
-    let yz_estimate = factor_1d * lin1 / exact;
+    let (pnp1, lin1, exact) = (peak("pnp"), peak("linear_1d"), peak("exact"));
+    let base = Row3d {
+        n3,
+        beam,
+        model: peak("model"),
+        factor_1d: pnp1 / lin1,
+        profile_1d: lin1 / exact,
+    };
+    let (az_row, az) = base.emit(
+        ctx,
+        &linear,
+        ("pnp_3d", ""),
+        &format!("±V_I/2·A(z), a_L = {a_l}"),
+    )?;
+    let (yz_row, yz_pair) = base.emit(
+        ctx,
+        &yz,
+        ("pnp_3d_yz", "yz_"),
+        &format!(
+            "the model's trace ±V_I/2·Y(y)·Z(z) of U1 ({:?} z-factor at {} V)",
+            s.model.z_factor,
+            input.peak()
+        ),
+    )?;
+    let (nl_az, lin_az) = (az.nonlinear.tip_eigenstress, az.linear.tip_eigenstress);
+    let (nl_yz, lin_yz) = (
+        yz_pair.nonlinear.tip_eigenstress,
+        yz_pair.linear.tip_eigenstress,
+    );
     let [nx, ny, nz] = n3.cells;
-    let what = format!("3D nonlinear PNP (Pnp3d, dilute) with ±V_I/2·A(z), a_L = {a_l}, on {nx}×{ny}×{nz} cells, fixed TR-BDF2 dt = {} s, tip (charge eigenstress, elastica) at t_end = {} s (the first peak), sine input", n3.dt, n3.t_end);
-    let t_end = n3.t_end;
     ctx.check(
-        "coupling_pnp3d_tip_sine_charge_eigenstress",
-        nl.tip_eigenstress.abs(),
-        format!("|tip| [m] of the {what}"),
-    );
-    ctx.check(
-        "coupling_pnp3d_linear_ratio_sine",
-        nl_ratio,
-        format!("tip of the {what} over the linear FD's on the same grid, steps and electrode data: the nonlinearity with a z-varying electrode voltage, against the 1D factor {factor_1d:.4} (uniform electrodes, `coupling_pnp_linear_ratio_sine`)"),
-    );
-    ctx.check(
-        "coupling_pnp3d_ratio_model_sine",
-        to_model,
-        format!("|tip| of the {what} over the model's peak |tip| ({model:.4e} m; electrode data differ: A(z) against the model's own Y·Z trace; the linear FD with A(z) gives {lin_to_model:.4} of the model)"),
-    );
-    ctx.check(
-        "coupling_pnp3d_vs_estimate_sine",
-        to_model / estimate,
-        format!("the measured 3D PNP/model ({to_model:.4}) over its estimate in the way of the 0.48 estimate: 1D nonlinearity factor {factor_1d:.4} × the linear A(z)/model ratio {lin_to_model:.4} = {estimate:.4}; the ratio − 1 is how far the estimate's profile-independent nonlinearity is off (for the Y·Z trace the same estimate reads {factor_1d:.4} × {:.4} = {yz_estimate:.4}; the 3D PNP holds no Y·Z trace yet)", lin1 / exact),
+        "coupling_pnp3d_yz_over_az_sine",
+        nl_yz / nl_az,
+        format!("tip of the 3D nonlinear PNP with the model's Y·Z trace over that with the linear A(z) (a_L = {a_l}; {nx}×{ny}×{nz} cells, t_end = {} s, charge eigenstress): the electrode profile's factor under the nonlinearity, against the linear FD's {:.4} on the same grid", n3.t_end, lin_yz / lin_az),
     );
     ctx.check(
         "coupling_pnp3d_dt_halving_rel",
-        dt_halving_rel(s, &spec)?,
-        format!("max over the common times |q(dt/2) − q(dt)|/max|q| of the 3D PNP on the grid's x axis, 3×3 cells in y, z, uniform electrodes at the full amplitude (the highest-voltage column), over [0, {t_end}] s"),
+        dt_halving_rel(s, &linear)?,
+        format!("max over the common times |q(dt/2) − q(dt)|/max|q| of the 3D PNP on the grid's x axis, 3×3 cells in y, z, uniform electrodes at the full amplitude (the highest-voltage column), over [0, {}] s", n3.t_end),
     );
-    let (q, tq) = nl.q_peak(n3.dt);
-    let (ql, tql) = lin.q_peak(n3.dt);
-    Ok(serde_json::json!({
-        "engine": "pnp_3d",
-        "electrodes": {"kind": "linear", "a_l": a_l},
-        "cells": n3.cells, "dt": n3.dt, "t_end": n3.t_end,
-        "tip_m": nl.tip_eigenstress, "tip_linear_m": lin.tip_eigenstress,
-        "tip_ratio_linear": nl_ratio, "tip_ratio_model": to_model,
-        "estimate_ratio_model": estimate,
-        "charge_peak_c": q, "charge_peak_t_s": tq,
-        "charge_peak_linear_c": ql, "charge_peak_linear_t_s": tql,
-        "bend_charge_eigenstress": Bend::of(&nl.m_eigenstress, beam, p.h),
-        "bend_eq39": Bend::of(&nl.m_eq39, beam, p.h),
-        "c_plus_min": nl.c_plus_min, "c_plus_min_linear": lin.c_plus_min,
-        "newton_iterations": pair.work.0, "gmres_iterations": pair.work.1, "step_splits": pair.work.2,
-    }))
+    Ok(vec![az_row, yz_row])
+}
+
+/// What the rows of [`pnp_3d`] share: the model's and the 1D engines' peaks.
+struct Row3d<'a> {
+    n3: &'a Nonlinear3d,
+    beam: &'a Beam,
+    /// The model's peak |tip| (charge eigenstress) \[m\].
+    model: f64,
+    /// 1D PNP / linear 1D (uniform electrodes).
+    factor_1d: f64,
+    /// Linear 1D (uniform) / exact with the model's Y·Z.
+    profile_1d: f64,
+}
+
+impl Row3d<'_> {
+    /// Runs the pair of `spec`, records its tips under `engine` and emits
+    /// the checks `coupling_pnp3d_{tag}…`; `data` names the electrode data.
+    fn emit(
+        &self,
+        ctx: &mut Ctx,
+        spec: &Spec3d,
+        (engine, tag): (&str, &str),
+        data: &str,
+    ) -> Result<(serde_json::Value, Pair3d)> {
+        let s = ctx.scene;
+        let (p, n3, beam) = (&s.params, self.n3, self.beam);
+        let pair = run_pair(s, beam, spec)?;
+        let (nl, lin) = (&pair.nonlinear, &pair.linear);
+        ctx.record_tip_table(
+            &format!("{engine}_charge_eigenstress"),
+            &nl.m_eigenstress,
+            beam,
+            Some(p.h),
+        );
+        ctx.record_tip_table(
+            &format!("{engine}_linear_fd_charge_eigenstress"),
+            &lin.m_eigenstress,
+            beam,
+            Some(p.h),
+        );
+        let (model, factor_1d) = (self.model, self.factor_1d);
+        let nl_ratio = nl.tip_eigenstress / lin.tip_eigenstress;
+        let to_model = nl.tip_eigenstress.abs() / model;
+        let lin_to_model = lin.tip_eigenstress.abs() / model;
+        let estimate = factor_1d * lin_to_model;
+        let [nx, ny, nz] = n3.cells;
+        let what = format!("3D nonlinear PNP (Pnp3d, dilute) with {data}, on {nx}×{ny}×{nz} cells, fixed TR-BDF2 dt = {} s, tip (charge eigenstress, elastica) at t_end = {} s (the first peak), sine input", n3.dt, n3.t_end);
+        let name = |k: &str| format!("coupling_pnp3d_{tag}{k}");
+        ctx.check(
+            &name("tip_sine_charge_eigenstress"),
+            nl.tip_eigenstress.abs(),
+            format!("|tip| [m] of the {what}"),
+        );
+        ctx.check(
+            &name("linear_ratio_sine"),
+            nl_ratio,
+            format!("tip of the {what} over the linear FD's on the same grid, steps and electrode data: the nonlinearity with this electrode profile, against the 1D factor {factor_1d:.4} (uniform electrodes, `coupling_pnp_linear_ratio_sine`)"),
+        );
+        let differ = if tag.is_empty() {
+            "electrode data differ: A(z) against the model's own Y·Z trace"
+        } else {
+            "same Y·Z electrode data as the model's U1 (no U2 trace, charging dynamics and insulating side faces the model lacks)"
+        };
+        ctx.check(
+            &name("ratio_model_sine"),
+            to_model,
+            format!("|tip| of the {what} over the model's peak |tip| ({model:.4e} m; {differ}; the linear FD with the same data gives {lin_to_model:.4} of the model)"),
+        );
+        let yz_estimate = factor_1d * self.profile_1d;
+        ctx.check(
+            &name("vs_estimate_sine"),
+            to_model / estimate,
+            format!("the measured 3D PNP/model ({to_model:.4}) over its estimate in the way of the 0.48 estimate: 1D nonlinearity factor {factor_1d:.4} × the linear FD/model ratio with the same electrode data {lin_to_model:.4} = {estimate:.4}; the ratio − 1 is how far the estimate's profile-independent nonlinearity is off (the 1D estimate with the exact engine's uniform/Y·Z factor reads {factor_1d:.4} × {:.4} = {yz_estimate:.4})", 1.0 / self.profile_1d),
+        );
+        let (q, tq) = nl.q_peak(n3.dt);
+        let (ql, tql) = lin.q_peak(n3.dt);
+        let electrodes = serde_json::to_value(spec.profile).map_err(|e| {
+            ipmc3d::Error::invalid("coupling_tips.pnp_3d", e.to_string(), "serialisable")
+        })?;
+        let row = serde_json::json!({
+            "engine": engine,
+            "electrodes": electrodes,
+            "cells": n3.cells, "dt": n3.dt, "t_end": n3.t_end,
+            "tip_m": nl.tip_eigenstress, "tip_linear_m": lin.tip_eigenstress,
+            "tip_ratio_linear": nl_ratio, "tip_ratio_model": to_model,
+            "estimate_ratio_model": estimate,
+            "charge_peak_c": q, "charge_peak_t_s": tq,
+            "charge_peak_linear_c": ql, "charge_peak_linear_t_s": tql,
+            "bend_charge_eigenstress": Bend::of(&nl.m_eigenstress, beam, p.h),
+            "bend_eq39": Bend::of(&nl.m_eq39, beam, p.h),
+            "c_plus_min": nl.c_plus_min, "c_plus_min_linear": lin.c_plus_min,
+            "newton_iterations": pair.work.0, "gmres_iterations": pair.work.1, "step_splits": pair.work.2,
+        });
+        Ok((row, pair))
+    }
 }
 
 #[cfg(test)]

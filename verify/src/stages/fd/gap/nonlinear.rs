@@ -17,6 +17,7 @@ use crate::error::Result;
 use crate::stages::pnp3d::{dt_halving_rel, run_pair, x_axis_rel, Bend, Spec3d};
 use crate::stages::Ctx;
 use ipmc3d::beam::Beam;
+use ipmc3d::fd::ElectrodeProfile;
 use ipmc3d::mesh::Grid;
 use ipmc3d::pnp::DoubleLayer;
 
@@ -98,7 +99,7 @@ fn row(
     let a_l = p.a_l.at(setup.window.amplitude);
     let spec = Spec3d {
         grid: &grid,
-        a_l,
+        profile: ElectrodeProfile::Linear { a_l },
         input: s.input,
         dt: g.dt,
         steps: g.run().steps(),
