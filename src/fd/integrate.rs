@@ -179,9 +179,9 @@ fn validate(grid: &Grid, p: &Params, o: &RunOptions) -> Result<Vec<usize>> {
 /// use ipmc3d::mesh::Grid;
 /// use ipmc3d::params::Params;
 /// let p = Params::default();
-/// let g = Grid::uniform(&p, [4, 2, 4]).unwrap();
+/// let g = Grid::uniform(&p, [4, 3, 4]).unwrap();
 /// let e = electrode_amplitude(&g, &p, ElectrodeProfile::Linear { a_l: 0.5 }).unwrap();
-/// assert_eq!(e.dim(), (3, 5));
+/// assert_eq!(e.dim(), (4, 5));
 /// assert!((e[[1, 4]] - 0.5).abs() < 1e-15 && e[[0, 0]] == 1.0);
 /// ```
 pub fn electrode_amplitude(
