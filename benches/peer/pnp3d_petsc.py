@@ -97,6 +97,10 @@ def parse():
     p.add_argument("--json", required=True, help="output JSON")
     p.add_argument("--levels", default=None, help="comma-separated dt levels (default: all)")
     p.add_argument("--max-steps", type=int, default=None, help="stop each level after N steps")
+    p.add_argument("--unknown", choices=["c", "y"], default=None,
+                   help="first unknown: c, or y = -ln(1 - nu c)/nu (default: y with a steric limit, else c)")
+    p.add_argument("--stepper", choices=["ts", "bdf2"], default=None,
+                   help="PETSc TS BDF2, or the BDF2 loop of run_level_bdf2 (default: bdf2 for y, else ts)")
     return p.parse_known_args()
 
 
@@ -172,6 +176,8 @@ class Problem:
         dl = case["double_layer"]
         self.delta = dl["stern_delta"]
         self.nu = float(dl["steric_nu"] or 0.0)
+        # First unknown per node: c itself, or y = −ln(1 − νc)/ν (freelog; see conc()).
+        self.freelog = False
         self.inp = case["input"]
         el = case["electrodes"]
         zrel = self.ax[2].x / sc["l_m"]
@@ -226,8 +232,33 @@ class Problem:
         u = self.loc.getArray(readonly=True).reshape(self.gshape + (2,))
         return u[..., 0].copy(), u[..., 1].copy()
 
-    def faces(self, c, phi, k):
-        """Per face along axis k (lower node p, upper q): F, ∂F/∂c_p, ∂F/∂c_q, g = ∂F/∂ϕ_q."""
+    def conc(self, u):
+        """c, ln(1 − νc) and dc/du of the first unknown u on the ghost box.
+
+        Unknown c (freelog False): the steric term is evaluated at νc ≤ 1 −
+        1e-15 (BDF's predictor can start Newton outside the lattice; the
+        monitor checks every accepted step). Unknown y = −ln(1 − νc)/ν
+        (freelog True): ln(1 − νc) = −νy, c = (1 − e^{−νy})/ν, dc/dy =
+        e^{−νy} = 1 − νc, with no cancellation however close c is to 1/ν (at
+        3 V, 1 − νc ~ 1e-11 at the electrode, which c itself resolves to only
+        ~1e-5 relative), every y is a state inside the lattice (c < 1/ν),
+        and y = c + O(νc²): the dilute unknown where the cation is depleted.
+        In y the Bikerman equilibrium ln c + νy + ϕ = const is linear at
+        saturation (c ≈ 1/ν) and the dilute one (ln y + ϕ) at depletion, so
+        Newton needs no bounds at either end.
+        """
+        if self.freelog:
+            if not self.nu:
+                return u, np.zeros_like(u), np.ones_like(u)
+            lnf = -self.nu * u
+            return -np.expm1(lnf) / self.nu, lnf, np.exp(lnf)
+        if self.nu:
+            cap = (1.0 - 1e-15) / self.nu
+            return u, np.log1p(-self.nu * np.minimum(u, cap)), np.ones_like(u)
+        return u, np.zeros_like(u), np.ones_like(u)
+
+    def faces(self, u, phi, k):
+        """Per face along axis k (lower node p, upper q): F, ∂F/∂u_p, ∂F/∂u_q, g = ∂F/∂ϕ_q."""
         lo = [slice(None)] * 3
         hi = [slice(None)] * 3
         lo[k], hi[k] = slice(0, -1), slice(1, None)
@@ -235,21 +266,21 @@ class Problem:
         shp = [1, 1, 1]
         shp[k] = -1
         d = self.gd[k].reshape(shp)
+        c, lnf, _ = self.conc(u)
         cp, cq = c[lo], c[hi]
-        s = phi[hi] - phi[lo]
-        if self.nu:
-            # ψ needs νc < 1. BDF's predictor (extrapolated history) can start
-            # Newton outside the lattice; there the steric term is evaluated at
-            # νc = 1 − 1e-15 so that the iteration has finite rows to come back
-            # from. Every accepted step is checked to lie inside (monitor).
-            cap = (1.0 - 1e-15) / self.nu
-            lp, lq = np.minimum(cp, cap), np.minimum(cq, cap)
-            s = s - np.log1p(-self.nu * lq) + np.log1p(-self.nu * lp)
+        s = phi[hi] - phi[lo] - lnf[hi] + lnf[lo]  # ψ_q − ψ_p
         bp, bm = bern(s), bern(-s)
         f = -(bm * cq - bp * cp) / d
         g = (dbern(-s) * cq + dbern(s) * cp) / d
+        if self.freelog:
+            # Chain rule through c(y) (dc/dy = 1 − νc = e^{−νy}) and ln(1 − νc) = −νy:
+            # ∂F/∂y_p = B(δ)(1 − νc_p)/Δ − νg, ∂F/∂y_q = −B(−δ)(1 − νc_q)/Δ + νg.
+            fp, fq = np.exp(lnf[lo]), np.exp(lnf[hi])
+            return f, bp * fp / d - self.nu * g, -bm * fq / d + self.nu * g, g
         dcp, dcq = bp / d, -bm / d
         if self.nu:
+            cap = (1.0 - 1e-15) / self.nu
+            lp, lq = np.minimum(cp, cap), np.minimum(cq, cap)
             dcp = dcp - g * np.where(cp < cap, self.nu / (1.0 - self.nu * lp), 0.0)
             dcq = dcq + g * np.where(cq < cap, self.nu / (1.0 - self.nu * lq), 0.0)
         return f, dcp, dcq, g
@@ -264,12 +295,13 @@ class Problem:
         lo[k], hi[k] = slice(0, -1), slice(1, None)
         return fp[tuple(lo)], fp[tuple(hi)]
 
-    def rows(self, t, c, phi, cdot):
-        """The residual rows on the ghost box (valid on the owned nodes)."""
+    def rows(self, t, u, phi, cdot):
+        """The residual rows on the ghost box (valid on the owned nodes); cdot = ∂c/∂t."""
+        c = self.conc(u)[0]
         div = np.zeros(self.gshape)
         lap = np.zeros(self.gshape)
         for k in range(3):
-            f = self.faces(c, phi, k)[0]
+            f = self.faces(u, phi, k)[0]
             fin, fout = self.padded(f, k)
             div += self.wt[k] * (fout - fin)
             shp = [1, 1, 1]
@@ -284,18 +316,29 @@ class Problem:
         rp = np.where(self.elec, phi - self.phi_e(t) + (self.delta or 0.0) * pois, pois)
         return rc, rp
 
+    def u_at(self, c):
+        """The first unknown at concentration c (a number)."""
+        if not (self.freelog and self.nu):
+            return c
+        return -np.log1p(-self.nu * c) / self.nu
+
     def ifunction(self, ts, t, X, Xdot, F):
-        c, phi = self.local(X)
+        assert not self.freelog, "TS needs the unknown c (the y unknown is stepped by run_level_bdf2)"
         cd = self.da.getVecArray(Xdot)
         cdot = np.zeros(self.gshape)
         cdot[self.own] = np.asarray(cd[:, :, :, 0]).transpose(2, 1, 0)
-        rc, rp = self.rows(t, c, phi, cdot)
+        self.residual(t, X, cdot, F)
+
+    def residual(self, t, X, cdot, F):
+        """F(X) with the given ∂c/∂t (ghost-box array, owned part used)."""
+        u, phi = self.local(X)
+        rc, rp = self.rows(t, u, phi, cdot)
         out = self.da.getVecArray(F)
         out[:, :, :, 0] = rc[self.own].transpose(2, 1, 0)
         out[:, :, :, 1] = rp[self.own].transpose(2, 1, 0)
 
     # -- Jacobian ------------------------------------------------------------
-    def entries(self, t, c, phi, shift):
+    def entries(self, t, u, phi, shift):
         """(row, col, value) of shift·∂F/∂u̇ + ∂F/∂u for the owned rows, fixed order."""
         rows, cols, vals = [], [], []
         o = self.own
@@ -311,16 +354,18 @@ class Problem:
             cols.append(cl.ravel())
             vals.append(v.ravel())
 
-        # Mass (c-rows) and Poisson −V^x (ϕ-rows, scaled by δ on the electrodes).
-        mass = shift * self.vx / self.K
+        # Mass (c-rows) and Poisson −V^x (ϕ-rows, scaled by δ on the electrodes),
+        # times dc/du on the first unknown's column.
+        dcdu = self.conc(u)[2]
+        mass = shift * self.vx / self.K * dcdu
         if self.init_mode:
-            mass = np.ones(self.gshape)
+            mass = dcdu
         add(ic, ic, mass)
         pw = np.where(self.elec, dlt, 1.0)
-        add(ip, ic, -self.vx * pw)
+        add(ip, ic, -self.vx * pw * dcdu)
         add(ip, ip, np.where(self.elec, 1.0, 0.0))
         for k in range(3):
-            f, dcp, dcq, g = self.faces(c, phi, k)
+            f, dcp, dcq, g = self.faces(u, phi, k)
             shp = [1, 1, 1]
             shp[k] = -1
             lap = 1.0 / self.gd[k].reshape(shp) * np.ones(f.shape)
@@ -366,8 +411,8 @@ class Problem:
         return indptr, idx, data
 
     def ijacobian(self, ts, t, X, Xdot, shift, J, P):
-        c, phi = self.local(X)
-        indptr, idx, data = self.csr(t, c, phi, shift)
+        u, phi = self.local(X)
+        indptr, idx, data = self.csr(t, u, phi, shift)
         P.zeroEntries()
         P.setValuesCSR(indptr, idx, data)
         P.assemble()
@@ -380,9 +425,9 @@ class Problem:
         self.nloc = X.getLocalSize()
         self.rstart = X.getOwnershipRange()[0]
         X.set(0.0)
-        c, phi = self.local(X)
-        c[:] = 1.0
-        indptr, idx, data = self.csr(0.0, c, phi, 1.0)
+        u, phi = self.local(X)
+        u[:] = self.u_at(1.0)
+        indptr, idx, data = self.csr(0.0, u, phi, 1.0)
         A = PETSc.Mat().createAIJ(size=((self.nloc, self.N), (self.nloc, self.N)),
                                   csr=(indptr, idx, data), comm=COMM)
         A.setOption(PETSc.Mat.Option.NEW_NONZERO_ALLOCATION_ERR, True)
@@ -391,7 +436,8 @@ class Problem:
     # -- outputs -------------------------------------------------------------
     def charge(self, X):
         """Electrode charge on x = +h [C]."""
-        c, phi = self.local(X)
+        u, phi = self.local(X)
+        c = self.conc(u)[0]
         nx = self.shape[0]
         sc = self.sc
         (xs, xe), (ys, ye), (zs, ze) = self.orng
@@ -407,7 +453,8 @@ class Problem:
 
     def outputs(self, X, probes):
         """Moment per α0 [C], min c, and (c, ϕ) at the probe nodes."""
-        c, phi = self.local(X)
+        u, phi = self.local(X)
+        c = self.conc(u)[0]
         o = self.own
         (xs, xe), (ys, ye), (zs, ze) = self.orng
         wx = (self.ax[0].w * self.ax[0].x)[xs:xe][:, None, None]
@@ -430,7 +477,7 @@ def initial(prob, A):
     """c = 1, ϕ from Poisson with the electrode data at t = 0 (one Newton step, linear)."""
     X = prob.da.createGlobalVec()
     arr = prob.da.getVecArray(X)
-    arr[:, :, :, 0] = 1.0
+    arr[:, :, :, 0] = prob.u_at(1.0)
     arr[:, :, :, 1] = 0.0
     prob.init_mode = True
     snes = PETSc.SNES().create(comm=COMM)
@@ -439,7 +486,7 @@ def initial(prob, A):
     Z.set(0.0)
 
     def fn(snes, X, F):
-        prob.ifunction(None, 0.0, X, Z, F)
+        prob.residual(0.0, X, np.zeros(prob.gshape), F)
 
     def jac(snes, X, J, P):
         prob.ijacobian(None, 0.0, X, Z, 0.0, J, P)
@@ -545,15 +592,115 @@ def run_level(prob, A, dts, probes, max_steps):
     }
 
 
+def run_level_bdf2(prob, A, dts, probes, max_steps):
+    """One step sequence through variable-step BDF2 written here (for the y unknown).
+
+    TS BDF differentiates its state; with the unknown y = −ln(1 − νc)/ν that
+    would be ∂c/∂t ≈ c′(y)·BDF(y), which does not conserve the cation total,
+    and the steady state depends on that total. Here BDF2 is applied to c
+    itself, as TS BDF applies it to the unknown c (conservative: the fluxes
+    telescope): ∂c/∂t at t_{n+1} is the derivative of the quadratic through
+    (t_{n−1}, c_{n−1}), (t_n, c_n), (t_{n+1}, c(y_{n+1})), with h = t_{n+1} −
+    t_n, h₁ = t_n − t_{n−1}:
+
+        ċ = (1/h + 1/(h + h₁)) c_{n+1} − (h + h₁)/(h h₁) c_n + h/(h₁(h + h₁)) c_{n−1},
+
+    and backward Euler on the first step (TS BDF's start). Every step is one
+    SNES solve (newtonls + bt, the TS runs' tolerances and options) from the
+    last state.
+    """
+    X = initial(prob, A)
+    F = X.duplicate()
+    o = prob.own
+    nsteps = len(dts) if max_steps is None else min(max_steps, len(dts))
+    owned_c = lambda X: prob.conc(prob.local(X)[0])[0][o].copy()  # noqa: E731
+    hist = [owned_c(X)]  # c_n, c_{n−1}
+    step = {"t": 0.0, "a": (0.0, 0.0, 0.0)}
+
+    def fn(snes, X, F):
+        a0, a1, a2 = step["a"]
+        cdot = np.zeros(prob.gshape)
+        cdot[o] = a0 * prob.conc(prob.local(X)[0])[0][o] + a1 * hist[0]
+        if len(hist) > 1:
+            cdot[o] += a2 * hist[1]
+        prob.residual(step["t"], X, cdot, F)
+
+    def jac(snes, X, J, P):
+        prob.ijacobian(None, step["t"], X, None, step["a"][0], J, P)
+
+    snes = PETSc.SNES().create(comm=COMM)
+    snes.setFunction(fn, F)
+    snes.setJacobian(jac, A)
+    snes.setType("newtonls")
+    # atol 1e-13, not the TS runs' 1e-10: once dt ≫ the charging time the
+    # mass term no longer weights the c-rows, and a state still drifting
+    # toward the steady one by ~1e-9 relative already has rows below 1e-10
+    # (measured on steady_3v_layer: q moved by 7.7e-10 from atol 1e-10 to
+    # 1e-13, the late steps taking 0 Newton iterations).
+    snes.setTolerances(rtol=1e-12, atol=1e-13, max_it=50)
+    ksp = snes.getKSP()
+    ksp.setType("preonly")
+    ksp.getPC().setType("lu")
+    ksp.getPC().setFactorSolverType("mumps")
+    # Full Newton steps: with the y unknown every iterate is a state inside
+    # the lattice, and bt's merit function ‖F‖ (rows of very different
+    # scales) rejects the full step near saturation (λ = 0.1 for tens of
+    # iterations, then DIVERGED_LINE_SEARCH at step 26 of steady_3v_layer).
+    if not PETSc.Options().hasName("snes_linesearch_type"):
+        PETSc.Options().setValue("snes_linesearch_type", "basic")
+    snes.setFromOptions()
+    t, qs, vs = [0.0], [prob.charge(X)], [prob.volts(0.0)]
+    newton = linear = 0
+    h1 = None
+    COMM.barrier()
+    t0 = time.perf_counter()
+    load_start = load()
+    for n in range(nsteps):
+        h = dts[n]
+        if h1 is None:
+            step["a"] = (1.0 / h, -1.0 / h, 0.0)
+        else:
+            step["a"] = (1.0 / h + 1.0 / (h + h1), -(h + h1) / (h * h1), h / (h1 * (h + h1)))
+        step["t"] = t[-1] + h
+        snes.solve(None, X)
+        reason = snes.getConvergedReason()
+        if reason <= 0:
+            raise RuntimeError(f"step {n + 1} (t = {step['t']:.4e} s): SNES reason {reason}")
+        newton += snes.getIterationNumber()
+        linear += snes.getLinearSolveIterations()
+        hist = [owned_c(X), hist[0]]
+        h1 = h
+        t.append(step["t"])
+        qs.append(prob.charge(X))
+        vs.append(prob.volts(step["t"]))
+    COMM.barrier()
+    wall = time.perf_counter() - t0
+    mom, cmin, pr = prob.outputs(X, probes)
+    rss = MCOMM.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0)
+    snes.destroy()
+    return {
+        "steps": nsteps, "dt_s": dts[0], "t_s": t, "voltage_v": vs, "q_upper_c": qs,
+        "moment_per_alpha0_c": mom, "c_min": cmin, "probes": pr, "wall_s": wall,
+        "load": f"start {load_start} / end {load()}", "newton_iterations": newton,
+        "krylov_iterations": linear, "peak_rss_bytes_sum": rss,
+    }
+
+
 def main():
     case = json.load(open(OPTS.case))
     prob = Problem(case)
+    unknown = OPTS.unknown or ("y" if prob.nu else "c")
+    stepper = OPTS.stepper or ("bdf2" if unknown == "y" else "ts")
+    if unknown == "y" and stepper == "ts":
+        raise SystemExit("--unknown y needs --stepper bdf2 (TS BDF would not conserve the cation total)")
+    prob.freelog = unknown == "y"
     A = prob.matrix()
     levels = case["levels"]
     pick = range(len(levels)) if OPTS.levels is None else [int(x) for x in OPTS.levels.split(",")]
     out = []
     for lv in pick:
-        r = run_level(prob, A, levels[lv]["dts_s"], [tuple(p) for p in case["probes"]], OPTS.max_steps)
+        run = run_level_bdf2 if stepper == "bdf2" else run_level
+        r = run(prob, A, levels[lv]["dts_s"], [tuple(p) for p in case["probes"]], OPTS.max_steps)
         r["level"] = lv
         log(f"{case['case']} level {lv}: {r['steps']} steps, {r['wall_s']:.2f} s, "
             f"q {r['q_upper_c'][-1]:.6e}, newton {r['newton_iterations']}, np {COMM.size}")
@@ -561,7 +708,10 @@ def main():
     nx, ny, nz = prob.shape
     doc = {
         "solver": "PETSc " + ".".join(map(str, PETSc.Sys.getVersion()))
-        + " TS BDF2, SNES newtonls + bt line search, analytic Jacobian, KSP preonly + LU (MUMPS)",
+        + (" TS BDF2" if stepper == "ts" else " variable-step BDF2 on c (this script), unknowns "
+           + ("y = -ln(1 - nu c)/nu" if unknown == "y" else "c") + " and phi,")
+        + " SNES newtonls + bt line search, analytic Jacobian, KSP preonly + LU (MUMPS)",
+        "unknown": unknown, "stepper": stepper,
         "np": COMM.size, "shape": [nx, ny, nz], "unknowns": 2 * nx * ny * nz, "levels": out,
     }
     if COMM.rank == 0:

@@ -16,12 +16,14 @@
 //!   A(z) with a_L of Table 1, TR-BDF2 with `steps·2^l` fixed steps over the
 //!   first eighth of the period (t = 0.78125 s, V = 2.3 sin(π/4) = 1.63 V
 //!   ≈ 63 RT/F: deep in the nonlinear regime, five charging times), l < `levels`;
+//! - `gap_sine_layer`: the same with Stern δ = 1 and a Bikerman limit ν = 0.25;
 //! - `steady_3v`: uniform electrodes at a constant 3 V on the same x axis
 //!   (y, z: 3 cells each, the 3D solution is the 1D one), 60 geometric steps
 //!   from 1 µs (factor 1.4, to t ≈ 1.5e3 s ≫ the charging time), against the
 //!   semi-analytic 1D equilibrium [`ipmc3d::pnp::equilibrium`];
 //! - `steady_3v_stern`: the same with a Stern layer δ = 1, against
 //!   [`ipmc3d::pnp::equilibrium_double_layer`];
+//! - `steady_3v_steric`: a Bikerman limit ν = 0.25 (Dirichlet electrodes);
 //! - `steady_3v_layer`: Stern δ = 1 and a Bikerman limit ν = 0.25 together;
 //! - `scale`: export only (`--grid`, `--steps` fixed steps of 1 ms of the
 //!   sine with linear A(z)), for the PETSc timing and memory runs.
@@ -54,7 +56,7 @@ struct Cli {
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
-    /// Cases (default: gap_sine, steady_3v, steady_3v_stern, steady_3v_layer).
+    /// Cases (default: gap_sine, steady_3v, steady_3v_stern, steady_3v_steric, steady_3v_layer).
     #[arg(long)]
     case: Vec<String>,
     /// Write case.json only.
@@ -114,8 +116,13 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             }),
         })
     };
+    let layer = DoubleLayer {
+        stern: Some(Stern { delta: 1.0 }),
+        steric: Some(Steric { nu: 0.25 }),
+        faradaic: None,
+    };
     match name {
-        "gap_sine" => {
+        "gap_sine" | "gap_sine_layer" => {
             let n0 = cli.steps.unwrap_or(8);
             let levels = (0..cli.levels)
                 .map(|l| {
@@ -129,7 +136,11 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
                 params: p.clone(),
                 input: VoltageInput::default(),
                 profile: linear,
-                layer: DoubleLayer::default(),
+                layer: if name == "gap_sine" {
+                    DoubleLayer::default()
+                } else {
+                    layer
+                },
                 levels,
                 reference: Value::Null,
             })
@@ -139,11 +150,11 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             stern: Some(Stern { delta: 1.0 }),
             ..DoubleLayer::default()
         }),
-        "steady_3v_layer" => steady(DoubleLayer {
-            stern: Some(Stern { delta: 1.0 }),
+        "steady_3v_steric" => steady(DoubleLayer {
             steric: Some(Steric { nu: 0.25 }),
-            faradaic: None,
+            ..DoubleLayer::default()
         }),
+        "steady_3v_layer" => steady(layer),
         "scale" => {
             let cells = cli.grid.clone().unwrap_or(vec![128, 4, 16]);
             let cells = [cells[0], cells[1], cells[2]];
@@ -159,7 +170,8 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             })
         }
         other => Err(format!(
-            "--case {other}: allowed gap_sine, steady_3v, steady_3v_stern, steady_3v_layer, scale"
+            "--case {other}: allowed gap_sine, gap_sine_layer, steady_3v, steady_3v_stern, steady_3v_steric, \
+             steady_3v_layer, scale"
         )
         .into()),
     }
@@ -309,6 +321,7 @@ fn main() -> Res<()> {
             "gap_sine",
             "steady_3v",
             "steady_3v_stern",
+            "steady_3v_steric",
             "steady_3v_layer",
         ]
         .map(String::from)
