@@ -57,10 +57,7 @@ so the Poisson rows are the algebraic part of an index-1 DAE, handled by
 the implicit form F(t, u, u̇) = 0), with the steps of the exported
 sequence, no adaptivity. Every step: SNES Newton with a backtracking line
 search (rtol 1e-12 or atol 1e-10 on the scaled rows: the rounding floor of
-the 3 V rows is ~1e-12); with a steric limit the reduced-space VI Newton
-(vinewtonrsls) with 0 ≤ c ≤ (1 − 1e-15)/ν, started from the last state
-(at 3 V with δ = 1, ν = 0.25 it does not converge: see
-benches/peer/README.md). The Jacobian is assembled
+the 3 V rows is ~1e-12). The Jacobian is assembled
 analytically (the exact derivatives of the SG flux: ∂F/∂c_p = B(δ)/Δ − g s_p,
 ∂F/∂c_q = −B(−δ)/Δ + g s_q, ∂F/∂ϕ_q = −∂F/∂ϕ_p = g,
 g = (B′(−δ) c_q + B′(δ) c_p)/Δ, s = ν/(1 − νc)), solved by LU with MUMPS
@@ -68,6 +65,22 @@ g = (B′(−δ) c_q + B′(δ) c_p)/Δ, s = ν/(1 − νc)), solved by LU with 
 other PETSc option can be appended on the command line). It matches
 PETSc's finite-difference Jacobian (-snes_test_jacobian) to ~1e-10. The initial ϕ
 solves Poisson with c = 1 and the electrode data at t = 0.
+
+With a steric limit (ν > 0) the default unknowns are (y, ϕ), y = −ln(1 −
+νc)/ν (see Problem.conc), stepped by run_level_bdf2: the same
+variable-step BDF2 applied to c (conservative), one SNES solve per step
+with full Newton steps, atol 1e-13. In the unknown c (`--unknown c
+--stepper ts`, TS BDF2 with the reduced-space VI Newton vinewtonrsls and
+the bounds 0 ≤ c ≤ (1 − 1e-15)/ν) Newton overshoots the lattice wherever
+the free fraction 1 − νc must fall by more than a factor e in one
+iteration (ln(1 − νc) is concave in c), the bounds clip it, and it
+creeps back by a factor ~(1 + ln(free/free*)) per iteration: 28
+iterations at step 21 of steady_3v_layer, no convergence in 50 at step
+22 (t = 4 ms). See benches/peer/README.md. The Jacobian in y is that in c
+times dc/dy = 1 − νc on the first unknown's column, in the combined form
+(no 1/(1 − νc)); central differences along random directions at a state
+with 1 − νc down to e⁻¹⁵ and |ϕ| up to 40 match it to 2.5e-11 (PETSc's
+one-sided -snes_test_jacobian: 9.1e-8, its O(h) truncation).
 
 The DMDA is created with sizes (n_z, n_y, n_x) and 2 dof (c, ϕ), so that
 its natural ordering is ipmc3d's (x slowest, z fastest); each rank holds a
@@ -87,7 +100,7 @@ import time
 
 import numpy as np
 
-REPORT = len(sys.argv) > 1 and sys.argv[1] == "report"
+REPORT = len(sys.argv) > 1 and sys.argv[1] in ("report", "report-update")
 
 
 def parse():
@@ -710,7 +723,8 @@ def main():
         "solver": "PETSc " + ".".join(map(str, PETSc.Sys.getVersion()))
         + (" TS BDF2" if stepper == "ts" else " variable-step BDF2 on c (this script), unknowns "
            + ("y = -ln(1 - nu c)/nu" if unknown == "y" else "c") + " and phi,")
-        + " SNES newtonls + bt line search, analytic Jacobian, KSP preonly + LU (MUMPS)",
+        + f" SNES newtonls + {PETSc.Options().getString('snes_linesearch_type', 'bt')} line search,"
+        + " analytic Jacobian, KSP preonly + LU (MUMPS)",
         "unknown": unknown, "stepper": stepper,
         "np": COMM.size, "shape": [nx, ny, nz], "unknowns": 2 * nx * ny * nz, "levels": out,
     }
@@ -806,103 +820,187 @@ def _fit(n, y):
     return float(np.exp(b)), float(a)
 
 
+TRAJECTORY_CASES = {
+    "gap_sine": "128x4x16 tanh (2 nm first cell), 2.3 V 0.16 Hz sine, linear A(z), t in [0, 0.78125 s] "
+                "(V(t_end) = 1.63 V); ipmc3d TR-BDF2 vs PETSc BDF2, steps 8·2^l",
+    "gap_sine_layer": "gap_sine with Stern delta = 1 and Bikerman nu = 0.25; ipmc3d TR-BDF2 vs the "
+                      "script's BDF2 on c with the unknown y = -ln(1 - nu c)/nu, steps 8·2^l",
+}
+PETSC_DESC = ("PETSc 3.18 (Debian), analytic Jacobian, LU (MUMPS); dilute and Stern: TS BDF2, SNES newtonls + bt, "
+              "unknowns (c, phi); steric: the script's variable-step BDF2 on c, SNES newtonls with full steps, "
+              "unknowns (y = -ln(1 - nu c)/nu, phi)")
+STEADY_CASES = ("steady_3v", "steady_3v_stern", "steady_3v_steric", "steady_3v_layer")
+
+
+def _trajectory_case(d, name):
+    """Rows and detail of one sine case (dt study against each other), or None."""
+    import os
+    gs = _load(os.path.join(d, name, "case.json"))
+    rust = _load(os.path.join(d, name, "ipmc3d.json"))
+    p1 = _load(os.path.join(d, name, "petsc_np1.json"))
+    p2 = _load(os.path.join(d, name, "petsc_np2.json"))
+    if not (gs and rust and p1):
+        return None
+    tot = lambda r: float(sum(lv["wall_s"] for lv in r["levels"]))  # noqa: E731
+    # A further dt level run separately into d/l3 (run.sh): appended to both sides.
+    er = _load(os.path.join(d, "l3", name, "ipmc3d.json"))
+    ep = _load(os.path.join(d, "l3", name, "petsc_np1.json"))
+    if er and ep:
+        rust["levels"] += er["levels"]
+        p1["levels"] += ep["levels"]
+    n = min(len(rust["levels"]), len(p1["levels"]))
+    rust["levels"], p1["levels"] = rust["levels"][:n], p1["levels"][:n]
+    load = _load_range(rust, p1)
+    traj, diff, lim = _trajectory_study(rust, p1)
+    mom, mdiff, mlim = _moment_study(rust, p1)
+    within = diff[-1] <= traj["ipmc3d"]["finest_error_estimate_rel"] + traj["petsc"]["finest_error_estimate_rel"]
+    mwithin = mdiff[-1] <= mom["ipmc3d"]["finest_error_estimate_rel"] + mom["petsc"]["finest_error_estimate_rel"]
+    dc, dp = _probe_diff(p1["levels"][-1], rust["levels"][-1])
+    detail = {
+        "what": TRAJECTORY_CASES[name],
+        "steps": [lv["steps"] for lv in rust["levels"]],
+        "charge": {"sides": traj, "diff_rel_per_level": diff, "limit_diff_rel": lim,
+                   "within_time_error": bool(within)},
+        "moment": {"sides": mom, "diff_rel_per_level": mdiff, "limit_diff_rel": mlim,
+                   "within_time_error": bool(mwithin)},
+        "probes_finest": {"c_max_rel": dc, "phi_max_rel": dp},
+        "ipmc3d_wall_s": [lv["wall_s"] for lv in rust["levels"]],
+        "petsc_np1_wall_s": [lv["wall_s"] for lv in p1["levels"]],
+        "load": {"ipmc3d": [lv["load"] for lv in rust["levels"]],
+                 "petsc": [lv["load"] for lv in p1["levels"]]},
+        "newton": {"ipmc3d": [lv["newton_iterations"] for lv in rust["levels"]],
+                   "petsc": [lv["newton_iterations"] for lv in p1["levels"]]},
+    }
+    row = lambda what, v: {"case": f"{name} {what}", "agrees_to": v, "ipmc3d_s": tot(rust),  # noqa: E731
+                           "petsc_s": tot(p1), "np": 1, "load": load}
+    cases = [row("charge trajectory, finest dt (max rel over t)", diff[-1]),
+             row("charge trajectory, Richardson limits (p = 2)", lim),
+             row("moment M/alpha0 at t_end, finest dt", mdiff[-1]),
+             row("moment M/alpha0 at t_end, Richardson limits", mlim)]
+    if p2:
+        n = len(p2["levels"])
+        d12 = max(float(np.max(np.abs(np.asarray(a["q_upper_c"]) - np.asarray(b["q_upper_c"])))
+                        / np.max(np.abs(b["q_upper_c"])))
+                  for a, b in zip(p2["levels"], p1["levels"][:n]))
+        t1 = sum(lv["wall_s"] for lv in p1["levels"][:n])
+        t2 = sum(lv["wall_s"] for lv in p2["levels"])
+        detail["np2_vs_np1"] = {"levels": n, "charge_max_rel": d12,
+                                "wall_np1_s": t1, "wall_np2_s": t2,
+                                "parallel_efficiency": t1 / (2 * t2),
+                                "load_np2": [lv["load"] for lv in p2["levels"]]}
+        cases.append({"case": f"{name} charge trajectory, PETSc np 2 vs np 1",
+                      "agrees_to": d12, "ipmc3d_s": None, "petsc_s": t2, "np": 2,
+                      "load": _load_range(p2)})
+    return cases, detail
+
+
+def _steady_case(d, name):
+    """Rows and detail of one steady 3 V case (final state, both vs the 1D equilibrium), or None."""
+    import os
+    c = _load(os.path.join(d, name, "case.json"))
+    r = _load(os.path.join(d, name, "ipmc3d.json"))
+    pp = _load(os.path.join(d, name, "petsc_np1.json"))
+    p2 = _load(os.path.join(d, name, "petsc_np2.json"))
+    if not (c and r):
+        return None
+    load = _load_range(*(x for x in (r, pp) if x))
+    cases = []
+    area = c["scales"]["w_m"] * c["scales"]["l_m"]
+    ref = c["reference"]["q_per_area_c_m2"]
+    qr = r["levels"][0]["q_upper_c"][-1] / area
+    ent = {"reference_q_per_area": ref, "ipmc3d_q_per_area": qr,
+           "ipmc3d_vs_equilibrium_rel": abs(qr / ref - 1),
+           "ipmc3d_last_step_change_rel": abs(r["levels"][0]["q_upper_c"][-1]
+                                              / r["levels"][0]["q_upper_c"][-2] - 1),
+           "ipmc3d_wall_s": r["levels"][0]["wall_s"], "load_ipmc3d": r["levels"][0]["load"]}
+    if pp:
+        lv = pp["levels"][0]
+        qp = lv["q_upper_c"][-1] / area
+        dc, dphi = _probe_diff(lv, r["levels"][0])
+        ent.update({"petsc_solver": pp["solver"], "petsc_q_per_area": qp,
+                    "petsc_vs_equilibrium_rel": abs(qp / ref - 1),
+                    "petsc_vs_ipmc3d_rel": abs(qp / qr - 1),
+                    "petsc_last_step_change_rel": abs(lv["q_upper_c"][-1] / lv["q_upper_c"][-2] - 1),
+                    "moment_rel": abs(lv["moment_per_alpha0_c"]
+                                      / r["levels"][0]["moment_per_alpha0_c"] - 1),
+                    "probes_c_max_rel": dc, "probes_phi_max_rel": dphi,
+                    "petsc_newton_iterations": lv["newton_iterations"],
+                    "petsc_wall_s": lv["wall_s"], "load_petsc": lv["load"]})
+        cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": ent["petsc_vs_ipmc3d_rel"],
+                      "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": ent["petsc_wall_s"], "np": 1, "load": load})
+        cases.append({"case": f"{name}: steady q, PETSc vs the 1D equilibrium (the 128-cell grid's error)",
+                      "agrees_to": ent["petsc_vs_equilibrium_rel"], "ipmc3d_s": None,
+                      "petsc_s": ent["petsc_wall_s"], "np": 1, "load": load})
+        bd = _load(os.path.join(d, name, "petsc_bdf2_np1.json"))
+        if bd:
+            # The same case through run_level_bdf2 (unknown c): the script's
+            # BDF2 against TS BDF2, the scheme it replaces for the y unknown.
+            a, b = np.asarray(bd["levels"][0]["q_upper_c"]), np.asarray(lv["q_upper_c"])
+            d_bt = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+            ent["bdf2_stepper_vs_ts"] = {"charge_max_rel": d_bt, "final_rel": abs(a[-1] / b[-1] - 1),
+                                         "solver": bd["solver"], "wall_s": bd["levels"][0]["wall_s"]}
+            cases.append({"case": f"{name}: charge trajectory, PETSc script BDF2 vs TS BDF2", "agrees_to": d_bt,
+                          "ipmc3d_s": None, "petsc_s": bd["levels"][0]["wall_s"], "np": 1,
+                          "load": _load_range(bd)})
+        if p2:
+            a, b = np.asarray(p2["levels"][0]["q_upper_c"]), np.asarray(lv["q_upper_c"])
+            d12 = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+            ent["np2_vs_np1"] = {"charge_max_rel": d12, "wall_np2_s": p2["levels"][0]["wall_s"],
+                                 "load_np2": p2["levels"][0]["load"]}
+            cases.append({"case": f"{name}: charge trajectory, PETSc np 2 vs np 1", "agrees_to": d12,
+                          "ipmc3d_s": None, "petsc_s": p2["levels"][0]["wall_s"], "np": 2,
+                          "load": _load_range(p2)})
+    else:
+        ent["petsc"] = "no PETSc result (pnp3d_petsc.py did not finish: see run.sh's log)"
+        cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": None,
+                      "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": None, "np": 1,
+                      "note": ent["petsc"], "load": load})
+    cases.append({"case": f"{name}: steady q, ipmc3d vs the 1D equilibrium",
+                  "agrees_to": ent["ipmc3d_vs_equilibrium_rel"], "ipmc3d_s": ent["ipmc3d_wall_s"],
+                  "petsc_s": None, "np": 1, "load": load})
+    return cases, ent
+
+
+def report_update(d, results, names):
+    """Replaces only the named cases' rows and detail in the `pnp3d` key of RESULTS.json.
+
+    For a case re-run on its own (its files under d) when the other cases'
+    files are not at hand; every other row, the detail of other cases and
+    the scale model stay as they are. Rows are kept in the order of `report`.
+    """
+    out = _load(results) or {}
+    p3 = out.setdefault("pnp3d", {"cases": [], "detail": {}})
+    order = list(TRAJECTORY_CASES) + list(STEADY_CASES)
+    for name in names:
+        if name not in order:
+            raise SystemExit(f"report-update: case {name}: allowed {', '.join(order)}")
+        got = (_trajectory_case if name in TRAJECTORY_CASES else _steady_case)(d, name)
+        if got is None:
+            raise SystemExit(f"report-update: {d}/{name} lacks case.json, ipmc3d.json or petsc_np1.json")
+        rows, det = got
+        first = lambda c: c["case"].split()[0].rstrip(":")  # noqa: E731
+        p3["cases"] = [c for c in p3["cases"] if first(c) != name]
+        rank = {n: i for i, n in enumerate(order)}
+        at = next((i for i, c in enumerate(p3["cases"]) if rank.get(first(c), len(order)) > rank[name]),
+                  len(p3["cases"]))
+        p3["cases"][at:at] = rows
+        p3["detail"][name] = det
+    p3["petsc"] = PETSC_DESC
+    with open(results, "w") as f:
+        json.dump(out, f, indent=1)
+    print(json.dumps([c for c in p3["cases"] if c["case"].split()[0].rstrip(":") in names], indent=1))
+
+
 def report(d, results):
     """The `pnp3d` key of results.json from the runs under `d`."""
     import os
     cases = []
     detail = {}
-    gs = _load(os.path.join(d, "gap_sine", "case.json"))
-    rust = _load(os.path.join(d, "gap_sine", "ipmc3d.json"))
-    p1 = _load(os.path.join(d, "gap_sine", "petsc_np1.json"))
-    p2 = _load(os.path.join(d, "gap_sine", "petsc_np2.json"))
-    tot = lambda r: float(sum(lv["wall_s"] for lv in r["levels"]))  # noqa: E731
-    # A further dt level run separately into d/l3 (run.sh): appended to both sides.
-    er = _load(os.path.join(d, "l3", "gap_sine", "ipmc3d.json"))
-    ep = _load(os.path.join(d, "l3", "gap_sine", "petsc_np1.json"))
-    if rust and p1 and er and ep:
-        rust["levels"] += er["levels"]
-        p1["levels"] += ep["levels"]
-    if gs and rust and p1:
-        traj, diff, lim = _trajectory_study(rust, p1)
-        mom, mdiff, mlim = _moment_study(rust, p1)
-        within = diff[-1] <= traj["ipmc3d"]["finest_error_estimate_rel"] + traj["petsc"]["finest_error_estimate_rel"]
-        mwithin = mdiff[-1] <= mom["ipmc3d"]["finest_error_estimate_rel"] + mom["petsc"]["finest_error_estimate_rel"]
-        dc, dp = _probe_diff(p1["levels"][-1], rust["levels"][-1])
-        detail["gap_sine"] = {
-            "what": "128x4x16 tanh (2 nm first cell), 2.3 V 0.16 Hz sine, linear A(z), t in [0, 0.78125 s] "
-                    "(V(t_end) = 1.63 V); ipmc3d TR-BDF2 vs PETSc BDF2, steps 8·2^l",
-            "steps": [lv["steps"] for lv in rust["levels"]],
-            "charge": {"sides": traj, "diff_rel_per_level": diff, "limit_diff_rel": lim,
-                       "within_time_error": bool(within)},
-            "moment": {"sides": mom, "diff_rel_per_level": mdiff, "limit_diff_rel": mlim,
-                       "within_time_error": bool(mwithin)},
-            "probes_finest": {"c_max_rel": dc, "phi_max_rel": dp},
-            "ipmc3d_wall_s": [lv["wall_s"] for lv in rust["levels"]],
-            "petsc_np1_wall_s": [lv["wall_s"] for lv in p1["levels"]],
-            "load": {"ipmc3d": [lv["load"] for lv in rust["levels"]],
-                     "petsc": [lv["load"] for lv in p1["levels"]]},
-            "newton": {"ipmc3d": [lv["newton_iterations"] for lv in rust["levels"]],
-                       "petsc": [lv["newton_iterations"] for lv in p1["levels"]]},
-        }
-        cases.append({"case": "gap_sine charge trajectory, finest dt (max rel over t)",
-                      "agrees_to": diff[-1], "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine charge trajectory, Richardson limits (p = 2)",
-                      "agrees_to": lim, "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine moment M/alpha0 at t_end, finest dt",
-                      "agrees_to": mdiff[-1], "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine moment M/alpha0 at t_end, Richardson limits",
-                      "agrees_to": mlim, "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        if p2:
-            n = len(p2["levels"])
-            d12 = max(float(np.max(np.abs(np.asarray(a["q_upper_c"]) - np.asarray(b["q_upper_c"])))
-                            / np.max(np.abs(b["q_upper_c"])))
-                      for a, b in zip(p2["levels"], p1["levels"][:n]))
-            t1 = sum(lv["wall_s"] for lv in p1["levels"][:n])
-            t2 = sum(lv["wall_s"] for lv in p2["levels"])
-            detail["gap_sine"]["np2_vs_np1"] = {"levels": n, "charge_max_rel": d12,
-                                                "wall_np1_s": t1, "wall_np2_s": t2,
-                                                "parallel_efficiency": t1 / (2 * t2),
-                                                "load_np2": [lv["load"] for lv in p2["levels"]]}
-            cases.append({"case": "gap_sine charge trajectory, PETSc np 2 vs np 1",
-                          "agrees_to": d12, "ipmc3d_s": None, "petsc_s": t2, "np": 2})
-    for name in ("steady_3v", "steady_3v_stern", "steady_3v_layer"):
-        c = _load(os.path.join(d, name, "case.json"))
-        r = _load(os.path.join(d, name, "ipmc3d.json"))
-        pp = _load(os.path.join(d, name, "petsc_np1.json"))
-        if not (c and r):
-            continue
-        area = c["scales"]["w_m"] * c["scales"]["l_m"]
-        ref = c["reference"]["q_per_area_c_m2"]
-        qr = r["levels"][0]["q_upper_c"][-1] / area
-        ent = {"reference_q_per_area": ref, "ipmc3d_q_per_area": qr,
-               "ipmc3d_vs_equilibrium_rel": abs(qr / ref - 1),
-               "ipmc3d_last_step_change_rel": abs(r["levels"][0]["q_upper_c"][-1]
-                                                  / r["levels"][0]["q_upper_c"][-2] - 1),
-               "ipmc3d_wall_s": r["levels"][0]["wall_s"], "load_ipmc3d": r["levels"][0]["load"]}
-        if pp:
-            qp = pp["levels"][0]["q_upper_c"][-1] / area
-            dc, dphi = _probe_diff(pp["levels"][0], r["levels"][0])
-            ent.update({"petsc_q_per_area": qp, "petsc_vs_equilibrium_rel": abs(qp / ref - 1),
-                        "petsc_vs_ipmc3d_rel": abs(qp / qr - 1),
-                        "moment_rel": abs(pp["levels"][0]["moment_per_alpha0_c"]
-                                          / r["levels"][0]["moment_per_alpha0_c"] - 1),
-                        "probes_c_max_rel": dc, "probes_phi_max_rel": dphi,
-                        "petsc_wall_s": pp["levels"][0]["wall_s"], "load_petsc": pp["levels"][0]["load"]})
-            cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": ent["petsc_vs_ipmc3d_rel"],
-                          "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": ent["petsc_wall_s"], "np": 1})
-            cases.append({"case": f"{name}: steady q, PETSc vs the 1D equilibrium (the 128-cell grid's error)",
-                          "agrees_to": ent["petsc_vs_equilibrium_rel"], "ipmc3d_s": None,
-                          "petsc_s": ent["petsc_wall_s"], "np": 1})
-        else:
-            ent["petsc"] = ("not converged: SNES (newtonls + bt, and vinewtonrsls with 0 <= c <= (1 - 1e-15)/nu) "
-                            "stalls in the steric saturation layer (1 - nu c ~ 5e-11 at the electrode)")
-            cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": None,
-                          "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": None, "np": 1,
-                          "note": ent["petsc"]})
-        cases.append({"case": f"{name}: steady q, ipmc3d vs the 1D equilibrium",
-                      "agrees_to": ent["ipmc3d_vs_equilibrium_rel"], "ipmc3d_s": ent["ipmc3d_wall_s"],
-                      "petsc_s": None, "np": 1})
-        detail[name] = ent
+    for name in list(TRAJECTORY_CASES) + list(STEADY_CASES):
+        got = (_trajectory_case if name in TRAJECTORY_CASES else _steady_case)(d, name)
+        if got:
+            cases += got[0]
+            detail[name] = got[1]
     # Scale runs: wall per Newton iteration and peak memory against unknowns.
     runs = []
     for sub in sorted(os.listdir(d)):
@@ -954,22 +1052,11 @@ def report(d, results):
         r1 = next((r for r in runs if r["run"] == r2["run"] and r["np"] == 1), None)
         if r1:
             r2["parallel_efficiency"] = r1["s_per_newton"] / (2 * r2["s_per_newton"])
-    loads = {"gap_sine": _load_range(*(x for x in (rust, p1) if x))} if rust and p1 else {}
-    if p2:
-        loads["np 2"] = _load_range(p2)
-    for name in ("steady_3v", "steady_3v_stern", "steady_3v_layer"):
-        rs = [x for x in (_load(os.path.join(d, name, "ipmc3d.json")),
-                          _load(os.path.join(d, name, "petsc_np1.json"))) if x]
-        if rs:
-            loads[name] = _load_range(*rs)
-    for c in cases:
-        key = "np 2" if c["np"] == 2 else c["case"].split()[0].rstrip(":")
-        c["load"] = loads.get(key)
     out = _load(results) or {}
     out["pnp3d"] = {
         "grid": "128x4x16 tanh toward both electrodes, 2 nm first cell (the gap-decomposition grid); "
                 "steady cases 128x3x3",
-        "petsc": "PETSc 3.18 (Debian), TS BDF2, SNES newtonls + bt, analytic Jacobian, LU (MUMPS)",
+        "petsc": PETSC_DESC,
         "ipmc3d": "Pnp3d TR-BDF2, Newton-Krylov, Newton tol 1e-4",
         "cases": cases, "detail": detail, "scale_model": model,
     }
@@ -979,7 +1066,9 @@ def report(d, results):
 
 
 if __name__ == "__main__":
-    if REPORT:
+    if REPORT and sys.argv[1] == "report-update":
+        report_update(sys.argv[2], sys.argv[3], sys.argv[4:])
+    elif REPORT:
         report(sys.argv[2], sys.argv[3])
     else:
         main()

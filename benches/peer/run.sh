@@ -12,7 +12,7 @@
 #   PEER_REUSE=1                        # keep target/peer/data's export and scipy.json if present
 #   PEER_MUMPS_GRADED=1                 # also try MUMPS on the 2.9 M graded matrix (fails at 2000 MB/rank)
 #   PEER_PNP3D=1 bash benches/peer/run.sh       # ONLY the nonlinear 3D PNP cross-check (Pnp3d vs
-#                                       # benches/peer/pnp3d_petsc.py, ~40 min on 2 loaded cores),
+#                                       # benches/peer/pnp3d_petsc.py, ~50 min on 2 loaded cores),
 #                                       # then exit: writes the `pnp3d` key of results.json
 #
 # Needs root once for apt-get (benches/peer/setup_petsc.sh: Debian's petsc4py,
@@ -45,13 +45,19 @@ if [ -n "${PEER_PNP3D:-}" ]; then
   REF="$CARGO_TARGET_DIR/release/examples/pnp3d_ref"
   mkdir -p "$P3" "$OUT"
   echo "== PNP 3D: ipmc3d ($(cut -d' ' -f1-3 /proc/loadavg))"
-  nice -n 5 "$REF" --out "$P3"                                   # gap_sine 8/16/32 steps, steady cases
+  nice -n 5 "$REF" --out "$P3"           # gap_sine, gap_sine_layer 8/16/32 steps, steady cases
   nice -n 5 "$REF" --out "$P3/l3" --case gap_sine --steps 64 --levels 1   # the fourth dt level
   echo "== PNP 3D: PETSc ($(cut -d' ' -f1-3 /proc/loadavg))"
-  for c in gap_sine steady_3v steady_3v_stern steady_3v_layer; do
+  # The steric cases (gap_sine_layer, steady_3v_steric, steady_3v_layer) run with the
+  # unknown y = -ln(1 - nu c)/nu through the script's BDF2 (its defaults with nu > 0).
+  for c in gap_sine gap_sine_layer steady_3v steady_3v_stern steady_3v_steric steady_3v_layer; do
     "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/$c/case.json" --json "$P3/$c/petsc_np1.json" \
       || echo "pnp3d_petsc: $c did not finish (recorded as not converged)"
   done
+  # The script's BDF2 against TS BDF2 on a case both run (unknown c), and np 2 on a steric case.
+  "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/steady_3v_stern/case.json" --json "$P3/steady_3v_stern/petsc_bdf2_np1.json" \
+    --stepper bdf2
+  "${MPI[@]}" -np 2 "${PNP[@]}" "$P3/steady_3v_layer/case.json" --json "$P3/steady_3v_layer/petsc_np2.json"
   "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/l3/gap_sine/case.json" --json "$P3/l3/gap_sine/petsc_np1.json"
   "${MPI[@]}" -np 2 "${PNP[@]}" "$P3/gap_sine/case.json" --json "$P3/gap_sine/petsc_np2.json" --levels 0,1
   for g in "128 8 32" "256 8 32"; do
