@@ -62,7 +62,7 @@ struct Cli {
     /// Write case.json only.
     #[arg(long)]
     export_only: bool,
-    /// Cells of the `scale` case.
+    /// Cells of the sine cases and of `scale` (default 128 4 16).
     #[arg(long, num_args = 3, value_names = ["NX", "NY", "NZ"])]
     grid: Option<Vec<usize>>,
     /// Coarsest step count (gap_sine, default 8) or fixed steps (scale, default 4).
@@ -132,7 +132,7 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
                 .collect();
             Ok(Case {
                 name: name.into(),
-                grid: Grid::electrode_graded(&p, [128, 4, 16], 2e-9)?,
+                grid: Grid::electrode_graded(&p, cells(cli)?, 2e-9)?,
                 params: p.clone(),
                 input: VoltageInput::default(),
                 profile: linear,
@@ -156,8 +156,7 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
         }),
         "steady_3v_layer" => steady(layer),
         "scale" => {
-            let cells = cli.grid.clone().unwrap_or(vec![128, 4, 16]);
-            let cells = [cells[0], cells[1], cells[2]];
+            let cells = cells(cli)?;
             Ok(Case {
                 name: format!("scale_{}x{}x{}", cells[0], cells[1], cells[2]),
                 grid: Grid::electrode_graded(&p, cells, 2e-9)?,
@@ -174,6 +173,15 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
              steady_3v_layer, scale"
         )
         .into()),
+    }
+}
+
+/// Cells of the sine and `scale` cases: `--grid`, default the gap-decomposition 128×4×16.
+fn cells(cli: &Cli) -> Res<[usize; 3]> {
+    match cli.grid.as_deref() {
+        None => Ok([128, 4, 16]),
+        Some(&[nx, ny, nz]) => Ok([nx, ny, nz]),
+        Some(g) => Err(format!("--grid {g:?}: allowed three cell counts NX NY NZ").into()),
     }
 }
 
