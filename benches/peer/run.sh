@@ -45,12 +45,12 @@ if [ -n "${PEER_PNP3D:-}" ]; then
   REF="$CARGO_TARGET_DIR/release/examples/pnp3d_ref"
   mkdir -p "$P3" "$OUT"
   echo "== PNP 3D: ipmc3d ($(cut -d' ' -f1-3 /proc/loadavg))"
-  nice -n 5 "$REF" --out "$P3"           # gap_sine, gap_sine_layer 8/16/32 steps, steady cases
+  nice -n 5 "$REF" --out "$P3"           # gap_sine 8/16/32 steps, steady cases (not gap_sine_layer)
   nice -n 5 "$REF" --out "$P3/l3" --case gap_sine --steps 64 --levels 1   # the fourth dt level
   echo "== PNP 3D: PETSc ($(cut -d' ' -f1-3 /proc/loadavg))"
-  # The steric cases (gap_sine_layer, steady_3v_steric, steady_3v_layer) run with the
+  # The steric cases (steady_3v_steric, steady_3v_layer) run with the
   # unknown y = -ln(1 - nu c)/nu through the script's BDF2 (its defaults with nu > 0).
-  for c in gap_sine gap_sine_layer steady_3v steady_3v_stern steady_3v_steric steady_3v_layer; do
+  for c in gap_sine steady_3v steady_3v_stern steady_3v_steric steady_3v_layer; do
     "${MPI[@]}" -np 1 "${PNP[@]}" "$P3/$c/case.json" --json "$P3/$c/petsc_np1.json" \
       || echo "pnp3d_petsc: $c did not finish (recorded as not converged)"
   done
