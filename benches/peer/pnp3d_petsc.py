@@ -69,14 +69,15 @@ solves Poisson with c = 1 and the electrode data at t = 0.
 With a steric limit (ν > 0) the default unknowns are (y, ϕ), y = −ln(1 −
 νc)/ν (see Problem.conc), stepped by run_level_bdf2: the same
 variable-step BDF2 applied to c (conservative), one SNES solve per step
-with full Newton steps, atol 1e-13. In the unknown c (`--unknown c
---stepper ts`, TS BDF2 with the reduced-space VI Newton vinewtonrsls and
-the bounds 0 ≤ c ≤ (1 − 1e-15)/ν) Newton overshoots the lattice wherever
-the free fraction 1 − νc must fall by more than a factor e in one
-iteration (ln(1 − νc) is concave in c), the bounds clip it, and it
-creeps back by a factor ~(1 + ln(free/free*)) per iteration: 28
-iterations at step 21 of steady_3v_layer, no convergence in 50 at step
-22 (t = 4 ms). See benches/peer/README.md. The Jacobian in y is that in c
+with full Newton steps, atol 1e-13. The unknown c (`--unknown c
+--stepper ts`: TS BDF2, the reduced-space VI Newton vinewtonrsls with the
+bounds 0 ≤ c ≤ (1 − 1e-15)/ν) fails on steady_3v_layer twice over: the
+line search cuts the full step to λ = 0.1 from t ≈ 1.5 ms (its merit
+‖F‖ rises for λ = 1; no iterate near a bound), 50 iterations without
+convergence at step 23; and with full steps (`--stepper bdf2`) Newton in
+c overshoots the lattice once the layer saturates (ln(1 − νc) is concave
+in c; DIVERGED_DTOL at step 25, t = 11 ms). See benches/peer/README.md.
+The Jacobian in y is that in c
 times dc/dy = 1 − νc on the first unknown's column, in the combined form
 (no 1/(1 − νc)); central differences along random directions at a state
 with 1 − νc down to e⁻¹⁵ and |ϕ| up to 40 match it to 2.5e-11 (PETSc's
@@ -619,8 +620,8 @@ def run_level_bdf2(prob, A, dts, probes, max_steps):
         ċ = (1/h + 1/(h + h₁)) c_{n+1} − (h + h₁)/(h h₁) c_n + h/(h₁(h + h₁)) c_{n−1},
 
     and backward Euler on the first step (TS BDF's start). Every step is one
-    SNES solve (newtonls + bt, the TS runs' tolerances and options) from the
-    last state.
+    SNES solve from the last state: newtonls with full steps (`basic`),
+    atol 1e-13, MUMPS LU; command-line SNES options apply as in the TS runs.
     """
     X = initial(prob, A)
     F = X.duplicate()
