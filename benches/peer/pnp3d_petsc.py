@@ -57,10 +57,7 @@ so the Poisson rows are the algebraic part of an index-1 DAE, handled by
 the implicit form F(t, u, u̇) = 0), with the steps of the exported
 sequence, no adaptivity. Every step: SNES Newton with a backtracking line
 search (rtol 1e-12 or atol 1e-10 on the scaled rows: the rounding floor of
-the 3 V rows is ~1e-12); with a steric limit the reduced-space VI Newton
-(vinewtonrsls) with 0 ≤ c ≤ (1 − 1e-15)/ν, started from the last state
-(at 3 V with δ = 1, ν = 0.25 it does not converge: see
-benches/peer/README.md). The Jacobian is assembled
+the 3 V rows is ~1e-12). The Jacobian is assembled
 analytically (the exact derivatives of the SG flux: ∂F/∂c_p = B(δ)/Δ − g s_p,
 ∂F/∂c_q = −B(−δ)/Δ + g s_q, ∂F/∂ϕ_q = −∂F/∂ϕ_p = g,
 g = (B′(−δ) c_q + B′(δ) c_p)/Δ, s = ν/(1 − νc)), solved by LU with MUMPS
@@ -68,6 +65,23 @@ g = (B′(−δ) c_q + B′(δ) c_p)/Δ, s = ν/(1 − νc)), solved by LU with 
 other PETSc option can be appended on the command line). It matches
 PETSc's finite-difference Jacobian (-snes_test_jacobian) to ~1e-10. The initial ϕ
 solves Poisson with c = 1 and the electrode data at t = 0.
+
+With a steric limit (ν > 0) the default unknowns are (y, ϕ), y = −ln(1 −
+νc)/ν (see Problem.conc), stepped by run_level_bdf2: the same
+variable-step BDF2 applied to c (conservative), one SNES solve per step
+with full Newton steps, atol 1e-13. The unknown c (`--unknown c
+--stepper ts`: TS BDF2, the reduced-space VI Newton vinewtonrsls with the
+bounds 0 ≤ c ≤ (1 − 1e-15)/ν) fails on steady_3v_layer twice over: the
+line search cuts the full step to λ = 0.1 from t ≈ 1.5 ms (its merit
+‖F‖ rises for λ = 1; no iterate near a bound), 50 iterations without
+convergence at step 23; and with full steps (`--stepper bdf2`) Newton in
+c overshoots the lattice once the layer saturates (ln(1 − νc) is concave
+in c; DIVERGED_DTOL at step 25, t = 11 ms). See benches/peer/README.md.
+The Jacobian in y is that in c
+times dc/dy = 1 − νc on the first unknown's column, in the combined form
+(no 1/(1 − νc)); central differences along random directions at a state
+with 1 − νc down to e⁻¹⁵ and |ϕ| up to 40 match it to 2.5e-11 (PETSc's
+one-sided -snes_test_jacobian: 9.1e-8, its O(h) truncation).
 
 The DMDA is created with sizes (n_z, n_y, n_x) and 2 dof (c, ϕ), so that
 its natural ordering is ipmc3d's (x slowest, z fastest); each rank holds a
@@ -87,7 +101,7 @@ import time
 
 import numpy as np
 
-REPORT = len(sys.argv) > 1 and sys.argv[1] == "report"
+REPORT = len(sys.argv) > 1 and sys.argv[1] in ("report", "report-update")
 
 
 def parse():
@@ -97,6 +111,10 @@ def parse():
     p.add_argument("--json", required=True, help="output JSON")
     p.add_argument("--levels", default=None, help="comma-separated dt levels (default: all)")
     p.add_argument("--max-steps", type=int, default=None, help="stop each level after N steps")
+    p.add_argument("--unknown", choices=["c", "y"], default=None,
+                   help="first unknown: c, or y = -ln(1 - nu c)/nu (default: y with a steric limit, else c)")
+    p.add_argument("--stepper", choices=["ts", "bdf2"], default=None,
+                   help="PETSc TS BDF2, or the BDF2 loop of run_level_bdf2 (default: bdf2 for y, else ts)")
     return p.parse_known_args()
 
 
@@ -172,6 +190,8 @@ class Problem:
         dl = case["double_layer"]
         self.delta = dl["stern_delta"]
         self.nu = float(dl["steric_nu"] or 0.0)
+        # First unknown per node: c itself, or y = −ln(1 − νc)/ν (freelog; see conc()).
+        self.freelog = False
         self.inp = case["input"]
         el = case["electrodes"]
         zrel = self.ax[2].x / sc["l_m"]
@@ -226,8 +246,33 @@ class Problem:
         u = self.loc.getArray(readonly=True).reshape(self.gshape + (2,))
         return u[..., 0].copy(), u[..., 1].copy()
 
-    def faces(self, c, phi, k):
-        """Per face along axis k (lower node p, upper q): F, ∂F/∂c_p, ∂F/∂c_q, g = ∂F/∂ϕ_q."""
+    def conc(self, u):
+        """c, ln(1 − νc) and dc/du of the first unknown u on the ghost box.
+
+        Unknown c (freelog False): the steric term is evaluated at νc ≤ 1 −
+        1e-15 (BDF's predictor can start Newton outside the lattice; the
+        monitor checks every accepted step). Unknown y = −ln(1 − νc)/ν
+        (freelog True): ln(1 − νc) = −νy, c = (1 − e^{−νy})/ν, dc/dy =
+        e^{−νy} = 1 − νc, with no cancellation however close c is to 1/ν (at
+        3 V, 1 − νc ~ 1e-11 at the electrode, which c itself resolves to only
+        ~1e-5 relative), every y is a state inside the lattice (c < 1/ν),
+        and y = c + O(νc²): the dilute unknown where the cation is depleted.
+        In y the Bikerman equilibrium ln c + νy + ϕ = const is linear at
+        saturation (c ≈ 1/ν) and the dilute one (ln y + ϕ) at depletion, so
+        Newton needs no bounds at either end.
+        """
+        if self.freelog:
+            if not self.nu:
+                return u, np.zeros_like(u), np.ones_like(u)
+            lnf = -self.nu * u
+            return -np.expm1(lnf) / self.nu, lnf, np.exp(lnf)
+        if self.nu:
+            cap = (1.0 - 1e-15) / self.nu
+            return u, np.log1p(-self.nu * np.minimum(u, cap)), np.ones_like(u)
+        return u, np.zeros_like(u), np.ones_like(u)
+
+    def faces(self, u, phi, k):
+        """Per face along axis k (lower node p, upper q): F, ∂F/∂u_p, ∂F/∂u_q, g = ∂F/∂ϕ_q."""
         lo = [slice(None)] * 3
         hi = [slice(None)] * 3
         lo[k], hi[k] = slice(0, -1), slice(1, None)
@@ -235,21 +280,21 @@ class Problem:
         shp = [1, 1, 1]
         shp[k] = -1
         d = self.gd[k].reshape(shp)
+        c, lnf, _ = self.conc(u)
         cp, cq = c[lo], c[hi]
-        s = phi[hi] - phi[lo]
-        if self.nu:
-            # ψ needs νc < 1. BDF's predictor (extrapolated history) can start
-            # Newton outside the lattice; there the steric term is evaluated at
-            # νc = 1 − 1e-15 so that the iteration has finite rows to come back
-            # from. Every accepted step is checked to lie inside (monitor).
-            cap = (1.0 - 1e-15) / self.nu
-            lp, lq = np.minimum(cp, cap), np.minimum(cq, cap)
-            s = s - np.log1p(-self.nu * lq) + np.log1p(-self.nu * lp)
+        s = phi[hi] - phi[lo] - lnf[hi] + lnf[lo]  # ψ_q − ψ_p
         bp, bm = bern(s), bern(-s)
         f = -(bm * cq - bp * cp) / d
         g = (dbern(-s) * cq + dbern(s) * cp) / d
+        if self.freelog:
+            # Chain rule through c(y) (dc/dy = 1 − νc = e^{−νy}) and ln(1 − νc) = −νy:
+            # ∂F/∂y_p = B(δ)(1 − νc_p)/Δ − νg, ∂F/∂y_q = −B(−δ)(1 − νc_q)/Δ + νg.
+            fp, fq = np.exp(lnf[lo]), np.exp(lnf[hi])
+            return f, bp * fp / d - self.nu * g, -bm * fq / d + self.nu * g, g
         dcp, dcq = bp / d, -bm / d
         if self.nu:
+            cap = (1.0 - 1e-15) / self.nu
+            lp, lq = np.minimum(cp, cap), np.minimum(cq, cap)
             dcp = dcp - g * np.where(cp < cap, self.nu / (1.0 - self.nu * lp), 0.0)
             dcq = dcq + g * np.where(cq < cap, self.nu / (1.0 - self.nu * lq), 0.0)
         return f, dcp, dcq, g
@@ -264,12 +309,13 @@ class Problem:
         lo[k], hi[k] = slice(0, -1), slice(1, None)
         return fp[tuple(lo)], fp[tuple(hi)]
 
-    def rows(self, t, c, phi, cdot):
-        """The residual rows on the ghost box (valid on the owned nodes)."""
+    def rows(self, t, u, phi, cdot):
+        """The residual rows on the ghost box (valid on the owned nodes); cdot = ∂c/∂t."""
+        c = self.conc(u)[0]
         div = np.zeros(self.gshape)
         lap = np.zeros(self.gshape)
         for k in range(3):
-            f = self.faces(c, phi, k)[0]
+            f = self.faces(u, phi, k)[0]
             fin, fout = self.padded(f, k)
             div += self.wt[k] * (fout - fin)
             shp = [1, 1, 1]
@@ -284,18 +330,29 @@ class Problem:
         rp = np.where(self.elec, phi - self.phi_e(t) + (self.delta or 0.0) * pois, pois)
         return rc, rp
 
+    def u_at(self, c):
+        """The first unknown at concentration c (a number)."""
+        if not (self.freelog and self.nu):
+            return c
+        return -np.log1p(-self.nu * c) / self.nu
+
     def ifunction(self, ts, t, X, Xdot, F):
-        c, phi = self.local(X)
+        assert not self.freelog, "TS needs the unknown c (the y unknown is stepped by run_level_bdf2)"
         cd = self.da.getVecArray(Xdot)
         cdot = np.zeros(self.gshape)
         cdot[self.own] = np.asarray(cd[:, :, :, 0]).transpose(2, 1, 0)
-        rc, rp = self.rows(t, c, phi, cdot)
+        self.residual(t, X, cdot, F)
+
+    def residual(self, t, X, cdot, F):
+        """F(X) with the given ∂c/∂t (ghost-box array, owned part used)."""
+        u, phi = self.local(X)
+        rc, rp = self.rows(t, u, phi, cdot)
         out = self.da.getVecArray(F)
         out[:, :, :, 0] = rc[self.own].transpose(2, 1, 0)
         out[:, :, :, 1] = rp[self.own].transpose(2, 1, 0)
 
     # -- Jacobian ------------------------------------------------------------
-    def entries(self, t, c, phi, shift):
+    def entries(self, t, u, phi, shift):
         """(row, col, value) of shift·∂F/∂u̇ + ∂F/∂u for the owned rows, fixed order."""
         rows, cols, vals = [], [], []
         o = self.own
@@ -311,16 +368,18 @@ class Problem:
             cols.append(cl.ravel())
             vals.append(v.ravel())
 
-        # Mass (c-rows) and Poisson −V^x (ϕ-rows, scaled by δ on the electrodes).
-        mass = shift * self.vx / self.K
+        # Mass (c-rows) and Poisson −V^x (ϕ-rows, scaled by δ on the electrodes),
+        # times dc/du on the first unknown's column.
+        dcdu = self.conc(u)[2]
+        mass = shift * self.vx / self.K * dcdu
         if self.init_mode:
-            mass = np.ones(self.gshape)
+            mass = dcdu
         add(ic, ic, mass)
         pw = np.where(self.elec, dlt, 1.0)
-        add(ip, ic, -self.vx * pw)
+        add(ip, ic, -self.vx * pw * dcdu)
         add(ip, ip, np.where(self.elec, 1.0, 0.0))
         for k in range(3):
-            f, dcp, dcq, g = self.faces(c, phi, k)
+            f, dcp, dcq, g = self.faces(u, phi, k)
             shp = [1, 1, 1]
             shp[k] = -1
             lap = 1.0 / self.gd[k].reshape(shp) * np.ones(f.shape)
@@ -366,8 +425,8 @@ class Problem:
         return indptr, idx, data
 
     def ijacobian(self, ts, t, X, Xdot, shift, J, P):
-        c, phi = self.local(X)
-        indptr, idx, data = self.csr(t, c, phi, shift)
+        u, phi = self.local(X)
+        indptr, idx, data = self.csr(t, u, phi, shift)
         P.zeroEntries()
         P.setValuesCSR(indptr, idx, data)
         P.assemble()
@@ -380,9 +439,9 @@ class Problem:
         self.nloc = X.getLocalSize()
         self.rstart = X.getOwnershipRange()[0]
         X.set(0.0)
-        c, phi = self.local(X)
-        c[:] = 1.0
-        indptr, idx, data = self.csr(0.0, c, phi, 1.0)
+        u, phi = self.local(X)
+        u[:] = self.u_at(1.0)
+        indptr, idx, data = self.csr(0.0, u, phi, 1.0)
         A = PETSc.Mat().createAIJ(size=((self.nloc, self.N), (self.nloc, self.N)),
                                   csr=(indptr, idx, data), comm=COMM)
         A.setOption(PETSc.Mat.Option.NEW_NONZERO_ALLOCATION_ERR, True)
@@ -391,7 +450,8 @@ class Problem:
     # -- outputs -------------------------------------------------------------
     def charge(self, X):
         """Electrode charge on x = +h [C]."""
-        c, phi = self.local(X)
+        u, phi = self.local(X)
+        c = self.conc(u)[0]
         nx = self.shape[0]
         sc = self.sc
         (xs, xe), (ys, ye), (zs, ze) = self.orng
@@ -407,7 +467,8 @@ class Problem:
 
     def outputs(self, X, probes):
         """Moment per α0 [C], min c, and (c, ϕ) at the probe nodes."""
-        c, phi = self.local(X)
+        u, phi = self.local(X)
+        c = self.conc(u)[0]
         o = self.own
         (xs, xe), (ys, ye), (zs, ze) = self.orng
         wx = (self.ax[0].w * self.ax[0].x)[xs:xe][:, None, None]
@@ -430,7 +491,7 @@ def initial(prob, A):
     """c = 1, ϕ from Poisson with the electrode data at t = 0 (one Newton step, linear)."""
     X = prob.da.createGlobalVec()
     arr = prob.da.getVecArray(X)
-    arr[:, :, :, 0] = 1.0
+    arr[:, :, :, 0] = prob.u_at(1.0)
     arr[:, :, :, 1] = 0.0
     prob.init_mode = True
     snes = PETSc.SNES().create(comm=COMM)
@@ -439,7 +500,7 @@ def initial(prob, A):
     Z.set(0.0)
 
     def fn(snes, X, F):
-        prob.ifunction(None, 0.0, X, Z, F)
+        prob.residual(0.0, X, np.zeros(prob.gshape), F)
 
     def jac(snes, X, J, P):
         prob.ijacobian(None, 0.0, X, Z, 0.0, J, P)
@@ -545,15 +606,115 @@ def run_level(prob, A, dts, probes, max_steps):
     }
 
 
+def run_level_bdf2(prob, A, dts, probes, max_steps):
+    """One step sequence through variable-step BDF2 written here (for the y unknown).
+
+    TS BDF differentiates its state; with the unknown y = −ln(1 − νc)/ν that
+    would be ∂c/∂t ≈ c′(y)·BDF(y), which does not conserve the cation total,
+    and the steady state depends on that total. Here BDF2 is applied to c
+    itself, as TS BDF applies it to the unknown c (conservative: the fluxes
+    telescope): ∂c/∂t at t_{n+1} is the derivative of the quadratic through
+    (t_{n−1}, c_{n−1}), (t_n, c_n), (t_{n+1}, c(y_{n+1})), with h = t_{n+1} −
+    t_n, h₁ = t_n − t_{n−1}:
+
+        ċ = (1/h + 1/(h + h₁)) c_{n+1} − (h + h₁)/(h h₁) c_n + h/(h₁(h + h₁)) c_{n−1},
+
+    and backward Euler on the first step (TS BDF's start). Every step is one
+    SNES solve from the last state: newtonls with full steps (`basic`),
+    atol 1e-13, MUMPS LU; command-line SNES options apply as in the TS runs.
+    """
+    X = initial(prob, A)
+    F = X.duplicate()
+    o = prob.own
+    nsteps = len(dts) if max_steps is None else min(max_steps, len(dts))
+    owned_c = lambda X: prob.conc(prob.local(X)[0])[0][o].copy()  # noqa: E731
+    hist = [owned_c(X)]  # c_n, c_{n−1}
+    step = {"t": 0.0, "a": (0.0, 0.0, 0.0)}
+
+    def fn(snes, X, F):
+        a0, a1, a2 = step["a"]
+        cdot = np.zeros(prob.gshape)
+        cdot[o] = a0 * prob.conc(prob.local(X)[0])[0][o] + a1 * hist[0]
+        if len(hist) > 1:
+            cdot[o] += a2 * hist[1]
+        prob.residual(step["t"], X, cdot, F)
+
+    def jac(snes, X, J, P):
+        prob.ijacobian(None, step["t"], X, None, step["a"][0], J, P)
+
+    snes = PETSc.SNES().create(comm=COMM)
+    snes.setFunction(fn, F)
+    snes.setJacobian(jac, A)
+    snes.setType("newtonls")
+    # atol 1e-13, not the TS runs' 1e-10: once dt ≫ the charging time the
+    # mass term no longer weights the c-rows, and a state still drifting
+    # toward the steady one by ~1e-9 relative already has rows below 1e-10
+    # (measured on steady_3v_layer: q moved by 7.7e-10 from atol 1e-10 to
+    # 1e-13, the late steps taking 0 Newton iterations).
+    snes.setTolerances(rtol=1e-12, atol=1e-13, max_it=50)
+    ksp = snes.getKSP()
+    ksp.setType("preonly")
+    ksp.getPC().setType("lu")
+    ksp.getPC().setFactorSolverType("mumps")
+    # Full Newton steps: with the y unknown every iterate is a state inside
+    # the lattice, and bt's merit function ‖F‖ (rows of very different
+    # scales) rejects the full step near saturation (λ = 0.1 for tens of
+    # iterations, then DIVERGED_LINE_SEARCH at step 26 of steady_3v_layer).
+    if not PETSc.Options().hasName("snes_linesearch_type"):
+        PETSc.Options().setValue("snes_linesearch_type", "basic")
+    snes.setFromOptions()
+    t, qs, vs = [0.0], [prob.charge(X)], [prob.volts(0.0)]
+    newton = linear = 0
+    h1 = None
+    COMM.barrier()
+    t0 = time.perf_counter()
+    load_start = load()
+    for n in range(nsteps):
+        h = dts[n]
+        if h1 is None:
+            step["a"] = (1.0 / h, -1.0 / h, 0.0)
+        else:
+            step["a"] = (1.0 / h + 1.0 / (h + h1), -(h + h1) / (h * h1), h / (h1 * (h + h1)))
+        step["t"] = t[-1] + h
+        snes.solve(None, X)
+        reason = snes.getConvergedReason()
+        if reason <= 0:
+            raise RuntimeError(f"step {n + 1} (t = {step['t']:.4e} s): SNES reason {reason}")
+        newton += snes.getIterationNumber()
+        linear += snes.getLinearSolveIterations()
+        hist = [owned_c(X), hist[0]]
+        h1 = h
+        t.append(step["t"])
+        qs.append(prob.charge(X))
+        vs.append(prob.volts(step["t"]))
+    COMM.barrier()
+    wall = time.perf_counter() - t0
+    mom, cmin, pr = prob.outputs(X, probes)
+    rss = MCOMM.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0)
+    snes.destroy()
+    return {
+        "steps": nsteps, "dt_s": dts[0], "t_s": t, "voltage_v": vs, "q_upper_c": qs,
+        "moment_per_alpha0_c": mom, "c_min": cmin, "probes": pr, "wall_s": wall,
+        "load": f"start {load_start} / end {load()}", "newton_iterations": newton,
+        "krylov_iterations": linear, "peak_rss_bytes_sum": rss,
+    }
+
+
 def main():
     case = json.load(open(OPTS.case))
     prob = Problem(case)
+    unknown = OPTS.unknown or ("y" if prob.nu else "c")
+    stepper = OPTS.stepper or ("bdf2" if unknown == "y" else "ts")
+    if unknown == "y" and stepper == "ts":
+        raise SystemExit("--unknown y needs --stepper bdf2 (TS BDF would not conserve the cation total)")
+    prob.freelog = unknown == "y"
     A = prob.matrix()
     levels = case["levels"]
     pick = range(len(levels)) if OPTS.levels is None else [int(x) for x in OPTS.levels.split(",")]
     out = []
     for lv in pick:
-        r = run_level(prob, A, levels[lv]["dts_s"], [tuple(p) for p in case["probes"]], OPTS.max_steps)
+        run = run_level_bdf2 if stepper == "bdf2" else run_level
+        r = run(prob, A, levels[lv]["dts_s"], [tuple(p) for p in case["probes"]], OPTS.max_steps)
         r["level"] = lv
         log(f"{case['case']} level {lv}: {r['steps']} steps, {r['wall_s']:.2f} s, "
             f"q {r['q_upper_c'][-1]:.6e}, newton {r['newton_iterations']}, np {COMM.size}")
@@ -561,7 +722,11 @@ def main():
     nx, ny, nz = prob.shape
     doc = {
         "solver": "PETSc " + ".".join(map(str, PETSc.Sys.getVersion()))
-        + " TS BDF2, SNES newtonls + bt line search, analytic Jacobian, KSP preonly + LU (MUMPS)",
+        + (" TS BDF2" if stepper == "ts" else " variable-step BDF2 on c (this script), unknowns "
+           + ("y = -ln(1 - nu c)/nu" if unknown == "y" else "c") + " and phi,")
+        + f" SNES newtonls + {PETSc.Options().getString('snes_linesearch_type', 'bt')} line search,"
+        + " analytic Jacobian, KSP preonly + LU (MUMPS)",
+        "unknown": unknown, "stepper": stepper,
         "np": COMM.size, "shape": [nx, ny, nz], "unknowns": 2 * nx * ny * nz, "levels": out,
     }
     if COMM.rank == 0:
@@ -656,103 +821,187 @@ def _fit(n, y):
     return float(np.exp(b)), float(a)
 
 
+TRAJECTORY_CASES = {
+    "gap_sine": "128x4x16 tanh (2 nm first cell), 2.3 V 0.16 Hz sine, linear A(z), t in [0, 0.78125 s] "
+                "(V(t_end) = 1.63 V); ipmc3d TR-BDF2 vs PETSc BDF2, steps 8·2^l",
+    "gap_sine_layer": "gap_sine with Stern delta = 1 and Bikerman nu = 0.25; ipmc3d TR-BDF2 vs the "
+                      "script's BDF2 on c with the unknown y = -ln(1 - nu c)/nu, steps 8·2^l",
+}
+PETSC_DESC = ("PETSc 3.18 (Debian), analytic Jacobian, LU (MUMPS); dilute and Stern: TS BDF2, SNES newtonls + bt, "
+              "unknowns (c, phi); steric: the script's variable-step BDF2 on c, SNES newtonls with full steps, "
+              "unknowns (y = -ln(1 - nu c)/nu, phi)")
+STEADY_CASES = ("steady_3v", "steady_3v_stern", "steady_3v_steric", "steady_3v_layer")
+
+
+def _trajectory_case(d, name):
+    """Rows and detail of one sine case (dt study against each other), or None."""
+    import os
+    gs = _load(os.path.join(d, name, "case.json"))
+    rust = _load(os.path.join(d, name, "ipmc3d.json"))
+    p1 = _load(os.path.join(d, name, "petsc_np1.json"))
+    p2 = _load(os.path.join(d, name, "petsc_np2.json"))
+    if not (gs and rust and p1):
+        return None
+    tot = lambda r: float(sum(lv["wall_s"] for lv in r["levels"]))  # noqa: E731
+    # A further dt level run separately into d/l3 (run.sh): appended to both sides.
+    er = _load(os.path.join(d, "l3", name, "ipmc3d.json"))
+    ep = _load(os.path.join(d, "l3", name, "petsc_np1.json"))
+    if er and ep:
+        rust["levels"] += er["levels"]
+        p1["levels"] += ep["levels"]
+    n = min(len(rust["levels"]), len(p1["levels"]))
+    rust["levels"], p1["levels"] = rust["levels"][:n], p1["levels"][:n]
+    load = _load_range(rust, p1)
+    traj, diff, lim = _trajectory_study(rust, p1)
+    mom, mdiff, mlim = _moment_study(rust, p1)
+    within = diff[-1] <= traj["ipmc3d"]["finest_error_estimate_rel"] + traj["petsc"]["finest_error_estimate_rel"]
+    mwithin = mdiff[-1] <= mom["ipmc3d"]["finest_error_estimate_rel"] + mom["petsc"]["finest_error_estimate_rel"]
+    dc, dp = _probe_diff(p1["levels"][-1], rust["levels"][-1])
+    detail = {
+        "what": TRAJECTORY_CASES[name],
+        "steps": [lv["steps"] for lv in rust["levels"]],
+        "charge": {"sides": traj, "diff_rel_per_level": diff, "limit_diff_rel": lim,
+                   "within_time_error": bool(within)},
+        "moment": {"sides": mom, "diff_rel_per_level": mdiff, "limit_diff_rel": mlim,
+                   "within_time_error": bool(mwithin)},
+        "probes_finest": {"c_max_rel": dc, "phi_max_rel": dp},
+        "ipmc3d_wall_s": [lv["wall_s"] for lv in rust["levels"]],
+        "petsc_np1_wall_s": [lv["wall_s"] for lv in p1["levels"]],
+        "load": {"ipmc3d": [lv["load"] for lv in rust["levels"]],
+                 "petsc": [lv["load"] for lv in p1["levels"]]},
+        "newton": {"ipmc3d": [lv["newton_iterations"] for lv in rust["levels"]],
+                   "petsc": [lv["newton_iterations"] for lv in p1["levels"]]},
+    }
+    row = lambda what, v: {"case": f"{name} {what}", "agrees_to": v, "ipmc3d_s": tot(rust),  # noqa: E731
+                           "petsc_s": tot(p1), "np": 1, "load": load}
+    cases = [row("charge trajectory, finest dt (max rel over t)", diff[-1]),
+             row("charge trajectory, Richardson limits (p = 2)", lim),
+             row("moment M/alpha0 at t_end, finest dt", mdiff[-1]),
+             row("moment M/alpha0 at t_end, Richardson limits", mlim)]
+    if p2:
+        n = len(p2["levels"])
+        d12 = max(float(np.max(np.abs(np.asarray(a["q_upper_c"]) - np.asarray(b["q_upper_c"])))
+                        / np.max(np.abs(b["q_upper_c"])))
+                  for a, b in zip(p2["levels"], p1["levels"][:n]))
+        t1 = sum(lv["wall_s"] for lv in p1["levels"][:n])
+        t2 = sum(lv["wall_s"] for lv in p2["levels"])
+        detail["np2_vs_np1"] = {"levels": n, "charge_max_rel": d12,
+                                "wall_np1_s": t1, "wall_np2_s": t2,
+                                "parallel_efficiency": t1 / (2 * t2),
+                                "load_np2": [lv["load"] for lv in p2["levels"]]}
+        cases.append({"case": f"{name} charge trajectory, PETSc np 2 vs np 1",
+                      "agrees_to": d12, "ipmc3d_s": None, "petsc_s": t2, "np": 2,
+                      "load": _load_range(p2)})
+    return cases, detail
+
+
+def _steady_case(d, name):
+    """Rows and detail of one steady 3 V case (final state, both vs the 1D equilibrium), or None."""
+    import os
+    c = _load(os.path.join(d, name, "case.json"))
+    r = _load(os.path.join(d, name, "ipmc3d.json"))
+    pp = _load(os.path.join(d, name, "petsc_np1.json"))
+    p2 = _load(os.path.join(d, name, "petsc_np2.json"))
+    if not (c and r):
+        return None
+    load = _load_range(*(x for x in (r, pp) if x))
+    cases = []
+    area = c["scales"]["w_m"] * c["scales"]["l_m"]
+    ref = c["reference"]["q_per_area_c_m2"]
+    qr = r["levels"][0]["q_upper_c"][-1] / area
+    ent = {"reference_q_per_area": ref, "ipmc3d_q_per_area": qr,
+           "ipmc3d_vs_equilibrium_rel": abs(qr / ref - 1),
+           "ipmc3d_last_step_change_rel": abs(r["levels"][0]["q_upper_c"][-1]
+                                              / r["levels"][0]["q_upper_c"][-2] - 1),
+           "ipmc3d_wall_s": r["levels"][0]["wall_s"], "load_ipmc3d": r["levels"][0]["load"]}
+    if pp:
+        lv = pp["levels"][0]
+        qp = lv["q_upper_c"][-1] / area
+        dc, dphi = _probe_diff(lv, r["levels"][0])
+        ent.update({"petsc_solver": pp["solver"], "petsc_q_per_area": qp,
+                    "petsc_vs_equilibrium_rel": abs(qp / ref - 1),
+                    "petsc_vs_ipmc3d_rel": abs(qp / qr - 1),
+                    "petsc_last_step_change_rel": abs(lv["q_upper_c"][-1] / lv["q_upper_c"][-2] - 1),
+                    "moment_rel": abs(lv["moment_per_alpha0_c"]
+                                      / r["levels"][0]["moment_per_alpha0_c"] - 1),
+                    "probes_c_max_rel": dc, "probes_phi_max_rel": dphi,
+                    "petsc_newton_iterations": lv["newton_iterations"],
+                    "petsc_wall_s": lv["wall_s"], "load_petsc": lv["load"]})
+        cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": ent["petsc_vs_ipmc3d_rel"],
+                      "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": ent["petsc_wall_s"], "np": 1, "load": load})
+        cases.append({"case": f"{name}: steady q, PETSc vs the 1D equilibrium (the 128-cell grid's error)",
+                      "agrees_to": ent["petsc_vs_equilibrium_rel"], "ipmc3d_s": None,
+                      "petsc_s": ent["petsc_wall_s"], "np": 1, "load": load})
+        bd = _load(os.path.join(d, name, "petsc_bdf2_np1.json"))
+        if bd:
+            # The same case through run_level_bdf2 (unknown c): the script's
+            # BDF2 against TS BDF2, the scheme it replaces for the y unknown.
+            a, b = np.asarray(bd["levels"][0]["q_upper_c"]), np.asarray(lv["q_upper_c"])
+            d_bt = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+            ent["bdf2_stepper_vs_ts"] = {"charge_max_rel": d_bt, "final_rel": abs(a[-1] / b[-1] - 1),
+                                         "solver": bd["solver"], "wall_s": bd["levels"][0]["wall_s"]}
+            cases.append({"case": f"{name}: charge trajectory, PETSc script BDF2 vs TS BDF2", "agrees_to": d_bt,
+                          "ipmc3d_s": None, "petsc_s": bd["levels"][0]["wall_s"], "np": 1,
+                          "load": _load_range(bd)})
+        if p2:
+            a, b = np.asarray(p2["levels"][0]["q_upper_c"]), np.asarray(lv["q_upper_c"])
+            d12 = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+            ent["np2_vs_np1"] = {"charge_max_rel": d12, "wall_np2_s": p2["levels"][0]["wall_s"],
+                                 "load_np2": p2["levels"][0]["load"]}
+            cases.append({"case": f"{name}: charge trajectory, PETSc np 2 vs np 1", "agrees_to": d12,
+                          "ipmc3d_s": None, "petsc_s": p2["levels"][0]["wall_s"], "np": 2,
+                          "load": _load_range(p2)})
+    else:
+        ent["petsc"] = "no PETSc result (pnp3d_petsc.py did not finish: see run.sh's log)"
+        cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": None,
+                      "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": None, "np": 1,
+                      "note": ent["petsc"], "load": load})
+    cases.append({"case": f"{name}: steady q, ipmc3d vs the 1D equilibrium",
+                  "agrees_to": ent["ipmc3d_vs_equilibrium_rel"], "ipmc3d_s": ent["ipmc3d_wall_s"],
+                  "petsc_s": None, "np": 1, "load": load})
+    return cases, ent
+
+
+def report_update(d, results, names):
+    """Replaces only the named cases' rows and detail in the `pnp3d` key of RESULTS.json.
+
+    For a case re-run on its own (its files under d) when the other cases'
+    files are not at hand; every other row, the detail of other cases and
+    the scale model stay as they are. Rows are kept in the order of `report`.
+    """
+    out = _load(results) or {}
+    p3 = out.setdefault("pnp3d", {"cases": [], "detail": {}})
+    order = list(TRAJECTORY_CASES) + list(STEADY_CASES)
+    for name in names:
+        if name not in order:
+            raise SystemExit(f"report-update: case {name}: allowed {', '.join(order)}")
+        got = (_trajectory_case if name in TRAJECTORY_CASES else _steady_case)(d, name)
+        if got is None:
+            raise SystemExit(f"report-update: {d}/{name} lacks case.json, ipmc3d.json or petsc_np1.json")
+        rows, det = got
+        first = lambda c: c["case"].split()[0].rstrip(":")  # noqa: E731
+        p3["cases"] = [c for c in p3["cases"] if first(c) != name]
+        rank = {n: i for i, n in enumerate(order)}
+        at = next((i for i, c in enumerate(p3["cases"]) if rank.get(first(c), len(order)) > rank[name]),
+                  len(p3["cases"]))
+        p3["cases"][at:at] = rows
+        p3["detail"][name] = det
+    p3["petsc"] = PETSC_DESC
+    with open(results, "w") as f:
+        json.dump(out, f, indent=1)
+    print(json.dumps([c for c in p3["cases"] if c["case"].split()[0].rstrip(":") in names], indent=1))
+
+
 def report(d, results):
     """The `pnp3d` key of results.json from the runs under `d`."""
     import os
     cases = []
     detail = {}
-    gs = _load(os.path.join(d, "gap_sine", "case.json"))
-    rust = _load(os.path.join(d, "gap_sine", "ipmc3d.json"))
-    p1 = _load(os.path.join(d, "gap_sine", "petsc_np1.json"))
-    p2 = _load(os.path.join(d, "gap_sine", "petsc_np2.json"))
-    tot = lambda r: float(sum(lv["wall_s"] for lv in r["levels"]))  # noqa: E731
-    # A further dt level run separately into d/l3 (run.sh): appended to both sides.
-    er = _load(os.path.join(d, "l3", "gap_sine", "ipmc3d.json"))
-    ep = _load(os.path.join(d, "l3", "gap_sine", "petsc_np1.json"))
-    if rust and p1 and er and ep:
-        rust["levels"] += er["levels"]
-        p1["levels"] += ep["levels"]
-    if gs and rust and p1:
-        traj, diff, lim = _trajectory_study(rust, p1)
-        mom, mdiff, mlim = _moment_study(rust, p1)
-        within = diff[-1] <= traj["ipmc3d"]["finest_error_estimate_rel"] + traj["petsc"]["finest_error_estimate_rel"]
-        mwithin = mdiff[-1] <= mom["ipmc3d"]["finest_error_estimate_rel"] + mom["petsc"]["finest_error_estimate_rel"]
-        dc, dp = _probe_diff(p1["levels"][-1], rust["levels"][-1])
-        detail["gap_sine"] = {
-            "what": "128x4x16 tanh (2 nm first cell), 2.3 V 0.16 Hz sine, linear A(z), t in [0, 0.78125 s] "
-                    "(V(t_end) = 1.63 V); ipmc3d TR-BDF2 vs PETSc BDF2, steps 8·2^l",
-            "steps": [lv["steps"] for lv in rust["levels"]],
-            "charge": {"sides": traj, "diff_rel_per_level": diff, "limit_diff_rel": lim,
-                       "within_time_error": bool(within)},
-            "moment": {"sides": mom, "diff_rel_per_level": mdiff, "limit_diff_rel": mlim,
-                       "within_time_error": bool(mwithin)},
-            "probes_finest": {"c_max_rel": dc, "phi_max_rel": dp},
-            "ipmc3d_wall_s": [lv["wall_s"] for lv in rust["levels"]],
-            "petsc_np1_wall_s": [lv["wall_s"] for lv in p1["levels"]],
-            "load": {"ipmc3d": [lv["load"] for lv in rust["levels"]],
-                     "petsc": [lv["load"] for lv in p1["levels"]]},
-            "newton": {"ipmc3d": [lv["newton_iterations"] for lv in rust["levels"]],
-                       "petsc": [lv["newton_iterations"] for lv in p1["levels"]]},
-        }
-        cases.append({"case": "gap_sine charge trajectory, finest dt (max rel over t)",
-                      "agrees_to": diff[-1], "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine charge trajectory, Richardson limits (p = 2)",
-                      "agrees_to": lim, "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine moment M/alpha0 at t_end, finest dt",
-                      "agrees_to": mdiff[-1], "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        cases.append({"case": "gap_sine moment M/alpha0 at t_end, Richardson limits",
-                      "agrees_to": mlim, "ipmc3d_s": tot(rust), "petsc_s": tot(p1), "np": 1})
-        if p2:
-            n = len(p2["levels"])
-            d12 = max(float(np.max(np.abs(np.asarray(a["q_upper_c"]) - np.asarray(b["q_upper_c"])))
-                            / np.max(np.abs(b["q_upper_c"])))
-                      for a, b in zip(p2["levels"], p1["levels"][:n]))
-            t1 = sum(lv["wall_s"] for lv in p1["levels"][:n])
-            t2 = sum(lv["wall_s"] for lv in p2["levels"])
-            detail["gap_sine"]["np2_vs_np1"] = {"levels": n, "charge_max_rel": d12,
-                                                "wall_np1_s": t1, "wall_np2_s": t2,
-                                                "parallel_efficiency": t1 / (2 * t2),
-                                                "load_np2": [lv["load"] for lv in p2["levels"]]}
-            cases.append({"case": "gap_sine charge trajectory, PETSc np 2 vs np 1",
-                          "agrees_to": d12, "ipmc3d_s": None, "petsc_s": t2, "np": 2})
-    for name in ("steady_3v", "steady_3v_stern", "steady_3v_layer"):
-        c = _load(os.path.join(d, name, "case.json"))
-        r = _load(os.path.join(d, name, "ipmc3d.json"))
-        pp = _load(os.path.join(d, name, "petsc_np1.json"))
-        if not (c and r):
-            continue
-        area = c["scales"]["w_m"] * c["scales"]["l_m"]
-        ref = c["reference"]["q_per_area_c_m2"]
-        qr = r["levels"][0]["q_upper_c"][-1] / area
-        ent = {"reference_q_per_area": ref, "ipmc3d_q_per_area": qr,
-               "ipmc3d_vs_equilibrium_rel": abs(qr / ref - 1),
-               "ipmc3d_last_step_change_rel": abs(r["levels"][0]["q_upper_c"][-1]
-                                                  / r["levels"][0]["q_upper_c"][-2] - 1),
-               "ipmc3d_wall_s": r["levels"][0]["wall_s"], "load_ipmc3d": r["levels"][0]["load"]}
-        if pp:
-            qp = pp["levels"][0]["q_upper_c"][-1] / area
-            dc, dphi = _probe_diff(pp["levels"][0], r["levels"][0])
-            ent.update({"petsc_q_per_area": qp, "petsc_vs_equilibrium_rel": abs(qp / ref - 1),
-                        "petsc_vs_ipmc3d_rel": abs(qp / qr - 1),
-                        "moment_rel": abs(pp["levels"][0]["moment_per_alpha0_c"]
-                                          / r["levels"][0]["moment_per_alpha0_c"] - 1),
-                        "probes_c_max_rel": dc, "probes_phi_max_rel": dphi,
-                        "petsc_wall_s": pp["levels"][0]["wall_s"], "load_petsc": pp["levels"][0]["load"]})
-            cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": ent["petsc_vs_ipmc3d_rel"],
-                          "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": ent["petsc_wall_s"], "np": 1})
-            cases.append({"case": f"{name}: steady q, PETSc vs the 1D equilibrium (the 128-cell grid's error)",
-                          "agrees_to": ent["petsc_vs_equilibrium_rel"], "ipmc3d_s": None,
-                          "petsc_s": ent["petsc_wall_s"], "np": 1})
-        else:
-            ent["petsc"] = ("not converged: SNES (newtonls + bt, and vinewtonrsls with 0 <= c <= (1 - 1e-15)/nu) "
-                            "stalls in the steric saturation layer (1 - nu c ~ 5e-11 at the electrode)")
-            cases.append({"case": f"{name}: steady q, PETSc vs ipmc3d", "agrees_to": None,
-                          "ipmc3d_s": ent["ipmc3d_wall_s"], "petsc_s": None, "np": 1,
-                          "note": ent["petsc"]})
-        cases.append({"case": f"{name}: steady q, ipmc3d vs the 1D equilibrium",
-                      "agrees_to": ent["ipmc3d_vs_equilibrium_rel"], "ipmc3d_s": ent["ipmc3d_wall_s"],
-                      "petsc_s": None, "np": 1})
-        detail[name] = ent
+    for name in list(TRAJECTORY_CASES) + list(STEADY_CASES):
+        got = (_trajectory_case if name in TRAJECTORY_CASES else _steady_case)(d, name)
+        if got:
+            cases += got[0]
+            detail[name] = got[1]
     # Scale runs: wall per Newton iteration and peak memory against unknowns.
     runs = []
     for sub in sorted(os.listdir(d)):
@@ -804,22 +1053,11 @@ def report(d, results):
         r1 = next((r for r in runs if r["run"] == r2["run"] and r["np"] == 1), None)
         if r1:
             r2["parallel_efficiency"] = r1["s_per_newton"] / (2 * r2["s_per_newton"])
-    loads = {"gap_sine": _load_range(*(x for x in (rust, p1) if x))} if rust and p1 else {}
-    if p2:
-        loads["np 2"] = _load_range(p2)
-    for name in ("steady_3v", "steady_3v_stern", "steady_3v_layer"):
-        rs = [x for x in (_load(os.path.join(d, name, "ipmc3d.json")),
-                          _load(os.path.join(d, name, "petsc_np1.json"))) if x]
-        if rs:
-            loads[name] = _load_range(*rs)
-    for c in cases:
-        key = "np 2" if c["np"] == 2 else c["case"].split()[0].rstrip(":")
-        c["load"] = loads.get(key)
     out = _load(results) or {}
     out["pnp3d"] = {
         "grid": "128x4x16 tanh toward both electrodes, 2 nm first cell (the gap-decomposition grid); "
                 "steady cases 128x3x3",
-        "petsc": "PETSc 3.18 (Debian), TS BDF2, SNES newtonls + bt, analytic Jacobian, LU (MUMPS)",
+        "petsc": PETSC_DESC,
         "ipmc3d": "Pnp3d TR-BDF2, Newton-Krylov, Newton tol 1e-4",
         "cases": cases, "detail": detail, "scale_model": model,
     }
@@ -829,7 +1067,9 @@ def report(d, results):
 
 
 if __name__ == "__main__":
-    if REPORT:
+    if REPORT and sys.argv[1] == "report-update":
+        report_update(sys.argv[2], sys.argv[3], sys.argv[4:])
+    elif REPORT:
         report(sys.argv[2], sys.argv[3])
     else:
         main()

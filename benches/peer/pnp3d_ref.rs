@@ -16,12 +16,14 @@
 //!   A(z) with a_L of Table 1, TR-BDF2 with `steps·2^l` fixed steps over the
 //!   first eighth of the period (t = 0.78125 s, V = 2.3 sin(π/4) = 1.63 V
 //!   ≈ 63 RT/F: deep in the nonlinear regime, five charging times), l < `levels`;
+//! - `gap_sine_layer`: the same with Stern δ = 1 and a Bikerman limit ν = 0.25;
 //! - `steady_3v`: uniform electrodes at a constant 3 V on the same x axis
 //!   (y, z: 3 cells each, the 3D solution is the 1D one), 60 geometric steps
 //!   from 1 µs (factor 1.4, to t ≈ 1.5e3 s ≫ the charging time), against the
 //!   semi-analytic 1D equilibrium [`ipmc3d::pnp::equilibrium`];
 //! - `steady_3v_stern`: the same with a Stern layer δ = 1, against
 //!   [`ipmc3d::pnp::equilibrium_double_layer`];
+//! - `steady_3v_steric`: a Bikerman limit ν = 0.25 (Dirichlet electrodes);
 //! - `steady_3v_layer`: Stern δ = 1 and a Bikerman limit ν = 0.25 together;
 //! - `scale`: export only (`--grid`, `--steps` fixed steps of 1 ms of the
 //!   sine with linear A(z)), for the PETSc timing and memory runs.
@@ -54,13 +56,13 @@ struct Cli {
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
-    /// Cases (default: gap_sine, steady_3v, steady_3v_stern, steady_3v_layer).
+    /// Cases (default: gap_sine, steady_3v, steady_3v_stern, steady_3v_steric, steady_3v_layer).
     #[arg(long)]
     case: Vec<String>,
     /// Write case.json only.
     #[arg(long)]
     export_only: bool,
-    /// Cells of the `scale` case.
+    /// Cells of the sine cases and of `scale` (default 128 4 16).
     #[arg(long, num_args = 3, value_names = ["NX", "NY", "NZ"])]
     grid: Option<Vec<usize>>,
     /// Coarsest step count (gap_sine, default 8) or fixed steps (scale, default 4).
@@ -114,8 +116,13 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             }),
         })
     };
+    let layer = DoubleLayer {
+        stern: Some(Stern { delta: 1.0 }),
+        steric: Some(Steric { nu: 0.25 }),
+        faradaic: None,
+    };
     match name {
-        "gap_sine" => {
+        "gap_sine" | "gap_sine_layer" => {
             let n0 = cli.steps.unwrap_or(8);
             let levels = (0..cli.levels)
                 .map(|l| {
@@ -125,11 +132,15 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
                 .collect();
             Ok(Case {
                 name: name.into(),
-                grid: Grid::electrode_graded(&p, [128, 4, 16], 2e-9)?,
+                grid: Grid::electrode_graded(&p, cells(cli)?, 2e-9)?,
                 params: p.clone(),
                 input: VoltageInput::default(),
                 profile: linear,
-                layer: DoubleLayer::default(),
+                layer: if name == "gap_sine" {
+                    DoubleLayer::default()
+                } else {
+                    layer
+                },
                 levels,
                 reference: Value::Null,
             })
@@ -139,14 +150,13 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             stern: Some(Stern { delta: 1.0 }),
             ..DoubleLayer::default()
         }),
-        "steady_3v_layer" => steady(DoubleLayer {
-            stern: Some(Stern { delta: 1.0 }),
+        "steady_3v_steric" => steady(DoubleLayer {
             steric: Some(Steric { nu: 0.25 }),
-            faradaic: None,
+            ..DoubleLayer::default()
         }),
+        "steady_3v_layer" => steady(layer),
         "scale" => {
-            let cells = cli.grid.clone().unwrap_or(vec![128, 4, 16]);
-            let cells = [cells[0], cells[1], cells[2]];
+            let cells = cells(cli)?;
             Ok(Case {
                 name: format!("scale_{}x{}x{}", cells[0], cells[1], cells[2]),
                 grid: Grid::electrode_graded(&p, cells, 2e-9)?,
@@ -159,9 +169,19 @@ fn case(name: &str, cli: &Cli) -> Res<Case> {
             })
         }
         other => Err(format!(
-            "--case {other}: allowed gap_sine, steady_3v, steady_3v_stern, steady_3v_layer, scale"
+            "--case {other}: allowed gap_sine, gap_sine_layer, steady_3v, steady_3v_stern, steady_3v_steric, \
+             steady_3v_layer, scale"
         )
         .into()),
+    }
+}
+
+/// Cells of the sine and `scale` cases: `--grid`, default the gap-decomposition 128×4×16.
+fn cells(cli: &Cli) -> Res<[usize; 3]> {
+    match cli.grid.as_deref() {
+        None => Ok([128, 4, 16]),
+        Some(&[nx, ny, nz]) => Ok([nx, ny, nz]),
+        Some(g) => Err(format!("--grid {g:?}: allowed three cell counts NX NY NZ").into()),
     }
 }
 
@@ -309,6 +329,7 @@ fn main() -> Res<()> {
             "gap_sine",
             "steady_3v",
             "steady_3v_stern",
+            "steady_3v_steric",
             "steady_3v_layer",
         ]
         .map(String::from)
