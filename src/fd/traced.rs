@@ -61,12 +61,56 @@
 //! So CG in the M inner product applies; each application of S costs one
 //! exact separable Dirichlet solve ([`crate::linalg::Separable`] with
 //! Dirichlet closure on all three axes: sine transforms in y, z, Thomas in x).
-//! The preconditioner is the separable Neumann solve of α − β L_N with
-//! β = θd + c1/a² (S's symbol c1 k²/(k² + a²) + θ d k² has this slope at
-//! k ≪ a and is ≈ c1 + θ d k² ≈ βk² where θ d ≫ 1/a²) and α the Rayleigh
-//! quotient of S at the constant (which S does not annihilate: φ is held on
-//! every face). Then φ_I = R(χ_I − Bg), φ = Eφ_I + g, ψ = χ + a²φ; the
-//! interior Poisson rows hold to round-off whatever the CG residual.
+//! The preconditioner is described next. Then φ_I = R(χ_I − Bg),
+//! φ = Eφ_I + g, ψ = χ + a²φ; the interior Poisson rows hold to round-off
+//! whatever the CG residual.
+//!
+//! ## The preconditioner: x-line solve, separable solve, x-line solve
+//!
+//! *What makes S hard.* On a face node φ is held, so S's row there is
+//! c1 − θd L_N: a zero-order term c1 ≈ 1, while on an interior node the
+//! zero-order part c1(I + a²R) = c1 L_D(L_D − a²)⁻¹ is ≈ c1|λ|/a² ≪ 1 for
+//! anything smoother than the Debye length. The separable Neumann solve
+//! P = α − βL_N (β = θd + c1/a², the slope of S's interior symbol
+//! c1 k²/(k² + a²) + θd k² at k ≪ a; α the Rayleigh quotient of S at the
+//! constant) has one α for the whole box and cannot hold that jump. At
+//! Table 1 values on the graded box (a TR-BDF2 stage at dt = 1/32 s:
+//! θd ≈ 1e-13 m²) a side-face node's diffusion θd/Δ² is ~1e-2 across the
+//! bulk x cells and ~1e-7 across the y, z cells, so P underestimates S by up
+//! to ~10² on every one of the ~2(nx·nz + nx·ny) side-face nodes: a
+//! perturbation of high rank — the face-charge modes are thousands, not a
+//! few to deflate — and CG took 324–351 iterations per stage on 128×4×16.
+//!
+//! *The line solve B_L.* S with its y, z couplings dropped (their diagonal
+//! kept) is, on each x-line (j, k), the χ-Schur complement of a 2×2-block
+//! tridiagonal system — the χ rows and, on a line inside the y, z faces, the
+//! φ rows (L_x − c_yz − a²)φ = χ — solved exactly by block Thomas
+//! ([`crate::linalg::solve_block2`]; a side-face line is all face nodes, one
+//! scalar Thomas). It holds the face diagonal c1, the screening and the
+//! graded x diffusion exactly and misses only the y, z couplings: relative
+//! to what it keeps, θd/Δy² ≲ 1e-7 on a side-face line and θd k_yz²/λ_line
+//! ~ 1e-2 on an inner line (λ_line ~ c1/(a h), the Debye layers' share of
+//! the line's χ-constant, its slowest mode). Alone it takes 3–4 iterations
+//! on the Table 1 box, but it is line Jacobi in y, z: on a small uniform
+//! box with a long step (θd/Δ² ≫ c1, the y, z diffusion dominant) it
+//! stalls (78–86 iterations, 24×12×24, dt = 4000 s) where P is near exact
+//! (6).
+//!
+//! *The product.* The stage therefore uses the symmetric product
+//! z = B_L r, z ← z + P⁻¹(r − Sz), z ← z + B_L(r − Sz), whose error
+//! propagator is I − BS = E_L E_P E_L (E_L = I − B_L S, E_P = I − P⁻¹S). B is
+//! M-symmetric. With ρ = ‖E_L‖_S < 1 (the line solve converges as an
+//! iteration: line Jacobi of diagonally dominant y, z couplings) the
+//! Rayleigh quotients of E_L E_P E_L lie in ρ²·[1 − λ_max, 1 − λ_min] of
+//! P⁻¹S, so BS is positive definite with spectrum in
+//! [1 − ρ²(1 − λ_min), 1 + ρ²(λ_max − 1)]: κ(BS) ≤ κ(P⁻¹S) always, and
+//! κ(BS) → 1 where the line solve is near exact (ρ → 0). One application
+//! costs two more S applications (two screened Dirichlet solves) and two
+//! line solves, about three old iterations; measured per stage: 2
+//! iterations on the Table 1 box (four TR-BDF2 steps 0.36 s against 12.1 s
+//! with P alone), 6 on the long-step uniform box (as P alone), 3–10 at
+//! dt = 1 ms (46–68 with P alone). A curvature ≤ 0 (B not positive
+//! definite) stops the CG with an error rather than a wrong answer.
 //!
 //! The start state (ions not moved): ψ = 0 and L_Dφ_I = −Bg, one separable
 //! Dirichlet Laplace solve.
@@ -89,25 +133,131 @@
 use std::collections::HashMap;
 
 use ndarray::{Array3, Zip};
+use rayon::prelude::*;
 
 use super::laplacian;
 use super::stepper::{Problem, State};
 use crate::error::{Error, Result};
 use crate::field::{Field, Point};
-use crate::linalg::{dot, prolong_into, restrict, AxisBc, LinearSolver, Separable};
+use crate::linalg::{
+    dot, prolong_into, restrict, solve_block2, thomas, AxisBc, LinearSolver, Separable,
+};
 use crate::mesh::Grid;
 use crate::params::Params;
 
 /// CG tolerance on ‖b − Sχ‖_M/‖b‖_M of the stage.
 const CG_TOL: f64 = 1e-12;
-/// CG iteration cap per stage.
+/// CG iteration cap per stage (the product preconditioner takes 2–10).
 const CG_MAX: usize = 500;
 
 const DIR: [AxisBc; 3] = [AxisBc::Dirichlet; 3];
 const NEU: [AxisBc; 3] = [AxisBc::Neumann; 3];
 
+/// Which preconditioner the stage CG uses (module doc); runs use
+/// [`PrecondKind::Product`], the single factors are kept for the tests that
+/// measure why.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) enum PrecondKind {
+    /// The separable Neumann solve of α − β L_N alone.
+    Separable,
+    /// The x-line solve of S alone.
+    Line,
+    /// The symmetric product: line, separable, line.
+    Product,
+}
+
 struct Stage {
     precond: Separable,
+    line: LineSchur,
+}
+
+/// S with its y, z couplings dropped and their diagonal kept (line Jacobi of
+/// the coupled χ–φ stage): on each x-line (j, k) the 2×2-block tridiagonal
+/// system of the χ rows and (interior lines) the φ rows, solved exactly.
+struct LineSchur {
+    shape: (usize, usize, usize),
+    lo: Vec<f64>,
+    up: Vec<f64>,
+    cy: Vec<f64>,
+    cz: Vec<f64>,
+    td: f64,
+    c1: f64,
+    a2: f64,
+}
+
+impl LineSchur {
+    fn new(grid: &Grid, td: f64, c1: f64, a2: f64) -> LineSchur {
+        let diag = |lo: &[f64], up: &[f64]| lo.iter().zip(up).map(|(l, u)| l + u).collect();
+        LineSchur {
+            shape: grid.shape(),
+            lo: grid.x.lower().to_vec(),
+            up: grid.x.upper().to_vec(),
+            cy: diag(grid.y.lower(), grid.y.upper()),
+            cz: diag(grid.z.lower(), grid.z.upper()),
+            td,
+            c1,
+            a2,
+        }
+    }
+
+    /// S_line⁻¹ r on line (j, k), in place.
+    fn solve_line(&self, j: usize, k: usize, r: &mut [f64]) {
+        let (nx, ny, nz) = self.shape;
+        let (lo, up, td, c1, a2) = (&self.lo, &self.up, self.td, self.c1, self.a2);
+        let cyz = self.cy[j] + self.cz[k];
+        if j == 0 || k == 0 || j == ny - 1 || k == nz - 1 {
+            let sub: Vec<f64> = lo.iter().map(|l| -td * l).collect();
+            let sup: Vec<f64> = up.iter().map(|u| -td * u).collect();
+            let dg: Vec<f64> = (0..nx).map(|i| c1 + td * (lo[i] + up[i] + cyz)).collect();
+            thomas(&sub, &dg, &sup, r);
+            return;
+        }
+        let inner = |i: usize| i > 0 && i + 1 < nx;
+        let mut a = vec![[0.0; 4]; nx];
+        let mut b = vec![[0.0; 4]; nx];
+        let mut c = vec![[0.0; 4]; nx];
+        let mut x = vec![[0.0; 2]; nx];
+        for i in 0..nx {
+            let dchi = c1 + td * (lo[i] + up[i] + cyz);
+            let blk: [f64; 4] = if inner(i) {
+                [dchi, c1 * a2, -1.0, -(lo[i] + up[i] + cyz) - a2]
+            } else {
+                [dchi, 0.0, 0.0, 1.0]
+            };
+            b[i] = blk;
+            let phi_lo = if inner(i) && i >= 2 { lo[i] } else { 0.0 };
+            let phi_up = if inner(i) && i + 2 < nx { up[i] } else { 0.0 };
+            a[i] = [-td * lo[i], 0.0, 0.0, phi_lo];
+            c[i] = [-td * up[i], 0.0, 0.0, phi_up];
+            x[i] = [r[i], 0.0];
+        }
+        solve_block2(&a, &b, &c, &mut x);
+        for (ri, xi) in r.iter_mut().zip(&x) {
+            *ri = xi[0];
+        }
+    }
+
+    fn solve(&self, r: &Array3<f64>) -> Array3<f64> {
+        let (nx, ny, nz) = self.shape;
+        let lines: Vec<Vec<f64>> = (0..ny * nz)
+            .into_par_iter()
+            .map(|jk| {
+                let (j, k) = (jk / nz, jk % nz);
+                let mut v: Vec<f64> = (0..nx).map(|i| r[[i, j, k]]).collect();
+                self.solve_line(j, k, &mut v);
+                v
+            })
+            .collect();
+        let mut out = Array3::zeros(self.shape);
+        for (jk, v) in lines.iter().enumerate() {
+            let (j, k) = (jk / nz, jk % nz);
+            for (i, x) in v.iter().enumerate() {
+                out[[i, j, k]] = *x;
+            }
+        }
+        out
+    }
 }
 
 pub(crate) struct PhysicalTraces<'a> {
@@ -124,6 +274,10 @@ pub(crate) struct PhysicalTraces<'a> {
     /// The last stage's χ (warm start).
     last_chi: Option<Array3<f64>>,
     stats: (usize, usize),
+    /// Which preconditioner the stage CG uses.
+    pub(crate) kind: PrecondKind,
+    /// CG iterations of every stage solved, in order.
+    pub(crate) history: Vec<usize>,
 }
 
 /// Whether node (i, j, k) of an (nx, ny, nz) grid lies on a face.
@@ -148,6 +302,8 @@ impl<'a> PhysicalTraces<'a> {
             stages: HashMap::new(),
             last_chi: None,
             stats: (0, 0),
+            kind: PrecondKind::Product,
+            history: Vec::new(),
         })
     }
 
@@ -224,8 +380,25 @@ impl<'a> PhysicalTraces<'a> {
         let alpha = self.mdot(&ones, &s1) / self.mdot(&ones, &ones);
         let beta = theta * self.d + c1 / self.a2;
         let precond = Separable::new(self.grid, NEU, alpha, beta)?;
-        self.stages.insert(key, Stage { precond });
+        let line = LineSchur::new(self.grid, theta * self.d, c1, self.a2);
+        self.stages.insert(key, Stage { precond, line });
         Ok(())
+    }
+
+    /// z = B r, the stage's preconditioner.
+    fn precondition(&self, theta: f64, c1: f64, r: &Array3<f64>) -> Result<Array3<f64>> {
+        let st = &self.stages[&theta.to_bits()];
+        match self.kind {
+            PrecondKind::Separable => Ok(st.precond.solve(r)?.0),
+            PrecondKind::Line => Ok(st.line.solve(r)),
+            PrecondKind::Product => {
+                let z1 = st.line.solve(r);
+                let r1 = r - &self.apply_s(theta, c1, &z1)?;
+                let z2 = z1 + st.precond.solve(&r1)?.0;
+                let r2 = r - &self.apply_s(theta, c1, &z2)?;
+                Ok(z2 + st.line.solve(&r2))
+            }
+        }
     }
 
     /// CG in the M inner product for S χ = b, from `x0`.
@@ -236,14 +409,13 @@ impl<'a> PhysicalTraces<'a> {
         b: &Array3<f64>,
         x0: Array3<f64>,
     ) -> Result<(Array3<f64>, usize)> {
-        let pre = &self.stages[&theta.to_bits()].precond;
         let bn = self.mdot(b, b).sqrt();
         if bn == 0.0 {
             return Ok((Array3::zeros(b.dim()), 0));
         }
         let mut x = x0;
         let mut res = b - &self.apply_s(theta, c1, &x)?;
-        let mut z = pre.solve(&res)?.0;
+        let mut z = self.precondition(theta, c1, &res)?;
         let mut p = z.clone();
         let mut rz = self.mdot(&res, &z);
         for it in 0..=CG_MAX {
@@ -260,10 +432,19 @@ impl<'a> PhysicalTraces<'a> {
                 });
             }
             let sp = self.apply_s(theta, c1, &p)?;
-            let alpha = rz / self.mdot(&p, &sp);
+            let curv = self.mdot(&p, &sp);
+            if !(curv > 0.0 && rz > 0.0) {
+                return Err(Error::NoConvergence {
+                    solver: "physical traces stage (CG breakdown: S or the preconditioner not positive definite)".into(),
+                    iterations: it,
+                    residual: rn / bn,
+                    tolerance: CG_TOL,
+                });
+            }
+            let alpha = rz / curv;
             x.scaled_add(alpha, &p);
             res.scaled_add(-alpha, &sp);
-            z = pre.solve(&res)?.0;
+            z = self.precondition(theta, c1, &res)?;
             let rz_new = self.mdot(&res, &z);
             let beta = rz_new / rz;
             rz = rz_new;
@@ -401,6 +582,7 @@ impl Problem for PhysicalTraces<'_> {
         let (chi, iters) = self.cg(theta, c1, &b, x0)?;
         self.stats.0 += 1;
         self.stats.1 += iters;
+        self.history.push(iters);
         // φ_I = R(χ_I − Bg) = −solve(χ_I) + solve(Bg).
         let (u, _) = self.screened.solve(&restrict(&chi, DIR))?;
         let phi_i = phi_g - u;
@@ -438,6 +620,145 @@ impl Problem for PhysicalTraces<'_> {
     }
 
     fn solver_name(&self) -> &'static str {
-        "schur_cg_separable"
+        "schur_cg_line_separable_line"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fd::scheme::{step, Scheme};
+    use crate::mesh::{Side, Spacing, Stretch};
+    use crate::model::potential::{Model, ModelOptions};
+    use crate::model::reading::ZFactorReading;
+    use crate::signal::VoltageInput;
+    use std::time::Instant;
+
+    fn run(
+        kind: PrecondKind,
+        grid: &Grid,
+        p: &Params,
+        field: &dyn Field,
+        scheme: Scheme,
+        dt: f64,
+        steps: usize,
+    ) -> (Vec<usize>, State, f64) {
+        let dv = p.derived().unwrap();
+        let t0 = Instant::now();
+        let mut pt = PhysicalTraces::new(grid, p.d, dv.k, dv.a, field).unwrap();
+        pt.kind = kind;
+        let mut cur = pt.initial().unwrap();
+        for n in 0..steps {
+            cur = step(scheme, &mut pt, n as f64 * dt, dt, &cur, None).unwrap();
+        }
+        (pt.history, cur, t0.elapsed().as_secs_f64())
+    }
+
+    fn model(p: &Params, input: VoltageInput) -> Model {
+        let o = ModelOptions {
+            z_factor: ZFactorReading::CornerConsistent,
+            ..ModelOptions::default()
+        };
+        Model::new(p, input, o).unwrap()
+    }
+
+    fn rel_diff(a: &State, b: &State) -> f64 {
+        let m = |x: &Array3<f64>| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let d = |x: &Array3<f64>, y: &Array3<f64>| {
+            x.iter()
+                .zip(y)
+                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()))
+                / m(x)
+        };
+        let (pa, pb) = (a.phi.as_ref().unwrap(), b.phi.as_ref().unwrap());
+        d(&a.psi, &b.psi).max(d(pa, pb))
+    }
+
+    fn table1_sine() -> (Params, Model, Grid) {
+        let p = Params {
+            harmonics: 1,
+            ..Params::default()
+        };
+        let input = VoltageInput::Sine {
+            amplitude: 2.3,
+            frequency: 0.16,
+            phase: 0.0,
+        };
+        let sx = Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(2e-9),
+        };
+        let g = Grid::new(&p, [128, 4, 16], [sx, Spacing::Uniform, Spacing::Uniform]).unwrap();
+        let m = model(&p, input);
+        (p, m, g)
+    }
+
+    /// The gap-decomposition box (Table 1, tanh-graded x with 2 nm first
+    /// cells, 128×4×16), TR-BDF2 at dt = 1/32 s, two steps = four stages.
+    /// Measured: the product preconditioner 2 iterations per stage, the
+    /// separable solve alone 348–351; the states agree to 5.0e-11 of their
+    /// largest value (both CGs stop at ‖b − Sχ‖_M ≤ 1e-12 ‖b‖_M; κ(S)
+    /// amplifies that in the state). Asserted: ≤ 20 per stage, the separable
+    /// solve alone > 100 (what the product is for), agreement within 1e-10.
+    #[test]
+    fn product_preconditioner_takes_few_iterations_on_the_table1_box() {
+        let (p, m, g) = table1_sine();
+        let (h_new, s_new, t_new) =
+            run(PrecondKind::Product, &g, &p, &m, Scheme::TrBdf2, 0.03125, 2);
+        let (h_old, s_old, t_old) = run(
+            PrecondKind::Separable,
+            &g,
+            &p,
+            &m,
+            Scheme::TrBdf2,
+            0.03125,
+            2,
+        );
+        let diff = rel_diff(&s_old, &s_new);
+        eprintln!("Table 1 box: product {h_new:?} ({t_new:.2} s), separable {h_old:?} ({t_old:.2} s), states differ by {diff:e}");
+        assert_eq!(h_new.len(), 4);
+        assert!(h_new.iter().all(|&n| (1..=20).contains(&n)), "{h_new:?}");
+        assert!(h_old.iter().all(|&n| n > 100), "{h_old:?}");
+        assert!(diff < 1e-10, "{diff:e}");
+    }
+
+    /// The small uniform box of `tests/library/fd_traces.rs` (a·h ≈ 5.3,
+    /// 24×12×24), backward Euler, four steps: dt = 4000 s (y, z diffusion
+    /// dominant, θd/Δy² ≈ 1e3) and dt = 1 ms (the face diagonal dominant).
+    /// Measured: product 6, 6, 6, 6 and 10, 3, 3, 3; the line solve alone
+    /// 78–86 at the long step (line Jacobi in y, z); the separable alone 6
+    /// and 46–68. Asserted: the product ≤ 20 per stage at both steps and
+    /// never above the separable solve alone; the line solve alone > 50 at
+    /// the long step (why the product); at the long step the states agree
+    /// with the separable solve's within 1e-10 (measured 1.7e-16).
+    #[test]
+    fn product_preconditioner_is_robust_on_a_uniform_box() {
+        let p = Params {
+            h: 1e-4,
+            w: 2e-4,
+            l: 4e-4,
+            c_minus: 1e-3,
+            harmonics: 1,
+            ..Params::default()
+        };
+        let m = model(&p, VoltageInput::Constant { value: 1.0 });
+        let g = Grid::uniform(&p, [24, 12, 24]).unwrap();
+        for dt in [4000.0, 1e-3] {
+            let be = Scheme::BackwardEuler;
+            let (h_new, s_new, _) = run(PrecondKind::Product, &g, &p, &m, be, dt, 4);
+            let (h_sep, s_sep, _) = run(PrecondKind::Separable, &g, &p, &m, be, dt, 4);
+            let (h_line, _, _) = run(PrecondKind::Line, &g, &p, &m, be, dt, 4);
+            let diff = rel_diff(&s_sep, &s_new);
+            eprintln!("dt = {dt:e}: product {h_new:?}, separable {h_sep:?}, line {h_line:?}, states differ by {diff:e}");
+            assert!(h_new.iter().all(|&n| (1..=20).contains(&n)), "{h_new:?}");
+            assert!(
+                h_new.iter().zip(&h_sep).all(|(a, b)| a <= b),
+                "{h_new:?} {h_sep:?}"
+            );
+            if dt > 1.0 {
+                assert!(h_line.iter().all(|&n| n > 50), "{h_line:?}");
+                assert!(diff < 1e-10, "{diff:e}");
+            }
+        }
     }
 }
