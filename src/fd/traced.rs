@@ -433,7 +433,8 @@ impl<'a> PhysicalTraces<'a> {
             }
             let sp = self.apply_s(theta, c1, &p)?;
             let curv = self.mdot(&p, &sp);
-            if !(curv > 0.0 && rz > 0.0) {
+            let positive = curv > 0.0 && rz > 0.0;
+            if !positive {
                 return Err(Error::NoConvergence {
                     solver: "physical traces stage (CG breakdown: S or the preconditioner not positive definite)".into(),
                     iterations: it,
