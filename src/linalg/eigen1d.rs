@@ -277,6 +277,13 @@ impl Eigen1d {
         self.fast.is_some()
     }
 
+    /// The number of even modes when lines are transformed by the two
+    /// half-size products of the mirror-parity split (`None`: one dense
+    /// product, or a DST/DCT) — for callers that replay the transform.
+    pub(crate) fn parity_even_modes(&self) -> Option<usize> {
+        self.parity.as_ref().map(Parity::even_modes)
+    }
+
     /// The dense matrix of direction `dir`.
     pub fn matrix(&self, dir: Direction) -> &Array2<f64> {
         match dir {

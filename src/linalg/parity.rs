@@ -108,6 +108,11 @@ impl Parity {
         Some((vals, inv, fwd, parity))
     }
 
+    /// The number of even modes (ordered first).
+    pub(super) fn even_modes(&self) -> usize {
+        self.ne
+    }
+
     /// Transforms every column of `q` (m × n, any strides) in place: two
     /// half-size GEMMs (BLAS-3 over all n vectors at once) plus the even/odd
     /// folds. Temporaries follow the memory order of `q`.

@@ -18,11 +18,116 @@
 //! depend on (y, z) (uniform electrodes: GMRES converges in one iteration),
 //! and at c = 1, ϕ = 0 it is the linear physical family's stage operator.
 
+use std::sync::Mutex;
+
 use ndarray::ArrayViewMut2;
 use rayon::prelude::*;
 
 use super::grid3d::{par_min_len, Faces, Mesh3, PAR_MIN_NODES};
-use crate::linalg::{solve_block2, transform_plane, Direction, Eigen1d};
+use crate::linalg::{transform_plane, Direction, Eigen1d};
+
+/// A 2×2 block [\[m00, m01\], \[m10, m11\]] (the layout of [`crate::linalg::solve_block2`]).
+type Block = [f64; 4];
+
+/// Axes of at most this many nodes are transformed by [`SmallAxis`] (plain
+/// loops) instead of [`Eigen1d`]'s GEMMs, whose call, packing and
+/// allocation cost dwarf a 4-node product (the 3 × 3-cell cross-sections
+/// of the default scenes spent most of their time there).
+const SMALL_AXIS: usize = 32;
+
+/// The dense in-plane transform of one short axis, replayed exactly: the
+/// same products in the same order as [`Eigen1d`]'s GEMM path (one fused
+/// multiply–add per term, accumulated from zero in index order — the
+/// arithmetic of the FMA GEMM kernel), with the mirror-parity folds when
+/// the axis uses them. Plain loops over a stack buffer, no allocation.
+struct SmallAxis {
+    m: usize,
+    /// Even modes of the parity split (`None`: one dense product).
+    even: Option<usize>,
+    /// S⁻¹ (forward) and S (inverse), row-major m × m.
+    forward: Vec<f64>,
+    inverse: Vec<f64>,
+}
+
+impl SmallAxis {
+    fn new(e: &Eigen1d) -> Option<SmallAxis> {
+        let m = e.values.len();
+        if e.is_fast() || m > SMALL_AXIS || m == 0 {
+            return None;
+        }
+        let (f, i) = (e.matrix(Direction::Forward), e.matrix(Direction::Inverse));
+        if f.dim() != (m, m) || i.dim() != (m, m) {
+            return None;
+        }
+        // `iter` walks an array in logical (row-major) order whatever its layout.
+        Some(SmallAxis {
+            m,
+            even: e.parity_even_modes(),
+            forward: f.iter().copied().collect(),
+            inverse: i.iter().copied().collect(),
+        })
+    }
+
+    /// Σ_r row\[r\]·x\[r\], fused, from zero, r ascending.
+    #[inline]
+    fn dot(row: &[f64], x: &[f64]) -> f64 {
+        row.iter().zip(x).fold(0.0, |acc, (a, b)| a.mul_add(*b, acc))
+    }
+
+    /// Transforms the line `x` (length m) in place.
+    fn apply(&self, dir: Direction, x: &mut [f64]) {
+        let m = self.m;
+        let mut buf = [0.0f64; 2 * SMALL_AXIS];
+        let (t, u) = buf.split_at_mut(SMALL_AXIS);
+        let Some(ne) = self.even else {
+            let a = match dir {
+                Direction::Forward => &self.forward,
+                Direction::Inverse => &self.inverse,
+            };
+            t[..m].copy_from_slice(x);
+            for (q, v) in x.iter_mut().enumerate() {
+                *v = Self::dot(&a[q * m..q * m + m], &t[..m]);
+            }
+            return;
+        };
+        let (h, hc) = (m / 2, m.div_ceil(2));
+        match dir {
+            Direction::Forward => {
+                // us = x_r + x_{m−1−r} (centre once), ua = x_r − x_{m−1−r}.
+                for r in 0..h {
+                    t[r] = x[r] + x[m - 1 - r];
+                    u[r] = x[r] - x[m - 1 - r];
+                }
+                if hc > h {
+                    t[h] = x[h];
+                }
+                let f = &self.forward;
+                for q in 0..ne {
+                    x[q] = Self::dot(&f[q * m..q * m + hc], &t[..hc]);
+                }
+                for q in ne..m {
+                    x[q] = Self::dot(&f[q * m..q * m + h], &u[..h]);
+                }
+            }
+            Direction::Inverse => {
+                let s = &self.inverse;
+                for r in 0..hc {
+                    t[r] = Self::dot(&s[r * m..r * m + ne], &x[..ne]);
+                }
+                for r in 0..h {
+                    u[r] = Self::dot(&s[r * m + ne..r * m + m], &x[ne..m]);
+                }
+                for r in 0..h {
+                    x[r] = t[r] + u[r];
+                    x[m - 1 - r] = t[r] - u[r];
+                }
+                if hc > h {
+                    x[h] = t[h];
+                }
+            }
+        }
+    }
+}
 
 /// The in-plane transforms, shared by every preconditioner of a problem.
 pub(crate) struct Modes {
@@ -30,6 +135,8 @@ pub(crate) struct Modes {
     pub ez: Eigen1d,
     /// μ per mode (j·nz + k), nondimensional (Debye units).
     pub mu: Vec<f64>,
+    /// Both axes short: their loop replays (y, z).
+    small: Option<(SmallAxis, SmallAxis)>,
 }
 
 impl Modes {
@@ -41,19 +148,69 @@ impl Modes {
         let mu = (0..ey.values.len() * nz)
             .map(|m| -(ey.values[m / nz] + ez.values[m % nz]) / (a * a))
             .collect();
-        Modes { ey, ez, mu }
+        let small = SmallAxis::new(&ey).zip(SmallAxis::new(&ez));
+        Modes { ey, ez, mu, small }
+    }
+
+    /// S⁻¹ (Forward) or S (Inverse) in y and z on one (ny, nz) plane, row-major:
+    /// z first, then y, as [`transform_plane`].
+    fn transform(&self, plane: &mut [f64], dir: Direction) {
+        let (ny, nz) = (self.ey.values.len(), self.ez.values.len());
+        match &self.small {
+            Some((sy, sz)) => {
+                for row in plane.chunks_exact_mut(nz) {
+                    sz.apply(dir, row);
+                }
+                let mut col = [0.0f64; SMALL_AXIS];
+                for k in 0..nz {
+                    for j in 0..ny {
+                        col[j] = plane[j * nz + k];
+                    }
+                    sy.apply(dir, &mut col[..ny]);
+                    for j in 0..ny {
+                        plane[j * nz + k] = col[j];
+                    }
+                }
+            }
+            None => {
+                let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
+                transform_plane(&mut v, &self.ey, &self.ez, dir);
+            }
+        }
     }
 }
 
-/// One factor-free preconditioner: the x-blocks and the lateral coefficients.
+fn mul(a: &Block, b: &Block) -> Block {
+    [
+        a[0] * b[0] + a[1] * b[2],
+        a[0] * b[1] + a[1] * b[3],
+        a[2] * b[0] + a[3] * b[2],
+        a[2] * b[1] + a[3] * b[3],
+    ]
+}
+
+fn mulv(a: &Block, v: [f64; 2]) -> [f64; 2] {
+    [a[0] * v[0] + a[1] * v[1], a[2] * v[0] + a[3] * v[1]]
+}
+
+fn inv(a: &Block) -> Block {
+    let det = a[0] * a[3] - a[1] * a[2];
+    [a[3] / det, -a[1] / det, -a[2] / det, a[0] / det]
+}
+
+/// One preconditioner: the x-blocks and, per in-plane mode, the block-LU
+/// factors of X + μD (factored once here, applied by every [`Precond::apply`]).
 pub(crate) struct Precond<'a> {
     mesh: &'a Mesh3,
     modes: &'a Modes,
-    a: Vec<[f64; 4]>,
-    b: Vec<[f64; 4]>,
-    c: Vec<[f64; 4]>,
-    /// Lateral c-row coefficients (θk V^x_i, θk V^x_i c̄_i) and Poisson V^x_i (0 on electrodes).
-    lat: Vec<[f64; 3]>,
+    /// Sub-diagonal blocks A_i of X (the lateral part D is block-diagonal, so A is every mode's).
+    a: Vec<Block>,
+    /// Per mode m, at m·nx + i: the inverse pivot (B_i − A_i C′_{i−1})⁻¹ and
+    /// C′_i = that pivot · C_i, the factors of [`crate::linalg::solve_block2`].
+    pivot: Vec<Block>,
+    cprime: Vec<Block>,
+    /// The mode-major gather buffer of [`Precond::apply`], kept across calls.
+    cols: Mutex<Vec<[f64; 2]>>,
 }
 
 impl<'a> Precond<'a> {
@@ -137,7 +294,7 @@ impl<'a> Precond<'a> {
                 cc[i][3] = -1.0 / dx[i];
             }
         }
-        let lat = (0..nx)
+        let lat: Vec<[f64; 3]> = (0..nx)
             .map(|i| {
                 let p = match mesh.delta {
                     _ if i > 0 && i < nx - 1 => vol[i],
@@ -147,51 +304,78 @@ impl<'a> Precond<'a> {
                 [tk * vol[i], tk * vol[i] * stats[i].1, p]
             })
             .collect();
+        // Block LU of X + μD per mode: the factorisation half of
+        // `solve_block2`, operation for operation.
+        let mut pivot = vec![[0.0; 4]; plane * nx];
+        let mut cprime = vec![[0.0; 4]; plane * nx];
+        pivot
+            .par_chunks_mut(nx)
+            .zip(cprime.par_chunks_mut(nx))
+            .with_min_len(par_min_len(nx))
+            .enumerate()
+            .for_each(|(m, (piv, cp))| {
+                let mu = modes.mu[m];
+                let bm = |i: usize| {
+                    let (b, l) = (&b[i], &lat[i]);
+                    [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]]
+                };
+                let mut bi = inv(&bm(0));
+                piv[0] = bi;
+                cp[0] = mul(&bi, &cc[0]);
+                for i in 1..nx {
+                    let ac = mul(&a[i], &cp[i - 1]);
+                    let bt = bm(i);
+                    bi = inv(&[bt[0] - ac[0], bt[1] - ac[1], bt[2] - ac[2], bt[3] - ac[3]]);
+                    piv[i] = bi;
+                    if i + 1 < nx {
+                        cp[i] = mul(&bi, &cc[i]);
+                    }
+                }
+            });
         Precond {
             mesh,
             modes,
             a,
-            b,
-            c: cc,
-            lat,
+            pivot,
+            cprime,
+            cols: Mutex::new(Vec::new()),
         }
     }
 
     /// out = P⁻¹ r, r = \[r_c; r_ϕ\] (2N, node order (i, j, k)). In place in
-    /// `out` and one gather buffer: the in-plane transforms plane by plane,
-    /// the x-solves per mode, the inverse transforms.
+    /// `out` and the kept gather buffer: the in-plane transforms plane by
+    /// plane, the factored x-solves per mode, the inverse transforms.
     pub fn apply(&self, r: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.mesh.shape();
         let n = nx * ny * nz;
         let modes = ny * nz;
-        let (ey, ez) = (&self.modes.ey, &self.modes.ez);
         out.copy_from_slice(r);
         let transform = |u: &mut [f64], dir: Direction| {
             u.par_chunks_mut(modes)
                 .with_min_len(par_min_len(modes))
-                .for_each(|plane| {
-                    let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
-                    transform_plane(&mut v, ey, ez, dir);
-                });
+                .for_each(|plane| self.modes.transform(plane, dir));
         };
         transform(out, Direction::Forward);
+        let mut cols = self.cols.lock().unwrap_or_else(|e| e.into_inner());
+        cols.resize(modes * nx, [0.0; 2]);
         let (rc, rp) = out.split_at(n);
-        let mut cols = vec![[0.0f64; 2]; modes * nx];
+        let (a, pivot, cprime) = (&self.a, &self.pivot, &self.cprime);
         cols.par_chunks_mut(nx)
             .with_min_len(par_min_len(nx))
             .enumerate()
             .for_each(|(m, col)| {
-                let mu = self.modes.mu[m];
-                let b: Vec<[f64; 4]> = self
-                    .b
-                    .iter()
-                    .zip(&self.lat)
-                    .map(|(b, l)| [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]])
-                    .collect();
-                for (i, v) in col.iter_mut().enumerate() {
-                    *v = [rc[i * modes + m], rp[i * modes + m]];
+                let (piv, cp) = (&pivot[m * nx..(m + 1) * nx], &cprime[m * nx..(m + 1) * nx]);
+                // The substitution half of `solve_block2`, operation for operation.
+                col[0] = mulv(&piv[0], [rc[m], rp[m]]);
+                for i in 1..nx {
+                    let ar = mulv(&a[i], col[i - 1]);
+                    let q = i * modes + m;
+                    col[i] = mulv(&piv[i], [rc[q] - ar[0], rp[q] - ar[1]]);
                 }
-                solve_block2(&self.a, &b, &self.c, col);
+                for i in (0..nx - 1).rev() {
+                    let cx = mulv(&cp[i], col[i + 1]);
+                    col[i] = [col[i][0] - cx[0], col[i][1] - cx[1]];
+                }
             });
         let (sc, sp) = out.split_at_mut(n);
         sc.par_iter_mut()
@@ -204,6 +388,7 @@ impl<'a> Precond<'a> {
                 *c = v[0];
                 *p = v[1];
             });
+        drop(cols);
         transform(out, Direction::Inverse);
     }
 }
