@@ -17,7 +17,7 @@
 
 use rayon::prelude::*;
 
-use super::reduce::dot;
+use super::reduce::{dot, DOT_CHUNK};
 use crate::error::{Error, Result};
 
 /// GMRES settings.
@@ -69,9 +69,12 @@ pub struct GmresInfo {
     pub converged: bool,
 }
 
+/// y += αx, in tasks of at least [`DOT_CHUNK`] entries (a short vector on one
+/// thread: rayon's split and join would cost more than the loop).
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     y.par_iter_mut()
         .zip(x.par_iter())
+        .with_min_len(DOT_CHUNK)
         .for_each(|(y, x)| *y += alpha * x);
 }
 
@@ -118,6 +121,7 @@ pub fn gmres(
         apply(x, w);
         r.par_iter_mut()
             .zip(b.par_iter().zip(w.par_iter()))
+            .with_min_len(DOT_CHUNK)
             .for_each(|(r, (b, w))| *r = b - w);
         dot(r, r).sqrt()
     };

@@ -36,6 +36,7 @@
 //! step restarted at `first_step`, as in 1D.
 
 use super::driver3d::{extrapolate, Field3d, Options3d, Pnp3d, Sample3d};
+use super::grid3d::in_pool;
 use super::newton3d::KrylovStats;
 use super::precond3d::Precond;
 use super::stepper::StepStats;
@@ -435,70 +436,72 @@ impl Pnp3d {
         input.validate()?;
         o.validate()?;
         check_times(times)?;
-        let mut segments: Vec<(f64, Option<f64>)> = Vec::new();
-        match *input {
-            VoltageInput::Step { value, t0 } if t0 > 0.0 => {
-                segments.push((0.0, Some(0.0)));
-                segments.push((t0, Some(value)));
-            }
-            _ => segments.push((0.0, None)),
-        }
-        let mut forcing = InputForcing {
-            pnp: self,
-            input: *input,
-            hold: segments[0].1,
-        };
-        let n = self.mesh.nodes();
-        let (mut steps, mut krylov) = (StepStats::default(), KrylovStats::default());
-        let mut dt = o.first_step;
-        let mut total = None;
-        let mut state: Option<State3> = None;
-        let (mut samples, mut fields) = (Vec::new(), Vec::new());
-        let mut seg = 0;
-        for &t_out in times {
-            loop {
-                let next_break = segments.get(seg + 1).map(|s| s.0).filter(|&b| b <= t_out);
-                let target = next_break.unwrap_or(t_out);
-                let mut it = Integrator3 {
-                    pnp: self,
-                    forcing: &forcing,
-                    o: *o,
-                    total,
-                    steps,
-                    krylov,
-                    dt,
-                };
-                let mut st = match state.take() {
-                    Some(st) => st,
-                    None => {
-                        let st = it.consistent(0.0, vec![1.0; n]);
-                        it.total = Some(self.mesh.integral(&st.field.c));
-                        st
-                    }
-                };
-                it.advance(&mut st, target)?;
-                (steps, krylov, dt, total) = (it.steps, it.krylov, it.dt, it.total);
-                if next_break.is_some() {
-                    seg += 1;
-                    forcing.hold = segments[seg].1;
-                    state = Some(consistent_state(self, &forcing, target, st.field.c));
-                    dt = o.first_step;
-                } else {
-                    state = Some(st);
-                    break;
+        in_pool(|| {
+            let mut segments: Vec<(f64, Option<f64>)> = Vec::new();
+            match *input {
+                VoltageInput::Step { value, t0 } if t0 > 0.0 => {
+                    segments.push((0.0, Some(0.0)));
+                    segments.push((t0, Some(value)));
                 }
+                _ => segments.push((0.0, None)),
             }
-            let st = state.as_ref().expect("state after advance");
-            let mut f = st.field.clone();
-            f.t = t_out;
-            samples.push(self.sample(&f));
-            fields.push(f);
-        }
-        Ok(AdaptiveRun3d {
-            samples,
-            fields,
-            steps,
-            krylov,
+            let mut forcing = InputForcing {
+                pnp: self,
+                input: *input,
+                hold: segments[0].1,
+            };
+            let n = self.mesh.nodes();
+            let (mut steps, mut krylov) = (StepStats::default(), KrylovStats::default());
+            let mut dt = o.first_step;
+            let mut total = None;
+            let mut state: Option<State3> = None;
+            let (mut samples, mut fields) = (Vec::new(), Vec::new());
+            let mut seg = 0;
+            for &t_out in times {
+                loop {
+                    let next_break = segments.get(seg + 1).map(|s| s.0).filter(|&b| b <= t_out);
+                    let target = next_break.unwrap_or(t_out);
+                    let mut it = Integrator3 {
+                        pnp: self,
+                        forcing: &forcing,
+                        o: *o,
+                        total,
+                        steps,
+                        krylov,
+                        dt,
+                    };
+                    let mut st = match state.take() {
+                        Some(st) => st,
+                        None => {
+                            let st = it.consistent(0.0, vec![1.0; n]);
+                            it.total = Some(self.mesh.integral(&st.field.c));
+                            st
+                        }
+                    };
+                    it.advance(&mut st, target)?;
+                    (steps, krylov, dt, total) = (it.steps, it.krylov, it.dt, it.total);
+                    if next_break.is_some() {
+                        seg += 1;
+                        forcing.hold = segments[seg].1;
+                        state = Some(consistent_state(self, &forcing, target, st.field.c));
+                        dt = o.first_step;
+                    } else {
+                        state = Some(st);
+                        break;
+                    }
+                }
+                let st = state.as_ref().expect("state after advance");
+                let mut f = st.field.clone();
+                f.t = t_out;
+                samples.push(self.sample(&f));
+                fields.push(f);
+            }
+            Ok(AdaptiveRun3d {
+                samples,
+                fields,
+                steps,
+                krylov,
+            })
         })
     }
 }

@@ -9,7 +9,7 @@
 //! Newton–Krylov solve ([`super::newton3d`]).
 
 use super::double_layer::DoubleLayer;
-use super::grid3d::Mesh3;
+use super::grid3d::{in_pool, Mesh3};
 use super::newton::NewtonOptions;
 use super::newton3d::{self, KrylovStats, Stage3};
 use super::precond3d::{Modes, Precond};
@@ -485,19 +485,21 @@ impl Pnp3d {
         if let Some(dt) = dts.iter().find(|dt| !(dt.is_finite() && **dt > 0.0)) {
             return Err(Error::invalid("pnp3d.dt", dt, "finite and > 0"));
         }
-        let n = self.mesh.nodes();
-        let mut f = self.consistent(0.0, input.at(0.0), vec![1.0; n]);
-        let total = self.mesh.integral(&f.c);
-        let mut samples = vec![self.sample(&f)];
-        let mut stats = KrylovStats::default();
-        for &dt in dts {
-            f = self.advance(&f, dt, 0, scheme, input, total, o, &mut stats)?;
-            samples.push(self.sample(&f));
-        }
-        Ok(Run3d {
-            samples,
-            field: f,
-            stats,
+        in_pool(|| {
+            let n = self.mesh.nodes();
+            let mut f = self.consistent(0.0, input.at(0.0), vec![1.0; n]);
+            let total = self.mesh.integral(&f.c);
+            let mut samples = vec![self.sample(&f)];
+            let mut stats = KrylovStats::default();
+            for &dt in dts {
+                f = self.advance(&f, dt, 0, scheme, input, total, o, &mut stats)?;
+                samples.push(self.sample(&f));
+            }
+            Ok(Run3d {
+                samples,
+                field: f,
+                stats,
+            })
         })
     }
 }

@@ -43,6 +43,17 @@ use rayon::prelude::*;
 /// parallel loop here writes its own entries, so the results are the same.
 pub(crate) const PAR_MIN_NODES: usize = 8192;
 
+/// Runs `f` on a worker of the rayon pool (inline when called from one). A
+/// parallel loop entered from outside the pool hands its work to a worker
+/// and blocks on a latch — a futex round trip per loop, even for a loop of
+/// one task — while on a worker a loop of one task runs inline. The 3D
+/// drivers enter the pool once per run: their tiny grids (the default
+/// scenes' 48×3×3) run hundreds of thousands of short loops. Only where the
+/// work runs changes, never the arithmetic.
+pub(crate) fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
 /// The minimum number of `chunk`-sized items per rayon task.
 pub(crate) fn par_min_len(chunk: usize) -> usize {
     (PAR_MIN_NODES / chunk.max(1)).max(1)
