@@ -7,6 +7,16 @@
 //! Arnoldi with modified Gram–Schmidt; Givens rotations on the Hessenberg
 //! matrix.
 //!
+//! Work per cycle of k iterations: k operator and k preconditioner
+//! applications in the Arnoldi loop, one operator application for the true
+//! residual at its end, and no more: the preconditioned directions
+//! zᵢ = M⁻¹vᵢ are kept, so the update is x += Σ yᵢzᵢ (= M⁻¹Σ yᵢvᵢ for the
+//! fixed linear M, the flexible form \[Saad2003, Alg. 9.6\]) instead of one
+//! more M⁻¹ application, and a zero start x = 0 (every Newton correction)
+//! takes r = b without applying A (A·0 = 0). A Newton–Krylov step of one to
+//! three iterations per correction (the 3D PNP) saves a quarter of its
+//! preconditioner applications.
+//!
 //! Deterministic: every inner product is summed in chunks of fixed length
 //! ([`super::dot`], as [`super::Pcg`]) and the chunk sums in chunk order, so
 //! the iterates are bitwise the same for any number of threads.
@@ -115,7 +125,6 @@ pub fn gmres(
     let m = p.restart;
     let mut r = vec![0.0; n];
     let mut w = vec![0.0; n];
-    let mut z = vec![0.0; n];
     let mut iterations = 0;
     let residual_of = |x: &[f64], r: &mut Vec<f64>, w: &mut Vec<f64>| {
         apply(x, w);
@@ -125,7 +134,12 @@ pub fn gmres(
             .for_each(|(r, (b, w))| *r = b - w);
         dot(r, r).sqrt()
     };
-    let mut beta = residual_of(x, &mut r, &mut w);
+    let mut beta = if x.iter().all(|v| *v == 0.0) {
+        r.copy_from_slice(b);
+        bnorm
+    } else {
+        residual_of(x, &mut r, &mut w)
+    };
     loop {
         let rel = beta / bnorm;
         if !rel.is_finite() {
@@ -150,12 +164,15 @@ pub fn gmres(
         let mut g = vec![0.0; m + 1];
         g[0] = beta;
         let mut k_used = 0;
+        let mut zs: Vec<Vec<f64>> = Vec::with_capacity(m);
         for k in 0..m {
             if iterations >= p.max_iter {
                 break;
             }
+            let mut z = vec![0.0; n];
             precond(&basis[k], &mut z);
             apply(&z, &mut w);
+            zs.push(z);
             iterations += 1;
             for (i, v) in basis.iter().enumerate() {
                 h[i][k] = dot(&w, v);
@@ -191,12 +208,9 @@ pub fn gmres(
             let s: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
             y[i] = (g[i] - s) / h[i][i];
         }
-        let mut vy = vec![0.0; n];
-        for (yi, v) in y.iter().zip(&basis) {
-            axpy(*yi, v, &mut vy);
+        for (yi, z) in y.iter().zip(&zs) {
+            axpy(*yi, z, x);
         }
-        precond(&vy, &mut z);
-        axpy(1.0, &z, x);
         beta = residual_of(x, &mut r, &mut w);
         if k_used == 0 {
             return Ok(GmresInfo {

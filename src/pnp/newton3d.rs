@@ -156,6 +156,8 @@ struct Stage3d<'s, 'a> {
     trial: Vec<f64>,
     /// Residual at the last evaluated iterate.
     r: Vec<f64>,
+    /// The simplified correction P⁻¹R(trial) (kept: 2N, one per damping trial).
+    simp: Vec<f64>,
     /// The conserved Σ V c (`None` with sources: nothing is conserved).
     total: Option<f64>,
     lin: Option<(Faces, Precond<'s>)>,
@@ -270,11 +272,10 @@ impl NewtonSystem for Stage3d<'_, '_> {
         let Some((_, pc)) = self.lin.as_ref() else {
             return f64::INFINITY;
         };
-        let mut simp = vec![0.0; self.r.len()];
-        pc.apply(&self.r, &mut simp);
+        pc.apply(&self.r, &mut self.simp);
         self.stats.krylov_iterations_simplified += 1;
-        if simp.iter().all(|v| v.is_finite()) {
-            wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
+        if self.simp.iter().all(|v| v.is_finite()) {
+            wnorm(&self.simp, &self.trial, self.stage.mesh.nodes(), self.o)
         } else {
             f64::INFINITY
         }
@@ -321,6 +322,7 @@ pub(crate) fn solve(
         u,
         trial: vec![0.0; 2 * n],
         r: vec![0.0; 2 * n],
+        simp: vec![0.0; 2 * n],
         total,
         lin: None,
     };

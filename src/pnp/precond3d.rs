@@ -17,6 +17,20 @@
 //! X + μD: one block-tridiagonal solve. P is exact when the state does not
 //! depend on (y, z) (uniform electrodes: GMRES converges in one iteration),
 //! and at c = 1, ϕ = 0 it is the linear physical family's stage operator.
+//!
+//! **Cost, and why it is the same operator bit for bit.** One
+//! preconditioner serves every application of one linearisation (GMRES
+//! iterations, its final update, the simplified corrections of the damping
+//! test), so [`Precond::new`] factors X + μD once per mode — the pivots
+//! (B_i − A_i C′_{i−1})⁻¹ and C′_i of the block Thomas algorithm
+//! ([`crate::linalg::solve_block2`]) — and [`Precond::apply`] runs only its
+//! substitutions: the same operations on the same numbers in the same order
+//! as the unfactored sweep, so P⁻¹r is unchanged to the last bit. Axes of at
+//! most `SMALL_AXIS` nodes (the default scenes' 3 × 3-cell cross-sections)
+//! are transformed by plain loops that replay [`Eigen1d`]'s GEMM path term
+//! for term (fused multiply–adds accumulated from zero in index order, the
+//! arithmetic of the FMA GEMM kernel, and the mirror-parity folds), without
+//! the GEMM's packing and allocation per 4-node line.
 
 use std::sync::Mutex;
 
