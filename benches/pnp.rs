@@ -31,6 +31,25 @@
 //!   linearisation, two residuals and three to four applications of the
 //!   separable preconditioner, each about a linear FD stage solve.
 //!
+//! - after the factored preconditioner (block-LU factors per mode built
+//!   once per linearisation, substitutions only per application, no
+//!   per-application gather buffer) and the drivers running inside the
+//!   rayon pool, two runs (load 8–12, the machine shared with six other
+//!   builds): linear step 4.00 s, `run` 93.2 s, ratio 23.3, adaptive-path
+//!   step from rest ratio 19.5, a step with a previous step 68.3 s, ratio
+//!   17.1; the second run (load ~9, under `perf record`): linear step
+//!   4.46 s, `run` 61.0 s, ratio 13.7 (the same 5 Newton, 15 GMRES). The
+//!   spread between two runs at one load is as large as the change: the
+//!   ratio is not resolved at this load. The GMRES flexible-form update
+//!   (one preconditioner application fewer per correction: about four per
+//!   Newton iteration instead of five here) came after and is not in these
+//!   figures. Profile of the `run` phase (perf, flat): the per-node loops of
+//!   `grid3d.rs` (residual, face derivatives, Jacobian product, Laplacian)
+//!   30 %, the preconditioner 14 % (its strided gather 4 %), page faults of
+//!   fresh 2N and face vectors ≈ 10 %, `exp_m1` 4 %: no single part
+//!   dominates, and the 5× target stays out of reach at ~4 Newton
+//!   iterations per step, each about four stage-solve equivalents.
+//!
 //! `adaptive_3d_gap` (printed): `Pnp3d::run_adaptive` on the gap
 //! decomposition's nonlinear row (128×4×16, 2 nm tanh, linear A(z), 2.3 V
 //! 0.16 Hz sine, 12.5 s, outputs every 1/32 s, `StepOptions3d::default()`).

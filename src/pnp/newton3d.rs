@@ -9,6 +9,14 @@
 //! of the kept preconditioner, P⁻¹R(u + λδ) (only its norm is used). Convergence: a full step whose update is below
 //! `tol` in the weighted max norm of [`NewtonOptions`].
 //!
+//! **Work per correction.** GMRES keeps its preconditioned directions
+//! ([`crate::linalg::gmres()`]), so a correction of k iterations costs k + 1
+//! Jacobian products and k applications of the preconditioner, which is
+//! factored once per linearisation (`precond3d.rs`); the simplified
+//! corrections reuse one buffer. Both drivers run their stages inside the
+//! rayon pool ([`super::grid3d`]'s `in_pool`), so the per-node loops of a
+//! small grid run inline instead of being handed to a worker one by one.
+//!
 //! **Conservation.** The exact Jacobian's c-rows sum (with weights
 //! V^y V^z) to the mass term, so an exact Newton update would conserve
 //! Σ V c as in 1D; a Krylov solve to relative residual η leaves an error of

@@ -85,7 +85,9 @@ impl SmallAxis {
     /// Σ_r row\[r\]·x\[r\], fused, from zero, r ascending.
     #[inline]
     fn dot(row: &[f64], x: &[f64]) -> f64 {
-        row.iter().zip(x).fold(0.0, |acc, (a, b)| a.mul_add(*b, acc))
+        row.iter()
+            .zip(x)
+            .fold(0.0, |acc, (a, b)| a.mul_add(*b, acc))
     }
 
     /// Transforms the line `x` (length m) in place.
@@ -227,17 +229,18 @@ pub(crate) struct Precond<'a> {
     cols: Mutex<Vec<[f64; 2]>>,
 }
 
-impl<'a> Precond<'a> {
-    /// Built at the state c with face derivatives `faces` (x part used), for
-    /// a stage with mass m and θk.
-    pub fn new(
-        mesh: &'a Mesh3,
-        modes: &'a Modes,
-        faces: Option<&Faces>,
-        c: &[f64],
-        mass: f64,
-        tk: f64,
-    ) -> Precond<'a> {
+/// The x-blocks of X (sub, diagonal, super) and the lateral coefficients
+/// of D per x-plane: (θk V^x_i, θk V^x_i c̄_i) of the c rows, V^x_i of
+/// Poisson (δV^x_i on Stern electrode rows, 0 on Dirichlet ones).
+struct XBlocks {
+    a: Vec<Block>,
+    b: Vec<Block>,
+    c: Vec<Block>,
+    lat: Vec<[f64; 3]>,
+}
+
+impl XBlocks {
+    fn new(mesh: &Mesh3, faces: Option<&Faces>, c: &[f64], mass: f64, tk: f64) -> XBlocks {
         let (nx, ny, nz) = mesh.shape();
         let plane = ny * nz;
         let area: f64 = mesh.y.vol.iter().sum::<f64>() * mesh.z.vol.iter().sum::<f64>();
@@ -318,6 +321,31 @@ impl<'a> Precond<'a> {
                 [tk * vol[i], tk * vol[i] * stats[i].1, p]
             })
             .collect();
+        XBlocks { a, b, c: cc, lat }
+    }
+
+    /// The diagonal block of X + μD in the x-plane i.
+    #[inline]
+    fn diag(&self, i: usize, mu: f64) -> Block {
+        let (b, l) = (&self.b[i], &self.lat[i]);
+        [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]]
+    }
+}
+
+impl<'a> Precond<'a> {
+    /// Built at the state c with face derivatives `faces` (x part used), for
+    /// a stage with mass m and θk.
+    pub fn new(
+        mesh: &'a Mesh3,
+        modes: &'a Modes,
+        faces: Option<&Faces>,
+        c: &[f64],
+        mass: f64,
+        tk: f64,
+    ) -> Precond<'a> {
+        let (nx, ny, nz) = mesh.shape();
+        let plane = ny * nz;
+        let x = XBlocks::new(mesh, faces, c, mass, tk);
         // Block LU of X + μD per mode: the factorisation half of
         // `solve_block2`, operation for operation.
         let mut pivot = vec![[0.0; 4]; plane * nx];
@@ -329,27 +357,23 @@ impl<'a> Precond<'a> {
             .enumerate()
             .for_each(|(m, (piv, cp))| {
                 let mu = modes.mu[m];
-                let bm = |i: usize| {
-                    let (b, l) = (&b[i], &lat[i]);
-                    [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]]
-                };
-                let mut bi = inv(&bm(0));
+                let mut bi = inv(&x.diag(0, mu));
                 piv[0] = bi;
-                cp[0] = mul(&bi, &cc[0]);
+                cp[0] = mul(&bi, &x.c[0]);
                 for i in 1..nx {
-                    let ac = mul(&a[i], &cp[i - 1]);
-                    let bt = bm(i);
+                    let ac = mul(&x.a[i], &cp[i - 1]);
+                    let bt = x.diag(i, mu);
                     bi = inv(&[bt[0] - ac[0], bt[1] - ac[1], bt[2] - ac[2], bt[3] - ac[3]]);
                     piv[i] = bi;
                     if i + 1 < nx {
-                        cp[i] = mul(&bi, &cc[i]);
+                        cp[i] = mul(&bi, &x.c[i]);
                     }
                 }
             });
         Precond {
             mesh,
             modes,
-            a,
+            a: x.a,
             pivot,
             cprime,
             cols: Mutex::new(Vec::new()),
@@ -404,5 +428,99 @@ impl<'a> Precond<'a> {
             });
         drop(cols);
         transform(out, Direction::Inverse);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Modes, Precond, XBlocks};
+    use crate::linalg::{solve_block2, transform_plane, Direction};
+    use crate::mesh::{Grid, Side, Spacing, Stretch};
+    use crate::params::Params;
+    use crate::pnp::grid3d::Mesh3;
+    use crate::pnp::scales::Scales;
+    use ndarray::ArrayViewMut2;
+
+    /// A deterministic pseudo-random sequence in (−1, 1).
+    fn noise(n: usize, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// The factored preconditioner with the short-axis loops equals the
+    /// unfactored one it replaced — Eigen1d's GEMM transforms and one
+    /// `solve_block2` sweep per mode — on a lateral state that varies in
+    /// (y, z), for a parity-split y axis (uniform) and a dense z axis
+    /// (geometric, not mirror-symmetric), with and without a Stern layer.
+    /// Bitwise on an FMA machine; the bound 1e-13 of max |P⁻¹r| allows a
+    /// GEMM kernel without FMA, and a wrong index or factor is O(1).
+    #[test]
+    fn factored_short_axis_precond_matches_the_unfactored_sweep() {
+        let p = Params::default();
+        let a = Scales::new(&p).unwrap().a;
+        let geo = Spacing::Geometric {
+            toward: Side::Low,
+            stretch: Stretch::Factor(1.3),
+        };
+        let tanh = Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(2e-9),
+        };
+        let grid = Grid::new(&p, [12, 3, 5], [tanh, Spacing::Uniform, geo]).unwrap();
+        let modes = Modes::new(&grid, a);
+        let (sy, sz) = modes.small.as_ref().expect("short axes");
+        assert!(sy.even.is_some() && sz.even.is_none(), "parity y, dense z");
+        for delta in [None, Some(1.0)] {
+            let mut mesh = Mesh3::new(&grid, a);
+            mesh.delta = delta;
+            let (nx, ny, nz) = mesh.shape();
+            let (n, plane) = (mesh.nodes(), ny * nz);
+            let c: Vec<f64> = noise(n, 1).iter().map(|v| 1.0 + 0.9 * v).collect();
+            let phi: Vec<f64> = noise(n, 2).iter().map(|v| 3.0 * v).collect();
+            let faces = mesh.faces(&c, &phi);
+            let tk = 0.7;
+            let pc = Precond::new(&mesh, &modes, Some(&faces), &c, 1.0, tk);
+            let r = noise(2 * n, 3);
+            let mut got = vec![0.0; 2 * n];
+            pc.apply(&r, &mut got);
+            // The reference, as before the factorisation.
+            let x = XBlocks::new(&mesh, Some(&faces), &c, 1.0, tk);
+            let mut want = r.clone();
+            let gemm = |u: &mut [f64], dir: Direction| {
+                for pl in u.chunks_exact_mut(plane) {
+                    let mut v = ArrayViewMut2::from_shape((ny, nz), pl).unwrap();
+                    transform_plane(&mut v, &modes.ey, &modes.ez, dir);
+                }
+            };
+            gemm(&mut want, Direction::Forward);
+            for m in 0..plane {
+                let b: Vec<[f64; 4]> = (0..nx).map(|i| x.diag(i, modes.mu[m])).collect();
+                let mut col: Vec<[f64; 2]> = (0..nx)
+                    .map(|i| [want[i * plane + m], want[n + i * plane + m]])
+                    .collect();
+                solve_block2(&x.a, &b, &x.c, &mut col);
+                for (i, v) in col.iter().enumerate() {
+                    want[i * plane + m] = v[0];
+                    want[n + i * plane + m] = v[1];
+                }
+            }
+            gemm(&mut want, Direction::Inverse);
+            let size = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let err = got
+                .iter()
+                .zip(&want)
+                .fold(0.0f64, |s, (g, w)| s.max((g - w).abs()));
+            assert!(
+                size > 1.0 && err <= 1e-13 * size,
+                "{delta:?}: {err:e} of {size:e}"
+            );
+        }
     }
 }
