@@ -40,10 +40,14 @@
 //!   17.1; the second run (load ~9, under `perf record`): linear step
 //!   4.46 s, `run` 61.0 s, ratio 13.7 (the same 5 Newton, 15 GMRES). The
 //!   spread between two runs at one load is as large as the change: the
-//!   ratio is not resolved at this load. The GMRES flexible-form update
-//!   (one preconditioner application fewer per correction: about four per
-//!   Newton iteration instead of five here) came after and is not in these
-//!   figures. Profile of the `run` phase (perf, flat): the per-node loops of
+//!   ratio is not resolved at this load.
+//! - with the GMRES flexible-form update too (one preconditioner application
+//!   fewer per correction), two runs at load 4–5: linear step 1.02 s, `run`
+//!   15.8 s, ratio 15.5, adaptive-path step from rest ratio 10.9, a step
+//!   with a previous step ratio 13.2; then linear step 1.78 s, `run` 18.8 s,
+//!   ratio 10.6, from rest ratio 7.3, a step with a previous step ratio 10.1
+//!   (the same 5 Newton, 15 GMRES in `run`; 4 Newton, 8 GMRES from rest).
+//!   Profile of the `run` phase (perf, flat): the per-node loops of
 //!   `grid3d.rs` (residual, face derivatives, Jacobian product, Laplacian)
 //!   30 %, the preconditioner 14 % (its strided gather 4 %), page faults of
 //!   fresh 2N and face vectors ≈ 10 %, `exp_m1` 4 %: no single part
