@@ -9,6 +9,14 @@
 //! of the kept preconditioner, P⁻¹R(u + λδ) (only its norm is used). Convergence: a full step whose update is below
 //! `tol` in the weighted max norm of [`NewtonOptions`].
 //!
+//! **Work per correction.** GMRES keeps its preconditioned directions
+//! ([`crate::linalg::gmres()`]), so a correction of k iterations costs k + 1
+//! Jacobian products and k applications of the preconditioner, which is
+//! factored once per linearisation (`precond3d.rs`); the simplified
+//! corrections reuse one buffer. Both drivers run their stages inside the
+//! rayon pool ([`super::grid3d`]'s `in_pool`), so the per-node loops of a
+//! small grid run inline instead of being handed to a worker one by one.
+//!
 //! **Conservation.** The exact Jacobian's c-rows sum (with weights
 //! V^y V^z) to the mass term, so an exact Newton update would conserve
 //! Σ V c as in 1D; a Krylov solve to relative residual η leaves an error of
@@ -156,6 +164,8 @@ struct Stage3d<'s, 'a> {
     trial: Vec<f64>,
     /// Residual at the last evaluated iterate.
     r: Vec<f64>,
+    /// The simplified correction P⁻¹R(trial) (kept: 2N, one per damping trial).
+    simp: Vec<f64>,
     /// The conserved Σ V c (`None` with sources: nothing is conserved).
     total: Option<f64>,
     lin: Option<(Faces, Precond<'s>)>,
@@ -270,11 +280,10 @@ impl NewtonSystem for Stage3d<'_, '_> {
         let Some((_, pc)) = self.lin.as_ref() else {
             return f64::INFINITY;
         };
-        let mut simp = vec![0.0; self.r.len()];
-        pc.apply(&self.r, &mut simp);
+        pc.apply(&self.r, &mut self.simp);
         self.stats.krylov_iterations_simplified += 1;
-        if simp.iter().all(|v| v.is_finite()) {
-            wnorm(&simp, &self.trial, self.stage.mesh.nodes(), self.o)
+        if self.simp.iter().all(|v| v.is_finite()) {
+            wnorm(&self.simp, &self.trial, self.stage.mesh.nodes(), self.o)
         } else {
             f64::INFINITY
         }
@@ -321,6 +330,7 @@ pub(crate) fn solve(
         u,
         trial: vec![0.0; 2 * n],
         r: vec![0.0; 2 * n],
+        simp: vec![0.0; 2 * n],
         total,
         lin: None,
     };

@@ -17,12 +17,133 @@
 //! X + μD: one block-tridiagonal solve. P is exact when the state does not
 //! depend on (y, z) (uniform electrodes: GMRES converges in one iteration),
 //! and at c = 1, ϕ = 0 it is the linear physical family's stage operator.
+//!
+//! **Cost, and why it is the same operator bit for bit.** One
+//! preconditioner serves every application of one linearisation (GMRES
+//! iterations, its final update, the simplified corrections of the damping
+//! test), so [`Precond::new`] factors X + μD once per mode — the pivots
+//! (B_i − A_i C′_{i−1})⁻¹ and C′_i of the block Thomas algorithm
+//! ([`crate::linalg::solve_block2`]) — and [`Precond::apply`] runs only its
+//! substitutions: the same operations on the same numbers in the same order
+//! as the unfactored sweep, so P⁻¹r is unchanged to the last bit. Axes of at
+//! most `SMALL_AXIS` nodes (the default scenes' 3 × 3-cell cross-sections)
+//! are transformed by plain loops that replay [`Eigen1d`]'s GEMM path term
+//! for term (fused multiply–adds accumulated from zero in index order, the
+//! arithmetic of the FMA GEMM kernel, and the mirror-parity folds), without
+//! the GEMM's packing and allocation per 4-node line.
+
+use std::sync::Mutex;
 
 use ndarray::ArrayViewMut2;
 use rayon::prelude::*;
 
 use super::grid3d::{par_min_len, Faces, Mesh3, PAR_MIN_NODES};
-use crate::linalg::{solve_block2, transform_plane, Direction, Eigen1d};
+use crate::linalg::{transform_plane, Direction, Eigen1d};
+
+/// A 2×2 block [\[m00, m01\], \[m10, m11\]] (the layout of [`crate::linalg::solve_block2`]).
+type Block = [f64; 4];
+
+/// Axes of at most this many nodes are transformed by [`SmallAxis`] (plain
+/// loops) instead of [`Eigen1d`]'s GEMMs, whose call, packing and
+/// allocation cost dwarf a 4-node product (the 3 × 3-cell cross-sections
+/// of the default scenes spent most of their time there).
+const SMALL_AXIS: usize = 32;
+
+/// The dense in-plane transform of one short axis, replayed exactly: the
+/// same products in the same order as [`Eigen1d`]'s GEMM path (one fused
+/// multiply–add per term, accumulated from zero in index order — the
+/// arithmetic of the FMA GEMM kernel), with the mirror-parity folds when
+/// the axis uses them. Plain loops over a stack buffer, no allocation.
+struct SmallAxis {
+    m: usize,
+    /// Even modes of the parity split (`None`: one dense product).
+    even: Option<usize>,
+    /// S⁻¹ (forward) and S (inverse), row-major m × m.
+    forward: Vec<f64>,
+    inverse: Vec<f64>,
+}
+
+impl SmallAxis {
+    fn new(e: &Eigen1d) -> Option<SmallAxis> {
+        let m = e.values.len();
+        if e.is_fast() || m > SMALL_AXIS || m == 0 {
+            return None;
+        }
+        let (f, i) = (e.matrix(Direction::Forward), e.matrix(Direction::Inverse));
+        if f.dim() != (m, m) || i.dim() != (m, m) {
+            return None;
+        }
+        // `iter` walks an array in logical (row-major) order whatever its layout.
+        Some(SmallAxis {
+            m,
+            even: e.parity_even_modes(),
+            forward: f.iter().copied().collect(),
+            inverse: i.iter().copied().collect(),
+        })
+    }
+
+    /// Σ_r row\[r\]·x\[r\], fused, from zero, r ascending.
+    #[inline]
+    fn dot(row: &[f64], x: &[f64]) -> f64 {
+        row.iter()
+            .zip(x)
+            .fold(0.0, |acc, (a, b)| a.mul_add(*b, acc))
+    }
+
+    /// Transforms the line `x` (length m) in place.
+    fn apply(&self, dir: Direction, x: &mut [f64]) {
+        let m = self.m;
+        let mut buf = [0.0f64; 2 * SMALL_AXIS];
+        let (t, u) = buf.split_at_mut(SMALL_AXIS);
+        let Some(ne) = self.even else {
+            let a = match dir {
+                Direction::Forward => &self.forward,
+                Direction::Inverse => &self.inverse,
+            };
+            t[..m].copy_from_slice(x);
+            for (q, v) in x.iter_mut().enumerate() {
+                *v = Self::dot(&a[q * m..q * m + m], &t[..m]);
+            }
+            return;
+        };
+        let (h, hc) = (m / 2, m.div_ceil(2));
+        match dir {
+            Direction::Forward => {
+                // us = x_r + x_{m−1−r} (centre once), ua = x_r − x_{m−1−r}.
+                for r in 0..h {
+                    t[r] = x[r] + x[m - 1 - r];
+                    u[r] = x[r] - x[m - 1 - r];
+                }
+                if hc > h {
+                    t[h] = x[h];
+                }
+                let f = &self.forward;
+                for q in 0..ne {
+                    x[q] = Self::dot(&f[q * m..q * m + hc], &t[..hc]);
+                }
+                for q in ne..m {
+                    x[q] = Self::dot(&f[q * m..q * m + h], &u[..h]);
+                }
+            }
+            Direction::Inverse => {
+                let s = &self.inverse;
+                for r in 0..hc {
+                    t[r] = Self::dot(&s[r * m..r * m + ne], &x[..ne]);
+                }
+                for r in 0..h {
+                    u[r] = Self::dot(&s[r * m + ne..r * m + m], &x[ne..m]);
+                }
+                for r in 0..h {
+                    x[r] = t[r] + u[r];
+                    x[m - 1 - r] = t[r] - u[r];
+                }
+                if hc > h {
+                    x[h] = t[h];
+                }
+            }
+        }
+    }
+}
 
 /// The in-plane transforms, shared by every preconditioner of a problem.
 pub(crate) struct Modes {
@@ -30,6 +151,8 @@ pub(crate) struct Modes {
     pub ez: Eigen1d,
     /// μ per mode (j·nz + k), nondimensional (Debye units).
     pub mu: Vec<f64>,
+    /// Both axes short: their loop replays (y, z).
+    small: Option<(SmallAxis, SmallAxis)>,
 }
 
 impl Modes {
@@ -41,32 +164,83 @@ impl Modes {
         let mu = (0..ey.values.len() * nz)
             .map(|m| -(ey.values[m / nz] + ez.values[m % nz]) / (a * a))
             .collect();
-        Modes { ey, ez, mu }
+        let small = SmallAxis::new(&ey).zip(SmallAxis::new(&ez));
+        Modes { ey, ez, mu, small }
+    }
+
+    /// S⁻¹ (Forward) or S (Inverse) in y and z on one (ny, nz) plane, row-major:
+    /// z first, then y, as [`transform_plane`].
+    fn transform(&self, plane: &mut [f64], dir: Direction) {
+        let (ny, nz) = (self.ey.values.len(), self.ez.values.len());
+        match &self.small {
+            Some((sy, sz)) => {
+                for row in plane.chunks_exact_mut(nz) {
+                    sz.apply(dir, row);
+                }
+                let mut col = [0.0f64; SMALL_AXIS];
+                for k in 0..nz {
+                    for j in 0..ny {
+                        col[j] = plane[j * nz + k];
+                    }
+                    sy.apply(dir, &mut col[..ny]);
+                    for j in 0..ny {
+                        plane[j * nz + k] = col[j];
+                    }
+                }
+            }
+            None => {
+                let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
+                transform_plane(&mut v, &self.ey, &self.ez, dir);
+            }
+        }
     }
 }
 
-/// One factor-free preconditioner: the x-blocks and the lateral coefficients.
+fn mul(a: &Block, b: &Block) -> Block {
+    [
+        a[0] * b[0] + a[1] * b[2],
+        a[0] * b[1] + a[1] * b[3],
+        a[2] * b[0] + a[3] * b[2],
+        a[2] * b[1] + a[3] * b[3],
+    ]
+}
+
+fn mulv(a: &Block, v: [f64; 2]) -> [f64; 2] {
+    [a[0] * v[0] + a[1] * v[1], a[2] * v[0] + a[3] * v[1]]
+}
+
+fn inv(a: &Block) -> Block {
+    let det = a[0] * a[3] - a[1] * a[2];
+    [a[3] / det, -a[1] / det, -a[2] / det, a[0] / det]
+}
+
+/// One preconditioner: the x-blocks and, per in-plane mode, the block-LU
+/// factors of X + μD (factored once here, applied by every [`Precond::apply`]).
 pub(crate) struct Precond<'a> {
     mesh: &'a Mesh3,
     modes: &'a Modes,
-    a: Vec<[f64; 4]>,
-    b: Vec<[f64; 4]>,
-    c: Vec<[f64; 4]>,
-    /// Lateral c-row coefficients (θk V^x_i, θk V^x_i c̄_i) and Poisson V^x_i (0 on electrodes).
+    /// Sub-diagonal blocks A_i of X (the lateral part D is block-diagonal, so A is every mode's).
+    a: Vec<Block>,
+    /// Per mode m, at m·nx + i: the inverse pivot (B_i − A_i C′_{i−1})⁻¹ and
+    /// C′_i = that pivot · C_i, the factors of [`crate::linalg::solve_block2`].
+    pivot: Vec<Block>,
+    cprime: Vec<Block>,
+    /// The mode-major gather buffer of [`Precond::apply`], kept across calls.
+    cols: Mutex<Vec<[f64; 2]>>,
+}
+
+/// The x-blocks of X (sub, diagonal, super) and the lateral coefficients
+/// of D per x-plane: (θk V^x_i, θk V^x_i c̄_i) of the c rows, V^x_i of
+/// Poisson (δV^x_i on Stern electrode rows, 0 on Dirichlet ones).
+struct XBlocks {
+    a: Vec<Block>,
+    b: Vec<Block>,
+    c: Vec<Block>,
     lat: Vec<[f64; 3]>,
 }
 
-impl<'a> Precond<'a> {
-    /// Built at the state c with face derivatives `faces` (x part used), for
-    /// a stage with mass m and θk.
-    pub fn new(
-        mesh: &'a Mesh3,
-        modes: &'a Modes,
-        faces: Option<&Faces>,
-        c: &[f64],
-        mass: f64,
-        tk: f64,
-    ) -> Precond<'a> {
+impl XBlocks {
+    fn new(mesh: &Mesh3, faces: Option<&Faces>, c: &[f64], mass: f64, tk: f64) -> XBlocks {
         let (nx, ny, nz) = mesh.shape();
         let plane = ny * nz;
         let area: f64 = mesh.y.vol.iter().sum::<f64>() * mesh.z.vol.iter().sum::<f64>();
@@ -137,7 +311,7 @@ impl<'a> Precond<'a> {
                 cc[i][3] = -1.0 / dx[i];
             }
         }
-        let lat = (0..nx)
+        let lat: Vec<[f64; 3]> = (0..nx)
             .map(|i| {
                 let p = match mesh.delta {
                     _ if i > 0 && i < nx - 1 => vol[i],
@@ -147,51 +321,99 @@ impl<'a> Precond<'a> {
                 [tk * vol[i], tk * vol[i] * stats[i].1, p]
             })
             .collect();
+        XBlocks { a, b, c: cc, lat }
+    }
+
+    /// The diagonal block of X + μD in the x-plane i.
+    #[inline]
+    fn diag(&self, i: usize, mu: f64) -> Block {
+        let (b, l) = (&self.b[i], &self.lat[i]);
+        [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]]
+    }
+}
+
+impl<'a> Precond<'a> {
+    /// Built at the state c with face derivatives `faces` (x part used), for
+    /// a stage with mass m and θk.
+    pub fn new(
+        mesh: &'a Mesh3,
+        modes: &'a Modes,
+        faces: Option<&Faces>,
+        c: &[f64],
+        mass: f64,
+        tk: f64,
+    ) -> Precond<'a> {
+        let (nx, ny, nz) = mesh.shape();
+        let plane = ny * nz;
+        let x = XBlocks::new(mesh, faces, c, mass, tk);
+        // Block LU of X + μD per mode: the factorisation half of
+        // `solve_block2`, operation for operation.
+        let mut pivot = vec![[0.0; 4]; plane * nx];
+        let mut cprime = vec![[0.0; 4]; plane * nx];
+        pivot
+            .par_chunks_mut(nx)
+            .zip(cprime.par_chunks_mut(nx))
+            .with_min_len(par_min_len(nx))
+            .enumerate()
+            .for_each(|(m, (piv, cp))| {
+                let mu = modes.mu[m];
+                let mut bi = inv(&x.diag(0, mu));
+                piv[0] = bi;
+                cp[0] = mul(&bi, &x.c[0]);
+                for i in 1..nx {
+                    let ac = mul(&x.a[i], &cp[i - 1]);
+                    let bt = x.diag(i, mu);
+                    bi = inv(&[bt[0] - ac[0], bt[1] - ac[1], bt[2] - ac[2], bt[3] - ac[3]]);
+                    piv[i] = bi;
+                    if i + 1 < nx {
+                        cp[i] = mul(&bi, &x.c[i]);
+                    }
+                }
+            });
         Precond {
             mesh,
             modes,
-            a,
-            b,
-            c: cc,
-            lat,
+            a: x.a,
+            pivot,
+            cprime,
+            cols: Mutex::new(Vec::new()),
         }
     }
 
     /// out = P⁻¹ r, r = \[r_c; r_ϕ\] (2N, node order (i, j, k)). In place in
-    /// `out` and one gather buffer: the in-plane transforms plane by plane,
-    /// the x-solves per mode, the inverse transforms.
+    /// `out` and the kept gather buffer: the in-plane transforms plane by
+    /// plane, the factored x-solves per mode, the inverse transforms.
     pub fn apply(&self, r: &[f64], out: &mut [f64]) {
         let (nx, ny, nz) = self.mesh.shape();
         let n = nx * ny * nz;
         let modes = ny * nz;
-        let (ey, ez) = (&self.modes.ey, &self.modes.ez);
         out.copy_from_slice(r);
         let transform = |u: &mut [f64], dir: Direction| {
             u.par_chunks_mut(modes)
                 .with_min_len(par_min_len(modes))
-                .for_each(|plane| {
-                    let mut v = ArrayViewMut2::from_shape((ny, nz), plane).expect("plane shape");
-                    transform_plane(&mut v, ey, ez, dir);
-                });
+                .for_each(|plane| self.modes.transform(plane, dir));
         };
         transform(out, Direction::Forward);
+        let mut cols = self.cols.lock().unwrap_or_else(|e| e.into_inner());
+        cols.resize(modes * nx, [0.0; 2]);
         let (rc, rp) = out.split_at(n);
-        let mut cols = vec![[0.0f64; 2]; modes * nx];
+        let (a, pivot, cprime) = (&self.a, &self.pivot, &self.cprime);
         cols.par_chunks_mut(nx)
             .with_min_len(par_min_len(nx))
             .enumerate()
             .for_each(|(m, col)| {
-                let mu = self.modes.mu[m];
-                let b: Vec<[f64; 4]> = self
-                    .b
-                    .iter()
-                    .zip(&self.lat)
-                    .map(|(b, l)| [b[0] + mu * l[0], b[1] + mu * l[1], b[2], b[3] + mu * l[2]])
-                    .collect();
-                for (i, v) in col.iter_mut().enumerate() {
-                    *v = [rc[i * modes + m], rp[i * modes + m]];
+                let (piv, cp) = (&pivot[m * nx..(m + 1) * nx], &cprime[m * nx..(m + 1) * nx]);
+                // The substitution half of `solve_block2`, operation for operation.
+                col[0] = mulv(&piv[0], [rc[m], rp[m]]);
+                for i in 1..nx {
+                    let ar = mulv(&a[i], col[i - 1]);
+                    let q = i * modes + m;
+                    col[i] = mulv(&piv[i], [rc[q] - ar[0], rp[q] - ar[1]]);
                 }
-                solve_block2(&self.a, &b, &self.c, col);
+                for i in (0..nx - 1).rev() {
+                    let cx = mulv(&cp[i], col[i + 1]);
+                    col[i] = [col[i][0] - cx[0], col[i][1] - cx[1]];
+                }
             });
         let (sc, sp) = out.split_at_mut(n);
         sc.par_iter_mut()
@@ -204,6 +426,101 @@ impl<'a> Precond<'a> {
                 *c = v[0];
                 *p = v[1];
             });
+        drop(cols);
         transform(out, Direction::Inverse);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Modes, Precond, XBlocks};
+    use crate::linalg::{solve_block2, transform_plane, Direction};
+    use crate::mesh::{Grid, Side, Spacing, Stretch};
+    use crate::params::Params;
+    use crate::pnp::grid3d::Mesh3;
+    use crate::pnp::scales::Scales;
+    use ndarray::ArrayViewMut2;
+
+    /// A deterministic pseudo-random sequence in (−1, 1).
+    fn noise(n: usize, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// The factored preconditioner with the short-axis loops equals the
+    /// unfactored one it replaced — Eigen1d's GEMM transforms and one
+    /// `solve_block2` sweep per mode — on a lateral state that varies in
+    /// (y, z), for a parity-split y axis (uniform) and a dense z axis
+    /// (geometric, not mirror-symmetric), with and without a Stern layer.
+    /// Bitwise on an FMA machine; the bound 1e-13 of max |P⁻¹r| allows a
+    /// GEMM kernel without FMA, and a wrong index or factor is O(1).
+    #[test]
+    fn factored_short_axis_precond_matches_the_unfactored_sweep() {
+        let p = Params::default();
+        let a = Scales::new(&p).unwrap().a;
+        let geo = Spacing::Geometric {
+            toward: Side::Low,
+            stretch: Stretch::Factor(1.3),
+        };
+        let tanh = Spacing::Tanh {
+            toward: Side::Both,
+            stretch: Stretch::FirstCell(2e-9),
+        };
+        let grid = Grid::new(&p, [12, 3, 5], [tanh, Spacing::Uniform, geo]).unwrap();
+        let modes = Modes::new(&grid, a);
+        let (sy, sz) = modes.small.as_ref().expect("short axes");
+        assert!(sy.even.is_some() && sz.even.is_none(), "parity y, dense z");
+        for delta in [None, Some(1.0)] {
+            let mut mesh = Mesh3::new(&grid, a);
+            mesh.delta = delta;
+            let (nx, ny, nz) = mesh.shape();
+            let (n, plane) = (mesh.nodes(), ny * nz);
+            let c: Vec<f64> = noise(n, 1).iter().map(|v| 1.0 + 0.9 * v).collect();
+            let phi: Vec<f64> = noise(n, 2).iter().map(|v| 3.0 * v).collect();
+            let faces = mesh.faces(&c, &phi);
+            let tk = 0.7;
+            let pc = Precond::new(&mesh, &modes, Some(&faces), &c, 1.0, tk);
+            let r = noise(2 * n, 3);
+            let mut got = vec![0.0; 2 * n];
+            pc.apply(&r, &mut got);
+            // The reference, as before the factorisation.
+            let x = XBlocks::new(&mesh, Some(&faces), &c, 1.0, tk);
+            let mut want = r.clone();
+            let gemm = |u: &mut [f64], dir: Direction| {
+                for pl in u.chunks_exact_mut(plane) {
+                    let mut v = ArrayViewMut2::from_shape((ny, nz), pl).unwrap();
+                    transform_plane(&mut v, &modes.ey, &modes.ez, dir);
+                }
+            };
+            gemm(&mut want, Direction::Forward);
+            for m in 0..plane {
+                let b: Vec<[f64; 4]> = (0..nx).map(|i| x.diag(i, modes.mu[m])).collect();
+                let mut col: Vec<[f64; 2]> = (0..nx)
+                    .map(|i| [want[i * plane + m], want[n + i * plane + m]])
+                    .collect();
+                solve_block2(&x.a, &b, &x.c, &mut col);
+                for (i, v) in col.iter().enumerate() {
+                    want[i * plane + m] = v[0];
+                    want[n + i * plane + m] = v[1];
+                }
+            }
+            gemm(&mut want, Direction::Inverse);
+            let size = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let err = got
+                .iter()
+                .zip(&want)
+                .fold(0.0f64, |s, (g, w)| s.max((g - w).abs()));
+            assert!(
+                size > 1.0 && err <= 1e-13 * size,
+                "{delta:?}: {err:e} of {size:e}"
+            );
+        }
     }
 }
