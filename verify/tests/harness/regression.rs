@@ -101,7 +101,7 @@ fn regression_default_run_matches_committed_results() {
         compare(&a, &b, &name, &mut diffs);
         scenes += 1;
     }
-    assert_eq!(scenes, 18, "committed scenes");
+    assert_eq!(scenes, 19, "committed scenes");
     assert!(
         diffs.is_empty(),
         "{} differences from the committed results/ (first 20):\n{}",

@@ -52,8 +52,8 @@ fn memory_estimate_default_scenes_within_budget() {
             n += 1;
         }
     }
-    // The 18 default scene files, each full and quick.
-    assert_eq!(n, 36);
+    // The 19 default scene files, each full and quick.
+    assert_eq!(n, 38);
 }
 
 #[test]

@@ -41,6 +41,7 @@ pub const CHECKS: &[&str] = &[
     "fd_model_order_*",
     "fd_model_error_*",
     "fd_charge_drift",
+    "fd_traced_cg_iterations_per_stage",
     "fd_tip_gap_*",
     "fd_tip_amplitude_ratio_*",
     "fd_tip_phase_lag_deg_*",

@@ -83,6 +83,8 @@ struct InputRun {
     /// max over the output times of |Σ V ψ| / Σ V |ψ|.
     drift: f64,
     peak: Option<PeakGap>,
+    /// Linear solves and the iterations summed over them (`RunStats`).
+    solves: (usize, usize),
 }
 
 /// Runs the physical family, once per input (`fd.inputs`, default the
@@ -213,6 +215,7 @@ fn run_input(
         rows,
         drift,
         peak,
+        solves: (sol.stats.linear_solves, sol.stats.linear_iterations),
     })
 }
 
@@ -269,6 +272,19 @@ fn emit_checks(ctx: &mut Ctx, setup: &Setup, runs: &[InputRun]) {
             &format!("fd_tip_gap_{name}"),
             gap / peak.max(f64::MIN_POSITIVE),
             "max over time of |tip(FD moment) − tip(model moment)| / peak |tip(model moment)|",
+        );
+    }
+    if setup.scene.fd.side_faces == FdSideFaces::Model {
+        // The traced family's Schur-complement CG: one solve per stage.
+        let per_stage = runs
+            .iter()
+            .filter(|r| r.solves.0 > 0)
+            .map(|r| r.solves.1 as f64 / r.solves.0 as f64)
+            .fold(0.0f64, f64::max);
+        ctx.check(
+            "fd_traced_cg_iterations_per_stage",
+            per_stage,
+            "CG iterations per stage on the Schur complement of the traced family (x-line – separable – x-line preconditioner; mean over the run's stages, max over inputs)",
         );
     }
     let drift = runs.iter().map(|r| r.drift).fold(0.0f64, f64::max);
