@@ -35,6 +35,15 @@ use config::FdBoundary;
 use ipmc3d::model::potential::Model;
 
 /// Check names this stage produces.
+/// Cost of a node-step of the traced family (`fd.side_faces = "model"`)
+/// over the insulating one: per stage the Schur-complement CG applies the
+/// initial residual and, in each of its ~2 iterations, S and the x-line –
+/// separable – x-line preconditioner (about 5 screened separable solves
+/// against 1), and the model's trace is evaluated on all six faces at every
+/// stage time. Measured: `traced-faces` (96×4×8 cells, 100 steps) took
+/// 1.83 s at load 4 against 0.11 s estimated as insulating; rounded.
+const TRACED_STEP_FACTOR: f64 = 16.0;
+
 pub const CHECKS: &[&str] = &[
     "fd_mms_order_*",
     "fd_mms_error_*",
@@ -112,7 +121,12 @@ impl Stage for FdStage {
                 // + 1: the set-up and the model's boundary data count as a step.
                 nodes * (fd_steps(s, i) + 1.0) * runs
             })
-            .sum();
+            .sum::<f64>()
+            * if fd.side_faces == config::FdSideFaces::Model {
+                TRACED_STEP_FACTOR
+            } else {
+                1.0
+            };
         // fd.exact.time: one grid, one run per dt.
         let w = w + fd
             .exact
