@@ -23,6 +23,12 @@ use crate::linalg::{gmres, GmresParams};
 use crate::ode::newton::{damped_newton_with, NewtonSystem};
 use rayon::prelude::*;
 
+/// Largest relative GMRES residual ‖J d + R‖/‖R‖ of an unconverged Krylov
+/// solve still taken as a Newton correction (an inexact-Newton forcing
+/// term \[Deuflhard2004\]: the iteration then contracts at least linearly,
+/// the damped step and the monotonicity test as for a converged solve).
+const INEXACT_FORCING: f64 = 1e-3;
+
 /// One implicit stage m·V(c − r) = θk·(rate) with Poisson at the electrode
 /// potentials `phi_e` (x = +h; −phi_e at x = −h), per in-plane mode node order.
 pub(crate) struct Stage3<'a> {
@@ -167,15 +173,16 @@ impl Stage3d<'_, '_> {
         self.o.tol * self.o.atol_c
     }
 
-    /// GMRES on J d = −R with the kept residual: Ok((d, iterations, converged)).
-    fn gmres_kept(&self, kp: &GmresParams) -> Option<(Vec<f64>, usize, bool)> {
+    /// GMRES on J d = −R with the kept residual: Ok((d, iterations,
+    /// converged, final relative residual)).
+    fn gmres_kept(&self, kp: &GmresParams) -> Option<(Vec<f64>, usize, bool, f64)> {
         let (faces, pc) = self.lin.as_ref()?;
         let apply = |d: &[f64], out: &mut [f64]| self.stage.jvp(faces, d, out);
         let prec = |d: &[f64], out: &mut [f64]| pc.apply(d, out);
         let b: Vec<f64> = self.r.iter().map(|v| -v).collect();
         let mut d = vec![0.0; self.r.len()];
         let info = gmres(&apply, &prec, &b, &mut d, kp).ok()?;
-        Some((d, info.iterations, info.converged))
+        Some((d, info.iterations, info.converged, info.residual))
     }
 }
 
@@ -199,11 +206,19 @@ impl NewtonSystem for Stage3d<'_, '_> {
             self.stage.theta_k,
         );
         self.lin = Some((faces, pc));
-        let (dx, iterations, converged) = self.gmres_kept(self.kp)?;
+        let (dx, iterations, converged, residual) = self.gmres_kept(self.kp)?;
         self.stats.newton_iterations += 1;
         self.stats.krylov_iterations += iterations;
         self.stats.max_krylov_per_newton = self.stats.max_krylov_per_newton.max(iterations);
-        (converged && dx.iter().all(|d| d.is_finite())).then_some(dx)
+        // GMRES(30) stalls near the steric limit (1 − νc ~ 1e-4 makes the
+        // c-rows' 1/(1 − νc) terms stiff): 300 iterations ending at a
+        // relative residual 2e-10..1e-6, just above the 1e-10 target. Such a
+        // correction is still an inexact-Newton direction (forcing term
+        // η ≤ INEXACT_FORCING < 1); the damping and the monotonicity test
+        // guard the step and the update test the result. Inactive whenever
+        // GMRES converges.
+        let usable = converged || residual <= INEXACT_FORCING;
+        (usable && dx.iter().all(|d| d.is_finite())).then_some(dx)
     }
 
     /// Positivity: no c may fall below a tenth of its value. Updates below

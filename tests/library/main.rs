@@ -27,6 +27,7 @@ mod line_solver;
 mod pnp3d;
 mod pnp3d_face;
 mod pnp3d_mms;
+mod pnp3d_steric;
 mod pnp_double_layer;
 mod pnp_small_signal;
 mod series_common;
