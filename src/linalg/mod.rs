@@ -26,7 +26,7 @@ mod parity;
 mod pcg;
 mod reduce;
 mod separable;
-mod tridiag;
+pub(crate) mod tridiag;
 
 pub use eigen1d::{Direction, Eigen1d};
 pub use gmres::{gmres, GmresInfo, GmresParams};

@@ -28,7 +28,8 @@ pub fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [f64]) {
 /// A 2×2 block [\[m00, m01\], \[m10, m11\]].
 pub type Block = [f64; 4];
 
-fn mul(a: &Block, b: &Block) -> Block {
+/// The 2×2 block product a·b.
+pub(crate) fn mul(a: &Block, b: &Block) -> Block {
     [
         a[0] * b[0] + a[1] * b[2],
         a[0] * b[1] + a[1] * b[3],
@@ -37,11 +38,13 @@ fn mul(a: &Block, b: &Block) -> Block {
     ]
 }
 
-fn mulv(a: &Block, v: [f64; 2]) -> [f64; 2] {
+/// The 2×2 block times a 2-vector.
+pub(crate) fn mulv(a: &Block, v: [f64; 2]) -> [f64; 2] {
     [a[0] * v[0] + a[1] * v[1], a[2] * v[0] + a[3] * v[1]]
 }
 
-fn inv(a: &Block) -> Block {
+/// The inverse of a 2×2 block (Cramer's rule; no pivoting).
+pub(crate) fn inv(a: &Block) -> Block {
     let det = a[0] * a[3] - a[1] * a[2];
     [a[3] / det, -a[1] / det, -a[2] / det, a[0] / det]
 }

@@ -40,8 +40,9 @@ use rayon::prelude::*;
 use super::grid3d::{par_min_len, Faces, Mesh3, PAR_MIN_NODES};
 use crate::linalg::{transform_plane, Direction, Eigen1d};
 
-/// A 2×2 block [\[m00, m01\], \[m10, m11\]] (the layout of [`crate::linalg::solve_block2`]).
-type Block = [f64; 4];
+// A 2×2 block [[m00, m01], [m10, m11]] (the layout of `solve_block2`), with
+// its product, matrix–vector product and inverse from the same module.
+use crate::linalg::tridiag::{inv, mul, mulv, Block};
 
 /// Axes of at most this many nodes are transformed by [`SmallAxis`] (plain
 /// loops) instead of [`Eigen1d`]'s GEMMs, whose call, packing and
@@ -194,24 +195,6 @@ impl Modes {
             }
         }
     }
-}
-
-fn mul(a: &Block, b: &Block) -> Block {
-    [
-        a[0] * b[0] + a[1] * b[2],
-        a[0] * b[1] + a[1] * b[3],
-        a[2] * b[0] + a[3] * b[2],
-        a[2] * b[1] + a[3] * b[3],
-    ]
-}
-
-fn mulv(a: &Block, v: [f64; 2]) -> [f64; 2] {
-    [a[0] * v[0] + a[1] * v[1], a[2] * v[0] + a[3] * v[1]]
-}
-
-fn inv(a: &Block) -> Block {
-    let det = a[0] * a[3] - a[1] * a[2];
-    [a[3] / det, -a[1] / det, -a[2] / det, a[0] / det]
 }
 
 /// One preconditioner: the x-blocks and, per in-plane mode, the block-LU
