@@ -7,7 +7,7 @@
 //! from t = 0, the consistent start ψ = 0 with φ the Laplace solution of the
 //! electrode data) gives the step response on the step grid u_n = n·dt, and
 //! the data's piecewise-linear voltage enters through the same superposition
-//! as on the exact path ([`super::forward`]):
+//! as on the exact path (the `forward` module):
 //!
 //! ```text
 //! y(t_i) = v₀ g(t_i − t₀) + Σ_{k<i} m_k [ρ(t_i − t_k) − ρ(t_i − t_{k+1})]
@@ -34,40 +34,16 @@
 //! n free log-parameters).
 
 use super::data::{DataKind, Dataset};
-use super::forward::{superpose, ForwardOptions};
+use super::options::{FdForward, ForwardOptions};
+use super::superpose::superpose;
 use crate::beam::Beam;
 use crate::error::{Error, Result};
 use crate::exact::Coupling;
 use crate::fd::diagnostics::{electrode_charge_density, fd_moment, fd_moment_charge_eigenstress};
-use crate::fd::{integrate, BoundaryFamily, RunOptions, Scheme};
-use crate::mesh::{Grid, Side, Spacing};
+use crate::fd::{integrate, BoundaryFamily, RunOptions};
+use crate::mesh::{Grid, Side};
 use crate::params::Params;
 use crate::signal::VoltageInput;
-
-/// The FD grid and step of the trace forward model.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FdForward {
-    /// Cells \[nx, ny, nz\].
-    pub cells: [usize; 3],
-    /// Node distribution of x, y, z (x graded toward both electrodes to
-    /// resolve the Debye layers).
-    pub spacing: [Spacing; 3],
-    /// Time scheme.
-    pub scheme: Scheme,
-    /// Step \[s\]: every lag t_i − t_k of the data a multiple of it.
-    pub dt: f64,
-}
-
-/// Which engine predicts the `current` and `tip` traces (impedance rows
-/// always come from the exact engine).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum TraceEngine {
-    /// The exact engine, Talbot-inverted step and ramp responses.
-    #[default]
-    Exact,
-    /// The 3D FD physical family on the given grid.
-    Fd(FdForward),
-}
 
 /// The step index of lag `u` \[s\] on the grid of `dt`, or the error naming it.
 fn step_index(u: f64, dt: f64) -> Result<usize> {

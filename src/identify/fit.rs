@@ -20,9 +20,10 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::data::{DataKind, Dataset};
-use super::forward::{observed, predict, ForwardOptions};
+use super::forward::{observed, predict};
 use super::keys;
 use super::lm::{minimise, LmOptions};
+use super::options::ForwardOptions;
 use crate::error::{Error, Result};
 use crate::params::Params;
 

@@ -23,46 +23,17 @@
 //! (a uniform trace of N samples has N lags). The current's displacement
 //! part C_geo v′ uses the slope of the segment ending at t_i.
 
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use super::data::{DataKind, Dataset};
-use super::fd_forward::{fd_trace, TraceEngine};
+use super::fd_forward::fd_trace;
+use super::options::{ForwardOptions, TraceEngine};
+use super::superpose::superpose;
 use crate::beam::Beam;
-use crate::error::{finite, Error, Result};
+use crate::error::{finite, Result};
 use crate::exact::inversion::talbot_nodes;
-use crate::exact::{Coupling, ElectrodeProfile, ExactSolution, ModeCounts, Quantity, C64};
-use crate::params::{InertiaReading, Params};
-
-/// How the forward model is built from a parameter set.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ForwardOptions {
-    /// Electrode profile of the exact engine (uniform, linear, sheet resistance, …).
-    pub electrode: ElectrodeProfile,
-    /// Cosine modes kept (in z for the profiles that vary along the strip).
-    pub modes: ModeCounts,
-    /// Stress–charge coupling of the tip.
-    pub coupling: Coupling,
-    /// Reading of the second moment of area of the tip's beam.
-    pub inertia: InertiaReading,
-    /// Fixed-Talbot nodes of the time-domain kinds.
-    pub talbot_nodes: usize,
-    /// The engine of the `current` and `tip` traces (exact, or the FD on a grid).
-    pub traces: TraceEngine,
-}
-
-impl Default for ForwardOptions {
-    fn default() -> Self {
-        ForwardOptions {
-            electrode: ElectrodeProfile::Uniform,
-            modes: ModeCounts { ny: 1, nz: 1 },
-            coupling: Coupling::PaperEq39,
-            inertia: InertiaReading::Standard,
-            talbot_nodes: 24,
-            traces: TraceEngine::Exact,
-        }
-    }
-}
+use crate::exact::{ExactSolution, Quantity, C64};
+use crate::params::Params;
 
 /// The observable of row `i` of `data` in residual space (see the module doc):
 /// impedance rows give two entries (ln|Z|, arg Z in rad), traces one.
@@ -145,58 +116,10 @@ fn trace(ex: &ExactSolution, q: &Quantity, data: &Dataset, nodes: usize) -> Resu
     })
 }
 
-/// The response to the piecewise-linear voltage of `data` at its sample
-/// times (module doc), from the unit step response `step` = g(u) and the
-/// unit ramp response `ramp` = ρ(u) of any engine; each is asked once per
-/// distinct lag u = t_i − t_k ≥ 0.
-pub(crate) fn superpose(
-    data: &Dataset,
-    step: &mut dyn FnMut(f64) -> Result<f64>,
-    ramp: &mut dyn FnMut(f64) -> Result<f64>,
-) -> Result<Vec<f64>> {
-    let (t, v) = (&data.x, &data.a);
-    let n = t.len();
-    let span = t[n - 1] - t[0];
-    let quantum = (span.max(t[n - 1]) * 1e-12).max(f64::MIN_POSITIVE);
-    let key = |u: f64| (u / quantum).round() as i64;
-    // Every lag t_i − t_k, k ≤ i, once.
-    let mut ramps: BTreeMap<i64, f64> = BTreeMap::new();
-    let mut steps: BTreeMap<i64, f64> = BTreeMap::new();
-    for i in 0..n {
-        let u = t[i] - t[0];
-        if let std::collections::btree_map::Entry::Vacant(e) = steps.entry(key(u)) {
-            e.insert(step(u)?);
-        }
-        for tk in &t[..=i] {
-            let u = t[i] - tk;
-            if let std::collections::btree_map::Entry::Vacant(e) = ramps.entry(key(u)) {
-                e.insert(ramp(u)?);
-            }
-        }
-    }
-    let get = |m: &BTreeMap<i64, f64>, u: f64| {
-        m.get(&key(u)).copied().ok_or_else(|| Error::NonFinite {
-            stage: "identify.forward".into(),
-            quantity: format!("lag {u:e} s missing from the table"),
-            value: f64::NAN,
-        })
-    };
-    (0..n)
-        .map(|i| {
-            let mut y = v[0] * get(&steps, t[i] - t[0])?;
-            for k in 0..i {
-                let m = (v[k + 1] - v[k]) / (t[k + 1] - t[k]);
-                y += m * (get(&ramps, t[i] - t[k])? - get(&ramps, t[i] - t[k + 1])?);
-            }
-            Ok(y)
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exact::Inversion;
+    use crate::exact::{ElectrodeProfile, Inversion, ModeCounts};
     use crate::signal::VoltageInput;
 
     /// A trace sampled from a step input at t₀ = 0 (v = 1 from the first

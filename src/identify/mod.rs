@@ -59,11 +59,14 @@ pub mod forward;
 pub mod keys;
 pub mod lm;
 pub mod noise;
+pub mod options;
 pub mod rational;
+mod superpose;
 
 pub use data::{DataKind, Dataset};
-pub use fd_forward::{fd_trace, FdForward, TraceEngine};
+pub use fd_forward::fd_trace;
 pub use fit::{fit, FitResult, FitSetup, WeakestDirection, IDENTIFIABLE_RELATIVE_STD};
-pub use forward::{observed, predict, ForwardOptions};
+pub use forward::{observed, predict};
 pub use lm::LmOptions;
 pub use noise::{log_frequencies, synthetic_impedance, Gaussian};
+pub use options::{FdForward, ForwardOptions, TraceEngine};

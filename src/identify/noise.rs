@@ -8,7 +8,8 @@
 use std::f64::consts::PI;
 
 use super::data::{DataKind, Dataset};
-use super::forward::{predict, ForwardOptions};
+use super::forward::predict;
+use super::options::ForwardOptions;
 use crate::error::Result;
 use crate::params::Params;
 
