@@ -70,6 +70,15 @@ fn triad(a: &mut [f64], b: &[f64], c: &[f64]) {
         .for_each(|(a, (b, c))| *a = b + 3.0 * c);
 }
 
+/// The best of 10 triads a = b + 3c [s]: the bandwidth reference of the
+/// roofline and of the line solve's streaming floor.
+fn triad_seconds(a: &mut [f64], b: &[f64], c: &[f64]) -> f64 {
+    best(10, || {
+        triad(a, b, c);
+        black_box(&*a);
+    })
+}
+
 fn roofline(c: &mut Criterion) {
     let (_, g) = physical_grid();
     let n = g.shape().0 * g.shape().1 * g.shape().2;
@@ -81,10 +90,7 @@ fn roofline(c: &mut Criterion) {
     for threads in [1, 2] {
         let tp = pool(threads);
         tp.install(|| {
-            let t_triad = best(10, || {
-                triad(&mut a, &b, &cc);
-                black_box(&a);
-            });
+            let t_triad = triad_seconds(&mut a, &b, &cc);
             let t_lap = best(10, || {
                 laplacian::apply(&g, &u, &mut out);
                 black_box(&out);
@@ -257,10 +263,7 @@ fn line_vs_separable(c: &mut Criterion) {
     for threads in [1, 2] {
         let tp = pool(threads);
         tp.install(|| {
-            let t_triad = best(10, || {
-                triad(&mut a, &b, &cc);
-                black_box(&a);
-            });
+            let t_triad = triad_seconds(&mut a, &b, &cc);
             let bw = 24.0 * n as f64 / t_triad;
             let (us, _) = sep.solve(&r).unwrap();
             let (ul, info) = line.solve(&r).unwrap();

@@ -129,6 +129,18 @@ pub mod pnp1d {
     /// from the blocking state stalls there, so it time-steps to steady
     /// state (`Pnp1d::run_to_steady`): 0.88 s against 0.9 ms.
     pub const LEAK_AT_PAPER_VOLTS: f64 = 1000.0;
+
+    /// The work of a 1D PNP stage: `node_iterations` (nodes × the counts
+    /// above) at [`super::SECONDS_PER_PNP1D_NODE_ITERATION`], plus its
+    /// `plots` figures.
+    pub fn work(node_iterations: f64, plots: usize) -> super::super::Work {
+        super::super::Work {
+            units: node_iterations,
+            unit: "1D PNP node-iterations",
+            seconds: node_iterations * super::SECONDS_PER_PNP1D_NODE_ITERATION
+                + plots as f64 * super::SECONDS_PER_PLOT,
+        }
+    }
 }
 
 /// Seconds per elastica solve (Dormand–Prince in arc length, one moment

@@ -28,7 +28,7 @@ mod validate;
 
 use std::path::Path;
 
-use super::cost::{pnp1d, SECONDS_PER_PLOT, SECONDS_PER_PNP1D_NODE_ITERATION};
+use super::cost::pnp1d;
 use super::{Ctx, Memory, Scene, Stage, Work};
 use crate::error::Result;
 
@@ -96,12 +96,7 @@ impl Stage for DoubleLayerStage {
         let small_signal = small_signal_models * c.bias.len() as f64 * pnp1d::SMALL_SIGNAL
             + 26.0 * pnp1d::IMPEDANCE;
         let leak = pnp1d::STEADY + pnp1d::SMALL_SIGNAL + pnp1d::LEAK_AT_PAPER_VOLTS;
-        let units = n * (sweep + small_signal + leak);
-        Work {
-            units,
-            unit: "1D PNP node-iterations",
-            seconds: units * SECONDS_PER_PNP1D_NODE_ITERATION + 2.0 * SECONDS_PER_PLOT,
-        }
+        pnp1d::work(n * (sweep + small_signal + leak), self.files(s).len())
     }
 
     fn files(&self, _s: &Scene) -> Vec<String> {

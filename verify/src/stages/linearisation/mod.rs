@@ -29,7 +29,7 @@ mod sweep;
 
 use std::path::Path;
 
-use super::cost::{pnp1d, SECONDS_PER_PLOT, SECONDS_PER_PNP1D_NODE_ITERATION};
+use super::cost::pnp1d;
 use super::{Ctx, Memory, Scene, Stage, Work, PAPER_VOLTS};
 use crate::error::Result;
 use sweep::Sweep;
@@ -83,12 +83,7 @@ impl Stage for LinearisationStage {
         };
         let iterations =
             c.voltages.len() as f64 * pnp1d::STEADY + pnp1d::STEP_RUN + sine * pnp1d::SINE_PERIOD;
-        let units = n * iterations;
-        Work {
-            units,
-            unit: "1D PNP node-iterations",
-            seconds: units * SECONDS_PER_PNP1D_NODE_ITERATION + 2.0 * SECONDS_PER_PLOT,
-        }
+        pnp1d::work(n * iterations, self.files(s).len())
     }
 
     fn files(&self, _s: &Scene) -> Vec<String> {
